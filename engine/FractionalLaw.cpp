@@ -1,0 +1,55 @@
+#include "engine/FractionalLaw.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace fracviz {
+namespace {
+class ElasticState final : public NormalLawState {  // a = 0
+ public:
+  explicit ElasticState(double k) : k_(k) {}
+  double force(const NormalSample& s, const StepSpan&) const override { return k_ * s.overlap; }
+  void commit(const NormalSample&) override {}
+
+ private:
+  double k_;
+};
+
+class ViscousState final : public NormalLawState {  // a = 1 (eq33, integer order)
+ public:
+  explicit ViscousState(double c) : c_(c) {}
+  double force(const NormalSample& s, const StepSpan&) const override { return c_ * s.rate; }
+  void commit(const NormalSample&) override {}
+
+ private:
+  double c_;
+};
+
+class FractionalState final : public NormalLawState {
+ public:
+  FractionalState(double coefficient, double a, FractionalScheme scheme, const NormalSample& b)
+      : coefficient_(coefficient), memory_(a, scheme, b) {}
+  double force(const NormalSample& s, const StepSpan& span) const override {
+    return coefficient_ * memory_.evaluate(s, span);  // eq31
+  }
+  void commit(const NormalSample& s) override { memory_.append(s); }
+
+ private:
+  double coefficient_;
+  FractionalMemory memory_;
+};
+}  // namespace
+
+FractionalLaw::FractionalLaw(double stiffness, double damping, double conversionDegree, FractionalScheme scheme)
+    : k_(stiffness), c_(damping), a_(conversionDegree), scheme_(scheme),
+      coefficient_(std::pow(damping, conversionDegree) * std::pow(stiffness, 1.0 - conversionDegree)) {
+  if (!(a_ > -2.0 && a_ < 2.0)) throw std::invalid_argument("FractionalLaw: conversion degree must lie in (-2, 2)");
+}
+
+std::unique_ptr<NormalLawState> FractionalLaw::begin(const NormalSample& atBegin) const {
+  if (a_ == 0.0) return std::make_unique<ElasticState>(k_);
+  if (a_ == 1.0) return std::make_unique<ViscousState>(c_);
+  return std::make_unique<FractionalState>(coefficient_, a_, scheme_, atBegin);
+}
+
+}  // namespace fracviz

@@ -1,0 +1,46 @@
+#pragma once
+// The memory of the fractional operator over one collision's own step history (eq32-eq34),
+// evaluated with the discrete sums eq45 (derivative) and eq46 (integral) on non-uniform steps.
+// Exact sums: O(history) per evaluation. A fast approximation can replace this class later.
+#include "engine/NormalLaw.hpp"
+
+#include <vector>
+
+namespace fracviz {
+
+// How zeta is represented on each history interval (docs/numerics.md):
+//   L1:    zeta piecewise linear between the committed points (derivative: the L1 scheme, slope =
+//          difference quotient; integral: product trapezoid). The default.
+//   Paper: eq45/eq46 as written: A_l = zeta'(t_l), B_l = zeta(t_l), the value at each interval's
+//          right end, held constant over the interval.
+enum class FractionalScheme { L1, Paper };
+
+class FractionalMemory {
+ public:
+  // order a, non-integer, -2 < a < 2, a != 0, 1.
+  FractionalMemory(double order, FractionalScheme scheme, const NormalSample& atBegin);
+
+  void append(const NormalSample& s);
+
+  // For 0 < a < 2: the operator of eq32 (initial-condition terms + Caputo derivative eq33);
+  // for a < 0: the Riemann-Liouville integral of order -a (eq34). At the trial point `s`
+  // (s.t >= the last committed time), the history completed by s.
+  // For 1 < a < 2 the initial term zeta'(t_b) (t - t_b)^(1-a) / Gamma(2-a) is singular at t_b;
+  // it is replaced by its exact mean over `span`, so every step receives that term's exact impulse.
+  double evaluate(const NormalSample& s, const StepSpan& span) const;
+
+  std::size_t size() const { return t_.size(); }
+
+ private:
+  double derivativeBelowOne(const NormalSample& s) const;   // 0 < a < 1
+  double derivativeAboveOne(const NormalSample& s, const StepSpan& span) const;  // 1 < a < 2
+  double integral(const NormalSample& s) const;             // a < 0
+
+  double a_;
+  FractionalScheme scheme_;
+  double invGamma1_;  // 1 / Gamma(n - a + 1) for the derivative, 1 / Gamma(beta + 1) for the integral
+  double invGamma2_;  // 1 / Gamma(2 - a) (initial term, 1 < a < 2) or 1 / Gamma(beta + 2) (integral)
+  std::vector<double> t_, z_, rate_;
+};
+
+}  // namespace fracviz

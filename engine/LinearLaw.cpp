@@ -1,0 +1,23 @@
+#include "engine/LinearLaw.hpp"
+
+namespace fracviz {
+namespace {
+class LinearState final : public NormalLawState {
+ public:
+  LinearState(double k, double c) : k_(k), c_(c) {}
+  double force(const NormalSample& s, const StepSpan&) const override { return k_ * s.overlap + c_ * s.rate; }
+  void commit(const NormalSample&) override {}
+
+ private:
+  double k_, c_;
+};
+}  // namespace
+
+LinearLaw::LinearLaw(double stiffness, double damping, bool allowTension)
+    : k_(stiffness), c_(damping), allowTension_(allowTension) {}
+
+std::unique_ptr<NormalLawState> LinearLaw::begin(const NormalSample&) const {
+  return std::make_unique<LinearState>(k_, c_);
+}
+
+}  // namespace fracviz

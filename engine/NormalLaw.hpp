@@ -1,0 +1,48 @@
+#pragma once
+// One interface for the normal (repulsive) force laws. A law holds its parameters; each collision
+// gets its own NormalLawState holding that collision's history.
+#include <memory>
+#include <string>
+
+namespace fracviz {
+
+// The normal kinematics of a collision at time t. `overlap` is measured from the collision's
+// reference (zero, or the residual overlap of an earlier collision of the pair: docs/physics.md).
+struct NormalSample {
+  double t = 0;
+  double overlap = 0;  // zeta >= 0 while in collision
+  double rate = 0;     // d zeta / dt (> 0 approaching)
+};
+
+// The integrator step the evaluation belongs to, [from, to]. Laws with a singular term use it to
+// integrate that term over the step instead of sampling it (fractional law, 1 < a < 2).
+struct StepSpan {
+  double from = 0;
+  double to = 0;
+};
+
+class NormalLawState {
+ public:
+  virtual ~NormalLawState() = default;
+  // Raw normal force R at a trial point after the last committed one (may be negative: the caller
+  // clips to max(0, R) unless the law allows tension). Does not change the state.
+  virtual double force(const NormalSample& s, const StepSpan& span) const = 0;
+  // Accept s as the newest point of this collision's history.
+  virtual void commit(const NormalSample& s) = 0;
+  // Positive while the law stays on its current branch; where it reaches zero the force's slope
+  // jumps (hysteretic loading -> unloading). The world locates that point like a collision event
+  // so no integrator step straddles the kink. Laws without branches never change sign.
+  virtual double branchIndicator(const NormalSample& /*s*/) const { return 1.0; }
+};
+
+class NormalLaw {
+ public:
+  virtual ~NormalLaw() = default;
+  // A new collision starting at `atBegin` (overlap ~ 0).
+  virtual std::unique_ptr<NormalLawState> begin(const NormalSample& atBegin) const = 0;
+  // True if R may turn negative (attractive) before the overlap closes: Cundall-Strack "linear1".
+  virtual bool allowsTension() const { return false; }
+  virtual std::string name() const = 0;
+};
+
+}  // namespace fracviz

@@ -1,0 +1,412 @@
+#include "engine/World.hpp"
+
+#include "engine/EventLocator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace fracviz {
+
+struct World::Candidate {
+  // The order breaks ties: eq24 before eq25; a law's branch switch (kink) before a begin.
+  enum Kind { EndOverlap = 0, EndForce = 1, Kink = 2, Begin = 3 };
+  Kind kind = Begin;
+  int collisionId = 0;  // for ends
+  int i = 0, j = 0;     // for begins
+  bool wall = false;
+  double reference = 0;
+  double tau = 0;
+};
+
+World::World(std::vector<Sphere> spheres, std::vector<Wall> walls, MotionState initial, Interactions laws,
+             WorldSettings settings)
+    : spheres_(std::move(spheres)), walls_(std::move(walls)), laws_(std::move(laws)), settings_(settings),
+      state_(std::move(initial)),
+      integrator_([this](const MotionState& s, const StepSpan& span, MotionRates& out) { evaluate(s, span, out); }) {
+  const auto n = static_cast<Eigen::Index>(spheres_.size());
+  if (state_.position.cols() != n || state_.velocity.cols() != n || state_.omega.cols() != n)
+    throw std::invalid_argument("World: the initial state must have one column per sphere");
+  if (!laws_.spheres || !laws_.walls) throw std::invalid_argument("World: both normal laws must be set");
+  if (!(settings_.timeStep > 0)) throw std::invalid_argument("World: the time step must be > 0");
+  for (const Sphere& s : spheres_) radius_.push_back(s.radius);
+  startTime_ = state_.t;
+
+  // Bodies touching at t = 0 (within the tolerance) start from that overlap; deeper overlaps are errors.
+  const double smallest = spheres_.empty() ? 0 : *std::min_element(radius_.begin(), radius_.end());
+  const double touch = settings_.touchTolerance * smallest;
+  auto admit = [&](const Key& key, double overlap, const std::string& what) {
+    if (overlap <= 0) return;
+    if (overlap > touch) {
+      std::ostringstream msg;
+      msg << what << " overlap by " << overlap << " m at t = " << state_.t << " (touching allows " << touch << " m)";
+      throw std::invalid_argument(msg.str());
+    }
+    residual_[key] = overlap;
+  };
+  cells_.findPairs(state_.position, radius_, 0.0, pairs_);
+  for (auto [i, j] : pairs_)
+    admit(Key{i, j, false}, geometryOf(state_, i, j, false).overlap,
+          "spheres " + std::to_string(spheres_[i].id) + " and " + std::to_string(spheres_[j].id));
+  for (int i = 0; i < static_cast<int>(n); ++i)
+    for (int w = 0; w < static_cast<int>(walls_.size()); ++w)
+      admit(Key{i, w, true}, geometryOf(state_, i, w, true).overlap,
+            "sphere " + std::to_string(spheres_[i].id) + " and wall " + std::to_string(walls_[w].id));
+
+  refreshCommitted(StepSpan{state_.t, state_.t});
+  integrator_.accept(state_, rates_);
+}
+
+ContactGeometry World::geometryOf(const MotionState& s, int i, int j, bool wall) const {
+  return wall ? sphereWall(s.position.col(i), radius_[i], walls_[j])
+              : sphereSphere(s.position.col(i), radius_[i], s.position.col(j), radius_[j]);
+}
+
+double World::normalVelocityOf(const MotionState& s, const ContactGeometry& g, int i, int j, bool wall) const {
+  const Vec3 vj = wall ? Vec3::Zero() : Vec3(s.velocity.col(j));
+  return (Vec3(s.velocity.col(i)) - vj).dot(g.normal);  // u_zeta^lin = d overlap / dt
+}
+
+NormalSample World::sampleOf(const MotionState& s, const ActiveCollision& c, ContactGeometry& g) const {
+  g = geometryOf(s, c.i, c.j, c.record.withWall);
+  return NormalSample{s.t, g.overlap - c.record.referenceOverlap, normalVelocityOf(s, g, c.i, c.j, c.record.withWall)};
+}
+
+double World::rawForceOf(const ActiveCollision& c, const MotionState& s, const StepSpan& span) const {
+  ContactGeometry g;
+  return c.law->force(sampleOf(s, c, g), span);
+}
+
+namespace {
+// eq31: no force for a negative overlap; clipped to max(0, R) unless the law allows tension.
+double applied(const NormalLaw& law, const NormalSample& sample, double raw) {
+  if (sample.overlap < 0) return 0;
+  return law.allowsTension() ? raw : std::max(raw, 0.0);
+}
+}  // namespace
+
+void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& out) const {
+  const auto n = s.position.cols();
+  out.velocity = s.velocity;
+  out.acceleration = settings_.gravity.replicate(1, n);
+  out.angularAcceleration.setZero(3, n);
+  for (const ActiveCollision& c : active_) {
+    ContactGeometry g;
+    const NormalSample sample = sampleOf(s, c, g);
+    const double R = applied(*c.lawType, sample, c.law->force(sample, span));
+    const Vec3 force = -R * g.normal;  // on i; the normal points from i to j (eq30: -R_zeta)
+    out.acceleration.col(c.i) += force / spheres_[c.i].mass;
+    out.angularAcceleration.col(c.i) += g.branchI.cross(force) / spheres_[c.i].inertia;
+    if (!c.record.withWall) {
+      out.acceleration.col(c.j) -= force / spheres_[c.j].mass;
+      out.angularAcceleration.col(c.j) += g.branchJ.cross(-force) / spheres_[c.j].inertia;
+    }
+  }
+}
+
+void World::refreshCommitted(const StepSpan& span) {
+  for (ActiveCollision& c : active_) {
+    ContactGeometry g;
+    const NormalSample sample = sampleOf(state_, c, g);
+    c.geometry = g;
+    c.normalVelocity = sample.rate;
+    c.previousRawForce = c.rawForce;
+    c.rawForce = c.law->force(sample, span);
+    c.force = applied(*c.lawType, sample, c.rawForce);
+    c.record.peakForce = std::max(c.record.peakForce, c.force);
+    c.record.minForce = std::min(c.record.minForce, c.rawForce);
+    c.record.peakOverlap = std::max(c.record.peakOverlap, g.overlap);
+  }
+  evaluate(state_, span, rates_);
+}
+
+void World::commit(const MotionState& s, const StepSpan& span) {
+  if (!s.position.allFinite() || !s.velocity.allFinite() || !s.omega.allFinite()) {
+    std::ostringstream msg;
+    msg << "the state became non-finite between t = " << state_.t << " and t = " << s.t << " s";
+    throw std::runtime_error(msg.str());
+  }
+  state_ = s;
+  for (ActiveCollision& c : active_) {
+    ContactGeometry g;
+    c.law->commit(sampleOf(state_, c, g));
+    c.frame = c.frame.transported(g.normal);
+  }
+  refreshCommitted(span);
+  integrator_.accept(state_, rates_);
+  forgetSeparated();
+}
+
+void World::forgetSeparated() {
+  for (auto it = residual_.begin(); it != residual_.end();) {
+    if (geometryOf(state_, it->first.i, it->first.j, it->first.wall).overlap <= 0)
+      it = residual_.erase(it);
+    else
+      ++it;
+  }
+}
+
+void World::notify(CommitKind kind) {
+  if (observer_) observer_(*this, kind);
+}
+
+std::vector<World::Candidate> World::detect(const MotionState& from, const MotionState& to) {
+  std::vector<Candidate> found;
+  std::set<Key> busy;
+  const StepSpan span{from.t, to.t};
+  for (const ActiveCollision& c : active_) {
+    busy.insert(Key{c.i, c.j, c.record.withWall});
+    ContactGeometry g;
+    const NormalSample sample = sampleOf(to, c, g);
+    Candidate cand;
+    cand.collisionId = c.record.id;
+    if (sample.overlap <= 0) {  // eq24
+      cand.kind = Candidate::EndOverlap;
+      found.push_back(cand);
+    }
+    if (!c.lawType->allowsTension() && c.law->force(sample, span) <= 0) {  // eq25
+      cand.kind = Candidate::EndForce;
+      found.push_back(cand);
+    }
+    if (c.law->branchIndicator(sample) <= 0) {
+      cand.kind = Candidate::Kink;
+      found.push_back(cand);
+    }
+  }
+  auto consider = [&](int i, int j, bool wall) {
+    const Key key{i, j, wall};
+    if (busy.count(key)) return;
+    const auto it = residual_.find(key);
+    const double reference = it == residual_.end() ? 0.0 : it->second;
+    if (geometryOf(to, i, j, wall).overlap - reference > 0) {  // Def. 1 (re-contact: past the residual)
+      Candidate cand;
+      cand.kind = Candidate::Begin;
+      cand.i = i;
+      cand.j = j;
+      cand.wall = wall;
+      cand.reference = reference;
+      found.push_back(cand);
+    }
+  };
+  cells_.findPairs(to.position, radius_, 0.0, pairs_);
+  for (auto [i, j] : pairs_) consider(i, j, false);
+  for (int i = 0; i < static_cast<int>(spheres_.size()); ++i)
+    for (int w = 0; w < static_cast<int>(walls_.size()); ++w)
+      if (walls_[w].distance(to.position.col(i)) < radius_[i]) consider(i, w, true);
+  return found;
+}
+
+void World::step() {
+  const double dt = settings_.timeStep;
+  const double tolerance = settings_.locateTolerance * dt;
+  double target = startTime_ + static_cast<double>(gridIndex_ + 1) * dt;
+  if (target - state_.t <= tolerance) {  // an event landed on the grid point
+    ++gridIndex_;
+    target += dt;
+  }
+  const double h = target - state_.t;
+  const MotionState from = state_;
+  integrator_.advance(from, h, trial_);
+  std::vector<Candidate> candidates = detect(from, trial_);
+  ++steps_;
+
+  if (candidates.empty()) {
+    commit(trial_, StepSpan{from.t, trial_.t});
+    ++gridIndex_;
+    bool ended = false;
+    for (std::size_t k = active_.size(); k-- > 0;) {  // eq26: R -> 0+ without crossing zero
+      const ActiveCollision& c = active_[k];
+      const bool decaying = c.rawForce > 0 && c.rawForce < settings_.decayThreshold * c.record.peakForce &&
+                            2.0 * c.rawForce - c.previousRawForce > 0;
+      if (decaying) {
+        end(k, EndCriterion::ForceDecayed);
+        ended = true;
+      }
+    }
+    if (ended) {
+      integrator_.restart();
+      refreshCommitted(StepSpan{state_.t, state_.t});
+      integrator_.accept(state_, rates_);
+    }
+    notify(ended ? CommitKind::Event : CommitKind::Step);
+    return;
+  }
+
+  // Locate each event inside the step by re-stepping from `from` with RK4 (Defs. 1-2).
+  auto stepped = [&](double tau) -> const MotionState& {
+    if (tau <= 0) return from;
+    integrator_.rungeKutta4(from, tau, located_);
+    return located_;
+  };
+  auto collision = [&](int id) -> const ActiveCollision& {
+    return *std::find_if(active_.begin(), active_.end(), [id](const ActiveCollision& c) { return c.record.id == id; });
+  };
+  for (Candidate& cand : candidates) {
+    std::function<double(double)> g;
+    switch (cand.kind) {
+      case Candidate::Begin:
+        g = [&](double tau) { return geometryOf(stepped(tau), cand.i, cand.j, cand.wall).overlap - cand.reference; };
+        break;
+      case Candidate::EndOverlap:
+        g = [&](double tau) {
+          const ActiveCollision& c = collision(cand.collisionId);
+          return -(geometryOf(stepped(tau), c.i, c.j, c.record.withWall).overlap - c.record.referenceOverlap);
+        };
+        break;
+      case Candidate::EndForce:
+        g = [&](double tau) {
+          return -rawForceOf(collision(cand.collisionId), stepped(tau), StepSpan{from.t, from.t + tau});
+        };
+        break;
+      case Candidate::Kink:
+        g = [&](double tau) {
+          const ActiveCollision& c = collision(cand.collisionId);
+          ContactGeometry geometry;
+          return -c.law->branchIndicator(sampleOf(stepped(tau), c, geometry));
+        };
+        break;
+    }
+    cand.tau = locateCrossing(g, h, tolerance);
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return a.tau < b.tau || (a.tau == b.tau && a.kind < b.kind);
+  });
+  const double first = candidates.front().tau;
+  if (first > 0) {
+    integrator_.rungeKutta4(from, first, located_);
+    commit(located_, StepSpan{from.t, located_.t});
+  }
+  if (h - first <= tolerance) ++gridIndex_;
+
+  std::set<int> ended;
+  for (const Candidate& cand : candidates) {
+    if (cand.tau > first + tolerance) break;
+    if (cand.kind == Candidate::Begin) {
+      begin(cand);
+    } else if (cand.kind == Candidate::Kink) {
+      continue;  // nothing to do but stop here: the step ends at the kink and the integrator restarts
+    } else if (ended.insert(cand.collisionId).second) {
+      const auto it = std::find_if(active_.begin(), active_.end(),
+                                   [&](const ActiveCollision& c) { return c.record.id == cand.collisionId; });
+      end(static_cast<std::size_t>(it - active_.begin()),
+          cand.kind == Candidate::EndOverlap ? EndCriterion::OverlapClosed : EndCriterion::ForceVanished);
+    }
+    ++events_;
+  }
+  integrator_.restart();
+  refreshCommitted(StepSpan{state_.t, state_.t});
+  integrator_.accept(state_, rates_);
+  notify(CommitKind::Event);
+}
+
+void World::advanceTo(double t) {
+  const double tolerance = settings_.locateTolerance * settings_.timeStep;
+  while (state_.t < t - tolerance) step();
+}
+
+void World::begin(const Candidate& cand) {
+  ActiveCollision c;
+  c.i = cand.i;
+  c.j = cand.j;
+  c.record.withWall = cand.wall;
+  c.record.id = nextId_++;
+  c.record.first = spheres_[cand.i].id;
+  c.record.second = cand.wall ? walls_[cand.j].id : spheres_[cand.j].id;
+  c.record.beginTime = state_.t;
+  c.record.referenceOverlap = cand.reference;
+  c.lawType = cand.wall ? laws_.walls.get() : laws_.spheres.get();
+  ContactGeometry g;
+  const NormalSample sample = sampleOf(state_, c, g);
+  c.record.normalVelocityBegin = sample.rate;
+  c.law = c.lawType->begin(sample);
+  c.frame = ContactFrame::atBegin(g.normal);
+  c.geometry = g;
+  c.normalVelocity = sample.rate;
+  active_.push_back(std::move(c));
+}
+
+Outcome World::classify(const ActiveCollision& c, EndCriterion criterion) const {
+  if (criterion == EndCriterion::ForceDecayed) return Outcome::Adhesion;  // Def. 6
+  const bool wall = c.record.withWall;
+  const ContactGeometry g = geometryOf(state_, c.i, c.j, wall);
+  const Vec3 wi = state_.omega.col(c.i);
+  const Vec3 wj = wall ? Vec3::Zero() : Vec3(state_.omega.col(c.j));
+  const Vec3 vj = wall ? Vec3::Zero() : Vec3(state_.velocity.col(c.j));
+  const RelativeVelocity u = relativeVelocity(g, state_.velocity.col(c.i), wi, vj, wj);
+  const double tolerance = 1e-6 * std::abs(c.record.normalVelocityBegin);
+  const Vec3& n = g.normal;
+  if (std::abs(u.normal) > tolerance && u.normal * c.record.normalVelocityBegin < 0) return Outcome::Rebound;
+  if (std::abs((wi - wj).dot(n)) * radius_[c.i] > tolerance) return Outcome::Torsion;
+  if ((u.linear - u.linear.dot(n) * n).norm() > tolerance) return Outcome::Sliding;
+  if ((u.rotational - u.rotational.dot(n) * n).norm() > tolerance) return Outcome::Rolling;
+  return Outcome::Stick;
+}
+
+void World::end(std::size_t index, EndCriterion criterion) {
+  ActiveCollision& c = active_[index];
+  CollisionRecord rec = c.record;
+  ContactGeometry g;
+  const NormalSample sample = sampleOf(state_, c, g);
+  rec.endTime = state_.t;
+  rec.end = criterion;
+  rec.residualOverlap = g.overlap;
+  rec.normalVelocityEnd = sample.rate;
+  rec.deformed = criterion == EndCriterion::ForceVanished || criterion == EndCriterion::ForceDecayed;
+  rec.outcome = classify(c, criterion);
+  const Key key{c.i, c.j, rec.withWall};
+  if (g.overlap > 0)
+    residual_[key] = g.overlap;  // re-contact rule: a new collision begins past this overlap
+  else
+    residual_.erase(key);
+  log_.push_back(rec);
+  active_.erase(active_.begin() + static_cast<std::ptrdiff_t>(index));
+}
+
+void World::finish() {
+  for (ActiveCollision& c : active_) {
+    CollisionRecord rec = c.record;
+    rec.end = EndCriterion::Unfinished;
+    rec.outcome = Outcome::Unfinished;
+    rec.residualOverlap = c.geometry.overlap;
+    rec.normalVelocityEnd = c.normalVelocity;
+    log_.push_back(rec);
+  }
+  active_.clear();
+}
+
+ContactGeometry World::pairGeometry(int i, int j) const { return geometryOf(state_, i, j, false); }
+
+double World::pairNormalVelocity(int i, int j) const {
+  return normalVelocityOf(state_, pairGeometry(i, j), i, j, false);
+}
+
+double World::kineticEnergy() const {
+  double e = 0;
+  for (std::size_t k = 0; k < spheres_.size(); ++k) {
+    const auto i = static_cast<Eigen::Index>(k);
+    e += 0.5 * spheres_[k].mass * state_.velocity.col(i).squaredNorm() +
+         0.5 * spheres_[k].inertia * state_.omega.col(i).squaredNorm();
+  }
+  return e;
+}
+
+Vec3 World::momentum() const {
+  Vec3 p = Vec3::Zero();
+  for (std::size_t k = 0; k < spheres_.size(); ++k)
+    p += spheres_[k].mass * state_.velocity.col(static_cast<Eigen::Index>(k));
+  return p;
+}
+
+Vec3 World::angularMomentum() const {
+  Vec3 l = Vec3::Zero();
+  for (std::size_t k = 0; k < spheres_.size(); ++k) {
+    const auto i = static_cast<Eigen::Index>(k);
+    l += spheres_[k].mass * Vec3(state_.position.col(i)).cross(Vec3(state_.velocity.col(i))) +
+         spheres_[k].inertia * Vec3(state_.omega.col(i));
+  }
+  return l;
+}
+
+}  // namespace fracviz

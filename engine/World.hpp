@@ -1,0 +1,129 @@
+#pragma once
+// The composition: spheres, walls, normal laws, contact search, the integrator and the life of
+// every collision (Defs. 1-3 located inside the step, Defs. 4-6 classified at the end).
+#include "engine/Body.hpp"
+#include "engine/CollisionRecord.hpp"
+#include "engine/ContactFrame.hpp"
+#include "engine/ContactGeometry.hpp"
+#include "engine/Integrator.hpp"
+#include "engine/LinkedCells.hpp"
+#include "engine/NormalLaw.hpp"
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <vector>
+
+namespace fracviz {
+
+struct WorldSettings {
+  double timeStep = 1e-6;         // the nominal step; events split it
+  Vec3 gravity = Vec3::Zero();
+  double locateTolerance = 1e-9;  // event times are bracketed to this fraction of timeStep
+  double decayThreshold = 1e-6;   // eq26: R below this fraction of the collision's peak R
+  double touchTolerance = 1e-9;   // overlaps at t = 0 up to this fraction of the smaller radius count as touching
+};
+
+struct Interactions {
+  std::shared_ptr<const NormalLaw> spheres;  // sphere-sphere
+  std::shared_ptr<const NormalLaw> walls;    // sphere-wall
+};
+
+// A collision in progress.
+struct ActiveCollision {
+  CollisionRecord record;  // filled in as the collision goes
+  int i = 0;               // sphere index
+  int j = 0;               // sphere index, or wall index if record.withWall
+  std::unique_ptr<NormalLawState> law;
+  const NormalLaw* lawType = nullptr;
+  ContactFrame frame;
+  // At the newest committed point:
+  ContactGeometry geometry;
+  double normalVelocity = 0;
+  double rawForce = 0;    // the law's value
+  double force = 0;       // applied: max(0, raw) unless the law allows tension
+  double previousRawForce = 0;
+};
+
+enum class CommitKind { Start, Step, Event };
+
+class World {
+ public:
+  World(std::vector<Sphere> spheres, std::vector<Wall> walls, MotionState initial, Interactions laws,
+        WorldSettings settings);
+
+  // Advance to the next multiple of the time step, or to the first collision event before it.
+  void step();
+  // Step until time >= t.
+  void advanceTo(double t);
+  // Close the run: collisions still going are logged as unfinished.
+  void finish();
+
+  using Observer = std::function<void(const World&, CommitKind)>;
+  void setObserver(Observer o) { observer_ = std::move(o); }
+
+  double time() const { return state_.t; }
+  const MotionState& state() const { return state_; }
+  const MotionRates& rates() const { return rates_; }
+  const std::vector<Sphere>& spheres() const { return spheres_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  const WorldSettings& settings() const { return settings_; }
+  const std::vector<ActiveCollision>& active() const { return active_; }
+  const std::vector<CollisionRecord>& log() const { return log_; }
+  std::size_t stepCount() const { return steps_; }
+  std::size_t eventCount() const { return events_; }
+
+  // Geometry and normal kinematics of any sphere pair at the current state (in contact or not).
+  ContactGeometry pairGeometry(int i, int j) const;
+  double pairNormalVelocity(int i, int j) const;
+
+  double kineticEnergy() const;  // translational + rotational
+  Vec3 momentum() const;
+  Vec3 angularMomentum() const;  // about the origin
+
+ private:
+  struct Candidate;
+  struct Key {
+    int i, j;
+    bool wall;
+    auto operator<=>(const Key&) const = default;
+  };
+
+  ContactGeometry geometryOf(const MotionState& s, int i, int j, bool wall) const;
+  double normalVelocityOf(const MotionState& s, const ContactGeometry& g, int i, int j, bool wall) const;
+  NormalSample sampleOf(const MotionState& s, const ActiveCollision& c, ContactGeometry& g) const;
+  double rawForceOf(const ActiveCollision& c, const MotionState& s, const StepSpan& span) const;
+
+  void evaluate(const MotionState& s, const StepSpan& span, MotionRates& out) const;
+  void commit(const MotionState& s, const StepSpan& span);
+  void refreshCommitted(const StepSpan& span);
+  void notify(CommitKind kind);
+
+  std::vector<Candidate> detect(const MotionState& from, const MotionState& to);
+  void begin(const Candidate& c);
+  void end(std::size_t index, EndCriterion criterion);
+  Outcome classify(const ActiveCollision& c, EndCriterion criterion) const;
+  void forgetSeparated();
+
+  std::vector<Sphere> spheres_;
+  std::vector<double> radius_;
+  std::vector<Wall> walls_;
+  Interactions laws_;
+  WorldSettings settings_;
+  MotionState state_;
+  MotionRates rates_;
+  Integrator integrator_;
+  LinkedCells cells_;
+  std::vector<ActiveCollision> active_;
+  std::map<Key, double> residual_;  // overlap left by a collision that ended with the pair overlapping
+  std::vector<CollisionRecord> log_;
+  Observer observer_;
+  long long gridIndex_ = 0;
+  double startTime_ = 0;
+  int nextId_ = 1;
+  std::size_t steps_ = 0, events_ = 0;
+  MotionState trial_, located_;
+  std::vector<std::pair<int, int>> pairs_;
+};
+
+}  // namespace fracviz
