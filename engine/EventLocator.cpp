@@ -15,7 +15,7 @@ double locateCrossing(const std::function<double(double)>& g, double h, double t
   const double g0 = g(0.0);
   if (g0 >= 0) return 0.0;
   const double gh = g(h);
-  if (gh < 0) return h;  // no sign change seen: take the whole step
+  if (gh < 0) return -1.0;  // no crossing
 
   gsl_function f{&trampoline, const_cast<std::function<double(double)>*>(&g)};
   std::unique_ptr<gsl_root_fsolver, decltype(&gsl_root_fsolver_free)> solver(
@@ -32,7 +32,7 @@ double locateCrossing(const std::function<double(double)>& g, double h, double t
   gsl_set_error_handler(previous);
   // Brent keeps the root bracketed; return the end on the far side of the crossing.
   if (g(upper) >= 0) return upper;
-  return g(lower) >= 0 ? lower : h;
+  return g(lower) >= 0 ? lower : h;  // not reached for a continuous g
 }
 
 }  // namespace fracviz

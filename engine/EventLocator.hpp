@@ -4,8 +4,9 @@
 
 namespace fracviz {
 
-// g(0) < 0 <= g(h) expected. Returns tau in [0, h] with g(tau) >= 0, the crossing bracketed to
-// |bracket| <= tolerance (absolute, in the units of tau). If g(0) >= 0 the crossing is at 0.
+// Returns tau in [0, h] with g(tau) >= 0, the crossing from g < 0 bracketed to
+// |bracket| <= tolerance (absolute, in the units of tau). If g(0) >= 0 the crossing is at 0;
+// if g(h) < 0 there is none and the result is negative.
 double locateCrossing(const std::function<double(double)>& g, double h, double tolerance);
 
 }  // namespace fracviz

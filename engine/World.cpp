@@ -74,11 +74,6 @@ NormalSample World::sampleOf(const MotionState& s, const ActiveCollision& c, Con
   return NormalSample{s.t, g.overlap - c.record.referenceOverlap, normalVelocityOf(s, g, c.i, c.j, c.record.withWall)};
 }
 
-double World::rawForceOf(const ActiveCollision& c, const MotionState& s, const StepSpan& span) const {
-  ContactGeometry g;
-  return c.law->force(sampleOf(s, c, g), span);
-}
-
 namespace {
 // eq31: no force for a negative overlap; clipped to max(0, R) unless the law allows tension.
 double applied(const NormalLaw& law, const NormalSample& sample, double raw) {
@@ -211,69 +206,26 @@ void World::step() {
   integrator_.advance(from, h, trial_);
   std::vector<Candidate> candidates = detect(from, trial_);
   ++steps_;
+  if (candidates.empty()) return completeRegularStep(trial_, from.t);
 
+  locate(from, h, candidates);
+  // Events the trial step saw but the RK4 re-step does not (the two differ by the integration
+  // error) are not inside this step after all.
+  std::erase_if(candidates, [](const Candidate& c) { return c.tau < 0; });
   if (candidates.empty()) {
-    commit(trial_, StepSpan{from.t, trial_.t});
-    ++gridIndex_;
-    bool ended = false;
-    for (std::size_t k = active_.size(); k-- > 0;) {  // eq26: R -> 0+ without crossing zero
-      const ActiveCollision& c = active_[k];
-      const bool decaying = c.rawForce > 0 && c.rawForce < settings_.decayThreshold * c.record.peakForce &&
-                            2.0 * c.rawForce - c.previousRawForce > 0;
-      if (decaying) {
-        end(k, EndCriterion::ForceDecayed);
-        ended = true;
-      }
-    }
-    if (ended) {
-      integrator_.restart();
-      refreshCommitted(StepSpan{state_.t, state_.t});
-      integrator_.accept(state_, rates_);
-    }
-    notify(ended ? CommitKind::Event : CommitKind::Step);
-    return;
-  }
-
-  // Locate each event inside the step by re-stepping from `from` with RK4 (Defs. 1-2).
-  auto stepped = [&](double tau) -> const MotionState& {
-    if (tau <= 0) return from;
-    integrator_.rungeKutta4(from, tau, located_);
-    return located_;
-  };
-  auto collision = [&](int id) -> const ActiveCollision& {
-    return *std::find_if(active_.begin(), active_.end(), [id](const ActiveCollision& c) { return c.record.id == id; });
-  };
-  for (Candidate& cand : candidates) {
-    std::function<double(double)> g;
-    switch (cand.kind) {
-      case Candidate::Begin:
-        g = [&](double tau) { return geometryOf(stepped(tau), cand.i, cand.j, cand.wall).overlap - cand.reference; };
-        break;
-      case Candidate::EndOverlap:
-        g = [&](double tau) {
-          const ActiveCollision& c = collision(cand.collisionId);
-          return -(geometryOf(stepped(tau), c.i, c.j, c.record.withWall).overlap - c.record.referenceOverlap);
-        };
-        break;
-      case Candidate::EndForce:
-        g = [&](double tau) {
-          return -rawForceOf(collision(cand.collisionId), stepped(tau), StepSpan{from.t, from.t + tau});
-        };
-        break;
-      case Candidate::Kink:
-        g = [&](double tau) {
-          const ActiveCollision& c = collision(cand.collisionId);
-          ContactGeometry geometry;
-          return -c.law->branchIndicator(sampleOf(stepped(tau), c, geometry));
-        };
-        break;
-    }
-    cand.tau = locateCrossing(g, h, tolerance);
+    integrator_.rungeKutta4(from, h, located_);
+    return completeRegularStep(located_, from.t);
   }
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
     return a.tau < b.tau || (a.tau == b.tau && a.kind < b.kind);
   });
   const double first = candidates.front().tau;
+  stalled_ = first > 0 ? 0 : stalled_ + 1;
+  if (stalled_ > 1000) {
+    std::ostringstream msg;
+    msg << "more than 1000 collision events at t = " << from.t << " s without the time advancing";
+    throw std::runtime_error(msg.str());
+  }
   if (first > 0) {
     integrator_.rungeKutta4(from, first, located_);
     commit(located_, StepSpan{from.t, located_.t});
@@ -283,22 +235,95 @@ void World::step() {
   std::set<int> ended;
   for (const Candidate& cand : candidates) {
     if (cand.tau > first + tolerance) break;
-    if (cand.kind == Candidate::Begin) {
-      begin(cand);
-    } else if (cand.kind == Candidate::Kink) {
-      continue;  // nothing to do but stop here: the step ends at the kink and the integrator restarts
-    } else if (ended.insert(cand.collisionId).second) {
-      const auto it = std::find_if(active_.begin(), active_.end(),
-                                   [&](const ActiveCollision& c) { return c.record.id == cand.collisionId; });
-      end(static_cast<std::size_t>(it - active_.begin()),
-          cand.kind == Candidate::EndOverlap ? EndCriterion::OverlapClosed : EndCriterion::ForceVanished);
+    switch (cand.kind) {
+      case Candidate::Begin:
+        begin(cand);
+        ++events_;
+        break;
+      case Candidate::Kink:  // nothing to do: the step stops at the kink and the integrator restarts
+        break;
+      case Candidate::EndOverlap:
+      case Candidate::EndForce:
+        if (ended.insert(cand.collisionId).second) {
+          end(indexOf(cand.collisionId),
+              cand.kind == Candidate::EndOverlap ? EndCriterion::OverlapClosed : EndCriterion::ForceVanished);
+          ++events_;
+        }
+        break;
     }
-    ++events_;
   }
+  restartAfterEvents();
+}
+
+// Brackets, for every candidate, the sub-step length tau at which its event happens, by
+// re-stepping from `from` with RK4 (Defs. 1-2). tau < 0: no crossing inside [0, h].
+void World::locate(const MotionState& from, double h, std::vector<Candidate>& candidates) {
+  auto stepped = [&](double tau) -> const MotionState& {
+    if (tau <= 0) return from;
+    integrator_.rungeKutta4(from, tau, located_);
+    return located_;
+  };
+  for (Candidate& cand : candidates) {
+    std::function<double(double)> g;
+    ContactGeometry geometry;  // scratch for the functions below; lives as long as g is used
+    if (cand.kind == Candidate::Begin) {
+      g = [&](double tau) { return geometryOf(stepped(tau), cand.i, cand.j, cand.wall).overlap - cand.reference; };
+    } else {
+      const ActiveCollision* collision = &active_[indexOf(cand.collisionId)];
+      switch (cand.kind) {
+        case Candidate::EndOverlap:  // eq24
+          g = [&, collision](double tau) { return -sampleOf(stepped(tau), *collision, geometry).overlap; };
+          break;
+        case Candidate::EndForce:  // eq25
+          g = [&, collision](double tau) {
+            return -collision->law->force(sampleOf(stepped(tau), *collision, geometry), StepSpan{from.t, from.t + tau});
+          };
+          break;
+        default:  // Kink
+          g = [&, collision](double tau) { return -collision->law->branchIndicator(sampleOf(stepped(tau), *collision, geometry)); };
+          break;
+      }
+    }
+    cand.tau = locateCrossing(g, h, settings_.locateTolerance * settings_.timeStep);
+  }
+}
+
+// A step without located events: commit it, then apply Def. 3 (eq26), which ends a collision at
+// the step where R -> 0+ falls below the threshold without crossing zero.
+void World::completeRegularStep(const MotionState& s, double from) {
+  stalled_ = 0;
+  commit(s, StepSpan{from, s.t});
+  ++gridIndex_;
+  bool ended = false;
+  for (std::size_t k = active_.size(); k-- > 0;) {
+    const ActiveCollision& c = active_[k];
+    const bool decaying = c.rawForce > 0 && c.rawForce < settings_.decayThreshold * c.record.peakForce &&
+                          2.0 * c.rawForce - c.previousRawForce > 0;
+    if (decaying) {
+      end(k, EndCriterion::ForceDecayed);
+      ++events_;
+      ended = true;
+    }
+  }
+  if (ended)
+    restartAfterEvents();
+  else
+    notify(CommitKind::Step);
+}
+
+// The set of collisions changed at the current time: the forces jump, so the multistep history
+// restarts from here.
+void World::restartAfterEvents() {
   integrator_.restart();
   refreshCommitted(StepSpan{state_.t, state_.t});
   integrator_.accept(state_, rates_);
   notify(CommitKind::Event);
+}
+
+std::size_t World::indexOf(int collisionId) const {
+  const auto it = std::find_if(active_.begin(), active_.end(),
+                               [collisionId](const ActiveCollision& c) { return c.record.id == collisionId; });
+  return static_cast<std::size_t>(it - active_.begin());
 }
 
 void World::advanceTo(double t) {

@@ -92,7 +92,6 @@ class World {
   ContactGeometry geometryOf(const MotionState& s, int i, int j, bool wall) const;
   double normalVelocityOf(const MotionState& s, const ContactGeometry& g, int i, int j, bool wall) const;
   NormalSample sampleOf(const MotionState& s, const ActiveCollision& c, ContactGeometry& g) const;
-  double rawForceOf(const ActiveCollision& c, const MotionState& s, const StepSpan& span) const;
 
   void evaluate(const MotionState& s, const StepSpan& span, MotionRates& out) const;
   void commit(const MotionState& s, const StepSpan& span);
@@ -100,6 +99,10 @@ class World {
   void notify(CommitKind kind);
 
   std::vector<Candidate> detect(const MotionState& from, const MotionState& to);
+  void locate(const MotionState& from, double h, std::vector<Candidate>& candidates);
+  void completeRegularStep(const MotionState& s, double from);
+  void restartAfterEvents();
+  std::size_t indexOf(int collisionId) const;
   void begin(const Candidate& c);
   void end(std::size_t index, EndCriterion criterion);
   Outcome classify(const ActiveCollision& c, EndCriterion criterion) const;
@@ -122,6 +125,7 @@ class World {
   double startTime_ = 0;
   int nextId_ = 1;
   std::size_t steps_ = 0, events_ = 0;
+  int stalled_ = 0;  // consecutive event steps that did not advance the time
   MotionState trial_, located_;
   std::vector<std::pair<int, int>> pairs_;
 };
