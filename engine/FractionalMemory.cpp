@@ -35,23 +35,25 @@ double FractionalMemory::evaluate(const NormalSample& s, const StepSpan& span) c
   return derivativeAboveOne(s, span);
 }
 
-// eq45 with n = 1 after summation by parts: sum_l slope_l [(t - t_{l-1})^p - (t - t_l)^p] / Gamma(2 - a).
+template <class OnInterval>
+void FractionalMemory::forEachInterval(const NormalSample& s, OnInterval onInterval) const {
+  const std::size_t n = t_.size();
+  for (std::size_t l = 1; l < n; ++l)
+    if (t_[l] > t_[l - 1])
+      onInterval(NormalSample{t_[l - 1], z_[l - 1], rate_[l - 1]}, NormalSample{t_[l], z_[l], rate_[l]});
+  if (s.t > t_[n - 1]) onInterval(NormalSample{t_[n - 1], z_[n - 1], rate_[n - 1]}, s);
+}
+
+// eq45 with n = 1 after summation by parts: sum_l A_l [(t - t_{l-1})^p - (t - t_l)^p] / Gamma(2 - a).
 // The initial term zeta(t_b) (t - t_b)^-a / Gamma(1 - a) vanishes: zeta(t_b) = 0 by Def. 1.
 double FractionalMemory::derivativeBelowOne(const NormalSample& s) const {
   const double p = 1.0 - a_;
-  const std::size_t n = t_.size();
   double sum = 0;
-  for (std::size_t l = 1; l < n; ++l) {
-    const double h = t_[l] - t_[l - 1];
-    if (h <= 0) continue;
-    const double slope = scheme_ == FractionalScheme::L1 ? (z_[l] - z_[l - 1]) / h : rate_[l];
-    sum += slope * (std::pow(s.t - t_[l - 1], p) - std::pow(s.t - t_[l], p));
-  }
-  const double hOpen = s.t - t_[n - 1];
-  if (hOpen > 0) {
-    const double slope = scheme_ == FractionalScheme::L1 ? (s.overlap - z_[n - 1]) / hOpen : s.rate;
-    sum += slope * std::pow(hOpen, p);
-  }
+  forEachInterval(s, [&](const NormalSample& from, const NormalSample& to) {
+    const double slope =
+        scheme_ == FractionalScheme::L1 ? (to.overlap - from.overlap) / (to.t - from.t) : to.rate;  // A_l
+    sum += slope * (std::pow(s.t - from.t, p) - std::pow(s.t - to.t, p));
+  });
   return sum * invGamma1_;  // eq45
 }
 
@@ -59,16 +61,11 @@ double FractionalMemory::derivativeBelowOne(const NormalSample& s) const {
 // plus the initial term zeta'(t_b) (t - t_b)^(1-a) / Gamma(2-a) of eq32, integrated over the step.
 double FractionalMemory::derivativeAboveOne(const NormalSample& s, const StepSpan& span) const {
   const double p = 2.0 - a_;
-  const std::size_t n = t_.size();
   double sum = 0;
-  for (std::size_t l = 1; l < n; ++l) {
-    const double h = t_[l] - t_[l - 1];
-    if (h <= 0) continue;
-    const double curvature = (rate_[l] - rate_[l - 1]) / h;
-    sum += curvature * (std::pow(s.t - t_[l - 1], p) - std::pow(s.t - t_[l], p));
-  }
-  const double hOpen = s.t - t_[n - 1];
-  if (hOpen > 0) sum += (s.rate - rate_[n - 1]) / hOpen * std::pow(hOpen, p);
+  forEachInterval(s, [&](const NormalSample& from, const NormalSample& to) {
+    const double curvature = (to.rate - from.rate) / (to.t - from.t);  // A_l
+    sum += curvature * (std::pow(s.t - from.t, p) - std::pow(s.t - to.t, p));
+  });
   const double caputo = sum * invGamma1_;  // eq45, n = 2
 
   const double tb = t_.front();
@@ -85,20 +82,19 @@ double FractionalMemory::derivativeAboveOne(const NormalSample& s, const StepSpa
 // Riemann-Liouville integral of order beta = -a (eq34), discretised by eq46.
 double FractionalMemory::integral(const NormalSample& s) const {
   const double beta = -a_;
-  const std::size_t n = t_.size();
-  auto interval = [&](double t0, double z0, double t1, double z1) {
-    const double ua = s.t - t0, ub = s.t - t1;
-    const double ka = std::pow(ua, beta), kb = std::pow(ub, beta);
-    if (scheme_ == FractionalScheme::Paper) return z1 * (ka - kb) * invGamma1_;  // eq46: B_l = zeta(t_l)
-    // zeta linear on [t0, t1]: exact integral of (z0 + slope (tau - t0)) (t - tau)^(beta-1) / Gamma(beta)
-    const double slope = (z1 - z0) / (t1 - t0);
-    // = (z0 + slope ua)(ua^b - ub^b) / Gamma(b+1) - slope (ua^(b+1) - ub^(b+1)) b / Gamma(b+2)
-    return (z0 + slope * ua) * (ka - kb) * invGamma1_ - slope * (ka * ua - kb * ub) * beta * invGamma2_;
-  };
   double sum = 0;
-  for (std::size_t l = 1; l < n; ++l)
-    if (t_[l] > t_[l - 1]) sum += interval(t_[l - 1], z_[l - 1], t_[l], z_[l]);
-  if (s.t > t_[n - 1]) sum += interval(t_[n - 1], z_[n - 1], s.t, s.overlap);
+  forEachInterval(s, [&](const NormalSample& from, const NormalSample& to) {
+    const double ua = s.t - from.t, ub = s.t - to.t;
+    const double ka = std::pow(ua, beta), kb = std::pow(ub, beta);
+    if (scheme_ == FractionalScheme::Paper) {
+      sum += to.overlap * (ka - kb) * invGamma1_;  // eq46: B_l = zeta(t_l)
+      return;
+    }
+    // zeta linear on the interval: the exact integral of (z0 + slope (tau - t0)) (t - tau)^(b-1) / Gamma(b)
+    // = (z0 + slope ua)(ua^b - ub^b) / Gamma(b+1) - slope (ua^(b+1) - ub^(b+1)) b / Gamma(b+2)
+    const double slope = (to.overlap - from.overlap) / (to.t - from.t);
+    sum += (from.overlap + slope * ua) * (ka - kb) * invGamma1_ - slope * (ka * ua - kb * ub) * beta * invGamma2_;
+  });
   return sum;
 }
 

@@ -35,6 +35,10 @@ class FractionalMemory {
   double derivativeBelowOne(const NormalSample& s) const;   // 0 < a < 1
   double derivativeAboveOne(const NormalSample& s, const StepSpan& span) const;  // 1 < a < 2
   double integral(const NormalSample& s) const;             // a < 0
+  // Calls onInterval(start, end) for every history interval of positive length, the last one
+  // ending at the trial point s.
+  template <class OnInterval>
+  void forEachInterval(const NormalSample& s, OnInterval onInterval) const;
 
   double a_;
   FractionalScheme scheme_;

@@ -20,8 +20,9 @@ void LinkedCells::findPairs(const Eigen::Matrix3Xd& position, const std::vector<
   if (n < 2) return;
   const double cellSize = 2.0 * *std::max_element(radius.begin(), radius.end()) + margin;
   const Eigen::Vector3d origin = position.rowwise().minCoeff();
-  auto cellOf = [&](int i, int axis) {
-    return static_cast<std::int64_t>(std::floor((position(axis, i) - origin[axis]) / cellSize));
+  auto cellOf = [&](int i, int axis) {  // clamped: far-away spheres share the last cell
+    const double cell = std::floor((position(axis, i) - origin[axis]) / cellSize);
+    return static_cast<std::int64_t>(std::min(cell, static_cast<double>(kOffset - 2)));
   };
   sorted_.resize(n);
   for (int i = 0; i < n; ++i) sorted_[i] = {key(cellOf(i, 0), cellOf(i, 1), cellOf(i, 2)), i};

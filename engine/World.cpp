@@ -34,11 +34,12 @@ World::World(std::vector<Sphere> spheres, std::vector<Wall> walls, MotionState i
   for (const Sphere& s : spheres_) radius_.push_back(s.radius);
   startTime_ = state_.t;
 
-  // Bodies touching at t = 0 (within the tolerance) start from that overlap; deeper overlaps are errors.
-  const double smallest = spheres_.empty() ? 0 : *std::min_element(radius_.begin(), radius_.end());
-  const double touch = settings_.touchTolerance * smallest;
+  // Bodies touching at t = 0 (overlap within the tolerance times the smaller radius of the two)
+  // start from that overlap; deeper overlaps are errors.
   auto admit = [&](const Key& key, double overlap, const std::string& what) {
     if (overlap <= 0) return;
+    const double touch =
+        settings_.touchTolerance * (key.wall ? radius_[key.i] : std::min(radius_[key.i], radius_[key.j]));
     if (overlap > touch) {
       std::ostringstream msg;
       msg << what << " overlap by " << overlap << " m at t = " << state_.t << " (touching allows " << touch << " m)";

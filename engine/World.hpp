@@ -21,7 +21,7 @@ struct WorldSettings {
   Vec3 gravity = Vec3::Zero();
   double locateTolerance = 1e-9;  // event times are bracketed to this fraction of timeStep
   double decayThreshold = 1e-6;   // eq26: R below this fraction of the collision's peak R
-  double touchTolerance = 1e-9;   // overlaps at t = 0 up to this fraction of the smaller radius count as touching
+  double touchTolerance = 1e-9;   // overlaps at t = 0 up to this fraction of the pair's smaller radius count as touching
 };
 
 struct Interactions {
@@ -45,6 +45,8 @@ struct ActiveCollision {
   double previousRawForce = 0;
 };
 
+// What an observer is told about a committed state. The world itself reports Step and Event;
+// Start is for observers that record the initial state before the first step.
 enum class CommitKind { Start, Step, Event };
 
 class World {

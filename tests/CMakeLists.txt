@@ -12,7 +12,8 @@ add_executable(engine_tests
   test_fractional.cpp
   test_multiparticle.cpp)
 target_link_libraries(engine_tests PRIVATE fracviz_engine fracviz_catch_main fracviz_options)
-catch_discover_tests(engine_tests TEST_PREFIX "engine: ")
+# The quotes survive catch_discover_tests' cmake -D round trip, which would strip the trailing space.
+catch_discover_tests(engine_tests TEST_PREFIX "'engine: '")
 
 # Scene loading, result writers and the command line (scene/, results/, app/).
 include(${CMAKE_CURRENT_SOURCE_DIR}/app_tests.cmake OPTIONAL)
