@@ -1,0 +1,146 @@
+#include "scene/JsonReader.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+
+namespace fracviz {
+
+namespace {
+constexpr std::size_t maxDescribed = 60;
+}
+
+std::string formatNumber(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char text[64];
+  const auto result = std::to_chars(text, text + sizeof text, x);  // shortest round trip: 3924, 2e-06
+  return std::string(text, result.ptr);
+}
+
+std::string describe(const nlohmann::json& value) {
+  std::string text;
+  if (value.is_number_float())
+    text = formatNumber(value.get<double>());  // dump() would write a non-finite number as null
+  else
+    text = value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  if (text.size() > maxDescribed) text = text.substr(0, maxDescribed - 3) + "...";
+  return text;
+}
+
+JsonReader::JsonReader(const nlohmann::json& value, std::string path) : value_(&value), path_(std::move(path)) {}
+
+std::string JsonReader::pathOf(std::string_view key) const {
+  return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+}
+
+void JsonReader::fail(std::string_view expected) const {
+  throw SceneError((path_.empty() ? std::string("(document)") : path_) + ": " + std::string(expected) + ", got " +
+                   describe(*value_));
+}
+
+void JsonReader::failWith(std::string_view message) const {
+  throw SceneError((path_.empty() ? std::string("(document)") : path_) + ": " + std::string(message));
+}
+
+void JsonReader::expectObject() const {
+  if (!value_->is_object()) fail("expected an object");
+}
+
+bool JsonReader::has(std::string_view key) const {
+  expectObject();
+  return value_->contains(key);
+}
+
+std::optional<JsonReader> JsonReader::optional(std::string_view key) {
+  expectObject();
+  if (std::find(known_.begin(), known_.end(), key) == known_.end()) known_.emplace_back(key);
+  const auto it = value_->find(key);
+  if (it == value_->end()) return std::nullopt;
+  return JsonReader(*it, pathOf(key));
+}
+
+JsonReader JsonReader::required(std::string_view key) {
+  std::optional<JsonReader> member = optional(key);
+  if (!member) throw SceneError(pathOf(key) + ": required key is missing");
+  return *member;
+}
+
+void JsonReader::finish() const {
+  expectObject();
+  for (const auto& [key, unused] : value_->items()) {
+    if (std::find(known_.begin(), known_.end(), key) != known_.end()) continue;
+    std::string expected;
+    for (const std::string& k : known_) expected += (expected.empty() ? "" : ", ") + k;
+    throw SceneError(pathOf(key) + ": unknown key (expected one of: " + expected + ")");
+  }
+}
+
+std::vector<JsonReader> JsonReader::elements() const {
+  if (!value_->is_array()) fail("expected an array");
+  std::vector<JsonReader> out;
+  out.reserve(value_->size());
+  for (std::size_t i = 0; i < value_->size(); ++i)
+    out.emplace_back((*value_)[i], path_ + "[" + std::to_string(i) + "]");
+  return out;
+}
+
+double JsonReader::number() const {
+  if (!value_->is_number()) fail("expected a number");
+  const double x = value_->get<double>();
+  if (!std::isfinite(x)) fail("expected a finite number");
+  return x;
+}
+
+int JsonReader::integer() const {
+  if (!value_->is_number()) fail("expected an integer");
+  const double x = value_->get<double>();
+  if (!std::isfinite(x) || x != std::floor(x) || x < std::numeric_limits<int>::min() ||
+      x > std::numeric_limits<int>::max())
+    fail("expected an integer");
+  return static_cast<int>(x);
+}
+
+bool JsonReader::boolean() const {
+  if (!value_->is_boolean()) fail("expected true or false");
+  return value_->get<bool>();
+}
+
+std::string JsonReader::string() const {
+  if (!value_->is_string()) fail("expected a string");
+  return value_->get<std::string>();
+}
+
+Vec3 JsonReader::vector3() const {
+  const auto good = value_->is_array() && value_->size() == 3 &&
+                    std::all_of(value_->begin(), value_->end(), [](const nlohmann::json& x) {
+                      return x.is_number() && std::isfinite(x.get<double>());
+                    });
+  if (!good) fail("expected an array of 3 numbers");
+  return Vec3((*value_)[0].get<double>(), (*value_)[1].get<double>(), (*value_)[2].get<double>());
+}
+
+double JsonReader::positive() const {
+  const double x = number();
+  if (!(x > 0)) fail("must be > 0");
+  return x;
+}
+
+double JsonReader::nonNegative() const {
+  const double x = number();
+  if (!(x >= 0)) fail("must be >= 0");
+  return x;
+}
+
+double JsonReader::inInterval(double low, bool lowClosed, double high, bool highClosed) const {
+  const double x = number();
+  const bool above = lowClosed ? x >= low : x > low;
+  const bool below = highClosed ? x <= high : x < high;
+  if (!above || !below)
+    fail("must be in " + std::string(lowClosed ? "[" : "(") + formatNumber(low) + ", " + formatNumber(high) +
+         (highClosed ? "]" : ")"));
+  return x;
+}
+
+}  // namespace fracviz

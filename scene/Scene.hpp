@@ -1,0 +1,34 @@
+#pragma once
+// A validated scene as plain data: one RunSpec per variant (or a single run named "base").
+#include "engine/Body.hpp"
+#include "engine/World.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace fracviz {
+
+struct RunSpec {
+  std::string name;         // the variant's name, "base" for a scene without variants
+  std::string description;  // the variant's description (the scene's for "base")
+  std::vector<Sphere> spheres;
+  std::vector<Wall> walls;
+  MotionState initial;      // t = 0
+  Interactions laws;        // laws.walls is laws.spheres unless the scene sets "laws.walls"
+  WorldSettings settings;
+  double duration = 0;
+  int every = 1;                             // output.every
+  std::vector<std::pair<int, int>> trace;    // output.trace, as particle ids
+  nlohmann::json resolved;  // the scene with this variant's patch applied, without "variants"
+};
+
+struct SceneSpec {
+  std::string name;
+  std::string description;
+  std::vector<RunSpec> runs;  // in the order of the scene's "variants"
+};
+
+}  // namespace fracviz

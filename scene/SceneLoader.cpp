@@ -1,0 +1,434 @@
+#include "scene/SceneLoader.hpp"
+
+#include "engine/FractionalLaw.hpp"
+#include "engine/KuwabaraKonoLaw.hpp"
+#include "engine/LinearLaw.hpp"
+#include "engine/LinkedCells.hpp"
+#include "engine/WaltonBraunLaw.hpp"
+#include "scene/JsonReader.hpp"
+#include "scene/WorldBuilder.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+namespace fracviz {
+namespace {
+
+using nlohmann::json;
+
+// ---- names ---------------------------------------------------------------------------------------
+
+bool isNameOf(const std::string& s, std::string_view punctuation) {
+  return !s.empty() && s != "." && s != ".." && std::all_of(s.begin(), s.end(), [&](char ch) {
+    return std::isalnum(static_cast<unsigned char>(ch)) || punctuation.find(ch) != std::string_view::npos;
+  });
+}
+
+// ---- laws ----------------------------------------------------------------------------------------
+
+std::shared_ptr<const NormalLaw> parseLaw(JsonReader r) {
+  r.expectObject();
+  const JsonReader typeReader = r.required("type");
+  static const std::vector<std::string> types{"linear", "kuwabara-kono", "walton-braun", "fractional"};
+  const json& t = typeReader.value();
+  if (!t.is_string() || std::find(types.begin(), types.end(), t.get<std::string>()) == types.end())
+    typeReader.fail("must be one of linear, kuwabara-kono, walton-braun, fractional");
+  const std::string type = t.get<std::string>();
+
+  std::shared_ptr<const NormalLaw> law;
+  if (type == "linear") {
+    const double k = r.required("k").positive();
+    const double c = r.required("c").nonNegative();
+    const auto tension = r.optional("allowTension");
+    law = std::make_shared<LinearLaw>(k, c, tension ? tension->boolean() : false);
+  } else if (type == "kuwabara-kono") {
+    const double k = r.required("k").positive();
+    const double c = r.required("c").nonNegative();
+    law = std::make_shared<KuwabaraKonoLaw>(k, c);
+  } else if (type == "walton-braun") {
+    const double k1 = r.required("k1").positive();
+    const JsonReader k2Reader = r.required("k2");
+    const double k2 = k2Reader.number();
+    if (!(k2 >= k1)) k2Reader.fail("must be >= k1 (" + formatNumber(k1) + ")");
+    law = std::make_shared<WaltonBraunLaw>(k1, k2);
+  } else {
+    const double k = r.required("k").positive();
+    const double c = r.required("c").positive();
+    const double a = r.required("a").inInterval(-2.0, false, 2.0, false);
+    FractionalScheme scheme = FractionalScheme::L1;
+    if (const auto s = r.optional("scheme")) {
+      const json& v = s->value();
+      if (v == "paper")
+        scheme = FractionalScheme::Paper;
+      else if (v != "l1")
+        s->fail("must be one of l1, paper");
+    }
+    law = std::make_shared<FractionalLaw>(k, c, a, scheme);
+  }
+  r.finish();
+  return law;
+}
+
+// ---- bodies --------------------------------------------------------------------------------------
+
+// Ids: explicit positive integers or the default index + 1, unique within `kind`.
+int parseId(JsonReader& body, std::size_t index, std::map<int, std::string>& seen) {
+  int id = static_cast<int>(index) + 1;
+  const auto idReader = body.optional("id");
+  if (idReader) {
+    id = idReader->integer();
+    if (id <= 0) idReader->fail("must be a positive integer");
+  }
+  const auto [it, inserted] = seen.emplace(id, body.path());
+  if (!inserted) {
+    if (idReader) idReader->fail("must be unique (" + it->second + " has the same id)");
+    body.failWith("id defaults to " + std::to_string(id) + " (index + 1), which " + it->second +
+                  " already uses; give an explicit unique id");
+  }
+  return id;
+}
+
+struct Bodies {
+  std::vector<Sphere> spheres;
+  std::vector<std::string> paths;  // particles[i]
+  MotionState initial;
+};
+
+Bodies parseParticles(JsonReader list) {
+  const std::vector<JsonReader> items = list.elements();
+  if (items.empty()) list.fail("expected a non-empty array");
+  Bodies out;
+  const auto n = static_cast<Eigen::Index>(items.size());
+  out.initial.t = 0;
+  out.initial.position.setZero(3, n);
+  out.initial.velocity.setZero(3, n);
+  out.initial.omega.setZero(3, n);
+  std::map<int, std::string> ids;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    JsonReader p = items[i];
+    p.expectObject();
+    const int id = parseId(p, i, ids);
+    const double radius = p.required("radius").positive();
+    const bool hasMass = p.has("mass"), hasDensity = p.has("density");
+    const auto massReader = p.optional("mass");
+    const auto densityReader = p.optional("density");
+    if (hasMass && hasDensity) p.failWith("give either mass or density, not both");
+    if (!hasMass && !hasDensity) throw SceneError(p.pathOf("mass") + ": required key is missing (or give density)");
+    const double mass = hasMass ? massReader->positive()
+                                : 4.0 / 3.0 * std::numbers::pi * radius * radius * radius * densityReader->positive();
+    const auto k = static_cast<Eigen::Index>(i);
+    out.initial.position.col(k) = p.required("position").vector3();
+    if (const auto v = p.optional("velocity")) out.initial.velocity.col(k) = v->vector3();
+    if (const auto w = p.optional("omega")) out.initial.omega.col(k) = w->vector3();
+    p.finish();
+    out.spheres.push_back(Sphere::solid(id, radius, mass));
+    out.paths.push_back(p.path());
+  }
+  return out;
+}
+
+std::vector<Wall> parseWalls(JsonReader list) {
+  std::vector<Wall> walls;
+  std::map<int, std::string> ids;
+  const std::vector<JsonReader> items = list.elements();
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    JsonReader w = items[k];
+    w.expectObject();
+    Wall wall;
+    wall.id = parseId(w, k, ids);
+    wall.point = w.required("point").vector3();
+    const JsonReader normalReader = w.required("normal");
+    const Vec3 normal = normalReader.vector3();
+    if (!(normal.norm() > 0)) normalReader.fail("must be non-zero");
+    wall.normal = normal.normalized();
+    w.finish();
+    walls.push_back(wall);
+  }
+  return walls;
+}
+
+std::vector<std::pair<int, int>> parseTrace(JsonReader list, const std::vector<Sphere>& spheres) {
+  std::vector<std::pair<int, int>> trace;
+  for (const JsonReader& item : list.elements()) {
+    if (!item.value().is_array() || item.value().size() != 2) item.fail("expected a pair of particle ids");
+    const std::vector<JsonReader> ids = item.elements();
+    int pair[2] = {0, 0};
+    for (int e = 0; e < 2; ++e) {
+      pair[e] = ids[static_cast<std::size_t>(e)].integer();
+      const bool exists = std::any_of(spheres.begin(), spheres.end(), [&](const Sphere& s) { return s.id == pair[e]; });
+      if (!exists) ids[static_cast<std::size_t>(e)].fail("must be the id of a particle");
+    }
+    if (pair[0] == pair[1]) item.fail("must name two different particles");
+    const bool repeated = std::any_of(trace.begin(), trace.end(), [&](const std::pair<int, int>& q) {
+      return (q.first == pair[0] && q.second == pair[1]) || (q.first == pair[1] && q.second == pair[0]);
+    });
+    if (repeated) item.fail("repeats an earlier pair");
+    trace.emplace_back(pair[0], pair[1]);
+  }
+  return trace;
+}
+
+// Bodies overlapping at t = 0 by more than touchTolerance x the smaller radius of the two.
+void checkInitialOverlaps(const Bodies& bodies, const std::vector<Wall>& walls, double touchTolerance) {
+  std::vector<double> radius;
+  for (const Sphere& s : bodies.spheres) radius.push_back(s.radius);
+  auto amount = [](double overlap) {
+    std::ostringstream os;
+    os << overlap;
+    return os.str();
+  };
+  LinkedCells cells;
+  std::vector<std::pair<int, int>> pairs;
+  cells.findPairs(bodies.initial.position, radius, 0.0, pairs);
+  // Report the pair whose later particle comes first in the file (then the earliest partner).
+  std::optional<std::pair<int, int>> worst;  // (later, earlier)
+  double worstOverlap = 0;
+  for (auto [i, j] : pairs) {
+    const double dist = (bodies.initial.position.col(j) - bodies.initial.position.col(i)).norm();
+    const double overlap = radius[i] + radius[j] - dist;
+    if (!(overlap > touchTolerance * std::min(radius[i], radius[j]))) continue;
+    const std::pair<int, int> key{std::max(i, j), std::min(i, j)};
+    if (!worst || key < *worst) {
+      worst = key;
+      worstOverlap = overlap;
+    }
+  }
+  if (worst)
+    throw SceneError(bodies.paths[worst->first] + ".position: overlaps particle " +
+                     std::to_string(bodies.spheres[worst->second].id) + " by " + amount(worstOverlap) + " m at t = 0");
+  for (std::size_t i = 0; i < bodies.spheres.size(); ++i)
+    for (const Wall& w : walls) {
+      const double overlap = radius[i] - w.distance(bodies.initial.position.col(static_cast<Eigen::Index>(i)));
+      if (overlap > touchTolerance * radius[i])
+        throw SceneError(bodies.paths[i] + ".position: overlaps wall " + std::to_string(w.id) + " by " +
+                         amount(overlap) + " m at t = 0");
+    }
+}
+
+// ---- one run -------------------------------------------------------------------------------------
+
+struct Header {
+  std::string name, description;
+};
+
+RunSpec parseRun(const json& document, Header& header) {
+  JsonReader root(document, "");
+  root.expectObject();
+  const JsonReader nameReader = root.required("name");
+  header.name = nameReader.string();
+  if (!isNameOf(header.name, "_-")) nameReader.fail("must be a non-empty name of letters, digits, _ and -");
+  if (const auto d = root.optional("description")) header.description = d->string();
+  root.optional("variants");  // resolved by parseScene
+
+  RunSpec run;
+  JsonReader time = root.required("time");
+  time.expectObject();
+  run.settings.timeStep = time.required("step").positive();
+  const JsonReader durationReader = time.required("duration");
+  run.duration = durationReader.positive();
+  if (run.duration < run.settings.timeStep)
+    durationReader.fail("must be >= time.step (" + formatNumber(run.settings.timeStep) + ")");
+  time.finish();
+
+  if (const auto g = root.optional("gravity")) run.settings.gravity = g->vector3();
+  if (auto collision = root.optional("collision")) {
+    collision->expectObject();
+    if (const auto x = collision->optional("locateTolerance")) run.settings.locateTolerance = x->inInterval(0, false, 1e-3, true);
+    if (const auto x = collision->optional("decayThreshold")) run.settings.decayThreshold = x->inInterval(0, false, 1, false);
+    if (const auto x = collision->optional("touchTolerance")) run.settings.touchTolerance = x->inInterval(0, true, 1e-3, true);
+    collision->finish();
+  }
+
+  JsonReader laws = root.required("laws");
+  laws.expectObject();
+  run.laws.spheres = parseLaw(laws.required("spheres"));
+  const auto wallLaw = laws.optional("walls");
+  run.laws.walls = wallLaw ? parseLaw(*wallLaw) : run.laws.spheres;
+  laws.finish();
+
+  Bodies bodies = parseParticles(root.required("particles"));
+  if (const auto w = root.optional("walls")) run.walls = parseWalls(*w);
+
+  if (auto output = root.optional("output")) {
+    output->expectObject();
+    if (const auto every = output->optional("every")) {
+      run.every = every->integer();
+      if (run.every < 1) every->fail("must be an integer >= 1");
+    }
+    if (const auto trace = output->optional("trace")) run.trace = parseTrace(*trace, bodies.spheres);
+    output->finish();
+  }
+  root.finish();
+
+  checkInitialOverlaps(bodies, run.walls, run.settings.touchTolerance);
+  run.spheres = std::move(bodies.spheres);
+  run.initial = std::move(bodies.initial);
+  run.resolved = document;
+  try {
+    buildWorld(run);  // whatever else the engine's constructor checks
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(std::string("the engine rejects this scene: ") + e.what());
+  }
+  return run;
+}
+
+// ---- variants ------------------------------------------------------------------------------------
+
+struct Variant {
+  std::string path;  // variants[i]
+  std::string name, description;
+  json patch = json::object();
+};
+
+std::vector<Variant> parseVariants(JsonReader list) {
+  const std::vector<JsonReader> items = list.elements();
+  if (items.empty()) list.fail("expected a non-empty array (leave \"variants\" out to run the scene once)");
+  std::vector<Variant> variants;
+  std::map<std::string, std::string> names;
+  for (JsonReader item : items) {
+    item.expectObject();
+    Variant v;
+    v.path = item.path();
+    const JsonReader nameReader = item.required("name");
+    v.name = nameReader.string();
+    if (!isNameOf(v.name, "_.=+-")) nameReader.fail("must be a non-empty name of letters, digits and _ . = + -");
+    if (v.name == "summary.json") nameReader.fail("is reserved for the summary file");
+    if (const auto [it, inserted] = names.emplace(v.name, item.path()); !inserted)
+      nameReader.fail("must be unique (" + it->second + " has the same name)");
+    if (const auto d = item.optional("description")) v.description = d->string();
+    if (auto set = item.optional("set")) {
+      set->expectObject();
+      for (const char* key : {"name", "description", "variants"})
+        if (set->has(key))
+          throw SceneError(set->pathOf(key) + ": cannot be set by a variant (it describes the scene, not a run)");
+      v.patch = set->value();
+    }
+    item.finish();
+    variants.push_back(std::move(v));
+  }
+  return variants;
+}
+
+std::string withSource(const std::string& source, const std::string& message) {
+  return source.empty() ? message : source + ": " + message;
+}
+
+// Duplicate keys would silently keep the last value: reject them while parsing, naming the path.
+class DuplicateKeyCheck {
+ public:
+  bool operator()(int, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        element();
+        frames_.push_back(Frame{event == json::parse_event_t::array_start, {}, {}, -1});
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        if (!frames_.empty()) frames_.pop_back();
+        break;
+      case json::parse_event_t::key: {
+        Frame& top = frames_.back();
+        top.key = parsed.get<std::string>();
+        if (!top.keys.insert(top.key).second) throw SceneError(path() + ": duplicate key (each key may appear once)");
+        break;
+      }
+      case json::parse_event_t::value:
+        element();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    std::set<std::string> keys;
+    std::string key;
+    long index;
+  };
+  void element() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+  }
+  std::string path() const {
+    std::string p;
+    for (const Frame& f : frames_)
+      p += f.array ? "[" + std::to_string(f.index) + "]" : (p.empty() ? "" : ".") + f.key;
+    return p;
+  }
+  std::vector<Frame> frames_;
+};
+
+}  // namespace
+
+SceneSpec parseScene(const json& document, std::string sourceName) {
+  try {
+    JsonReader root(document, "");
+    root.expectObject();
+    json base = document;
+    std::vector<Variant> variants;
+    if (const auto list = root.optional("variants")) {
+      variants = parseVariants(*list);
+      base.erase("variants");
+    }
+
+    SceneSpec scene;
+    Header header;
+    if (variants.empty()) {
+      RunSpec run = parseRun(base, header);
+      run.name = "base";
+      run.description = header.description;
+      scene.runs.push_back(std::move(run));
+    }
+    for (const Variant& v : variants) {
+      json resolved = base;
+      resolved.merge_patch(v.patch);
+      try {
+        RunSpec run = parseRun(resolved, header);
+        run.name = v.name;
+        run.description = v.description;
+        scene.runs.push_back(std::move(run));
+      } catch (const SceneError& e) {
+        throw SceneError(v.path + " (" + v.name + "): " + e.what());
+      }
+    }
+    scene.name = header.name;
+    scene.description = header.description;
+    return scene;
+  } catch (const SceneError& e) {
+    throw SceneError(withSource(sourceName, e.what()));
+  }
+}
+
+SceneSpec loadScene(const std::filesystem::path& file) {
+  const std::string source = file.string();
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) throw SceneError(source + ": no such file");
+  if (std::filesystem::is_directory(file, ec)) throw SceneError(source + ": is a directory, expected a scene file");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw SceneError(source + ": cannot be opened for reading");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad() || buffer.bad()) throw SceneError(source + ": cannot be read");
+  const std::string text = buffer.str();
+
+  json document;
+  try {
+    document = json::parse(text, DuplicateKeyCheck{});
+  } catch (const SceneError& e) {
+    throw SceneError(withSource(source, e.what()));
+  } catch (const json::exception& e) {
+    // nlohmann's what() starts with "[json.exception.parse_error.101] parse error at line 2, column 7: ..."
+    std::string what = e.what();
+    if (what.starts_with("[")) what.erase(0, std::min(what.size(), what.find("] ") + 2));
+    throw SceneError(source + ": malformed JSON: " + what);
+  }
+  return parseScene(document, source);
+}
+
+}  // namespace fracviz

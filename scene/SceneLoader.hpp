@@ -1,0 +1,22 @@
+#pragma once
+// Scene files (docs/scenes.md) -> validated SceneSpec. Every variant is resolved (RFC 7386 merge
+// patch of the scene without "variants") and validated before anything is returned, so a bad scene
+// is rejected before any run starts or any file is written. All errors are SceneError.
+#include "scene/Scene.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <string>
+
+namespace fracviz {
+
+// Reads and parses `file`. Messages start with the file name as given:
+// `scenes/x.json: particles[1].radius: must be > 0, got -0.003`.
+SceneSpec loadScene(const std::filesystem::path& file);
+
+// Validates an already parsed document. Messages start with `sourceName: ` unless it is empty;
+// an error inside a variant is prefixed `variants[3] (a=1.1): `.
+SceneSpec parseScene(const nlohmann::json& document, std::string sourceName);
+
+}  // namespace fracviz
