@@ -1,0 +1,30 @@
+#pragma once
+// A file that appears complete or not at all: written as `<name>.partial` in the same directory and
+// renamed to `<name>` by commit(). Destroyed without commit() (an error, an exception), the
+// temporary file is removed and an existing `<name>` is left untouched.
+#include <filesystem>
+#include <fstream>
+
+namespace fracviz {
+
+class AtomicFile {
+ public:
+  // Throws std::runtime_error if the temporary file cannot be created.
+  explicit AtomicFile(std::filesystem::path target);
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  ~AtomicFile();
+
+  std::ostream& stream() { return out_; }
+  const std::filesystem::path& target() const { return target_; }
+
+  // Flush, close and rename. Throws std::runtime_error if any write failed.
+  void commit();
+
+ private:
+  std::filesystem::path target_, temporary_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
+
+}  // namespace fracviz

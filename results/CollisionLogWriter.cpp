@@ -1,0 +1,56 @@
+#include "results/CollisionLogWriter.hpp"
+
+#include "results/AtomicFile.hpp"
+#include "results/CsvNumber.hpp"
+
+#include <algorithm>
+#include <string>
+
+namespace fracviz {
+
+void writeCollisionLog(const std::filesystem::path& file, std::vector<CollisionRecord> log) {
+  std::sort(log.begin(), log.end(), [](const CollisionRecord& a, const CollisionRecord& b) { return a.id < b.id; });
+  AtomicFile out(file);
+  out.stream() << "id,first,second,with_wall,t_begin,t_end,collisional_time,end_criterion,outcome,deformed,"
+                  "peak_force,min_force,peak_overlap,residual_overlap,reference_overlap,u_normal_begin,"
+                  "u_normal_end,restitution\n";
+  std::string line;
+  for (const CollisionRecord& r : log) {
+    line.clear();
+    auto number = [&](double x) {
+      appendNumber(line, x);
+      line += ',';
+    };
+    auto integer = [&](long long x) {
+      appendNumber(line, x);
+      line += ',';
+    };
+    auto text = [&](std::string_view s) {
+      line += s;
+      line += ',';
+    };
+    integer(r.id);
+    integer(r.first);
+    integer(r.second);
+    integer(r.withWall ? 1 : 0);
+    number(r.beginTime);
+    number(r.endTime);
+    number(r.collisionalTime());
+    text(toString(r.end));
+    text(toString(r.outcome));
+    integer(r.deformed ? 1 : 0);
+    number(r.peakForce);
+    number(r.minForce);
+    number(r.peakOverlap);
+    number(r.residualOverlap);
+    number(r.referenceOverlap);
+    number(r.normalVelocityBegin);
+    number(r.normalVelocityEnd);
+    appendNumber(line, r.end == EndCriterion::Unfinished ? CollisionRecord::nan : r.restitution());
+    line += '\n';
+    out.stream() << line;
+  }
+  out.commit();
+}
+
+}  // namespace fracviz

@@ -1,0 +1,17 @@
+#pragma once
+// collisions.csv: the collision log, one row per collision in order of id (docs/physics.md):
+// id,first,second,with_wall,t_begin,t_end,collisional_time,end_criterion,outcome,deformed,
+// peak_force,min_force,peak_overlap,residual_overlap,reference_overlap,u_normal_begin,u_normal_end,
+// restitution. Booleans are 0/1; NaN is written `nan`. An unfinished collision (still going when the
+// run ended) has t_end, collisional_time and restitution nan; its residual_overlap and u_normal_end
+// are the values at the end of the run.
+#include "engine/CollisionRecord.hpp"
+
+#include <filesystem>
+#include <vector>
+
+namespace fracviz {
+
+void writeCollisionLog(const std::filesystem::path& file, std::vector<CollisionRecord> log);
+
+}  // namespace fracviz

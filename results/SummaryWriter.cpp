@@ -1,0 +1,51 @@
+#include "results/SummaryWriter.hpp"
+
+#include "results/AtomicFile.hpp"
+#include "results/PairLabel.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fracviz {
+
+namespace {
+using Json = nlohmann::ordered_json;
+Json number(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
+}  // namespace
+
+SummaryWriter::SummaryWriter(std::filesystem::path file, const std::string& scene, const std::string& version)
+    : file_(std::move(file)) {
+  document_ = {{"scene", scene}, {"version", version}, {"variants", Json::array()}};
+}
+
+void SummaryWriter::add(const RunSpec& run, const World& world) {
+  std::vector<CollisionRecord> log = world.log();
+  std::sort(log.begin(), log.end(), [](const CollisionRecord& a, const CollisionRecord& b) { return a.id < b.id; });
+  Json collisions = Json::array();
+  for (const CollisionRecord& r : log) {
+    const bool finished = r.end != EndCriterion::Unfinished;
+    collisions.push_back({{"id", r.id},
+                          {"pair", pairLabel(r)},
+                          {"t_begin", number(r.beginTime)},
+                          {"t_end", number(r.endTime)},
+                          {"collisional_time", number(r.collisionalTime())},
+                          {"restitution", finished ? number(r.restitution()) : Json(nullptr)},
+                          {"residual_overlap", number(r.residualOverlap)},
+                          {"peak_force", number(r.peakForce)},
+                          {"end_criterion", std::string(toString(r.end))},
+                          {"outcome", std::string(toString(r.outcome))}});
+  }
+  document_["variants"].push_back({{"name", run.name},
+                                   {"description", run.description},
+                                   {"steps", world.stepCount()},
+                                   {"events", world.eventCount()},
+                                   {"collisions", std::move(collisions)}});
+}
+
+void SummaryWriter::write() const {
+  AtomicFile out(file_);
+  out.stream() << document_.dump(2) << '\n';
+  out.commit();
+}
+
+}  // namespace fracviz
