@@ -1,0 +1,36 @@
+#pragma once
+// A one-line progress bar on stderr: `\r[#####.....]  42%  variant a=0.3  t = 1.2e-04 s`.
+// Drawn only when enabled (stderr is a terminal and not --quiet), redrawn at most ~10 times a second.
+#include <chrono>
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+namespace fracviz {
+
+class ProgressBar {
+ public:
+  // True when a bar should be drawn: stderr is a terminal and the user did not ask for quiet.
+  static bool wanted(bool quiet);
+
+  explicit ProgressBar(bool enabled) : enabled_(enabled) {}
+  ProgressBar(const ProgressBar&) = delete;
+  ProgressBar& operator=(const ProgressBar&) = delete;
+  ~ProgressBar() { clear(); }
+
+  // fraction in [0, 1] of the whole job; `label` names what runs; t is its simulated time.
+  void update(double fraction, std::string_view label, double t);
+  // Erase the bar so other output can be printed on a clean line; the next update redraws it.
+  void clear();
+  // Draw the final state (100 %) and end the line.
+  void finish(std::string_view label, double t);
+
+ private:
+  void draw(double fraction, std::string_view label, double t);
+
+  bool enabled_;
+  std::size_t width_ = 0;  // characters on the line now (0: nothing drawn)
+  std::chrono::steady_clock::time_point last_{};
+};
+
+}  // namespace fracviz

@@ -1,0 +1,107 @@
+// fracviz: run a scene file (docs/scenes.md) and write its results. Wiring only: the command line,
+// then load -> select -> run, and the mapping of errors to exit codes (0 ok, 1 runtime, 2 bad input).
+#include "app/Run.hpp"
+#include "scene/JsonReader.hpp"
+#include "scene/SceneLoader.hpp"
+#include "scene/SelectVariants.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <iomanip>
+#include <iostream>
+
+#ifndef FRACVIZ_VERSION
+#error "FRACVIZ_VERSION must be defined by the build"
+#endif
+
+namespace {
+
+constexpr int exitOk = 0, exitRuntime = 1, exitBadInput = 2;
+
+const char* const footer = R"(
+Writes, under DIR (default: output/<scene name>/ in the current directory):
+  summary.json               per variant: steps, events and every collision's collisional
+                             time, restitution, residual overlap, peak force, end criterion
+  <variant>/timeseries.csv   time,pair,overlap,normal_velocity,normal_force,in_collision
+  <variant>/collisions.csv   the collision log, one row per collision
+  <variant>/scene.json       the resolved scene of the variant (runnable on its own)
+Each file is written as <name>.partial and renamed when complete. A scene without
+"variants" runs once as the variant "base". The scene format is docs/scenes.md.
+
+Exit codes:
+  0  success
+  1  runtime failure: a run failed (e.g. the state became non-finite) or a file
+     could not be written; the message names the variant and the simulated time
+  2  bad input: bad command line, unreadable or invalid scene file, unknown
+     --variant; the whole scene is checked first and nothing is written)";
+
+int fail(int code, const std::string& message) {
+  std::cerr << "fracviz: " << message << '\n';
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fracviz " FRACVIZ_VERSION
+               ": runs the DEM scene SCENE.json (spheres, walls, a normal interaction law, optional\n"
+               "variants) with the fractional-law collision engine and writes time series, collision logs\n"
+               "and a summary for every variant.",
+               "fracviz"};
+  std::string scenePath;
+  std::string outputDir;
+  std::vector<std::string> variants;
+  bool listVariants = false;
+  bool quiet = false;
+  app.add_option("SCENE.json", scenePath, "the scene file")->required();
+  app.add_option("-o,--output", outputDir, "output directory (default: output/<scene name>)")->type_name("DIR");
+  app.add_option("--variant", variants, "run only this variant; repeat for several (default: all)")
+      ->type_name("NAME")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_flag("--list-variants", listVariants, "print the scene's variants and exit");
+  app.add_flag("-q,--quiet", quiet, "no progress bar and no per-variant lines");
+  app.set_version_flag("--version", "fracviz " FRACVIZ_VERSION, "print the version and exit");
+  app.footer(footer);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return fail(exitBadInput, std::string(e.what()) + " (see fracviz --help)");
+  }
+
+  fracviz::SceneSpec scene;
+  try {
+    scene = fracviz::selectVariants(fracviz::loadScene(scenePath), variants);
+  } catch (const fracviz::SceneError& e) {
+    return fail(exitBadInput, e.what());
+  }
+
+  if (listVariants) {
+    std::size_t width = 0;
+    for (const auto& run : scene.runs) width = std::max(width, run.name.size());
+    for (const auto& run : scene.runs)
+      std::cout << std::left << std::setw(static_cast<int>(width)) << run.name << "  " << run.description << '\n';
+    return exitOk;
+  }
+
+  fracviz::RunOptions options;
+  options.outputDir = outputDir.empty() ? std::filesystem::path("output") / scene.name : std::filesystem::path(outputDir);
+  options.quiet = quiet;
+  options.version = FRACVIZ_VERSION;
+  try {
+    fracviz::runScene(scene, options, std::cout);
+  } catch (const std::exception& e) {
+    return fail(exitRuntime, e.what());
+  }
+  if (!quiet) std::cout << "results in " << options.outputDir.string() << '\n';
+  return exitOk;
+}
