@@ -1,0 +1,17 @@
+# Scene loading, result writers and the fracviz command line. include()d from tests/CMakeLists.txt,
+# which has found Catch2 and included Catch.
+find_package(nlohmann_json 3 REQUIRED)
+
+add_executable(app_tests
+  ${CMAKE_CURRENT_LIST_DIR}/test_scene_loader.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/test_cli.cpp)
+target_link_libraries(app_tests PRIVATE fracviz_scene fracviz_results fracviz_catch_main fracviz_options)
+target_compile_definitions(app_tests PRIVATE
+  FRACVIZ_EXE="$<TARGET_FILE:fracviz>"
+  FRACVIZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FRACVIZ_VERSION="${PROJECT_VERSION}")
+add_dependencies(app_tests fracviz)
+# The prefix is "app: " (ctest -R 'app: '). Catch.cmake hands it to a script as `cmake -D TEST_PREFIX=...`,
+# and cmake -D strips trailing blanks from a value unless it is enclosed in single quotes, so the
+# quotes keep the space (without them the tests would be named "app:...").
+catch_discover_tests(app_tests TEST_PREFIX "'app: '")

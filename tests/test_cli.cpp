@@ -1,0 +1,270 @@
+// The fracviz command line as a user runs it: exit codes, messages, and what it writes (or not).
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path sourceDir = FRACVIZ_SOURCE_DIR;
+const fs::path badScenes = sourceDir / "tests" / "bad_scenes";
+const fs::path goodScene = sourceDir / "scenes" / "two_particle.json";
+
+// A fresh empty directory, removed with everything in it at the end of the test.
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (fs::temp_directory_path() / "fracviz-app-test-XXXXXX").string();
+    if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
+    path_ = pattern;
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  ~TempDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+std::string quoted(const std::string& s) {
+  std::string q(1, '\'');
+  for (char ch : s) {
+    if (ch == '\'')
+      q.append("'\\''");
+    else
+      q.push_back(ch);
+  }
+  q.push_back('\'');
+  return q;
+}
+
+std::string slurp(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+struct Outcome {
+  int exitCode = -1;
+  std::string out, err;
+};
+
+// Runs fracviz with `args` (each one shell-quoted) in the directory `cwd`.
+Outcome fracviz(const std::vector<std::string>& args, const fs::path& cwd) {
+  const fs::path out = cwd / "stdout.txt", err = cwd / "stderr.txt";
+  std::ostringstream command;
+  command << "cd " << quoted(cwd.string()) << " && " << quoted(FRACVIZ_EXE);
+  for (const std::string& a : args) command << ' ' << quoted(a);
+  command << " >" << quoted(out.string()) << " 2>" << quoted(err.string()) << " </dev/null";
+  const int status = std::system(command.str().c_str());
+  Outcome o;
+  o.exitCode = status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  o.out = slurp(out);
+  o.err = slurp(err);
+  fs::remove(out);
+  fs::remove(err);
+  return o;
+}
+
+struct Expectation {
+  std::string file, message;
+};
+
+std::vector<Expectation> expectations() {
+  std::ifstream in(badScenes / "expected.txt");
+  std::vector<Expectation> list;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const auto tab = line.find('\t');
+    if (tab == std::string::npos) throw std::runtime_error("expected.txt: no tab in: " + line);
+    list.push_back({line.substr(0, tab), line.substr(tab + 1)});
+  }
+  return list;
+}
+
+bool anyPartialFile(const fs::path& dir) {
+  for (const auto& entry : fs::recursive_directory_iterator(dir))
+    if (entry.path().extension() == ".partial") return true;
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("every bad scene is rejected with exit code 2, its message, and no output", "[cli][bad-input]") {
+  const std::vector<Expectation> list = expectations();
+  REQUIRE(list.size() >= 14);
+  for (const Expectation& e : list) {
+    DYNAMIC_SECTION(e.file) {
+      if (e.file != "does_not_exist.json") REQUIRE(fs::exists(badScenes / e.file));
+      TempDir tmp;
+      const fs::path output = tmp.path() / "out";
+      const Outcome o = fracviz({(badScenes / e.file).string(), "-o", output.string(), "--quiet"}, tmp.path());
+      INFO("stderr: " << o.err);
+      CHECK(o.exitCode == 2);
+      CHECK(o.err.rfind("fracviz: ", 0) == 0);
+      CHECK(o.err.find(e.message) != std::string::npos);
+      CHECK(o.out.empty());
+      CHECK_FALSE(fs::exists(output));
+    }
+  }
+}
+
+TEST_CASE("bad input does not create the default output directory either", "[cli][bad-input]") {
+  TempDir tmp;
+  const Outcome o = fracviz({(badScenes / "negative_radius.json").string()}, tmp.path());
+  CHECK(o.exitCode == 2);
+  CHECK_FALSE(fs::exists(tmp.path() / "output"));
+}
+
+TEST_CASE("command line errors exit with 2", "[cli][bad-input]") {
+  TempDir tmp;
+  SECTION("no scene") {
+    const Outcome o = fracviz({}, tmp.path());
+    CHECK(o.exitCode == 2);
+    CHECK(o.err.find("fracviz: ") == 0);
+  }
+  SECTION("unknown option") {
+    const Outcome o = fracviz({goodScene.string(), "--frobnicate"}, tmp.path());
+    CHECK(o.exitCode == 2);
+  }
+  SECTION("unknown variant: the message lists the variants") {
+    const fs::path output = tmp.path() / "out";
+    const Outcome o = fracviz({goodScene.string(), "--variant", "fig2_a=0.4", "-o", output.string()}, tmp.path());
+    INFO("stderr: " << o.err);
+    CHECK(o.exitCode == 2);
+    CHECK(o.err.find("unknown variant \"fig2_a=0.4\"") != std::string::npos);
+    CHECK(o.err.find("fig2_a=0.3, fig2_a=0.5") != std::string::npos);
+    CHECK(o.err.find("table1_fractional") != std::string::npos);
+    CHECK_FALSE(fs::exists(output));
+  }
+  CHECK(fs::is_empty(tmp.path()));
+}
+
+TEST_CASE("the help explains the outputs and the exit codes", "[cli]") {
+  TempDir tmp;
+  const Outcome o = fracviz({"--help"}, tmp.path());
+  CHECK(o.exitCode == 0);
+  CHECK(o.out.find("Usage:") != std::string::npos);
+  CHECK(o.out.find("--variant") != std::string::npos);
+  CHECK(o.out.find("summary.json") != std::string::npos);
+  CHECK(o.out.find("timeseries.csv") != std::string::npos);
+  CHECK(o.out.find("Exit codes") != std::string::npos);
+  CHECK(o.out.find("0  success") != std::string::npos);
+  CHECK(o.out.find("1  runtime failure") != std::string::npos);
+  CHECK(o.out.find("2  bad input") != std::string::npos);
+}
+
+TEST_CASE("the version flag prints the project version", "[cli]") {
+  TempDir tmp;
+  const Outcome o = fracviz({"--version"}, tmp.path());
+  CHECK(o.exitCode == 0);
+  CHECK(o.out == "fracviz " FRACVIZ_VERSION "\n");
+}
+
+TEST_CASE("listing the variants writes nothing", "[cli]") {
+  TempDir tmp;
+  const Outcome o = fracviz({goodScene.string(), "--list-variants"}, tmp.path());
+  CHECK(o.exitCode == 0);
+  CHECK(o.out.rfind("fig2_a=-0.2 ", 0) == 0);
+  CHECK(o.out.find("\ntable1_linear1 ") != std::string::npos);
+  CHECK(std::count(o.out.begin(), o.out.end(), '\n') == 16);
+  CHECK_FALSE(fs::exists(tmp.path() / "output"));
+}
+
+TEST_CASE("an output directory that cannot be created is a runtime failure (exit 1)", "[cli]") {
+  TempDir tmp;
+  std::ofstream(tmp.path() / "file") << "not a directory\n";
+  const Outcome o = fracviz({goodScene.string(), "--variant", "fig2_a=0.3", "-q", "-o", (tmp.path() / "file" / "out").string()},
+                            tmp.path());
+  INFO("stderr: " << o.err);
+  CHECK(o.exitCode == 1);
+  CHECK(o.err.rfind("fracviz: ", 0) == 0);
+}
+
+TEST_CASE("two variants of the two-particle scene: files and the linear1 closed form", "[cli][run]") {
+  TempDir tmp;
+  const fs::path output = tmp.path() / "results";
+  const Outcome o = fracviz({goodScene.string(), "--variant", "fig2_a=0.3", "--variant", "table1_linear1", "--quiet",
+                             "-o", output.string()},
+                            tmp.path());
+  INFO("stderr: " << o.err);
+  REQUIRE(o.exitCode == 0);
+  CHECK(o.out.empty());  // --quiet
+  CHECK(o.err.empty());
+
+  for (const char* variant : {"fig2_a=0.3", "table1_linear1"}) {
+    INFO(variant);
+    CHECK(fs::is_regular_file(output / variant / "timeseries.csv"));
+    CHECK(fs::is_regular_file(output / variant / "collisions.csv"));
+    CHECK(fs::is_regular_file(output / variant / "scene.json"));
+    CHECK(slurp(output / variant / "timeseries.csv").rfind("time,pair,overlap,normal_velocity,normal_force,in_collision\n", 0) == 0);
+    CHECK(slurp(output / variant / "collisions.csv").rfind("id,first,second,with_wall,t_begin,t_end,", 0) == 0);
+  }
+  CHECK_FALSE(fs::exists(output / "table1_linear2"));  // not selected
+  REQUIRE(fs::is_regular_file(output / "summary.json"));
+  CHECK_FALSE(anyPartialFile(output));
+
+  const nlohmann::json summary = nlohmann::json::parse(slurp(output / "summary.json"));
+  CHECK(summary["scene"] == "two_particle");
+  CHECK(summary["version"] == FRACVIZ_VERSION);
+  REQUIRE(summary["variants"].size() == 2);
+  CHECK(summary["variants"][0]["name"] == "fig2_a=0.3");
+  const nlohmann::json& linear1 = summary["variants"][1];
+  REQUIRE(linear1["name"] == "table1_linear1");
+  REQUIRE(linear1["collisions"].size() == 1);
+  const nlohmann::json& c = linear1["collisions"][0];
+  CHECK(c["pair"] == "1-2");
+  CHECK(c["end_criterion"] == "overlap-closed(eq24)");
+  CHECK(c["outcome"] == "rebound");
+  CHECK(c["t_begin"].get<double>() == Approx(1.23e-5).epsilon(1e-6));
+
+  // Linear law with tension: t_c = pi / omega_d, e = exp(-gamma t_c).
+  const double m = 7.06858e-6, k = 7316, damping = 0.0979;
+  const double gamma = damping / (2 * m);
+  const double omegaD = std::sqrt(k / m - gamma * gamma);
+  const double tc = std::numbers::pi / omegaD;
+  const double e = std::exp(-gamma * tc);
+  CHECK(tc == Approx(1e-4).epsilon(0.01));
+  CHECK(e == Approx(0.5).epsilon(0.01));
+  CHECK(c["collisional_time"].get<double>() == Approx(1e-4).epsilon(0.01));
+  CHECK(c["restitution"].get<double>() == Approx(0.5).epsilon(0.01));
+  CHECK(c["collisional_time"].get<double>() == Approx(tc).epsilon(0.01));
+  CHECK(c["restitution"].get<double>() == Approx(e).epsilon(0.01));
+
+  // The time series starts at t = 0 with the traced pair apart, and the resolved scene is runnable.
+  const std::string series = slurp(output / "table1_linear1" / "timeseries.csv");
+  CHECK(series.find("\n0,1-2,-6.1499999999999") != std::string::npos);
+  const nlohmann::json resolved = nlohmann::json::parse(slurp(output / "table1_linear1" / "scene.json"));
+  CHECK(resolved["laws"]["spheres"]["type"] == "linear");
+  CHECK_FALSE(resolved.contains("variants"));
+}
+
+TEST_CASE("without --quiet one line per finished variant goes to stdout", "[cli][run]") {
+  TempDir tmp;
+  const Outcome o = fracviz({goodScene.string(), "--variant", "table1_linear2"}, tmp.path());
+  INFO("stderr: " << o.err);
+  REQUIRE(o.exitCode == 0);
+  CHECK(o.out.rfind("table1_linear2: 1 collision, ", 0) == 0);
+  CHECK(o.out.find(" steps") != std::string::npos);
+  CHECK(o.err.empty());  // stderr is not a terminal: no progress bar
+  CHECK(fs::is_regular_file(tmp.path() / "output" / "two_particle" / "summary.json"));
+  CHECK(fs::is_regular_file(tmp.path() / "output" / "two_particle" / "table1_linear2" / "timeseries.csv"));
+}
