@@ -31,6 +31,7 @@ struct CollisionRecord {
   Outcome outcome = Outcome::Unfinished;
   bool deformed = false;      // Def. 5: ended with the overlap still positive
   double referenceOverlap = 0;  // overlap the collision started from (re-contact rule)
+  int clusterSize = 2;          // bodies in its cluster of simultaneous collisions at t_b (CollisionContext)
   double peakForce = 0;
   double minForce = 0;        // most negative raw force seen (< 0: the law turned attractive)
   double peakOverlap = 0;

@@ -41,15 +41,23 @@ class FractionalState final : public NormalLawState {
 }  // namespace
 
 FractionalLaw::FractionalLaw(double stiffness, double damping, double conversionDegree, FractionalScheme scheme)
-    : k_(stiffness), c_(damping), a_(conversionDegree), scheme_(scheme),
-      coefficient_(std::pow(damping, conversionDegree) * std::pow(stiffness, 1.0 - conversionDegree)) {
-  if (!(a_ > -2.0 && a_ < 2.0)) throw std::invalid_argument("FractionalLaw: conversion degree must lie in (-2, 2)");
+    : FractionalLaw(stiffness, damping, ConversionDegreeRule::constant(conversionDegree), scheme) {}
+
+FractionalLaw::FractionalLaw(double stiffness, double damping, ConversionDegreeRule rule, FractionalScheme scheme)
+    : k_(stiffness), c_(damping), rule_(rule), scheme_(scheme) {
+  const double a = rule_.base;
+  if (!(a > -2.0 && a < 2.0)) throw std::invalid_argument("FractionalLaw: conversion degree must lie in (-2, 2)");
+  if (rule_.kind != ConversionDegreeRule::Kind::Constant && !(rule_.ceiling > -2.0 && rule_.ceiling < 2.0))
+    throw std::invalid_argument("FractionalLaw: the rule's ceiling must lie in (-2, 2)");
 }
 
-std::unique_ptr<NormalLawState> FractionalLaw::begin(const NormalSample& atBegin) const {
-  if (a_ == 0.0) return std::make_unique<ElasticState>(k_);
-  if (a_ == 1.0) return std::make_unique<ViscousState>(c_);
-  return std::make_unique<FractionalState>(coefficient_, a_, scheme_, atBegin);
+double FractionalLaw::coefficientFor(double a) const { return std::pow(c_, a) * std::pow(k_, 1.0 - a); }
+
+std::unique_ptr<NormalLawState> FractionalLaw::start(const NormalSample& atBegin, const CollisionContext& context) const {
+  const double a = rule_.at(context.clusterSize);
+  if (a == 0.0) return std::make_unique<ElasticState>(k_);
+  if (a == 1.0) return std::make_unique<ViscousState>(c_);
+  return std::make_unique<FractionalState>(coefficientFor(a), a, scheme_, atBegin);
 }
 
 }  // namespace fracviz

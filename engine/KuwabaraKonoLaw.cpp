@@ -21,7 +21,7 @@ class KuwabaraKonoState final : public NormalLawState {
 
 KuwabaraKonoLaw::KuwabaraKonoLaw(double stiffness, double damping) : k_(stiffness), c_(damping) {}
 
-std::unique_ptr<NormalLawState> KuwabaraKonoLaw::begin(const NormalSample&) const {
+std::unique_ptr<NormalLawState> KuwabaraKonoLaw::start(const NormalSample&, const CollisionContext&) const {
   return std::make_unique<KuwabaraKonoState>(k_, c_);
 }
 

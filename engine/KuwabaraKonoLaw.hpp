@@ -7,10 +7,10 @@ namespace fracviz {
 class KuwabaraKonoLaw final : public NormalLaw {
  public:
   KuwabaraKonoLaw(double stiffness, double damping);  // k~ [kg s^-2 m^-1/2], c~ [kg s^-1 m^-1/2]
-  std::unique_ptr<NormalLawState> begin(const NormalSample& atBegin) const override;
   std::string name() const override { return "kuwabara-kono"; }
 
  private:
+  std::unique_ptr<NormalLawState> start(const NormalSample& atBegin, const CollisionContext& context) const override;
   double k_, c_;
 };
 

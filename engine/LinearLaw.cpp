@@ -16,7 +16,7 @@ class LinearState final : public NormalLawState {
 LinearLaw::LinearLaw(double stiffness, double damping, bool allowTension)
     : k_(stiffness), c_(damping), allowTension_(allowTension) {}
 
-std::unique_ptr<NormalLawState> LinearLaw::begin(const NormalSample&) const {
+std::unique_ptr<NormalLawState> LinearLaw::start(const NormalSample&, const CollisionContext&) const {
   return std::make_unique<LinearState>(k_, c_);
 }
 

@@ -9,11 +9,11 @@ class LinearLaw final : public NormalLaw {
   // allowTension = true: the force may become attractive and the collision ends when the overlap
   // closes (Table 1 "linear1"); false: R = max(0, ...), ending when R reaches zero ("linear2").
   LinearLaw(double stiffness, double damping, bool allowTension);
-  std::unique_ptr<NormalLawState> begin(const NormalSample& atBegin) const override;
   bool allowsTension() const override { return allowTension_; }
   std::string name() const override { return "linear"; }
 
  private:
+  std::unique_ptr<NormalLawState> start(const NormalSample& atBegin, const CollisionContext& context) const override;
   double k_, c_;
   bool allowTension_;
 };

@@ -35,14 +35,26 @@ class NormalLawState {
   virtual double branchIndicator(const NormalSample& /*s*/) const { return 1.0; }
 };
 
+// What the world knows about a collision when it begins.
+struct CollisionContext {
+  // Bodies (spheres and walls) in the connected cluster of collisions going on at t_b, this one
+  // included: 2 for a binary collision.
+  int clusterSize = 2;
+};
+
 class NormalLaw {
  public:
   virtual ~NormalLaw() = default;
   // A new collision starting at `atBegin` (overlap ~ 0).
-  virtual std::unique_ptr<NormalLawState> begin(const NormalSample& atBegin) const = 0;
+  std::unique_ptr<NormalLawState> begin(const NormalSample& atBegin, const CollisionContext& context = {}) const {
+    return start(atBegin, context);
+  }
   // True if R may turn negative (attractive) before the overlap closes: Cundall-Strack "linear1".
   virtual bool allowsTension() const { return false; }
   virtual std::string name() const = 0;
+
+ protected:
+  virtual std::unique_ptr<NormalLawState> start(const NormalSample& atBegin, const CollisionContext& context) const = 0;
 };
 
 }  // namespace fracviz

@@ -30,7 +30,7 @@ class WaltonBraunState final : public NormalLawState {
 WaltonBraunLaw::WaltonBraunLaw(double loadingStiffness, double unloadingStiffness)
     : k1_(loadingStiffness), k2_(unloadingStiffness) {}
 
-std::unique_ptr<NormalLawState> WaltonBraunLaw::begin(const NormalSample&) const {
+std::unique_ptr<NormalLawState> WaltonBraunLaw::start(const NormalSample&, const CollisionContext&) const {
   return std::make_unique<WaltonBraunState>(k1_, k2_);
 }
 

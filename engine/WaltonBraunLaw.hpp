@@ -8,10 +8,10 @@ namespace fracviz {
 class WaltonBraunLaw final : public NormalLaw {
  public:
   WaltonBraunLaw(double loadingStiffness, double unloadingStiffness);  // k1 <= k2
-  std::unique_ptr<NormalLawState> begin(const NormalSample& atBegin) const override;
   std::string name() const override { return "walton-braun"; }
 
  private:
+  std::unique_ptr<NormalLawState> start(const NormalSample& atBegin, const CollisionContext& context) const override;
   double k1_, k2_;
 };
 

@@ -332,6 +332,25 @@ void World::advanceTo(double t) {
   while (state_.t < t - tolerance) step();
 }
 
+// Bodies connected to the new collision through collisions going on now (spheres i, walls n + w).
+int World::clusterSize(const Candidate& cand) const {
+  const int n = static_cast<int>(spheres_.size());
+  auto body = [n](int j, bool wall) { return wall ? n + j : j; };
+  std::vector<int> members{cand.i, body(cand.j, cand.wall)};
+  auto member = [&](int b) { return std::find(members.begin(), members.end(), b) != members.end(); };
+  for (bool grown = true; grown;) {
+    grown = false;
+    for (const ActiveCollision& c : active_) {
+      const int a = c.i, b = body(c.j, c.record.withWall);
+      if (member(a) != member(b)) {
+        members.push_back(member(a) ? b : a);
+        grown = true;
+      }
+    }
+  }
+  return static_cast<int>(members.size());
+}
+
 void World::begin(const Candidate& cand) {
   ActiveCollision c;
   c.i = cand.i;
@@ -346,7 +365,8 @@ void World::begin(const Candidate& cand) {
   ContactGeometry g;
   const NormalSample sample = sampleOf(state_, c, g);
   c.record.normalVelocityBegin = sample.rate;
-  c.law = c.lawType->begin(sample);
+  c.record.clusterSize = clusterSize(cand);
+  c.law = c.lawType->begin(sample, CollisionContext{c.record.clusterSize});
   c.frame = ContactFrame::atBegin(g.normal);
   c.geometry = g;
   c.normalVelocity = sample.rate;
@@ -406,6 +426,14 @@ ContactGeometry World::pairGeometry(int i, int j) const { return geometryOf(stat
 
 double World::pairNormalVelocity(int i, int j) const {
   return normalVelocityOf(state_, pairGeometry(i, j), i, j, false);
+}
+
+Vec3 World::contactForce(int sphere) const {
+  return spheres_[sphere].mass * (Vec3(rates_.acceleration.col(sphere)) - settings_.gravity);
+}
+
+Vec3 World::contactTorque(int sphere) const {
+  return spheres_[sphere].inertia * Vec3(rates_.angularAcceleration.col(sphere));
 }
 
 double World::kineticEnergy() const {

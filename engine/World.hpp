@@ -79,6 +79,12 @@ class World {
   ContactGeometry pairGeometry(int i, int j) const;
   double pairNormalVelocity(int i, int j) const;
 
+  // Per-sphere loads at the current state, read from the rates: the sum of the contact forces
+  // m (a - g) and of the contact torques J alpha on sphere `sphere` (an index; zero when it is in
+  // no collision).
+  Vec3 contactForce(int sphere) const;
+  Vec3 contactTorque(int sphere) const;
+
   double kineticEnergy() const;  // translational + rotational
   Vec3 momentum() const;
   Vec3 angularMomentum() const;  // about the origin
@@ -106,6 +112,7 @@ class World {
   void restartAfterEvents();
   std::size_t indexOf(int collisionId) const;
   void begin(const Candidate& c);
+  int clusterSize(const Candidate& c) const;
   void end(std::size_t index, EndCriterion criterion);
   Outcome classify(const ActiveCollision& c, EndCriterion criterion) const;
   void forgetSeparated();

@@ -11,7 +11,8 @@ add_executable(engine_tests
   test_collision_events.cpp
   test_fractional.cpp
   test_multiparticle.cpp
-  test_calibration.cpp)
+  test_calibration.cpp
+  test_event_driven.cpp)
 target_link_libraries(engine_tests PRIVATE fracviz_engine fracviz_catch_main fracviz_options)
 # The quotes survive catch_discover_tests' cmake -D round trip, which would strip the trailing space.
 catch_discover_tests(engine_tests TEST_PREFIX "'engine: '")

@@ -118,3 +118,24 @@ TEST_CASE("the fractional law rejects a conversion degree outside (-2, 2)") {
   CHECK_THROWS_AS(FractionalLaw(1, 1, -2.5), std::invalid_argument);
   CHECK_NOTHROW(FractionalLaw(1, 1, 1.9));
 }
+
+TEST_CASE("the conversion-degree rule: both readings of a'(nc) ~ 1 + exp(-nc) give a(2) = base") {
+  const double base = 0.03;
+  ConversionDegreeRule scale{ConversionDegreeRule::Kind::Scale, base, 0, 0.95};
+  ConversionDegreeRule derivative{ConversionDegreeRule::Kind::Derivative, base, base, 0.95};
+  CHECK(ConversionDegreeRule::constant(base).at(17) == base);
+  CHECK(scale.at(2) == Approx(base));
+  CHECK(scale.at(3) == Approx(base * (1 + std::exp(-3.0)) / (1 + std::exp(-2.0))));
+  CHECK(scale.at(1000) == Approx(base / (1 + std::exp(-2.0))));
+  CHECK(derivative.at(2) == Approx(base));
+  CHECK(derivative.at(3) == Approx(base + base * (1 + std::exp(-2.0) - std::exp(-3.0))));
+  CHECK(derivative.at(1000) == 0.95);  // capped
+  // The law picks a per collision from its cluster: K = c^a k^(1-a) with that a.
+  const FractionalLaw law(5000, 0.1, derivative);
+  const NormalSample s{1e-6, 0.5e-6, 0.5};
+  auto pair = law.begin(NormalSample{0, 0, 0.5}, CollisionContext{2});
+  auto cluster = law.begin(NormalSample{0, 0, 0.5}, CollisionContext{5});
+  const double a5 = derivative.at(5);
+  CHECK(pair->force(s, StepSpan{}) == Approx(law.coefficientFor(base) * 0.5 * std::pow(1e-6, 1 - base) / gsl_sf_gamma(2 - base)));
+  CHECK(cluster->force(s, StepSpan{}) == Approx(law.coefficientFor(a5) * 0.5 * std::pow(1e-6, 1 - a5) / gsl_sf_gamma(2 - a5)));
+}
