@@ -166,9 +166,14 @@ std::vector<World::Candidate> World::detect(const MotionState& from, const Motio
       cand.kind = Candidate::EndForce;
       found.push_back(cand);
     }
+    // A branch switch is a sign change inside the step: a collision that begins on the boundary
+    // (zero rate, touching bodies) has not switched.
     if (c.law->branchIndicator(sample) <= 0) {
-      cand.kind = Candidate::Kink;
-      found.push_back(cand);
+      ContactGeometry atStart;
+      if (c.law->branchIndicator(sampleOf(from, c, atStart)) > 0) {
+        cand.kind = Candidate::Kink;
+        found.push_back(cand);
+      }
     }
   }
   auto consider = [&](int i, int j, bool wall) {
