@@ -1,0 +1,44 @@
+#include "engine/TorsionSlidingFunctions.hpp"
+
+#include <gsl/gsl_mode.h>
+#include <gsl/gsl_sf_ellint.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace fracviz {
+namespace {
+constexpr double kPi = std::numbers::pi;
+double K(double k) { return gsl_sf_ellint_Kcomp(k, GSL_PREC_DOUBLE); }
+double E(double k) { return gsl_sf_ellint_Ecomp(k, GSL_PREC_DOUBLE); }
+// At lambda = 1 the (lambda^2 - 1) K terms are 0 * log-infinity = 0; both branches meet there.
+constexpr double kAtOne = 1e-13;
+}  // namespace
+
+double slidingFraction(double lambda) {
+  if (lambda < 1e-3) return lambda * (1 - lambda * lambda / 8);  // + O(lambda^5); the closed form cancels
+  if (std::abs(lambda - 1) < kAtOne) return 8.0 / (3.0 * kPi);
+  const double l2 = lambda * lambda;
+  if (lambda < 1) return 4.0 / 3.0 * ((l2 + 1) * E(lambda) + (l2 - 1) * K(lambda)) / (kPi * lambda);
+  if (lambda > 100) return 1.0 - 1.0 / (8.0 * l2) - 1.0 / (64.0 * l2 * l2);  // + O(lambda^-6); the closed form cancels
+  const double k = 1 / lambda;
+  return 4.0 / 3.0 * ((l2 + 1) * E(k) - (l2 - 1) * K(k)) / kPi;
+}
+
+double torsionFraction(double lambda) {
+  if (std::abs(lambda - 1) < kAtOne) return 8.0 / (9.0 * kPi);
+  const double l2 = lambda * lambda;
+  if (lambda < 1) return 4.0 / 9.0 * ((4 - 2 * l2) * E(lambda) + (l2 - 1) * K(lambda)) / kPi;
+  if (lambda > 100) return (1.0 / 4.0 + 1.0 / (48.0 * l2)) / (l2 * lambda);  // + O(lambda^-7); the closed form cancels
+  const double k = 1 / lambda;
+  return 4.0 / 9.0 * ((4 - 2 * l2) * E(k) + (2 * l2 - 5 + 3 / l2) * K(k)) / (kPi * lambda);
+}
+
+double smoothedSign(double x, double eps1, double eps2) {
+  const double a = std::abs(x);
+  if (a <= eps1) return 0.0;
+  const double magnitude = a >= eps2 ? 1.0 : (a - eps1) / (eps2 - eps1);
+  return std::copysign(magnitude, x);
+}
+
+}  // namespace fracviz
