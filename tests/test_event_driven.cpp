@@ -47,7 +47,7 @@ TEST_CASE("one sphere on the plate loses 1 - e^2 of its energy") {
   CHECK(r.energyLost == Approx(1 - 0.945 * 0.945).epsilon(1e-12));
 }
 
-TEST_CASE("the column survives its inelastic collapse; its dissipation grows with np towards total") {
+TEST_CASE("the column survives its inelastic collapse, its dissipation grows with np towards total") {
   double previous = 0;
   for (int np = 1; np <= 30; ++np) {
     const ColumnResult r = column(np, 0.945, 1e-6);

@@ -27,7 +27,7 @@ TEST_CASE("a = 0: elastic, restitution 1 to 1e-6, overlap and force vanish toget
   CHECK(r.collisionalTime() == Approx(3.14159265358979 * std::sqrt(7.06858e-6 / 5000)).epsilon(1e-6));
 }
 
-TEST_CASE("Fig. 2 claims: t_c grows with a on [0,1]; small a rebounds; a -> 1 stays deformed; a < 0 gains speed") {
+TEST_CASE("Fig. 2 claims: t_c grows with a on [0,1], small a rebounds, a -> 1 stays deformed, a < 0 gains speed") {
   std::map<double, CollisionRecord> r;
   for (double a : {-0.2, -0.1, 0.0, 0.1, 0.3, 0.5, 0.7, 0.9, 1.0}) r[a] = fig2(a);
   const double inUnit[] = {0.0, 0.1, 0.3, 0.5, 0.7, 0.9, 1.0};
