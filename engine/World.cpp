@@ -12,12 +12,14 @@ namespace fracviz {
 
 struct World::Candidate {
   // The order breaks ties: eq24 before eq25; a law's branch switch (kink) before a begin.
-  enum Kind { EndOverlap = 0, EndForce = 1, Kink = 2, Begin = 3 };
+  // Stick: a sliding contact's slip falls into eq47's ramp or reverses; it rolls from there (eq28).
+  enum Kind { EndOverlap = 0, EndForce = 1, Kink = 2, Stick = 3, Begin = 4 };
   Kind kind = Begin;
   int collisionId = 0;  // for ends
   int i = 0, j = 0;     // for begins
   bool wall = false;
   double reference = 0;
+  Vec3 direction = Vec3::Zero();  // Stick: the slip direction at the step's start
   double tau = 0;
 };
 
@@ -83,23 +85,125 @@ double applied(const NormalLaw& law, const NormalSample& sample, double raw) {
 }
 }  // namespace
 
-void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& out) const {
-  const auto n = s.position.cols();
+void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& out,
+                     std::vector<TangentialResult>* loads) const {
+  const auto count = s.position.cols();
   out.velocity = s.velocity;
-  out.acceleration = settings_.gravity.replicate(1, n);
-  out.angularAcceleration.setZero(3, n);
-  for (const ActiveCollision& c : active_) {
+  out.acceleration = settings_.gravity.replicate(1, count);
+  out.angularAcceleration.setZero(3, count);
+  if (loads) loads->assign(active_.size(), TangentialResult{Vec3::Zero(), 0.0});
+  auto apply = [&](const ActiveCollision& c, const Vec3& force, const Vec3& torqueI, const Vec3& torqueJ) {
+    out.acceleration.col(c.i) += force / spheres_[c.i].mass;
+    out.angularAcceleration.col(c.i) += torqueI / spheres_[c.i].inertia;
+    if (!c.record.withWall) {
+      out.acceleration.col(c.j) -= force / spheres_[c.j].mass;
+      out.angularAcceleration.col(c.j) += torqueJ / spheres_[c.j].inertia;
+    }
+  };
+  struct Constraint {
+    std::size_t index;
+    ContactGeometry g;
+    Vec3 slip;
+    double normalForce;
+  };
+  std::vector<Constraint> constraints;
+  for (std::size_t k = 0; k < active_.size(); ++k) {
+    const ActiveCollision& c = active_[k];
     ContactGeometry g;
     const NormalSample sample = sampleOf(s, c, g);
     const double R = applied(*c.lawType, sample, c.law->force(sample, span));
     const Vec3 force = -R * g.normal;  // on i; the normal points from i to j (eq30: -R_zeta)
-    out.acceleration.col(c.i) += force / spheres_[c.i].mass;
-    out.angularAcceleration.col(c.i) += g.branchI.cross(force) / spheres_[c.i].inertia;
-    if (!c.record.withWall) {
-      out.acceleration.col(c.j) -= force / spheres_[c.j].mass;
-      out.angularAcceleration.col(c.j) += g.branchJ.cross(-force) / spheres_[c.j].inertia;
+    apply(c, force, g.branchI.cross(force), g.branchJ.cross(-force));
+    if (c.friction == FrictionState::None || R <= 0) continue;
+
+    const bool wall = c.record.withWall;
+    const Vec3 wi = s.omega.col(c.i), wj = wall ? Vec3::Zero() : Vec3(s.omega.col(c.j));
+    const Vec3 vj = wall ? Vec3::Zero() : Vec3(s.velocity.col(c.j));
+    const TangentialKinematics kin = tangentialKinematics(g, relativeVelocity(g, s.velocity.col(c.i), wi, vj, wj), wi, wj);
+    const FrictionParameters& p = *c.frictionLaw;
+    if (c.friction == FrictionState::Sliding) {
+      const TangentialLoad load = torsionSliding(p, g, c.frame.transported(g.normal), kin, R);
+      apply(c, load.force, load.torqueI, load.torqueJ);
+      if (loads) (*loads)[k].force = load.force;
+      continue;
     }
+    if (c.friction == FrictionState::Rolling) {  // eq40: torsion acts while rolling too; eq44: resistance
+      const Vec3 torque = torsionTorque(p, g, kin, R, p.coefficient(0.0)) +
+                          rollingResistance(p, g, kin, R, effectiveRadius(c));
+      apply(c, Vec3::Zero(), torque, -torque);
+    }
+    constraints.push_back(Constraint{k, g, kin.slip, R});
   }
+  // Rolling and static contacts (eq37, eq371): the tangential force that keeps the slip
+  // acceleration zero given every other force and torque, plus a relaxation of the residual slip
+  // over one time step; bounded by mu_s N (beyond it the contact slides: updateFrictionStates).
+  for (const Constraint& k : constraints) {
+    const ActiveCollision& c = active_[k.index];
+    const bool wall = c.record.withWall;
+    const Vec3& n = k.g.normal;
+    Vec3 accel = Vec3(out.acceleration.col(c.i)) + Vec3(out.angularAcceleration.col(c.i)).cross(k.g.branchI);
+    double mobility = 1 / spheres_[c.i].mass + k.g.branchI.squaredNorm() / spheres_[c.i].inertia;
+    if (!wall) {
+      accel -= Vec3(out.acceleration.col(c.j)) + Vec3(out.angularAcceleration.col(c.j)).cross(k.g.branchJ);
+      mobility += 1 / spheres_[c.j].mass + k.g.branchJ.squaredNorm() / spheres_[c.j].inertia;
+    }
+    const Vec3 wanted = accel + k.slip / settings_.timeStep;
+    Vec3 force = -(wanted - wanted.dot(n) * n) / mobility;
+    const double required = force.norm(), bound = c.frictionLaw->staticCoefficient * k.normalForce;
+    if (required > bound) force *= bound / required;
+    apply(c, force, k.g.branchI.cross(force), k.g.branchJ.cross(-force));
+    if (loads) (*loads)[k.index] = TangentialResult{force, required};
+  }
+}
+
+double World::effectiveRadius(const ActiveCollision& c) const {
+  const double ri = radius_[c.i];
+  if (c.record.withWall) return ri;
+  const double rj = radius_[c.j];
+  return ri * rj / (ri + rj);
+}
+
+// Friction state changes at a committed point (eq28, eq38). Sliding -> rolling is located as an
+// event (the slip falls to eq47's eps2 or reverses inside the step); here: rolling -> sliding when the constraint needs
+// more than mu_s N, rolling <-> static when the relative rolling and spin stop or start again.
+bool World::updateFrictionStates() {
+  bool changed = false;
+  for (ActiveCollision& c : active_) {
+    if (c.friction == FrictionState::None) continue;
+    const FrictionParameters& p = *c.frictionLaw;
+    if (c.friction == FrictionState::Sliding) {  // slip inside eq47's ramp: it rolls
+      if (slipOf(state_, c).norm() <= p.eps2) {
+        c.friction = FrictionState::Rolling;
+        changed = true;
+      }
+      continue;
+    }
+    if (c.force > 0 && c.requiredTangential > p.staticCoefficient * c.force) {
+      c.friction = FrictionState::Sliding;
+      changed = true;
+      continue;
+    }
+    const bool wall = c.record.withWall;
+    const Vec3 w = Vec3(state_.omega.col(c.i)) - (wall ? Vec3::Zero() : Vec3(state_.omega.col(c.j)));
+    const double spin = w.dot(c.geometry.normal);
+    const double rollingSpeed = (w - spin * c.geometry.normal).norm() * effectiveRadius(c);
+    const double torsionSpeed = 0.5 * c.geometry.width * std::abs(spin);
+    const double motion = std::max(rollingSpeed, torsionSpeed);
+    const FrictionState next = c.friction == FrictionState::Rolling ? (motion < p.eps1 ? FrictionState::Static : c.friction)
+                                                                    : (motion > p.eps2 ? FrictionState::Rolling : c.friction);
+    changed = changed || next != c.friction;
+    c.friction = next;
+  }
+  return changed;
+}
+
+Vec3 World::slipOf(const MotionState& s, const ActiveCollision& c) const {
+  const bool wall = c.record.withWall;
+  const ContactGeometry g = geometryOf(s, c.i, c.j, wall);
+  const Vec3 wj = wall ? Vec3::Zero() : Vec3(s.omega.col(c.j));
+  const Vec3 vj = wall ? Vec3::Zero() : Vec3(s.velocity.col(c.j));
+  const Vec3 u = relativeVelocity(g, s.velocity.col(c.i), s.omega.col(c.i), vj, wj).total;
+  return u - u.dot(g.normal) * g.normal;
 }
 
 void World::refreshCommitted(const StepSpan& span) {
@@ -115,7 +219,11 @@ void World::refreshCommitted(const StepSpan& span) {
     c.record.minForce = std::min(c.record.minForce, c.rawForce);
     c.record.peakOverlap = std::max(c.record.peakOverlap, g.overlap);
   }
-  evaluate(state_, span, rates_);
+  evaluate(state_, span, rates_, &tangential_);
+  for (std::size_t k = 0; k < active_.size(); ++k) {
+    active_[k].tangentialForce = tangential_[k].force;
+    active_[k].requiredTangential = tangential_[k].required;
+  }
 }
 
 void World::commit(const MotionState& s, const StepSpan& span) {
@@ -131,6 +239,10 @@ void World::commit(const MotionState& s, const StepSpan& span) {
     c.frame = c.frame.transported(g.normal);
   }
   refreshCommitted(span);
+  if (updateFrictionStates()) {  // the tangential forces jump: restart the multistep history here
+    integrator_.restart();
+    refreshCommitted(StepSpan{state_.t, state_.t});
+  }
   integrator_.accept(state_, rates_);
   forgetSeparated();
 }
@@ -174,6 +286,18 @@ std::vector<World::Candidate> World::detect(const MotionState& from, const Motio
         cand.kind = Candidate::Kink;
         found.push_back(cand);
       }
+    }
+  }
+  for (const ActiveCollision& c : active_) {
+    if (c.friction != FrictionState::Sliding) continue;
+    // The slip enters eq47's ramp (|slip| <= eps2, where the force starts to fade) or reverses.
+    const Vec3 before = slipOf(from, c), after = slipOf(to, c);
+    if (before.norm() > c.frictionLaw->eps2 && (after.norm() <= c.frictionLaw->eps2 || after.dot(before) <= 0)) {
+      Candidate cand;
+      cand.kind = Candidate::Stick;
+      cand.collisionId = c.record.id;
+      cand.direction = before.normalized();
+      found.push_back(cand);
     }
   }
   auto consider = [&](int i, int j, bool wall) {
@@ -248,6 +372,9 @@ void World::step() {
         break;
       case Candidate::Kink:  // nothing to do: the step stops at the kink and the integrator restarts
         break;
+      case Candidate::Stick:
+        if (!ended.count(cand.collisionId)) active_[indexOf(cand.collisionId)].friction = FrictionState::Rolling;
+        break;
       case Candidate::EndOverlap:
       case Candidate::EndForce:
         if (ended.insert(cand.collisionId).second) {
@@ -283,6 +410,12 @@ void World::locate(const MotionState& from, double h, std::vector<Candidate>& ca
         case Candidate::EndForce:  // eq25
           g = [&, collision](double tau) {
             return -collision->law->force(sampleOf(stepped(tau), *collision, geometry), StepSpan{from.t, from.t + tau});
+          };
+          break;
+        case Candidate::Stick:
+          g = [&, collision](double tau) {
+            const Vec3 slip = slipOf(stepped(tau), *collision);
+            return std::max(collision->frictionLaw->eps2 - slip.norm(), -slip.dot(cand.direction));
           };
           break;
         default:  // Kink
@@ -375,6 +508,9 @@ void World::begin(const Candidate& cand) {
   c.frame = ContactFrame::atBegin(g.normal);
   c.geometry = g;
   c.normalVelocity = sample.rate;
+  c.frictionLaw = cand.wall ? &laws_.wallFriction : &laws_.sphereFriction;
+  if (c.frictionLaw->enabled())
+    c.friction = slipOf(state_, c).norm() > c.frictionLaw->eps2 ? FrictionState::Sliding : FrictionState::Rolling;
   active_.push_back(std::move(c));
 }
 

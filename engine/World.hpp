@@ -5,6 +5,7 @@
 #include "engine/CollisionRecord.hpp"
 #include "engine/ContactFrame.hpp"
 #include "engine/ContactGeometry.hpp"
+#include "engine/Friction.hpp"
 #include "engine/Integrator.hpp"
 #include "engine/LinkedCells.hpp"
 #include "engine/NormalLaw.hpp"
@@ -27,6 +28,8 @@ struct WorldSettings {
 struct Interactions {
   std::shared_ptr<const NormalLaw> spheres;  // sphere-sphere
   std::shared_ptr<const NormalLaw> walls;    // sphere-wall
+  FrictionParameters sphereFriction{};       // default: frictionless
+  FrictionParameters wallFriction{};
 };
 
 // A collision in progress.
@@ -43,6 +46,10 @@ struct ActiveCollision {
   double rawForce = 0;    // the law's value
   double force = 0;       // applied: max(0, raw) unless the law allows tension
   double previousRawForce = 0;
+  FrictionState friction = FrictionState::None;
+  const FrictionParameters* frictionLaw = nullptr;
+  Vec3 tangentialForce = Vec3::Zero();  // on i
+  double requiredTangential = 0;        // rolling/static: the constraint force before the mu_s N bound
 };
 
 // What an observer is told about a committed state. The world itself reports Step and Event;
@@ -101,7 +108,17 @@ class World {
   double normalVelocityOf(const MotionState& s, const ContactGeometry& g, int i, int j, bool wall) const;
   NormalSample sampleOf(const MotionState& s, const ActiveCollision& c, ContactGeometry& g) const;
 
-  void evaluate(const MotionState& s, const StepSpan& span, MotionRates& out) const;
+  // The rates of `s`. With `loads`, also each collision's tangential force and (rolling, static)
+  // the constraint force it needed, in the order of active_.
+  struct TangentialResult {
+    Vec3 force;
+    double required;
+  };
+  void evaluate(const MotionState& s, const StepSpan& span, MotionRates& out,
+                std::vector<TangentialResult>* loads = nullptr) const;
+  bool updateFrictionStates();  // true if a state changed
+  Vec3 slipOf(const MotionState& s, const ActiveCollision& c) const;
+  double effectiveRadius(const ActiveCollision& c) const;
   void commit(const MotionState& s, const StepSpan& span);
   void refreshCommitted(const StepSpan& span);
   void notify(CommitKind kind);
@@ -137,6 +154,7 @@ class World {
   int stalled_ = 0;  // consecutive event steps that did not advance the time
   MotionState trial_, located_;
   std::vector<std::pair<int, int>> pairs_;
+  std::vector<TangentialResult> tangential_;
 };
 
 }  // namespace fracviz
