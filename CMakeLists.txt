@@ -1,6 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
-project(fracviz VERSION 0.1.0 LANGUAGES CXX
+project(fracviz VERSION 0.1.0 LANGUAGES C CXX
         DESCRIPTION "Fractional interaction law for multiparticle collisions: DEM engine, scenes, figures")
+# C: no C sources, but FindHDF5 (results/) test-compiles its C component with the C compiler.
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

@@ -1,6 +1,8 @@
 // fracviz: run a scene file (docs/scenes.md) and write its results. Wiring only: the command line,
 // then load -> select -> run, and the mapping of errors to exit codes (0 ok, 1 runtime, 2 bad input).
+#include "app/OutputDirectory.hpp"
 #include "app/Run.hpp"
+#include "app/StopSignal.hpp"
 #include "scene/JsonReader.hpp"
 #include "scene/SceneLoader.hpp"
 #include "scene/SelectVariants.hpp"
@@ -10,6 +12,7 @@
 #include <algorithm>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 
 #ifndef FRACVIZ_VERSION
 #error "FRACVIZ_VERSION must be defined by the build"
@@ -26,15 +29,24 @@ Writes, under DIR (default: output/<scene name>/ in the current directory):
   <variant>/timeseries.csv   time,pair,overlap,normal_velocity,normal_force,in_collision
   <variant>/collisions.csv   the collision log, one row per collision
   <variant>/scene.json       the resolved scene of the variant (runnable on its own)
+  <variant>/frames/          VTK polydata per frame for ParaView: particles_NNNNNN.vtp,
+                             contacts_NNNNNN.vtp, walls.vtp, particles.pvd, contacts.pvd
+  <variant>/run.h5           HDF5 record: frames, particles, walls, collisions, the scene
 Each file is written as <name>.partial and renamed when complete. A scene without
-"variants" runs once as the variant "base". The scene format is docs/scenes.md.
+"variants" runs once as the variant "base". The scene format is docs/scenes.md, the
+VTK and HDF5 layout docs/output-format.md. DIR must be new or empty, or --force given.
 
 Exit codes:
   0  success
   1  runtime failure: a run failed (e.g. the state became non-finite) or a file
      could not be written; the message names the variant and the simulated time
   2  bad input: bad command line, unreadable or invalid scene file, unknown
-     --variant; the whole scene is checked first and nothing is written)";
+     --variant, DIR not empty without --force; the whole scene is checked first
+     and nothing is written
+  130, 143  stopped by SIGINT (Ctrl-C) or SIGTERM: the run ends after its current
+     step, every file is closed complete and valid, and run.h5 and summary.json
+     say complete = false and the simulated time reached (a second signal of the
+     same kind ends fracviz at once))";
 
 int fail(int code, const std::string& message) {
   std::cerr << "fracviz: " << message << '\n';
@@ -54,6 +66,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> variants;
   bool listVariants = false;
   bool quiet = false;
+  bool force = false;
   app.add_option("SCENE.json", scenePath, "the scene file")->required();
   app.add_option("-o,--output", outputDir, "output directory (default: output/<scene name>)")->type_name("DIR");
   app.add_option("--variant", variants, "run only this variant; repeat for several (default: all)")
@@ -63,6 +76,7 @@ int main(int argc, char** argv) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_flag("--list-variants", listVariants, "print the scene's variants and exit");
   app.add_flag("-q,--quiet", quiet, "no progress bar and no per-variant lines");
+  app.add_flag("--force", force, "replace the content of a non-empty output directory");
   app.set_version_flag("--version", "fracviz " FRACVIZ_VERSION, "print the version and exit");
   app.footer(footer);
 
@@ -98,10 +112,25 @@ int main(int argc, char** argv) {
   options.quiet = quiet;
   options.version = FRACVIZ_VERSION;
   try {
-    fracviz::runScene(scene, options, std::cout);
+    fracviz::prepareOutputDirectory(options.outputDir, force, scenePath);
+  } catch (const fracviz::OutputDirectoryError& e) {
+    return fail(e.badInput() ? exitBadInput : exitRuntime, e.what());
+  }
+  fracviz::installStopHandlers();
+  options.stop = &fracviz::stopSignal;
+  fracviz::RunResult result;
+  try {
+    result = fracviz::runScene(scene, options, std::cout);
   } catch (const std::exception& e) {
     return fail(exitRuntime, e.what());
   }
   if (!quiet) std::cout << "results in " << options.outputDir.string() << '\n';
+  if (!result.complete) {
+    const int signal = fracviz::stopSignal;
+    std::ostringstream message;
+    message << "stopped by " << fracviz::signalName(signal) << ": variant " << result.variant << " at t = "
+            << result.time << " s; every file is complete up to there and marked complete = false";
+    return fail(fracviz::exitCodeFor(signal), message.str());
+  }
   return exitOk;
 }

@@ -11,8 +11,17 @@ namespace {
 std::string reason() { return errno != 0 ? std::string(": ") + std::strerror(errno) : std::string(); }
 }  // namespace
 
+std::filesystem::path temporaryPath(const std::filesystem::path& target) { return target.string() + ".partial"; }
+
+void commitTemporary(const std::filesystem::path& target) {
+  const std::filesystem::path temporary = temporaryPath(target);
+  std::error_code ec;
+  std::filesystem::rename(temporary, target, ec);
+  if (ec) throw std::runtime_error("cannot rename " + temporary.string() + " to " + target.string() + ": " + ec.message());
+}
+
 AtomicFile::AtomicFile(std::filesystem::path target)
-    : target_(std::move(target)), temporary_(target_.string() + ".partial") {
+    : target_(std::move(target)), temporary_(temporaryPath(target_)) {
   errno = 0;
   out_.open(temporary_, std::ios::binary | std::ios::trunc);
   if (!out_) throw std::runtime_error("cannot create " + temporary_.string() + reason());
@@ -31,9 +40,7 @@ void AtomicFile::commit() {
   out_.flush();
   out_.close();
   if (!out_) throw std::runtime_error("cannot write " + temporary_.string() + reason());
-  std::error_code ec;
-  std::filesystem::rename(temporary_, target_, ec);
-  if (ec) throw std::runtime_error("cannot rename " + temporary_.string() + " to " + target_.string() + ": " + ec.message());
+  commitTemporary(target_);
   committed_ = true;
 }
 

@@ -7,6 +7,11 @@
 
 namespace fracviz {
 
+// The same rule for files that a library writes by name (VTK, HDF5): write to temporaryPath(target),
+// then commitTemporary() renames it to `target` (throws std::runtime_error naming both).
+std::filesystem::path temporaryPath(const std::filesystem::path& target);
+void commitTemporary(const std::filesystem::path& target);
+
 class AtomicFile {
  public:
   // Throws std::runtime_error if the temporary file cannot be created.

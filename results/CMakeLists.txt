@@ -1,9 +1,15 @@
-# Result writers: timeseries.csv, collisions.csv, summary.json (docs/scenes.md), written atomically.
+# Result writers (docs/scenes.md, docs/output-format.md): timeseries.csv, collisions.csv,
+# summary.json, the VTK XML frames and run.h5, every file written atomically.
 find_package(nlohmann_json 3 REQUIRED)
+find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonMisc IOXML)
+find_package(HDF5 REQUIRED COMPONENTS C)
 
 add_library(fracviz_results STATIC
-  AtomicFile.cpp CsvNumber.cpp TimeSeriesWriter.cpp CollisionLogWriter.cpp SummaryWriter.cpp)
+  AtomicFile.cpp CsvNumber.cpp TimeSeriesWriter.cpp CollisionLogWriter.cpp SummaryWriter.cpp
+  FrameSchedule.cpp ParticleLoads.cpp WallQuad.cpp PvdCollection.cpp VtkFrameWriter.cpp Hdf5RunWriter.cpp
+  RunRecorder.cpp)
 target_include_directories(fracviz_results PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fracviz_results PUBLIC fracviz_engine fracviz_scene nlohmann_json::nlohmann_json
-                                      PRIVATE fracviz_options)
+                                      PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc VTK::IOXML HDF5::HDF5
+                                              fracviz_options)
 target_compile_features(fracviz_results PUBLIC cxx_std_20)

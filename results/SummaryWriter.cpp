@@ -15,10 +15,10 @@ Json number(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
 SummaryWriter::SummaryWriter(std::filesystem::path file, const std::string& scene, const std::string& version)
     : file_(std::move(file)) {
-  document_ = {{"scene", scene}, {"version", version}, {"variants", Json::array()}};
+  document_ = {{"scene", scene}, {"version", version}, {"complete", true}, {"variants", Json::array()}};
 }
 
-void SummaryWriter::add(const RunSpec& run, const World& world) {
+void SummaryWriter::add(const RunSpec& run, const World& world, bool complete) {
   std::vector<CollisionRecord> log = world.log();
   std::sort(log.begin(), log.end(), [](const CollisionRecord& a, const CollisionRecord& b) { return a.id < b.id; });
   Json collisions = Json::array();
@@ -37,9 +37,12 @@ void SummaryWriter::add(const RunSpec& run, const World& world) {
   }
   document_["variants"].push_back({{"name", run.name},
                                    {"description", run.description},
+                                   {"complete", complete},
+                                   {"time_reached", world.time()},
                                    {"steps", world.stepCount()},
                                    {"events", world.eventCount()},
                                    {"collisions", std::move(collisions)}});
+  if (!complete) markIncomplete();
 }
 
 void SummaryWriter::write() const {

@@ -1,9 +1,11 @@
 #pragma once
 // summary.json (docs/scenes.md):
-// {"scene", "version", "variants": [{"name", "description", "steps", "events", "collisions": [{"id",
-//  "pair", "t_begin", "t_end", "collisional_time", "restitution", "residual_overlap", "peak_force",
-//  "end_criterion", "outcome"}]}]} with keys in this order; NaN is written null. An unfinished
-// collision (still going when the run ended) has no t_end, collisional_time or restitution (null).
+// {"scene", "version", "complete", "variants": [{"name", "description", "complete", "time_reached",
+//  "steps", "events", "collisions": [{"id", "pair", "t_begin", "t_end", "collisional_time",
+//  "restitution", "residual_overlap", "peak_force", "end_criterion", "outcome"}]}]} with keys in this
+// order; NaN is written null. An unfinished collision (still going when the run ended) has no t_end,
+// collisional_time or restitution (null). `complete` is false for a run stopped early (SIGINT,
+// SIGTERM) and, at the top, once any run was; `time_reached` is the simulated time it got to.
 #include "engine/World.hpp"
 #include "scene/Scene.hpp"
 
@@ -18,8 +20,11 @@ class SummaryWriter {
  public:
   SummaryWriter(std::filesystem::path file, const std::string& scene, const std::string& version);
 
-  // A finished run (after world.finish()).
-  void add(const RunSpec& run, const World& world);
+  // A run after world.finish(); `complete` is false if it was stopped before its duration.
+  void add(const RunSpec& run, const World& world, bool complete = true);
+
+  // The scene did not run to its end (a run was stopped, or a stop came between runs).
+  void markIncomplete() { document_["complete"] = false; }
 
   // (Re)write the file atomically with the runs added so far.
   void write() const;

@@ -8,8 +8,8 @@
 namespace fracviz {
 
 TimeSeriesWriter::TimeSeriesWriter(const std::filesystem::path& file, const World& world,
-                                   const std::vector<std::pair<int, int>>& trace, int every)
-    : file_(file), every_(every < 1 ? 1 : every) {
+                                   const std::vector<std::pair<int, int>>& trace)
+    : file_(file) {
   auto indexOf = [&](int id) {
     const auto& spheres = world.spheres();
     for (std::size_t k = 0; k < spheres.size(); ++k)
@@ -18,11 +18,6 @@ TimeSeriesWriter::TimeSeriesWriter(const std::filesystem::path& file, const Worl
   };
   for (auto [a, b] : trace) trace_.push_back(Traced{indexOf(a), indexOf(b), pairLabel(a, b, false)});
   file_.stream() << "time,pair,overlap,normal_velocity,normal_force,in_collision\n";
-}
-
-void TimeSeriesWriter::observe(const World& world, CommitKind kind) {
-  if (kind == CommitKind::Step && ++steps_ % every_ != 0) return;
-  writeFrame(world);
 }
 
 void TimeSeriesWriter::writeFrame(const World& world) {

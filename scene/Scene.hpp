@@ -20,7 +20,12 @@ struct RunSpec {
   Interactions laws;        // laws.walls is laws.spheres unless the scene sets "laws.walls"
   WorldSettings settings;
   double duration = 0;
-  int every = 1;                             // output.every
+  int every = 1;                             // output.every: a frame every N steps
+  double everyTime = 0;                      // output.everyTime: a frame every T seconds instead (0: not given)
+  bool eventFrames = true;                   // output.events: a frame at every collision begin and end
+  bool vtk = true;                           // output.vtk: frames/*.vtp and *.pvd
+  bool hdf5 = true;                          // output.hdf5: run.h5
+  int flushEvery = 100;                      // output.flushEvery: frames between flushes of run.h5
   std::vector<std::pair<int, int>> trace;    // output.trace, as particle ids
   nlohmann::json resolved;  // the scene with this variant's patch applied, without "variants"
 };

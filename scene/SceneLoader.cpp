@@ -256,9 +256,20 @@ RunSpec parseRun(const json& document, Header& header) {
 
   if (auto output = root.optional("output")) {
     output->expectObject();
-    if (const auto every = output->optional("every")) {
+    const auto every = output->optional("every");
+    const auto everyTime = output->optional("everyTime");
+    if (every && everyTime) output->failWith("give either every or everyTime, not both");
+    if (every) {
       run.every = every->integer();
       if (run.every < 1) every->fail("must be an integer >= 1");
+    }
+    if (everyTime) run.everyTime = everyTime->positive();
+    if (const auto events = output->optional("events")) run.eventFrames = events->boolean();
+    if (const auto vtk = output->optional("vtk")) run.vtk = vtk->boolean();
+    if (const auto hdf5 = output->optional("hdf5")) run.hdf5 = hdf5->boolean();
+    if (const auto flush = output->optional("flushEvery")) {
+      run.flushEvery = flush->integer();
+      if (run.flushEvery < 1) flush->fail("must be an integer >= 1");
     }
     if (const auto trace = output->optional("trace")) run.trace = parseTrace(*trace, bodies.spheres);
     output->finish();

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev libgsl-dev nlohmann-json3-dev libcli11-dev catch2
-  libvtk9-dev libosmesa6-dev libhdf5-dev
+  libvtk9-dev libosmesa6-dev libhdf5-dev hdf5-tools
 )
 
 missing=()

@@ -15,3 +15,18 @@ add_dependencies(app_tests fracviz)
 # and cmake -D strips trailing blanks from a value unless it is enclosed in single quotes, so the
 # quotes keep the space (without them the tests would be named "app:...").
 catch_discover_tests(app_tests TEST_PREFIX "'app: '")
+
+# The VTK and HDF5 outputs read back with VTK's readers and the HDF5 C API, and the interrupt test.
+find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOXMLParser)
+find_package(HDF5 REQUIRED COMPONENTS C)
+add_executable(output_tests
+  ${CMAKE_CURRENT_LIST_DIR}/test_output_vtk_hdf5.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/test_interrupt.cpp)
+target_link_libraries(output_tests PRIVATE fracviz_scene fracviz_results fracviz_catch_main fracviz_options
+                                           VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOXMLParser HDF5::HDF5)
+target_compile_definitions(output_tests PRIVATE
+  FRACVIZ_EXE="$<TARGET_FILE:fracviz>"
+  FRACVIZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FRACVIZ_VERSION="${PROJECT_VERSION}")
+add_dependencies(output_tests fracviz)
+catch_discover_tests(output_tests TEST_PREFIX "'app: '")

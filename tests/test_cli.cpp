@@ -170,6 +170,10 @@ TEST_CASE("the help explains the outputs and the exit codes", "[cli]") {
   CHECK(o.out.find("0  success") != std::string::npos);
   CHECK(o.out.find("1  runtime failure") != std::string::npos);
   CHECK(o.out.find("2  bad input") != std::string::npos);
+  CHECK(o.out.find("--force") != std::string::npos);
+  CHECK(o.out.find("run.h5") != std::string::npos);
+  CHECK(o.out.find("particles_NNNNNN.vtp") != std::string::npos);
+  CHECK(o.out.find("130, 143  stopped by SIGINT (Ctrl-C) or SIGTERM") != std::string::npos);
 }
 
 TEST_CASE("the version flag prints the project version", "[cli]") {
@@ -217,6 +221,13 @@ TEST_CASE("two variants of the two-particle scene: files and the linear1 closed 
     CHECK(fs::is_regular_file(output / variant / "scene.json"));
     CHECK(slurp(output / variant / "timeseries.csv").rfind("time,pair,overlap,normal_velocity,normal_force,in_collision\n", 0) == 0);
     CHECK(slurp(output / variant / "collisions.csv").rfind("id,first,second,with_wall,t_begin,t_end,", 0) == 0);
+    // The 3D outputs too (docs/output-format.md; read back in tests/test_output_vtk_hdf5.cpp).
+    CHECK(fs::is_regular_file(output / variant / "run.h5"));
+    CHECK(fs::is_regular_file(output / variant / "frames" / "particles.pvd"));
+    CHECK(fs::is_regular_file(output / variant / "frames" / "contacts.pvd"));
+    CHECK(fs::is_regular_file(output / variant / "frames" / "walls.vtp"));
+    CHECK(fs::is_regular_file(output / variant / "frames" / "particles_000000.vtp"));
+    CHECK(fs::is_regular_file(output / variant / "frames" / "contacts_000000.vtp"));
   }
   CHECK_FALSE(fs::exists(output / "table1_linear2"));  // not selected
   REQUIRE(fs::is_regular_file(output / "summary.json"));
@@ -225,7 +236,10 @@ TEST_CASE("two variants of the two-particle scene: files and the linear1 closed 
   const nlohmann::json summary = nlohmann::json::parse(slurp(output / "summary.json"));
   CHECK(summary["scene"] == "two_particle");
   CHECK(summary["version"] == FRACVIZ_VERSION);
+  CHECK(summary["complete"] == true);
   REQUIRE(summary["variants"].size() == 2);
+  CHECK(summary["variants"][0]["complete"] == true);
+  CHECK(summary["variants"][0]["time_reached"].get<double>() == Approx(1.2e-3).epsilon(1e-9));
   CHECK(summary["variants"][0]["name"] == "fig2_a=0.3");
   const nlohmann::json& linear1 = summary["variants"][1];
   REQUIRE(linear1["name"] == "table1_linear1");
@@ -267,4 +281,65 @@ TEST_CASE("without --quiet one line per finished variant goes to stdout", "[cli]
   CHECK(o.err.empty());  // stderr is not a terminal: no progress bar
   CHECK(fs::is_regular_file(tmp.path() / "output" / "two_particle" / "summary.json"));
   CHECK(fs::is_regular_file(tmp.path() / "output" / "two_particle" / "table1_linear2" / "timeseries.csv"));
+}
+
+TEST_CASE("a non-empty output directory is an error without --force, --force replaces its content", "[cli][force]") {
+  TempDir tmp;
+  const fs::path output = tmp.path() / "out";
+  const std::vector<std::string> run{goodScene.string(), "--variant", "table1_linear2", "-q", "-o", output.string()};
+  REQUIRE(fracviz(run, tmp.path()).exitCode == 0);
+  const std::string summary = slurp(output / "summary.json");
+  std::ofstream(output / "stray.txt") << "left from before\n";
+
+  SECTION("without --force: exit 2 before anything runs, the directory is untouched") {
+    const Outcome o = fracviz(run, tmp.path());
+    INFO("stderr: " << o.err);
+    CHECK(o.exitCode == 2);
+    CHECK(o.err == "fracviz: output directory " + output.string() + " is not empty; use --force to replace its content\n");
+    CHECK(fs::is_regular_file(output / "stray.txt"));
+    CHECK(slurp(output / "summary.json") == summary);
+  }
+  SECTION("the default directory output/<scene name> too") {
+    const std::vector<std::string> again{goodScene.string(), "--variant", "table1_linear2", "-q"};
+    REQUIRE(fracviz(again, tmp.path()).exitCode == 0);
+    const Outcome o = fracviz(again, tmp.path());
+    CHECK(o.exitCode == 2);
+    CHECK(o.err.find("output directory output/two_particle is not empty; use --force") != std::string::npos);
+    CHECK(fracviz({goodScene.string(), "--variant", "table1_linear2", "-q", "--force"}, tmp.path()).exitCode == 0);
+  }
+  SECTION("with --force: the old content is removed, the run writes anew") {
+    std::vector<std::string> forced = run;
+    forced.push_back("--force");
+    const Outcome o = fracviz(forced, tmp.path());
+    INFO("stderr: " << o.err);
+    CHECK(o.exitCode == 0);
+    CHECK_FALSE(fs::exists(output / "stray.txt"));
+    CHECK(fs::is_regular_file(output / "table1_linear2" / "run.h5"));
+    CHECK(slurp(output / "summary.json") == summary);  // the same run again, deterministic
+    CHECK_FALSE(anyPartialFile(output));
+  }
+  SECTION("--force with a bad scene: exit 2 and nothing is removed (the scene is checked first)") {
+    const Outcome o = fracviz({(badScenes / "negative_radius.json").string(), "-q", "-o", output.string(), "--force"}, tmp.path());
+    CHECK(o.exitCode == 2);
+    CHECK(fs::is_regular_file(output / "stray.txt"));
+    CHECK(fs::is_regular_file(output / "summary.json"));
+  }
+  SECTION("--force refuses to clear a directory holding the scene file or the current directory") {
+    fs::copy_file(goodScene, output / "scene_copy.json");
+    Outcome o = fracviz({(output / "scene_copy.json").string(), "--variant", "table1_linear2", "-q", "-o", output.string(),
+                         "--force"},
+                        tmp.path());
+    CHECK(o.exitCode == 2);
+    CHECK(o.err.find("refusing to clear output directory") != std::string::npos);
+    CHECK(fs::is_regular_file(output / "scene_copy.json"));
+    o = fracviz({goodScene.string(), "--variant", "table1_linear2", "-q", "-o", ".", "--force"}, output);
+    CHECK(o.exitCode == 2);
+    CHECK(o.err.find("it holds the current directory") != std::string::npos);
+    CHECK(fs::is_regular_file(output / "stray.txt"));
+  }
+  SECTION("an empty existing directory needs no --force") {
+    const fs::path empty = tmp.path() / "empty";
+    fs::create_directory(empty);
+    CHECK(fracviz({goodScene.string(), "--variant", "table1_linear2", "-q", "-o", empty.string()}, tmp.path()).exitCode == 0);
+  }
 }

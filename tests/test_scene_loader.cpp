@@ -60,6 +60,11 @@ TEST_CASE("defaults are applied to a minimal scene", "[scene]") {
   CHECK(run.settings.touchTolerance == 1e-9);
   CHECK(run.duration == 1e-4);
   CHECK(run.every == 1);
+  CHECK(run.everyTime == 0);
+  CHECK(run.eventFrames);
+  CHECK(run.vtk);
+  CHECK(run.hdf5);
+  CHECK(run.flushEvery == 100);
   CHECK(run.trace.empty());
   CHECK(run.walls.empty());
   REQUIRE(run.laws.spheres != nullptr);
@@ -104,6 +109,23 @@ TEST_CASE("walls, ids, trace and a separate wall law", "[scene]") {
   CHECK(run.every == 5);
   REQUIRE(run.trace.size() == 1);
   CHECK(run.trace[0] == std::pair<int, int>(2, 7));
+}
+
+TEST_CASE("output cadence and switches: everyTime, events, vtk, hdf5, flushEvery", "[scene]") {
+  json s = minimalScene();
+  s["output"] = json::parse(R"({ "everyTime": 2.5e-5, "events": false, "vtk": false, "hdf5": true, "flushEvery": 7 })");
+  const fracviz::RunSpec run = parseScene(s, "inline").runs.at(0);
+  CHECK(run.everyTime == 2.5e-5);
+  CHECK(run.every == 1);
+  CHECK_FALSE(run.eventFrames);
+  CHECK_FALSE(run.vtk);
+  CHECK(run.hdf5);
+  CHECK(run.flushEvery == 7);
+  s["output"]["every"] = 3;
+  CHECK(errorOf(s) == "inline: output: give either every or everyTime, not both");
+  s["output"].erase("everyTime");
+  s["output"]["flushEvery"] = 2.5;
+  CHECK(errorOf(s) == "inline: output.flushEvery: expected an integer, got 2.5");
 }
 
 TEST_CASE("a variant's merge patch changes exactly the patched value", "[scene][variants]") {

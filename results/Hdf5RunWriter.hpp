@@ -1,0 +1,46 @@
+#pragma once
+// run.h5, the HDF5 record of one run (layout: docs/output-format.md). Per frame, appended to
+// chunked, deflate-compressed datasets extendible along the frame axis, so a long run streams to
+// disk: /frames/time, position, velocity, omega, force, torque, kinetic energies. Once: /particles,
+// /walls, and at the end the collision log /collisions (a compound table with the columns of
+// collisions.csv). Root attributes: the resolved scene JSON, the program version, units, and
+// `complete` / `time_reached`, which say how far the run got. The file is written as
+// run.h5.partial, flushed every `flushEvery` frames, and renamed by close(). HDF5 stays in the
+// implementation: this header needs no HDF5. HDF5's automatic error printing is turned off; its
+// messages become the exceptions' text.
+#include "engine/World.hpp"
+#include "results/ParticleLoads.hpp"
+#include "scene/Scene.hpp"
+
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+namespace fracviz {
+
+class Hdf5RunWriter {
+ public:
+  // Creates `file`.partial with everything known before the first frame (complete = 0).
+  // Throws std::runtime_error naming the file and HDF5's reason.
+  Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& run, const World& world, const std::string& version);
+  Hdf5RunWriter(const Hdf5RunWriter&) = delete;
+  Hdf5RunWriter& operator=(const Hdf5RunWriter&) = delete;
+  // Without close(): the file is closed and the .partial removed.
+  ~Hdf5RunWriter();
+
+  // The world's committed state as the next frame.
+  void writeFrame(const World& world, const ParticleLoads& loads);
+
+  // After world.finish(): writes /collisions from world.log(), `complete` and `time_reached`
+  // (world.time()), closes the file and renames it. Throws std::runtime_error.
+  void close(const World& world, bool complete);
+
+  std::size_t frames() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fracviz

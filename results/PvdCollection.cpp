@@ -1,0 +1,34 @@
+#include "results/PvdCollection.hpp"
+
+#include "results/AtomicFile.hpp"
+#include "results/CsvNumber.hpp"
+
+#include <cstdio>
+
+namespace fracviz {
+
+std::string frameFileName(std::string_view stem, std::size_t index) {
+  char digits[32];
+  std::snprintf(digits, sizeof digits, "_%06zu.vtp", index);
+  return std::string(stem) + digits;
+}
+
+void writePvd(const std::filesystem::path& file, std::string_view stem, const std::vector<double>& times) {
+  AtomicFile out(file);
+  std::string text =
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+      "  <Collection>\n";
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    text += "    <DataSet timestep=\"";
+    appendNumber(text, times[k]);
+    text += "\" part=\"0\" file=\"";
+    text += frameFileName(stem, k);
+    text += "\"/>\n";
+  }
+  text += "  </Collection>\n</VTKFile>\n";
+  out.stream() << text;
+  out.commit();
+}
+
+}  // namespace fracviz

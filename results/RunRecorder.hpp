@@ -1,0 +1,56 @@
+#pragma once
+// Everything a run writes frame by frame, under the variant's folder: timeseries.csv, the VTK
+// frames (frames/, if output.vtk) and run.h5 (if output.hdf5), all at the frames of one
+// FrameSchedule (so frame k is the same state in every file).
+//
+// Use: construct before the first step, observe(world, Start), pass every commit to observe(),
+// then after the last step writeFinalFrame(), world.finish(), close(). A run that failed calls
+// abandon() instead: the VTK collections and run.h5 are closed as incomplete, timeseries.csv is
+// dropped (as before), and nothing is left under a .partial name.
+#include "engine/World.hpp"
+#include "results/FrameSchedule.hpp"
+#include "results/Hdf5RunWriter.hpp"
+#include "results/ParticleLoads.hpp"
+#include "results/TimeSeriesWriter.hpp"
+#include "results/VtkFrameWriter.hpp"
+#include "scene/Scene.hpp"
+
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace fracviz {
+
+class RunRecorder {
+ public:
+  // `dir` exists. Throws std::runtime_error if a file cannot be created.
+  RunRecorder(const std::filesystem::path& dir, const RunSpec& run, const World& world, const std::string& version);
+
+  // Every commit, in order, starting with CommitKind::Start before the first step.
+  void observe(const World& world, CommitKind kind);
+
+  // After the last step and before world.finish(): the final state becomes a frame unless it is one.
+  void writeFinalFrame(const World& world);
+
+  // After world.finish(): complete every file. `complete` is false when the run was stopped early.
+  void close(const World& world, bool complete);
+
+  // After a failure: close what can be, as incomplete, and swallow further errors.
+  void abandon(const World& world) noexcept;
+
+  std::size_t frames() const { return frames_; }
+
+ private:
+  void writeFrame(const World& world);
+
+  FrameSchedule schedule_;
+  ParticleLoads loads_;
+  TimeSeriesWriter series_;
+  std::unique_ptr<VtkFrameWriter> vtk_;
+  std::unique_ptr<Hdf5RunWriter> hdf5_;
+  std::size_t frames_ = 0;
+};
+
+}  // namespace fracviz

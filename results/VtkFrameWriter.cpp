@@ -1,0 +1,243 @@
+#include "results/VtkFrameWriter.hpp"
+
+#include "results/AtomicFile.hpp"
+#include "results/PvdCollection.hpp"
+#include "results/WallQuad.hpp"
+
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkDoubleArray.h>
+#include <vtkErrorCode.h>
+#include <vtkFieldData.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include <malloc.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace fracviz {
+
+namespace {
+
+template <class Array>
+Array* named(vtkNew<Array>& array, const char* name, int components, vtkIdType tuples) {
+  array->SetName(name);
+  array->SetNumberOfComponents(components);
+  array->SetNumberOfTuples(tuples);
+  return array.GetPointer();
+}
+
+void setTuple(vtkDoubleArray* array, vtkIdType k, const Vec3& v) {
+  double* p = array->GetPointer(3 * k);
+  p[0] = v.x();
+  p[1] = v.y();
+  p[2] = v.z();
+}
+
+// The 3 x n column-major matrix is n xyz triples in a row: VTK's layout.
+void copyColumns(vtkDoubleArray* array, const Eigen::Matrix3Xd& m) {
+  std::copy_n(m.data(), m.size(), array->GetPointer(0));
+  array->Modified();
+}
+
+}  // namespace
+
+struct VtkFrameWriter::Impl {
+  std::filesystem::path dir;
+  std::vector<double> times;
+  std::size_t nextCollection = 1;  // rewrite the .pvd files when the stream reaches this length
+  vtkNew<vtkXMLPolyDataWriter> writer;
+
+  vtkNew<vtkPolyData> particles;
+  vtkNew<vtkDoubleArray> particleCoords, pRadius, pMass, pVelocity, pOmega, pForce, pTorque;
+  vtkNew<vtkIntArray> particleIds, particleContacts;
+  vtkNew<vtkDoubleArray> particleTime;
+
+  vtkNew<vtkPolyData> contacts;
+  vtkNew<vtkDoubleArray> contactCoords, normalForce, tangentialForce, overlap, contactTime;
+  vtkNew<vtkIntArray> frictionState, collisionId;
+  vtkNew<vtkCellArray> lines;
+
+  // VTK writes the document to memory (its file output seeks back and forth in small writes),
+  // then AtomicFile writes it out in one go.
+  void write(vtkPolyData* data, const std::filesystem::path& target) {
+    writer->SetInputData(data);
+    const int ok = writer->Write();
+    const unsigned long code = writer->GetErrorCode();
+    writer->SetInputData(nullptr);
+    if (ok != 1 || code != vtkErrorCode::NoError)
+      throw std::runtime_error("cannot write " + target.string() + ": vtkXMLPolyDataWriter: " +
+                               (code != vtkErrorCode::NoError ? vtkErrorCode::GetStringFromErrorCode(code) : "failed"));
+    AtomicFile out(target);
+    const std::string& text = writer->GetOutputString();
+    out.stream().write(text.data(), static_cast<std::streamsize>(text.size()));
+    out.commit();
+  }
+
+  void writeCollections() {
+    writePvd(dir / "particles.pvd", "particles", times);
+    writePvd(dir / "contacts.pvd", "contacts", times);
+  }
+
+  void setUpParticles(const World& world) {
+    const auto n = static_cast<vtkIdType>(world.spheres().size());
+    vtkNew<vtkPoints> points;
+    points->SetData(named(particleCoords, "position", 3, n));
+    particles->SetPoints(points);
+    vtkNew<vtkCellArray> verts;
+    verts->AllocateExact(n, n);
+    for (vtkIdType k = 0; k < n; ++k) verts->InsertNextCell(1, &k);
+    particles->SetVerts(verts);
+    vtkPointData* data = particles->GetPointData();
+    data->AddArray(named(particleIds, "id", 1, n));
+    data->AddArray(named(pRadius, "radius", 1, n));
+    data->AddArray(named(pMass, "mass", 1, n));
+    data->AddArray(named(pVelocity, "velocity", 3, n));
+    data->AddArray(named(pOmega, "omega", 3, n));
+    data->AddArray(named(pForce, "force", 3, n));
+    data->AddArray(named(pTorque, "torque", 3, n));
+    data->AddArray(named(particleContacts, "active_contacts", 1, n));
+    for (vtkIdType k = 0; k < n; ++k) {
+      const Sphere& s = world.spheres()[static_cast<std::size_t>(k)];
+      particleIds->SetValue(k, s.id);
+      pRadius->SetValue(k, s.radius);
+      pMass->SetValue(k, s.mass);
+    }
+    particles->GetFieldData()->AddArray(named(particleTime, "time", 1, 1));
+  }
+
+  void setUpContacts() {
+    vtkNew<vtkPoints> points;
+    points->SetData(named(contactCoords, "position", 3, 0));
+    contacts->SetPoints(points);
+    contacts->SetLines(lines);
+    vtkCellData* data = contacts->GetCellData();
+    data->AddArray(named(normalForce, "normal_force", 3, 0));
+    data->AddArray(named(tangentialForce, "tangential_force", 3, 0));
+    data->AddArray(named(frictionState, "friction_state", 1, 0));
+    data->AddArray(named(overlap, "overlap", 1, 0));
+    data->AddArray(named(collisionId, "collision_id", 1, 0));
+    contacts->GetFieldData()->AddArray(named(contactTime, "time", 1, 1));
+  }
+
+  void writeWalls(const World& world) {
+    const std::vector<Wall>& walls = world.walls();
+    const Box box = frameBox(world.state().position, world.spheres(), walls);
+    const auto m = static_cast<vtkIdType>(walls.size());
+    vtkNew<vtkPolyData> data;
+    vtkNew<vtkDoubleArray> coords, normals;
+    vtkNew<vtkIntArray> ids;
+    vtkNew<vtkPoints> points;
+    points->SetData(named(coords, "position", 3, 4 * m));
+    vtkNew<vtkCellArray> quads;
+    quads->AllocateExact(m, 4 * m);
+    named(ids, "id", 1, m);
+    named(normals, "normal", 3, m);
+    for (vtkIdType w = 0; w < m; ++w) {
+      const Wall& wall = walls[static_cast<std::size_t>(w)];
+      const std::array<Vec3, 4> corners = wallQuad(wall, box);
+      vtkIdType cell[4];
+      for (vtkIdType c = 0; c < 4; ++c) {
+        setTuple(coords, 4 * w + c, corners[static_cast<std::size_t>(c)]);
+        cell[c] = 4 * w + c;
+      }
+      quads->InsertNextCell(4, cell);
+      ids->SetValue(w, wall.id);
+      setTuple(normals, w, wall.normal);
+    }
+    data->SetPoints(points);
+    data->SetPolys(quads);
+    data->GetCellData()->AddArray(ids);
+    data->GetCellData()->SetNormals(normals);
+    write(data, dir / "walls.vtp");
+  }
+};
+
+VtkFrameWriter::VtkFrameWriter(const std::filesystem::path& framesDir, const World& world)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->dir = framesDir;
+  std::error_code ec;
+  std::filesystem::create_directories(framesDir, ec);
+  if (ec) throw std::runtime_error("cannot create " + framesDir.string() + ": " + ec.message());
+  // vtkZLibDataCompressor calls zlib's compress2() per array, which allocates and frees ~260 kB of
+  // deflate state each time; with glibc's default trim threshold (128 kB) every free returns the
+  // pages to the system and the next call faults them in again, which made a frame cost ~3 ms of
+  // system time. Keeping up to 32 MB of free heap makes it ~0.3 ms.
+  mallopt(M_TRIM_THRESHOLD, 32 * 1024 * 1024);
+  vtkXMLPolyDataWriter* w = impl_->writer;
+  w->WriteToOutputStringOn();
+  w->SetDataModeToAppended();
+  w->EncodeAppendedDataOff();  // raw binary
+  w->SetCompressorTypeToZLib();
+  w->SetHeaderTypeToUInt64();
+  impl_->setUpParticles(world);
+  impl_->setUpContacts();
+  impl_->writeWalls(world);
+  impl_->writeCollections();
+}
+
+VtkFrameWriter::~VtkFrameWriter() = default;
+
+std::size_t VtkFrameWriter::frames() const { return impl_->times.size(); }
+
+void VtkFrameWriter::writeFrame(const World& world, const ParticleLoads& loads) {
+  Impl& m = *impl_;
+  const MotionState& s = world.state();
+  const std::size_t index = m.times.size();
+
+  copyColumns(m.particleCoords, s.position);
+  copyColumns(m.pVelocity, s.velocity);
+  copyColumns(m.pOmega, s.omega);
+  copyColumns(m.pForce, loads.force);
+  copyColumns(m.pTorque, loads.torque);
+  std::copy(loads.contacts.begin(), loads.contacts.end(), m.particleContacts->GetPointer(0));
+  m.particleContacts->Modified();
+  m.particleTime->SetValue(0, s.t);
+  m.particles->Modified();
+  m.write(m.particles, m.dir / frameFileName("particles", index));
+
+  const std::vector<ActiveCollision>& active = world.active();
+  const auto count = static_cast<vtkIdType>(active.size());
+  m.contactCoords->SetNumberOfTuples(2 * count);
+  m.normalForce->SetNumberOfTuples(count);
+  m.tangentialForce->SetNumberOfTuples(count);
+  m.frictionState->SetNumberOfTuples(count);
+  m.overlap->SetNumberOfTuples(count);
+  m.collisionId->SetNumberOfTuples(count);
+  m.lines->Reset();
+  for (vtkIdType q = 0; q < count; ++q) {
+    const ActiveCollision& c = active[static_cast<std::size_t>(q)];
+    const Vec3 other = c.record.withWall ? c.geometry.point : Vec3(s.position.col(c.j));
+    setTuple(m.contactCoords, 2 * q, s.position.col(c.i));
+    setTuple(m.contactCoords, 2 * q + 1, other);
+    const vtkIdType ends[2] = {2 * q, 2 * q + 1};
+    m.lines->InsertNextCell(2, ends);
+    setTuple(m.normalForce, q, -c.force * c.geometry.normal);  // on the first body (eq30: -R n)
+    setTuple(m.tangentialForce, q, Vec3::Zero());             // no friction yet (issue 4)
+    m.frictionState->SetValue(q, 0);                           // 0 none / frictionless
+    m.overlap->SetValue(q, c.geometry.overlap);
+    m.collisionId->SetValue(q, c.record.id);
+  }
+  m.contactCoords->Modified();
+  m.contactTime->SetValue(0, s.t);
+  m.contacts->Modified();
+  m.write(m.contacts, m.dir / frameFileName("contacts", index));
+
+  m.times.push_back(s.t);
+  if (m.times.size() >= m.nextCollection) {
+    m.writeCollections();
+    m.nextCollection = 2 * m.times.size();
+  }
+}
+
+void VtkFrameWriter::close() { impl_->writeCollections(); }
+
+}  // namespace fracviz

@@ -1,0 +1,45 @@
+#pragma once
+// The VTK XML polydata of a run (docs/output-format.md), under the variant's frames/ folder:
+//   particles_NNNNNN.vtp  one point and one vertex cell per sphere; point arrays id, radius, mass,
+//                         velocity, omega, force, torque, active_contacts; field data time
+//   contacts_NNNNNN.vtp   one line cell per collision in progress, centre to centre (a wall: centre
+//                         to the contact point); cell arrays normal_force, tangential_force,
+//                         friction_state, overlap, collision_id; field data time
+//   walls.vtp             each wall as a quad framing the scene (written once)
+//   particles.pvd, contacts.pvd  the collections with every frame's physical time
+// Written by vtkXMLPolyDataWriter (binary appended, zlib), each file as `<name>.partial` renamed
+// when complete. The VTK objects live in the implementation: this header needs no VTK.
+// Constructing one raises glibc's heap trim threshold (process-wide; see the constructor: VTK's
+// zlib compression would otherwise cost a page-fault storm per file).
+#include "engine/World.hpp"
+#include "results/ParticleLoads.hpp"
+
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+
+namespace fracviz {
+
+class VtkFrameWriter {
+ public:
+  // Creates `framesDir` and writes walls.vtp and empty collections. Throws std::runtime_error.
+  VtkFrameWriter(const std::filesystem::path& framesDir, const World& world);
+  VtkFrameWriter(const VtkFrameWriter&) = delete;
+  VtkFrameWriter& operator=(const VtkFrameWriter&) = delete;
+  ~VtkFrameWriter();
+
+  // The world's committed state as the next frame; `loads` are that state's (ParticleLoads::update).
+  void writeFrame(const World& world, const ParticleLoads& loads);
+
+  // Rewrites the collections with every frame written (they are also rewritten as the stream
+  // grows, each time its length doubles). Throws std::runtime_error.
+  void close();
+
+  std::size_t frames() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fracviz
