@@ -1,8 +1,11 @@
 // fracviz: run a scene file (docs/scenes.md) and write its results. Wiring only: the command line,
 // then load -> select -> run, and the mapping of errors to exit codes (0 ok, 1 runtime, 2 bad input).
+#include "app/CalibrateCommand.hpp"
+#include "app/ColumnStudyRun.hpp"
 #include "app/OutputDirectory.hpp"
 #include "app/Run.hpp"
 #include "app/StopSignal.hpp"
+#include "engine/Calibration.hpp"
 #include "scene/JsonReader.hpp"
 #include "scene/SceneLoader.hpp"
 #include "scene/SelectVariants.hpp"
@@ -67,7 +70,7 @@ int main(int argc, char** argv) {
   bool listVariants = false;
   bool quiet = false;
   bool force = false;
-  app.add_option("SCENE.json", scenePath, "the scene file")->required();
+  app.add_option("SCENE.json", scenePath, "the scene file (a run scene, or a column study: docs/scenes.md)");
   app.add_option("-o,--output", outputDir, "output directory (default: output/<scene name>)")->type_name("DIR");
   app.add_option("--variant", variants, "run only this variant; repeat for several (default: all)")
       ->type_name("NAME")
@@ -79,6 +82,9 @@ int main(int argc, char** argv) {
   app.add_flag("--force", force, "replace the content of a non-empty output directory");
   app.set_version_flag("--version", "fracviz " FRACVIZ_VERSION, "print the version and exit");
   app.footer(footer);
+  fracviz::CalibrateOptions calibration;
+  CLI::App* calibrate = fracviz::addCalibrateCommand(app, calibration);
+  app.require_subcommand(0, 1);
 
   try {
     app.parse(argc, argv);
@@ -91,10 +97,24 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return fail(exitBadInput, std::string(e.what()) + " (see fracviz --help)");
   }
+  if (calibrate->parsed()) {
+    try {
+      fracviz::runCalibrate(calibration, std::cout);
+      return exitOk;
+    } catch (const fracviz::CalibrationError& e) {
+      return fail(exitBadInput, std::string("calibrate: ") + e.what());
+    } catch (const std::exception& e) {
+      return fail(exitRuntime, std::string("calibrate: ") + e.what());
+    }
+  }
+  if (scenePath.empty()) return fail(exitBadInput, "SCENE.json is required (see fracviz --help)");
 
   fracviz::SceneSpec scene;
   try {
-    scene = fracviz::selectVariants(fracviz::loadScene(scenePath), variants);
+    scene = fracviz::loadScene(scenePath);
+    if (scene.column && (!variants.empty() || listVariants))
+      throw fracviz::SceneError(scenePath + ": a column study has no variants (its laws and np are all run)");
+    scene = fracviz::selectVariants(std::move(scene), variants);
   } catch (const fracviz::SceneError& e) {
     return fail(exitBadInput, e.what());
   }
@@ -120,7 +140,8 @@ int main(int argc, char** argv) {
   options.stop = &fracviz::stopSignal;
   fracviz::RunResult result;
   try {
-    result = fracviz::runScene(scene, options, std::cout);
+    result = scene.column ? fracviz::runColumnStudy(scene.name, *scene.column, options, std::cout)
+                          : fracviz::runScene(scene, options, std::cout);
   } catch (const std::exception& e) {
     return fail(exitRuntime, e.what());
   }

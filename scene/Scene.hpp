@@ -2,9 +2,11 @@
 // A validated scene as plain data: one RunSpec per variant (or a single run named "base").
 #include "engine/Body.hpp"
 #include "engine/World.hpp"
+#include "scene/ColumnStudy.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,6 +36,7 @@ struct SceneSpec {
   std::string name;
   std::string description;
   std::vector<RunSpec> runs;  // in the order of the scene's "variants"
+  std::optional<ColumnStudySpec> column;  // a column study (`"study": "column"`) instead of runs
 };
 
 }  // namespace fracviz

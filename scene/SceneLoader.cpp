@@ -5,6 +5,7 @@
 #include "engine/LinearLaw.hpp"
 #include "engine/LinkedCells.hpp"
 #include "engine/WaltonBraunLaw.hpp"
+#include "scene/ColumnStudy.hpp"
 #include "scene/JsonReader.hpp"
 #include "scene/WorldBuilder.hpp"
 
@@ -377,10 +378,26 @@ class DuplicateKeyCheck {
 
 }  // namespace
 
+// A study scene (docs/scenes.md, "Column studies"): a name, a description, the study's own keys.
+SceneSpec parseStudy(const json& document) {
+  JsonReader root(document, "");
+  SceneSpec scene;
+  const JsonReader nameReader = root.required("name");
+  scene.name = nameReader.string();
+  if (!isNameOf(scene.name, "_-")) nameReader.fail("must be a non-empty name of letters, digits, _ and -");
+  if (const auto d = root.optional("description")) scene.description = d->string();
+  const JsonReader study = root.required("study");
+  if (!study.value().is_string() || study.string() != "column") study.fail("must be \"column\" (the only study)");
+  scene.column = parseColumnStudy(root);
+  root.finish();
+  return scene;
+}
+
 SceneSpec parseScene(const json& document, std::string sourceName) {
   try {
     JsonReader root(document, "");
     root.expectObject();
+    if (document.contains("study")) return parseStudy(document);
     json base = document;
     std::vector<Variant> variants;
     if (const auto list = root.optional("variants")) {

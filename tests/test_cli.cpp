@@ -343,3 +343,50 @@ TEST_CASE("a non-empty output directory is an error without --force, --force rep
     CHECK(fracviz({goodScene.string(), "--variant", "table1_linear2", "-q", "-o", empty.string()}, tmp.path()).exitCode == 0);
   }
 }
+
+TEST_CASE("fracviz calibrate prints Table 1, writes its CSV, and refuses an unreachable target", "[cli][calibrate]") {
+  TempDir tmp;
+  const fs::path csv = tmp.path() / "table1.csv";
+  const Outcome o = fracviz({"calibrate", "--csv", csv.string()}, tmp.path());
+  INFO("stderr: " << o.err);
+  REQUIRE(o.exitCode == 0);
+  CHECK(o.out.find("linear1      k = 7316.02 kg/s^2, c = 0.0979913 kg/s") != std::string::npos);
+  CHECK(o.out.find("hysteretic   k1 = 3924.23 kg/s^2, k2 = 15696.9 kg/s^2") != std::string::npos);
+  const std::string table = slurp(csv);
+  CHECK(table.rfind("law,coefficient,value,unit,collisional_time,restitution\n", 0) == 0);
+  CHECK(table.find("\nfractional,a,0.3196") != std::string::npos);
+
+  const Outcome bad = fracviz({"calibrate", "--restitution", "1.2"}, tmp.path());
+  CHECK(bad.exitCode == 2);
+  CHECK(bad.err.find("restitution: must be in (0, 1)") != std::string::npos);
+}
+
+TEST_CASE("a column study writes the energy lost per law and np; np = 1 loses 1 - e^2", "[cli][run][column]") {
+  TempDir tmp;
+  const fs::path scene = tmp.path() / "column.json";
+  std::ofstream(scene) << R"({"name": "column_small", "study": "column",
+    "column": {"radius": 0.0015, "mass": 1.41e-5, "speed": 0.5, "counts": {"from": 1, "to": 3}, "timeStep": 2e-6},
+    "calibration": {"collisionalTime": 1e-4, "restitution": 0.945},
+    "laws": [{"name": "linear", "type": "linear"}, {"name": "ed", "type": "event-driven"}]})";
+  const fs::path output = tmp.path() / "out";
+  const Outcome o = fracviz({scene.string(), "-q", "-o", output.string()}, tmp.path());
+  INFO("stderr: " << o.err);
+  REQUIRE(o.exitCode == 0);
+  const std::string rows = slurp(output / "energy_lost.csv");
+  CHECK(rows.rfind("law,np,energy_lost,collisions,largest_cluster,settle_time,settled\n", 0) == 0);
+  CHECK(std::count(rows.begin(), rows.end(), '\n') == 7);  // header + 2 laws x 3 counts
+  const nlohmann::json summary = nlohmann::json::parse(slurp(output / "summary.json"));
+  CHECK(summary["complete"] == true);
+  REQUIRE(summary["laws"].size() == 2);
+  for (const auto& law : summary["laws"]) {
+    INFO(law["name"]);
+    CHECK(law["energy_lost"][0].get<double>() == Approx(1 - 0.945 * 0.945).epsilon(0.01));
+    CHECK(law["energy_lost"][2].get<double>() > 0);
+  }
+  CHECK(summary["laws"][1]["energy_lost"][2].get<double>() > summary["laws"][0]["energy_lost"][2].get<double>());
+  CHECK(fs::is_regular_file(output / "calibration.csv"));
+  // Variants do not apply to a study.
+  const Outcome withVariant = fracviz({scene.string(), "--variant", "x", "-o", (tmp.path() / "o2").string()}, tmp.path());
+  CHECK(withVariant.exitCode == 2);
+  CHECK(withVariant.err.find("a column study has no variants") != std::string::npos);
+}

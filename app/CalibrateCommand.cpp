@@ -1,0 +1,74 @@
+#include "app/CalibrateCommand.hpp"
+
+#include "engine/Calibration.hpp"
+#include "results/AtomicFile.hpp"
+#include "results/CsvNumber.hpp"
+
+#include <cstdio>
+#include <string>
+
+namespace fracviz {
+
+CLI::App* addCalibrateCommand(CLI::App& app, CalibrateOptions& o) {
+  CLI::App* cmd = app.add_subcommand(
+      "calibrate",
+      "Coefficients of every normal law from a target collisional time and restitution (the paper's Table 1),\n"
+      "solved on this engine's own head-on collision and re-simulated. Defaults: Table 1's experiment.");
+  cmd->add_option("--mass", o.mass, "effective mass m_eff [kg] (two spheres: m/2; with --wall: the sphere's mass)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--speed", o.speed, "impact speed [m/s]")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--time", o.time, "target collisional time t_c [s]")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--restitution", o.restitution, "target restitution e, in (0, 1)")->capture_default_str();
+  cmd->add_flag("--wall", o.wall, "a sphere against a wall (infinite mass) instead of two spheres");
+  cmd->add_option("--k", o.stiffness, "the fractional law's k [kg/s^2] (default: linear2's k, as the paper)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--a", o.conversionDegree, "the fractional law's a, given: only c is fitted (to t_c)");
+  cmd->add_option("--csv", o.csv, "also write the table as CSV to this file");
+  return cmd;
+}
+
+void runCalibrate(const CalibrateOptions& o, std::ostream& out) {
+  const CalibrationTarget target{o.mass, o.speed, o.time, o.restitution, o.wall};
+  std::vector<CalibratedLaw> laws = calibrateAll(target, o.stiffness);
+  if (o.conversionDegree) {
+    const double k = o.stiffness > 0 ? o.stiffness : laws[1].coefficient("k");
+    laws.back() = calibrateFractionalDamping(target, k, *o.conversionDegree);
+  }
+  char line[256];
+  std::snprintf(line, sizeof line, "target: m_eff = %g kg, v0 = %g m/s, t_c = %g s, e = %g (%s)\n", o.mass, o.speed,
+                o.time, o.restitution, o.wall ? "sphere against a wall" : "two spheres");
+  out << line << "\n";
+  std::snprintf(line, sizeof line, "%-12s %-58s %-13s %s\n", "law", "coefficients", "t_c [s]", "e   (re-simulated)");
+  out << line;
+  for (const CalibratedLaw& law : laws) {
+    std::string coefficients;
+    for (const Coefficient& c : law.coefficients) {
+      char one[96];
+      std::snprintf(one, sizeof one, "%s%s = %.6g %s", coefficients.empty() ? "" : ", ", c.name.c_str(), c.value,
+                    c.unit == "1" ? "" : c.unit.c_str());
+      coefficients += one;
+    }
+    std::snprintf(line, sizeof line, "%-12s %-58s %-13.6e %.6f\n", law.name.c_str(), coefficients.c_str(),
+                  law.check.collisionalTime(), law.check.restitution());
+    out << line;
+  }
+  if (o.conversionDegree)
+    out << "\n(fractional: a given, so only t_c is matched; its restitution is e(a) above)\n";
+
+  if (o.csv.empty()) return;
+  AtomicFile csv(o.csv);
+  csv.stream() << "law,coefficient,value,unit,collisional_time,restitution\n";
+  for (const CalibratedLaw& law : laws)
+    for (const Coefficient& c : law.coefficients) {
+      std::string row = law.name + "," + c.name + ",";
+      appendNumber(row, c.value);
+      row += "," + c.unit + ",";
+      appendNumber(row, law.check.collisionalTime());
+      row += ",";
+      appendNumber(row, law.check.restitution());
+      csv.stream() << row << '\n';
+    }
+  csv.commit();
+}
+
+}  // namespace fracviz

@@ -1,0 +1,100 @@
+#include "scene/ColumnStudy.hpp"
+
+#include "scene/JsonReader.hpp"
+
+#include <set>
+
+namespace fracviz {
+namespace {
+
+ColumnLawSpec parseLaw(JsonReader r, std::set<std::string>& names) {
+  r.expectObject();
+  ColumnLawSpec law;
+  const JsonReader nameReader = r.required("name");
+  law.name = nameReader.string();
+  if (law.name.empty()) nameReader.fail("must be a non-empty string");
+  if (!names.insert(law.name).second) nameReader.fail("must be unique among the laws");
+
+  const JsonReader typeReader = r.required("type");
+  const std::string type = typeReader.value().is_string() ? typeReader.string() : "";
+  if (type == "linear") law.type = ColumnLawSpec::Type::Linear;
+  else if (type == "kuwabara-kono") law.type = ColumnLawSpec::Type::KuwabaraKono;
+  else if (type == "walton-braun") law.type = ColumnLawSpec::Type::WaltonBraun;
+  else if (type == "fractional") law.type = ColumnLawSpec::Type::Fractional;
+  else if (type == "event-driven") law.type = ColumnLawSpec::Type::EventDriven;
+  else typeReader.fail("must be one of linear, kuwabara-kono, walton-braun, fractional, event-driven");
+
+  if (law.type == ColumnLawSpec::Type::Fractional) {
+    if (auto a = r.optional("a")) law.conversionDegree = a->inInterval(0.0, false, 1.0, false);
+    if (auto rule = r.optional("rule")) {
+      const std::string kind = rule->value().is_string() ? rule->string() : "";
+      if (kind == "constant") law.rule = ConversionDegreeRule::Kind::Constant;
+      else if (kind == "scale") law.rule = ConversionDegreeRule::Kind::Scale;
+      else if (kind == "derivative") law.rule = ConversionDegreeRule::Kind::Derivative;
+      else rule->fail("must be one of constant, scale, derivative");
+    }
+    if (auto slope = r.optional("slope")) {
+      if (law.rule != ConversionDegreeRule::Kind::Derivative) slope->failWith("only the derivative rule has a slope");
+      law.slope = slope->nonNegative();
+    } else {
+      law.slope = -1;  // the base a, once known
+    }
+    if (auto ceiling = r.optional("ceiling")) law.ceiling = ceiling->inInterval(0.0, false, 1.0, false);
+  } else if (law.type == ColumnLawSpec::Type::EventDriven) {
+    if (auto cut = r.optional("elasticBelow")) law.elasticBelow = cut->nonNegative();
+  }
+  r.finish();
+  return law;
+}
+}  // namespace
+
+ColumnStudySpec parseColumnStudy(JsonReader& root) {
+  ColumnStudySpec study;
+  JsonReader column = root.required("column");
+  column.expectObject();
+  study.setup.radius = column.required("radius").positive();
+  study.setup.mass = column.required("mass").positive();
+  study.setup.speed = column.required("speed").positive();
+  const JsonReader stepReader = column.required("timeStep");
+  study.setup.timeStep = stepReader.positive();
+  if (auto maxTime = column.optional("maxTime")) study.setup.maxTime = maxTime->positive();
+  JsonReader counts = column.required("counts");
+  counts.expectObject();
+  const JsonReader fromReader = counts.required("from");
+  study.from = fromReader.integer();
+  if (study.from < 1) fromReader.fail("must be an integer >= 1");
+  const JsonReader toReader = counts.required("to");
+  study.to = toReader.integer();
+  if (study.to < study.from) toReader.fail("must be >= counts.from (" + std::to_string(study.from) + ")");
+  if (study.to > 1000) toReader.fail("must be <= 1000");
+  counts.finish();
+  column.finish();
+
+  JsonReader target = root.required("calibration");
+  target.expectObject();
+  study.collisionalTime = target.required("collisionalTime").positive();
+  study.restitution = target.required("restitution").inInterval(0.0, false, 1.0, false);
+  target.finish();
+  if (study.setup.timeStep > study.collisionalTime / 10)
+    stepReader.fail("must be <= calibration.collisionalTime / 10 (" + formatNumber(study.collisionalTime / 10) + ")");
+
+  std::set<std::string> names;
+  const JsonReader list = root.required("laws");
+  const std::vector<JsonReader> items = list.elements();
+  if (items.empty()) list.fail("expected a non-empty array");
+  for (const JsonReader& item : items) study.laws.push_back(parseLaw(item, names));
+  return study;
+}
+
+std::string_view toString(ColumnLawSpec::Type type) {
+  switch (type) {
+    case ColumnLawSpec::Type::Linear: return "linear";
+    case ColumnLawSpec::Type::KuwabaraKono: return "kuwabara-kono";
+    case ColumnLawSpec::Type::WaltonBraun: return "walton-braun";
+    case ColumnLawSpec::Type::Fractional: return "fractional";
+    case ColumnLawSpec::Type::EventDriven: return "event-driven";
+  }
+  return "?";
+}
+
+}  // namespace fracviz
