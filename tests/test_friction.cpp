@@ -1,11 +1,15 @@
 // Friction on walls and between spheres (issue 4 physics): the sliding-to-rolling transition,
 // torsion on a resting sphere, the bound of the two direction forms, momentum bookkeeping.
+#include "engine/FractionalLaw.hpp"
 #include "engine/LinearLaw.hpp"
 #include "engine/World.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
+#include <random>
+#include <set>
 
 using namespace fracviz;
 
@@ -77,4 +81,84 @@ TEST_CASE("a sphere spinning on a wall loses spin at the rate of the torsion tor
   CHECK(measured == Approx(rate).epsilon(0.02));
   world->advanceTo(t1 + 1.2 * w1 / rate);
   CHECK(std::abs(world->state().omega(2, 0)) * a < 2 * 1e-4);  // stopped (within eq47's ramp)
+}
+
+TEST_CASE("the vector form never exceeds mu N, eq36's per-component form reaches sqrt(2) mu N on a diagonal") {
+  ContactGeometry g = sphereSphere(Vec3::Zero(), 0.01, Vec3(0.0199, 0, 0), 0.01);
+  const ContactFrame frame = ContactFrame::atBegin(g.normal);
+  FrictionParameters p = coulomb(0.5);
+  const double N = 2.0;
+  auto kinematics = [&](const Vec3& slip) {
+    TangentialKinematics k;
+    k.slip = slip;
+    k.lambda = std::numeric_limits<double>::infinity();  // no spin: F = 1
+    return k;
+  };
+  std::mt19937 rng(1);
+  std::normal_distribution<double> u(0.0, 1.0);
+  double largest = 0;
+  for (int n = 0; n < 1000; ++n) {
+    Vec3 slip = u(rng) * frame.xi + u(rng) * frame.eta;
+    largest = std::max(largest, torsionSliding(p, g, frame, kinematics(slip), N).force.norm());
+  }
+  CHECK(largest <= 0.5 * N * (1 + 1e-12));
+  CHECK(largest > 0.99 * 0.5 * N);
+  const Vec3 diagonal = 0.3 * (frame.xi + frame.eta);
+  CHECK(torsionSliding(p, g, frame, kinematics(diagonal), N).force.norm() == Approx(0.5 * N));
+  p.direction = FrictionDirection::PerComponent;
+  CHECK(torsionSliding(p, g, frame, kinematics(diagonal), N).force.norm() == Approx(std::sqrt(2.0) * 0.5 * N));
+  // ... and it depends on the frame: along a tangent axis it is mu N again.
+  CHECK(torsionSliding(p, g, frame, kinematics(0.3 * frame.xi), N).force.norm() == Approx(0.5 * N));
+}
+
+TEST_CASE("an isolated frictional collision keeps momentum and angular momentum, energy only decreases") {
+  // Two spinning spheres meet obliquely: torsion-sliding, then rolling, with a dissipative normal law.
+  const double r = 0.01, m = 8.4e-3;
+  MotionState s;
+  s.position = Eigen::Matrix3Xd::Zero(3, 2);
+  s.position.col(1) = Vec3(0.03, 0.009, 0.002);
+  s.velocity = Eigen::Matrix3Xd::Zero(3, 2);
+  s.velocity.col(0) = Vec3(0.8, 0.0, 0.0);
+  s.velocity.col(1) = Vec3(-0.4, 0.1, 0.0);
+  s.omega = Eigen::Matrix3Xd::Zero(3, 2);
+  s.omega.col(0) = Vec3(0, 0, 30);
+  s.omega.col(1) = Vec3(10, -20, 0);
+  FrictionParameters p;
+  p.staticCoefficient = 0.5;
+  p.dynamicCoefficient = 0.4;
+  p.velocityDecay = 5;
+  auto law = std::make_shared<FractionalLaw>(2000, 1, 0.3);
+  WorldSettings settings;
+  settings.timeStep = 5e-6;
+  World world({Sphere::solid(1, r, m), Sphere::solid(2, r, m)}, {}, s, Interactions{law, law, p, p}, settings);
+  // Angular momentum about the centre of mass: orbital part plus the spins.
+  auto angularMomentum = [&](const World& w) {
+    const Vec3 com = 0.5 * (w.state().position.col(0) + w.state().position.col(1));
+    Vec3 l = Vec3::Zero();
+    for (int i = 0; i < 2; ++i)
+      l += m * (Vec3(w.state().position.col(i)) - com).cross(Vec3(w.state().velocity.col(i))) +
+           w.spheres()[i].inertia * Vec3(w.state().omega.col(i));
+    return l;
+  };
+  const Vec3 p0 = world.momentum(), l0 = angularMomentum(world);
+  const double e0 = world.kineticEnergy();
+  std::set<FrictionState> seen;
+  double lastFree = e0;
+  bool energyRose = false;
+  world.setObserver([&](const World& w, CommitKind) {
+    for (const ActiveCollision& c : w.active()) seen.insert(c.friction);
+    if (w.active().empty()) {  // between collisions no energy is stored in a contact
+      energyRose = energyRose || w.kineticEnergy() > lastFree * (1 + 1e-12);
+      lastFree = w.kineticEnergy();
+    }
+  });
+  world.advanceTo(0.02);
+  REQUIRE(world.log().size() == 1);
+  CHECK(seen.count(FrictionState::Sliding) == 1);
+  CHECK((world.momentum() - p0).norm() < 1e-12 * p0.norm());
+  const double drift = (angularMomentum(world) - l0).norm() / l0.norm();
+  WARN("frictional collision: angular momentum drift " << drift << ", energy " << e0 << " -> " << world.kineticEnergy());
+  CHECK(drift < 1e-6);
+  CHECK_FALSE(energyRose);
+  CHECK(world.kineticEnergy() < e0);
 }
