@@ -361,7 +361,7 @@ TEST_CASE("fracviz calibrate prints Table 1, writes its CSV, and refuses an unre
   CHECK(bad.err.find("restitution: must be in (0, 1)") != std::string::npos);
 }
 
-TEST_CASE("a column study writes the energy lost per law and np; np = 1 loses 1 - e^2", "[cli][run][column]") {
+TEST_CASE("a column study writes the energy lost per law and np, np = 1 loses 1 - e^2", "[cli][run][column]") {
   TempDir tmp;
   const fs::path scene = tmp.path() / "column.json";
   std::ofstream(scene) << R"({"name": "column_small", "study": "column",
