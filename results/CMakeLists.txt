@@ -7,7 +7,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 add_library(fracviz_results STATIC
   AtomicFile.cpp CsvNumber.cpp TimeSeriesWriter.cpp CollisionLogWriter.cpp SummaryWriter.cpp
   FrameSchedule.cpp ParticleLoads.cpp WallQuad.cpp PvdCollection.cpp VtkFrameWriter.cpp Hdf5RunWriter.cpp
-  RunRecorder.cpp)
+  RunRecorder.cpp ParticleSeriesWriter.cpp)
 target_include_directories(fracviz_results PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fracviz_results PUBLIC fracviz_engine fracviz_scene nlohmann_json::nlohmann_json
                                       PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc VTK::IOXML HDF5::HDF5

@@ -11,6 +11,7 @@
 #include "results/FrameSchedule.hpp"
 #include "results/Hdf5RunWriter.hpp"
 #include "results/ParticleLoads.hpp"
+#include "results/ParticleSeriesWriter.hpp"
 #include "results/TimeSeriesWriter.hpp"
 #include "results/VtkFrameWriter.hpp"
 #include "scene/Scene.hpp"
@@ -48,6 +49,7 @@ class RunRecorder {
   FrameSchedule schedule_;
   ParticleLoads loads_;
   TimeSeriesWriter series_;
+  std::unique_ptr<ParticleSeriesWriter> particles_;
   std::unique_ptr<VtkFrameWriter> vtk_;
   std::unique_ptr<Hdf5RunWriter> hdf5_;
   std::size_t frames_ = 0;

@@ -221,8 +221,8 @@ void VtkFrameWriter::writeFrame(const World& world, const ParticleLoads& loads) 
     const vtkIdType ends[2] = {2 * q, 2 * q + 1};
     m.lines->InsertNextCell(2, ends);
     setTuple(m.normalForce, q, -c.force * c.geometry.normal);  // on the first body (eq30: -R n)
-    setTuple(m.tangentialForce, q, Vec3::Zero());             // no friction yet (issue 4)
-    m.frictionState->SetValue(q, 0);                           // 0 none / frictionless
+    setTuple(m.tangentialForce, q, c.tangentialForce);
+    m.frictionState->SetValue(q, static_cast<int>(c.friction));  // FrictionState: 0 none, 1 static, 2 rolling, 3 sliding
     m.overlap->SetValue(q, c.geometry.overlap);
     m.collisionId->SetValue(q, c.record.id);
   }

@@ -29,6 +29,8 @@ struct RunSpec {
   bool hdf5 = true;                          // output.hdf5: run.h5
   int flushEvery = 100;                      // output.flushEvery: frames between flushes of run.h5
   std::vector<std::pair<int, int>> trace;    // output.trace, as particle ids
+  bool particleSeries = false;               // output.particles: particles.csv (every sphere, every frame)
+  std::vector<std::pair<int, int>> localFrames;  // output.localFrame: w of the first in the frame of their contact
   nlohmann::json resolved;  // the scene with this variant's patch applied, without "variants"
 };
 

@@ -75,6 +75,40 @@ std::shared_ptr<const NormalLaw> parseLaw(JsonReader r) {
   return law;
 }
 
+// ---- friction ------------------------------------------------------------------------------------
+
+FrictionParameters parseFriction(JsonReader r) {
+  r.expectObject();
+  FrictionParameters p;
+  p.staticCoefficient = r.required("staticCoefficient").inInterval(0.0, false, 10.0, true);
+  p.dynamicCoefficient = p.staticCoefficient;
+  if (const auto d = r.optional("dynamicCoefficient")) {
+    p.dynamicCoefficient = d->nonNegative();
+    if (p.dynamicCoefficient > p.staticCoefficient)
+      d->fail("must be <= staticCoefficient (" + formatNumber(p.staticCoefficient) + ")");
+  }
+  if (const auto a = r.optional("velocityDecay")) p.velocityDecay = a->nonNegative();
+  if (const auto e = r.optional("eps1")) p.eps1 = e->nonNegative();
+  if (const auto e = r.optional("eps2")) {
+    p.eps2 = e->number();
+    if (!(p.eps2 > p.eps1)) e->fail("must be > eps1 (" + formatNumber(p.eps1) + ")");
+  } else if (!(p.eps2 > p.eps1)) {
+    r.failWith("eps1 (" + formatNumber(p.eps1) + ") must be below eps2 (" + formatNumber(p.eps2) + ")");
+  }
+  if (const auto d = r.optional("direction")) {
+    const json& v = d->value();
+    if (v == "vector")
+      p.direction = FrictionDirection::Vector;
+    else if (v == "per-component")
+      p.direction = FrictionDirection::PerComponent;
+    else
+      d->fail("must be one of vector, per-component");
+  }
+  if (const auto lever = r.optional("rollingLever")) p.rollingLever = lever->nonNegative();
+  r.finish();
+  return p;
+}
+
 // ---- bodies --------------------------------------------------------------------------------------
 
 // Ids: explicit positive integers or the default index + 1, unique within `kind`.
@@ -251,6 +285,13 @@ RunSpec parseRun(const json& document, Header& header) {
   const auto wallLaw = laws.optional("walls");
   run.laws.walls = wallLaw ? parseLaw(*wallLaw) : run.laws.spheres;
   laws.finish();
+  if (auto friction = root.optional("friction")) {
+    friction->expectObject();
+    run.laws.sphereFriction = parseFriction(friction->required("spheres"));
+    const auto walls = friction->optional("walls");
+    run.laws.wallFriction = walls ? parseFriction(*walls) : run.laws.sphereFriction;
+    friction->finish();
+  }
 
   Bodies bodies = parseParticles(root.required("particles"));
   if (const auto w = root.optional("walls")) run.walls = parseWalls(*w);
@@ -273,6 +314,8 @@ RunSpec parseRun(const json& document, Header& header) {
       if (run.flushEvery < 1) flush->fail("must be an integer >= 1");
     }
     if (const auto trace = output->optional("trace")) run.trace = parseTrace(*trace, bodies.spheres);
+    if (const auto particles = output->optional("particles")) run.particleSeries = particles->boolean();
+    if (const auto frames = output->optional("localFrame")) run.localFrames = parseTrace(*frames, bodies.spheres);
     output->finish();
   }
   root.finish();

@@ -390,3 +390,23 @@ TEST_CASE("a column study writes the energy lost per law and np, np = 1 loses 1 
   CHECK(withVariant.exitCode == 2);
   CHECK(withVariant.err.find("a column study has no variants") != std::string::npos);
 }
+
+TEST_CASE("the five-particle scene ends every collision and writes its particle and local-frame series", "[cli][run][friction]") {
+  TempDir tmp;
+  const fs::path output = tmp.path() / "five";
+  const Outcome o = fracviz({(sourceDir / "scenes" / "five_particle.json").string(), "--variant", "a=0.01", "-q", "-o",
+                             output.string()},
+                            tmp.path());
+  INFO("stderr: " << o.err);
+  REQUIRE(o.exitCode == 0);
+  const fs::path dir = output / "a=0.01";
+  const std::string log = slurp(dir / "collisions.csv");
+  CHECK(log.find("unfinished") == std::string::npos);
+  CHECK(log.find(",1,5,0,") != std::string::npos);  // particles 1 and 5 collide
+  const std::string particles = slurp(dir / "particles.csv");
+  CHECK(particles.rfind("time,id,x,y,z,vx,vy,vz,wx,wy,wz\n", 0) == 0);
+  CHECK((std::count(particles.begin(), particles.end(), '\n') - 1) % 5 == 0);  // five spheres per frame
+  const std::string local = slurp(dir / "local_frame.csv");
+  CHECK(local.rfind("time,pair,w_xi,w_eta,w_zeta\n0.00426", 0) == 0);  // from the 1-5 begin on
+  CHECK(std::count(local.begin(), local.end(), '\n') > 10);
+}

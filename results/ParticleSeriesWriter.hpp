@@ -1,0 +1,30 @@
+#pragma once
+// Per-frame CSV of the spheres themselves (output.particles) and of chosen spheres' angular
+// velocity in the local frame (xi, eta, zeta) of a contact (output.localFrame), e.g. particle 1's
+// in its contact with particle 5 (Fig. 7):
+//   particles.csv    time,id,x,y,z,vx,vy,vz,wx,wy,wz
+//   local_frame.csv  time,pair,w_xi,w_eta,w_zeta   (rows only while the pair is in collision)
+#include "engine/World.hpp"
+#include "results/AtomicFile.hpp"
+
+#include <filesystem>
+#include <memory>
+#include <utility>
+#include <vector>
+
+namespace fracviz {
+
+class ParticleSeriesWriter {
+ public:
+  ParticleSeriesWriter(const std::filesystem::path& dir, const World& world, bool particles,
+                       std::vector<std::pair<int, int>> localFrames);
+  void writeFrame(const World& world);
+  void commit();
+
+ private:
+  std::unique_ptr<AtomicFile> particles_, local_;
+  std::vector<std::pair<int, int>> localFrames_;  // sphere indices
+  std::vector<int> ids_;
+};
+
+}  // namespace fracviz
