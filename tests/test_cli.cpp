@@ -1,4 +1,6 @@
 // The fracviz command line as a user runs it: exit codes, messages, and what it writes (or not).
+#include "TempDir.hpp"
+
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -21,26 +23,6 @@ namespace {
 const fs::path sourceDir = FRACVIZ_SOURCE_DIR;
 const fs::path badScenes = sourceDir / "tests" / "bad_scenes";
 const fs::path goodScene = sourceDir / "scenes" / "two_particle.json";
-
-// A fresh empty directory, removed with everything in it at the end of the test.
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "fracviz-app-test-XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 std::string quoted(const std::string& s) {
   std::string q(1, '\'');
