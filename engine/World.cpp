@@ -127,7 +127,7 @@ void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& ou
       if (loads) (*loads)[k].force = load.force;
       continue;
     }
-    if (c.friction == FrictionState::Rolling) {  // eq40: torsion acts while rolling too; eq44: resistance
+    {  // rolling and static: eq40's torsion and eq44's resistance, both faded by eq47 near rest
       const Vec3 torque = torsionTorque(p, g, kin, R, p.coefficient(0.0)) +
                           rollingResistance(p, g, kin, R, effectiveRadius(c));
       apply(c, Vec3::Zero(), torque, -torque);
@@ -165,7 +165,7 @@ double World::effectiveRadius(const ActiveCollision& c) const {
 
 // Friction state changes at a committed point (eq28, eq38). Sliding -> rolling is located as an
 // event (the slip falls to eq47's eps2 or reverses inside the step); here: rolling -> sliding when the constraint needs
-// more than mu_s N, rolling <-> static when the relative rolling and spin stop or start again.
+// more than mu_s N, rolling <-> static when the relative rolling and spin fall into eq47's ramp or leave it.
 bool World::updateFrictionStates() {
   bool changed = false;
   for (ActiveCollision& c : active_) {
@@ -188,11 +188,10 @@ bool World::updateFrictionStates() {
     const double spin = w.dot(c.geometry.normal);
     const double rollingSpeed = (w - spin * c.geometry.normal).norm() * effectiveRadius(c);
     const double torsionSpeed = 0.5 * c.geometry.width * std::abs(spin);
+    // Rolling and static apply the same (continuous) loads, so this switch needs no restart: static
+    // is a contact whose rolling and spin are inside eq47's ramp, where the resistance fades out.
     const double motion = std::max(rollingSpeed, torsionSpeed);
-    const FrictionState next = c.friction == FrictionState::Rolling ? (motion < p.eps1 ? FrictionState::Static : c.friction)
-                                                                    : (motion > p.eps2 ? FrictionState::Rolling : c.friction);
-    changed = changed || next != c.friction;
-    c.friction = next;
+    c.friction = motion < p.eps2 ? FrictionState::Static : FrictionState::Rolling;
   }
   return changed;
 }

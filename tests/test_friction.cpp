@@ -162,3 +162,36 @@ TEST_CASE("an isolated frictional collision keeps momentum and angular momentum,
   CHECK_FALSE(energyRose);
   CHECK(world.kineticEnergy() < e0);
 }
+
+TEST_CASE("rolling resistance decelerates a rolling sphere at lever w N / (7/5 m r), stops it without reversal, then it is static") {
+  const OnWall setup;
+  FrictionParameters p = coulomb(0.5);
+  p.rollingLever = 0.5;
+  const double v0 = 0.01;
+  auto world = setup.make(Vec3(v0, 0, 0), Vec3(0, v0 / setup.r, 0), p);  // rolling from the start
+  bool reversed = false, rolled = false;
+  FrictionState last = FrictionState::None;
+  world->setObserver([&](const World& w, CommitKind) {
+    reversed = reversed || w.state().omega(1, 0) < -1e-9 || w.state().velocity(0, 0) < -1e-9;
+    if (!w.active().empty()) {
+      last = w.active()[0].friction;
+      rolled = rolled || last == FrictionState::Rolling;
+    }
+  });
+  world->advanceTo(0.05);
+  REQUIRE(world->active().size() == 1);
+  const double w = world->active()[0].geometry.width, N = world->active()[0].force;
+  const double expected = p.rollingLever * w * N / (1.4 * setup.m * setup.r);
+  const double t1 = world->time(), v1 = world->state().velocity(0, 0);
+  world->advanceTo(0.1);
+  const double measured = (v1 - world->state().velocity(0, 0)) / (world->time() - t1);
+  INFO("deceleration " << measured << " m/s^2, expected " << expected);
+  CHECK(measured == Approx(expected).epsilon(0.02));
+  world->advanceTo(1.5 * v0 / expected);
+  INFO("t = " << world->time() << ", state " << toString(last));
+  CHECK(rolled);
+  CHECK_FALSE(reversed);
+  CHECK(last == FrictionState::Static);
+  CHECK(std::abs(world->state().omega(1, 0)) * setup.r < 1e-4);  // at rest within eq47's ramp
+  CHECK(world->state().velocity(0, 0) < 1e-4);
+}
