@@ -13,7 +13,8 @@ namespace fracviz {
 struct World::Candidate {
   // The order breaks ties: eq24 before eq25; a law's branch switch (kink) before a begin.
   // Stick: a sliding contact's slip falls into eq47's ramp or reverses; it rolls from there (eq28).
-  enum Kind { EndOverlap = 0, EndForce = 1, Kink = 2, Stick = 3, Begin = 4 };
+  // Slide: a rolling or static contact's constraint needs more than mu_s N; it slides from there.
+  enum Kind { EndOverlap = 0, EndForce = 1, Kink = 2, Stick = 3, Slide = 4, Begin = 5 };
   Kind kind = Begin;
   int collisionId = 0;  // for ends
   int i = 0, j = 0;     // for begins
@@ -91,7 +92,7 @@ void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& ou
   out.velocity = s.velocity;
   out.acceleration = settings_.gravity.replicate(1, count);
   out.angularAcceleration.setZero(3, count);
-  if (loads) loads->assign(active_.size(), TangentialResult{Vec3::Zero(), 0.0});
+  if (loads) loads->assign(active_.size(), TangentialResult{Vec3::Zero(), 0.0, 0.0});
   auto apply = [&](const ActiveCollision& c, const Vec3& force, const Vec3& torqueI, const Vec3& torqueJ) {
     out.acceleration.col(c.i) += force / spheres_[c.i].mass;
     out.angularAcceleration.col(c.i) += torqueI / spheres_[c.i].inertia;
@@ -114,6 +115,7 @@ void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& ou
     const double R = applied(*c.lawType, sample, c.law->force(sample, span));
     const Vec3 force = -R * g.normal;  // on i; the normal points from i to j (eq30: -R_zeta)
     apply(c, force, g.branchI.cross(force), g.branchJ.cross(-force));
+    if (loads) (*loads)[k].normal = R;
     if (c.friction == FrictionState::None || R <= 0) continue;
 
     const bool wall = c.record.withWall;
@@ -152,7 +154,10 @@ void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& ou
     const double required = force.norm(), bound = c.frictionLaw->staticCoefficient * k.normalForce;
     if (required > bound) force *= bound / required;
     apply(c, force, k.g.branchI.cross(force), k.g.branchJ.cross(-force));
-    if (loads) (*loads)[k.index] = TangentialResult{force, required};
+    if (loads) {
+      (*loads)[k.index].force = force;
+      (*loads)[k.index].required = required;
+    }
   }
 }
 
@@ -163,9 +168,10 @@ double World::effectiveRadius(const ActiveCollision& c) const {
   return ri * rj / (ri + rj);
 }
 
-// Friction state changes at a committed point (eq28, eq38). Sliding -> rolling is located as an
-// event (the slip falls to eq47's eps2 or reverses inside the step); here: rolling -> sliding when the constraint needs
-// more than mu_s N, rolling <-> static when the relative rolling and spin fall into eq47's ramp or leave it.
+// Friction state changes at a committed point (eq28, eq38). Sliding -> rolling and rolling -> sliding
+// are located inside the step as events (Stick, Slide); here what remains: a slip already inside
+// eq47's ramp rolls, a constraint above mu_s N slides, and rolling <-> static when the relative
+// rolling and spin fall into eq47's ramp or leave it.
 bool World::updateFrictionStates() {
   bool changed = false;
   for (ActiveCollision& c : active_) {
@@ -299,6 +305,23 @@ std::vector<World::Candidate> World::detect(const MotionState& from, const Motio
       found.push_back(cand);
     }
   }
+  const bool held = std::any_of(active_.begin(), active_.end(), [](const ActiveCollision& c) {
+    return c.friction == FrictionState::Rolling || c.friction == FrictionState::Static;
+  });
+  if (held) {
+    evaluate(to, span, scratchRates_, &scratchLoads_);
+    for (std::size_t k = 0; k < active_.size(); ++k) {
+      const ActiveCollision& c = active_[k];
+      if (c.friction != FrictionState::Rolling && c.friction != FrictionState::Static) continue;
+      const double bound = c.frictionLaw->staticCoefficient;
+      if (scratchLoads_[k].required > bound * scratchLoads_[k].normal && c.requiredTangential <= bound * c.force) {
+        Candidate cand;
+        cand.kind = Candidate::Slide;
+        cand.collisionId = c.record.id;
+        found.push_back(cand);
+      }
+    }
+  }
   auto consider = [&](int i, int j, bool wall) {
     const Key key{i, j, wall};
     if (busy.count(key)) return;
@@ -374,6 +397,9 @@ void World::step() {
       case Candidate::Stick:
         if (!ended.count(cand.collisionId)) active_[indexOf(cand.collisionId)].friction = FrictionState::Rolling;
         break;
+      case Candidate::Slide:
+        if (!ended.count(cand.collisionId)) active_[indexOf(cand.collisionId)].friction = FrictionState::Sliding;
+        break;
       case Candidate::EndOverlap:
       case Candidate::EndForce:
         if (ended.insert(cand.collisionId).second) {
@@ -409,6 +435,13 @@ void World::locate(const MotionState& from, double h, std::vector<Candidate>& ca
         case Candidate::EndForce:  // eq25
           g = [&, collision](double tau) {
             return -collision->law->force(sampleOf(stepped(tau), *collision, geometry), StepSpan{from.t, from.t + tau});
+          };
+          break;
+        case Candidate::Slide:
+          g = [&, collision](double tau) {
+            evaluate(stepped(tau), StepSpan{from.t, from.t + tau}, scratchRates_, &scratchLoads_);
+            const std::size_t k = static_cast<std::size_t>(collision - active_.data());
+            return scratchLoads_[k].required - collision->frictionLaw->staticCoefficient * scratchLoads_[k].normal;
           };
           break;
         case Candidate::Stick:

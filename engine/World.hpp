@@ -112,7 +112,8 @@ class World {
   // the constraint force it needed, in the order of active_.
   struct TangentialResult {
     Vec3 force;
-    double required;
+    double required;  // rolling, static: the constraint force before the mu_s N bound
+    double normal;    // the applied normal force
   };
   void evaluate(const MotionState& s, const StepSpan& span, MotionRates& out,
                 std::vector<TangentialResult>* loads = nullptr) const;
@@ -155,6 +156,8 @@ class World {
   MotionState trial_, located_;
   std::vector<std::pair<int, int>> pairs_;
   std::vector<TangentialResult> tangential_;
+  MotionRates scratchRates_;                   // rate evaluations that only look at the loads
+  std::vector<TangentialResult> scratchLoads_;
 };
 
 }  // namespace fracviz

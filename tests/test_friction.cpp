@@ -195,3 +195,43 @@ TEST_CASE("rolling resistance decelerates a rolling sphere at lever w N / (7/5 m
   CHECK(std::abs(world->state().omega(1, 0)) * setup.r < 1e-4);  // at rest within eq47's ramp
   CHECK(world->state().velocity(0, 0) < 1e-4);
 }
+
+namespace {
+// A sphere resting on a plane tilted by theta about y, released from rest: returns its acceleration
+// along the slope (measured between 20 and 60 ms) and its friction state at the end.
+std::pair<double, FrictionState> onIncline(double theta, double mu) {
+  const OnWall setup;
+  const Vec3 n(std::sin(theta), 0, std::cos(theta));
+  Wall plane;
+  plane.normal = n;
+  MotionState s;
+  s.position = setup.r * n;
+  s.velocity = Eigen::Matrix3Xd::Zero(3, 1);
+  s.omega = Eigen::Matrix3Xd::Zero(3, 1);
+  WorldSettings settings;
+  settings.timeStep = 5e-6;
+  settings.gravity = Vec3(0, 0, -setup.g);
+  auto law = std::make_shared<LinearLaw>(setup.k, 2 * std::sqrt(setup.m * setup.k), false);
+  FrictionParameters p = coulomb(mu);
+  World world({Sphere::solid(1, setup.r, setup.m)}, {plane}, std::move(s), Interactions{law, law, p, p}, settings);
+  const Vec3 downhill(std::cos(theta), 0, -std::sin(theta));
+  world.advanceTo(0.02);
+  const double v1 = Vec3(world.state().velocity.col(0)).dot(downhill), t1 = world.time();
+  world.advanceTo(0.06);
+  const double a = (Vec3(world.state().velocity.col(0)).dot(downhill) - v1) / (world.time() - t1);
+  return {a, world.active().empty() ? FrictionState::None : world.active()[0].friction};
+}
+}  // namespace
+
+TEST_CASE("on an incline a sphere rolls at 5/7 g sin(theta) below tan(theta) = 7/2 mu, and slides at g (sin - mu cos) above") {
+  const double g = 9.81;
+  const double gentle = 10 * 3.14159265358979 / 180, steep = 30 * 3.14159265358979 / 180;
+  const auto [rolling, rollingState] = onIncline(gentle, 0.5);  // tan 10 deg = 0.18 < 1.75
+  INFO("gentle slope: " << rolling << " m/s^2, state " << toString(rollingState));
+  CHECK(rolling == Approx(5.0 / 7.0 * g * std::sin(gentle)).epsilon(0.01));
+  CHECK(rollingState == FrictionState::Rolling);
+  const auto [sliding, slidingState] = onIncline(steep, 0.1);  // tan 30 deg = 0.58 > 0.35
+  INFO("steep slope: " << sliding << " m/s^2, state " << toString(slidingState));
+  CHECK(sliding == Approx(g * (std::sin(steep) - 0.1 * std::cos(steep))).epsilon(0.01));
+  CHECK(slidingState == FrictionState::Sliding);
+}
