@@ -1,32 +1,30 @@
 # Scene loading, result writers and the fracviz command line. include()d from tests/CMakeLists.txt,
 # which has found Catch2 and included Catch.
 find_package(nlohmann_json 3 REQUIRED)
-
-add_executable(app_tests
-  ${CMAKE_CURRENT_LIST_DIR}/test_scene_loader.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/test_cli.cpp)
-target_link_libraries(app_tests PRIVATE fracviz_scene fracviz_results fracviz_catch_main fracviz_options)
-target_compile_definitions(app_tests PRIVATE
-  FRACVIZ_EXE="$<TARGET_FILE:fracviz>"
-  FRACVIZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  FRACVIZ_VERSION="${PROJECT_VERSION}")
-add_dependencies(app_tests fracviz)
-# The prefix is "app: " (ctest -R 'app: '). Catch.cmake hands it to a script as `cmake -D TEST_PREFIX=...`,
-# and cmake -D strips trailing blanks from a value unless it is enclosed in single quotes, so the
-# quotes keep the space (without them the tests would be named "app:...").
-catch_discover_tests(app_tests TEST_PREFIX "'app: '")
-
-# The VTK and HDF5 outputs read back with VTK's readers and the HDF5 C API, and the interrupt test.
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOXMLParser)
 find_package(HDF5 REQUIRED COMPONENTS C)
-add_executable(output_tests
+
+# A Catch2 executable that runs the fracviz binary: it knows where the binary, the sources and the
+# version are. The prefix is "app: " (ctest -R 'app: '). Catch.cmake hands it to a script as
+# `cmake -D TEST_PREFIX=...`, and cmake -D strips trailing blanks from a value unless it is enclosed
+# in single quotes, so the quotes keep the space (without them the tests would be named "app:...").
+function(fracviz_app_tests name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE fracviz_scene fracviz_results fracviz_catch_main fracviz_options)
+  target_compile_definitions(${name} PRIVATE
+    FRACVIZ_EXE="$<TARGET_FILE:fracviz>"
+    FRACVIZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FRACVIZ_VERSION="${PROJECT_VERSION}")
+  add_dependencies(${name} fracviz)
+  catch_discover_tests(${name} TEST_PREFIX "'app: '")
+endfunction()
+
+fracviz_app_tests(app_tests
+  ${CMAKE_CURRENT_LIST_DIR}/test_scene_loader.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/test_cli.cpp)
+
+# The VTK and HDF5 outputs read back with VTK's readers and the HDF5 C API, and the interrupt test.
+fracviz_app_tests(output_tests
   ${CMAKE_CURRENT_LIST_DIR}/test_output_vtk_hdf5.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_interrupt.cpp)
-target_link_libraries(output_tests PRIVATE fracviz_scene fracviz_results fracviz_catch_main fracviz_options
-                                           VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOXMLParser HDF5::HDF5)
-target_compile_definitions(output_tests PRIVATE
-  FRACVIZ_EXE="$<TARGET_FILE:fracviz>"
-  FRACVIZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  FRACVIZ_VERSION="${PROJECT_VERSION}")
-add_dependencies(output_tests fracviz)
-catch_discover_tests(output_tests TEST_PREFIX "'app: '")
+target_link_libraries(output_tests PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOXMLParser HDF5::HDF5)
