@@ -137,19 +137,22 @@ CalibratedLaw calibrateWaltonBraun(const CalibrationTarget& t) {
 
 namespace {
 // The fractional law with K = c^a k^(1-a) set to give the time scale T: m / K = T^(2-a).
-std::shared_ptr<const NormalLaw> fractionalWithScale(double m, double k, double a, double timeScale) {
+// The damping c that gives the fractional law the time scale T: m / K = T^(2-a), K = c^a k^(1-a) (eq31).
+double dampingForScale(double m, double k, double a, double timeScale) {
   const double K = m / std::pow(timeScale, 2 - a);
-  const double c = std::pow(K / std::pow(k, 1 - a), 1 / a);  // eq31: K = c^a k^(1-a)
-  return std::make_shared<FractionalLaw>(k, c, a);
+  return std::pow(K / std::pow(k, 1 - a), 1 / a);
+}
+
+std::shared_ptr<const NormalLaw> fractionalWithScale(double m, double k, double a, double timeScale) {
+  return std::make_shared<FractionalLaw>(k, dampingForScale(m, k, a, timeScale), a);
 }
 
 CalibratedLaw fractionalFor(const CalibrationTarget& t, double k, double a) {
   // t_c is proportional to T = (m/K)^(1/(2-a)): one simulation gives the ratio.
   const double T0 = t.collisionalTime / kPi;
   const double tc0 = simulate(t, fractionalWithScale(t.effectiveMass, k, a, T0)).collisionalTime();
-  auto law = fractionalWithScale(t.effectiveMass, k, a, T0 * t.collisionalTime / tc0);
-  const double c = std::pow(std::static_pointer_cast<const FractionalLaw>(law)->coefficient() / std::pow(k, 1 - a), 1 / a);
-  return finish(t, "fractional", law, {{"k", k, "kg/s^2"}, {"c", c, "kg/s"}, {"a", a, "1"}});
+  const double c = dampingForScale(t.effectiveMass, k, a, T0 * t.collisionalTime / tc0);
+  return finish(t, "fractional", std::make_shared<FractionalLaw>(k, c, a), {{"k", k, "kg/s^2"}, {"c", c, "kg/s"}, {"a", a, "1"}});
 }
 }  // namespace
 
