@@ -87,12 +87,12 @@ double applied(const NormalLaw& law, const NormalSample& sample, double raw) {
 }  // namespace
 
 void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& out,
-                     std::vector<TangentialResult>* loads) const {
+                     std::vector<ContactLoad>* loads) const {
   const auto count = s.position.cols();
   out.velocity = s.velocity;
   out.acceleration = settings_.gravity.replicate(1, count);
   out.angularAcceleration.setZero(3, count);
-  if (loads) loads->assign(active_.size(), TangentialResult{Vec3::Zero(), 0.0, 0.0});
+  if (loads) loads->assign(active_.size(), ContactLoad{});
   auto apply = [&](const ActiveCollision& c, const Vec3& force, const Vec3& torqueI, const Vec3& torqueJ) {
     out.acceleration.col(c.i) += force / spheres_[c.i].mass;
     out.angularAcceleration.col(c.i) += torqueI / spheres_[c.i].inertia;
@@ -112,10 +112,17 @@ void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& ou
     const ActiveCollision& c = active_[k];
     ContactGeometry g;
     const NormalSample sample = sampleOf(s, c, g);
-    const double R = applied(*c.lawType, sample, c.law->force(sample, span));
+    const double raw = c.law->force(sample, span);
+    const double R = applied(*c.lawType, sample, raw);
     const Vec3 force = -R * g.normal;  // on i; the normal points from i to j (eq30: -R_zeta)
     apply(c, force, g.branchI.cross(force), g.branchJ.cross(-force));
-    if (loads) (*loads)[k].normal = R;
+    if (loads) {
+      ContactLoad& load = (*loads)[k];
+      load.geometry = g;
+      load.rate = sample.rate;
+      load.raw = raw;
+      load.normal = R;
+    }
     if (c.friction == FrictionState::None || R <= 0) continue;
 
     const bool wall = c.record.withWall;
@@ -211,23 +218,22 @@ Vec3 World::slipOf(const MotionState& s, const ActiveCollision& c) const {
   return u - u.dot(g.normal) * g.normal;
 }
 
+// The rates at the committed state, and each collision's values there, from one evaluation.
 void World::refreshCommitted(const StepSpan& span) {
-  for (ActiveCollision& c : active_) {
-    ContactGeometry g;
-    const NormalSample sample = sampleOf(state_, c, g);
-    c.geometry = g;
-    c.normalVelocity = sample.rate;
+  evaluate(state_, span, rates_, &loads_);
+  for (std::size_t k = 0; k < active_.size(); ++k) {
+    ActiveCollision& c = active_[k];
+    const ContactLoad& load = loads_[k];
+    c.geometry = load.geometry;
+    c.normalVelocity = load.rate;
     c.previousRawForce = c.rawForce;
-    c.rawForce = c.law->force(sample, span);
-    c.force = applied(*c.lawType, sample, c.rawForce);
+    c.rawForce = load.raw;
+    c.force = load.normal;
+    c.tangentialForce = load.force;
+    c.requiredTangential = load.required;
     c.record.peakForce = std::max(c.record.peakForce, c.force);
     c.record.minForce = std::min(c.record.minForce, c.rawForce);
-    c.record.peakOverlap = std::max(c.record.peakOverlap, g.overlap);
-  }
-  evaluate(state_, span, rates_, &tangential_);
-  for (std::size_t k = 0; k < active_.size(); ++k) {
-    active_[k].tangentialForce = tangential_[k].force;
-    active_[k].requiredTangential = tangential_[k].required;
+    c.record.peakOverlap = std::max(c.record.peakOverlap, c.geometry.overlap);
   }
 }
 

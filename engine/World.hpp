@@ -108,15 +108,17 @@ class World {
   double normalVelocityOf(const MotionState& s, const ContactGeometry& g, int i, int j, bool wall) const;
   NormalSample sampleOf(const MotionState& s, const ActiveCollision& c, ContactGeometry& g) const;
 
-  // The rates of `s`. With `loads`, also each collision's tangential force and (rolling, static)
-  // the constraint force it needed, in the order of active_.
-  struct TangentialResult {
-    Vec3 force;
-    double required;  // rolling, static: the constraint force before the mu_s N bound
-    double normal;    // the applied normal force
+  // The rates of `s`. With `loads`, also what each collision contributed, in the order of active_.
+  struct ContactLoad {
+    ContactGeometry geometry;
+    double rate = 0;       // d overlap / dt
+    double raw = 0;        // the normal law's value
+    double normal = 0;     // the applied normal force
+    Vec3 force = Vec3::Zero();  // tangential, on i
+    double required = 0;   // rolling, static: the constraint force before the mu_s N bound
   };
   void evaluate(const MotionState& s, const StepSpan& span, MotionRates& out,
-                std::vector<TangentialResult>* loads = nullptr) const;
+                std::vector<ContactLoad>* loads = nullptr) const;
   bool updateFrictionStates();  // true if a state changed
   Vec3 slipOf(const MotionState& s, const ActiveCollision& c) const;
   double effectiveRadius(const ActiveCollision& c) const;
@@ -155,9 +157,9 @@ class World {
   int stalled_ = 0;  // consecutive event steps that did not advance the time
   MotionState trial_, located_;
   std::vector<std::pair<int, int>> pairs_;
-  std::vector<TangentialResult> tangential_;
+  std::vector<ContactLoad> loads_;             // of the newest committed point
   MotionRates scratchRates_;                   // rate evaluations that only look at the loads
-  std::vector<TangentialResult> scratchLoads_;
+  std::vector<ContactLoad> scratchLoads_;
 };
 
 }  // namespace fracviz
