@@ -18,6 +18,7 @@ find_package(GSL REQUIRED)
 add_subdirectory(engine)    # physics: Eigen + GSL only
 add_subdirectory(scene)     # JSON scenes -> engine configuration
 add_subdirectory(results)   # CSV / JSON result writers
+add_subdirectory(render)    # drawing off-screen (OSMesa + VTK): figures, frames
 add_subdirectory(app)       # the fracviz command line
 
 if(FRACVIZ_BUILD_TESTS)

@@ -1,0 +1,23 @@
+# Drawing off-screen (../shared/DESIGN.md, "Rendering without a display"): the OSMesa context VTK
+# draws into, the paper's figures drawn from a run's result files, frame sequences, image hashes.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMesa REQUIRED IMPORTED_TARGET osmesa)
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2
+  RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle
+  FiltersCore FiltersSources FiltersGeneral IOImage IOXML)
+
+add_library(fracviz_render STATIC OffscreenContext.cpp)
+target_include_directories(fracviz_render PUBLIC ${PROJECT_SOURCE_DIR})
+# OSMesa first: its GL symbols must win over libGL's that VTK links (see OffscreenContext.cpp).
+target_link_libraries(fracviz_render
+  PUBLIC PkgConfig::OSMesa ${CMAKE_DL_LIBS}
+         VTK::CommonCore VTK::CommonDataModel VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContext2D
+         VTK::RenderingContextOpenGL2 VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType
+         VTK::RenderingAnnotation VTK::InteractionStyle VTK::FiltersCore VTK::FiltersSources
+         VTK::FiltersGeneral VTK::IOImage VTK::IOXML
+  PRIVATE fracviz_options)
+# VTK's GLEW must find our glXGetProcAddressARB and glewInit in the executable's dynamic symbols.
+target_link_options(fracviz_render INTERFACE "LINKER:--export-dynamic-symbol=glXGetProcAddressARB"
+                                             "LINKER:--export-dynamic-symbol=glewInit")
+target_compile_features(fracviz_render PUBLIC cxx_std_20)
