@@ -1,0 +1,27 @@
+#pragma once
+// What drawing one of the paper's figures needs: the runs it shows (their result directories and
+// resolved scenes) and where the picture and the CSV of its numbers go (docs/figures.md).
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace fracviz::render {
+
+struct FigureVariant {
+  std::string name;                 // the variant's name: the legend's label
+  std::filesystem::path directory;  // DIR/<variant>/: timeseries.csv, particles.csv, collisions.csv, ...
+  nlohmann::json resolved;          // the variant's resolved scene (its scene.json)
+};
+
+struct FigureRequest {
+  std::string name;                     // e.g. "fig6_trajectories"
+  std::vector<FigureVariant> variants;  // in the order the scene lists them
+  std::filesystem::path studyDirectory; // a column study's DIR (energy_lost.csv); empty otherwise
+  std::filesystem::path png;            // DIR/figures/<name>.png
+  std::filesystem::path csv;            // DIR/figures/<name>.csv: the numbers the picture shows
+  int width = 1600, height = 1000;      // pixels
+};
+
+}  // namespace fracviz::render
