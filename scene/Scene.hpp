@@ -3,6 +3,7 @@
 #include "engine/Body.hpp"
 #include "engine/World.hpp"
 #include "scene/ColumnStudy.hpp"
+#include "scene/FigureSpec.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -39,6 +40,7 @@ struct SceneSpec {
   std::string description;
   std::vector<RunSpec> runs;  // in the order of the scene's "variants"
   std::optional<ColumnStudySpec> column;  // a column study (`"study": "column"`) instead of runs
+  std::vector<FigureSpec> figures;        // the paper's figures drawn from the results ("figures")
 };
 
 }  // namespace fracviz

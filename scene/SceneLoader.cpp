@@ -432,6 +432,7 @@ SceneSpec parseStudy(const json& document) {
   const JsonReader study = root.required("study");
   if (!study.value().is_string() || study.string() != "column") study.fail("must be \"column\" (the only study)");
   scene.column = parseColumnStudy(root);
+  if (const auto figures = root.optional("figures")) scene.figures = parseFigures(*figures, scene);
   root.finish();
   return scene;
 }
@@ -447,6 +448,8 @@ SceneSpec parseScene(const json& document, std::string sourceName) {
       variants = parseVariants(*list);
       base.erase("variants");
     }
+    const auto figures = root.optional("figures");  // read once the runs are known
+    base.erase("figures");
 
     SceneSpec scene;
     Header header;
@@ -470,6 +473,7 @@ SceneSpec parseScene(const json& document, std::string sourceName) {
     }
     scene.name = header.name;
     scene.description = header.description;
+    if (figures) scene.figures = parseFigures(*figures, scene);
     return scene;
   } catch (const SceneError& e) {
     throw SceneError(withSource(sourceName, e.what()));
