@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
 namespace fracviz {
 namespace {
 
@@ -109,7 +111,7 @@ RunResult runColumnStudy(const std::string& sceneName, const ColumnStudySpec& st
         result = RunResult{false, law.spec->name, static_cast<double>(np)};
         break;
       }
-      bar.update(done / total, law.spec->name + " np = " + std::to_string(np), 0);
+      bar.update(done / total, law.spec->name + " np = " + std::to_string(np), std::nan(""));
       ColumnSetup setup = study.setup;
       setup.count = np;
       ColumnOutcome o;
@@ -148,7 +150,7 @@ RunResult runColumnStudy(const std::string& sceneName, const ColumnStudySpec& st
   AtomicFile json(options.outputDir / "summary.json");
   json.stream() << summary.dump(2) << '\n';
   json.commit();
-  if (result.complete) bar.finish("column study", 0);
+  if (result.complete) bar.finish("column study", std::nan(""));
   return result;
 }
 

@@ -1,6 +1,7 @@
 #include "app/ProgressBar.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <unistd.h>
 
@@ -28,11 +29,13 @@ void ProgressBar::draw(double fraction, std::string_view label, double t) {
   line.append(static_cast<std::size_t>(filled), '#');
   line.append(static_cast<std::size_t>(barCells - filled), '.');
   char tail[96];
-  std::snprintf(tail, sizeof tail, "] %3d%%  variant ", static_cast<int>(fraction * 100.0));
+  std::snprintf(tail, sizeof tail, "] %3d%%  ", static_cast<int>(fraction * 100.0));
   line += tail;
   line += label;
-  std::snprintf(tail, sizeof tail, "  t = %.1e s", t);
-  line += tail;
+  if (!std::isnan(t)) {
+    std::snprintf(tail, sizeof tail, "  t = %.1e s", t);
+    line += tail;
+  }
   const std::size_t visible = line.size() - 1;
   if (visible < width_) line.append(width_ - visible, ' ');  // cover a longer previous line
   width_ = visible;

@@ -18,7 +18,8 @@ class ProgressBar {
   ProgressBar& operator=(const ProgressBar&) = delete;
   ~ProgressBar() { clear(); }
 
-  // fraction in [0, 1] of the whole job; `label` names what runs; t is its simulated time.
+  // fraction in [0, 1] of the whole job; `label` names what runs ("variant a=0.3"); t is its
+  // simulated time (NaN: not shown).
   void update(double fraction, std::string_view label, double t);
   // Erase the bar so other output can be printed on a clean line; the next update redraws it.
   void clear();

@@ -50,7 +50,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
       recorder = std::make_unique<RunRecorder>(dir, run, *world, options.version);
       world->setObserver([&](const World& w, CommitKind kind) {
         recorder->observe(w, kind);
-        bar.update((done + w.time()) / total, run.name, w.time());
+        bar.update((done + w.time()) / total, "variant " + run.name, w.time());
       });
       recorder->observe(*world, CommitKind::Start);
       const double tolerance = run.settings.locateTolerance * run.settings.timeStep;  // as World::advanceTo
@@ -92,7 +92,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
       break;
     }
   }
-  if (result.complete && !scene.runs.empty()) bar.finish(scene.runs.back().name, lastTime);
+  if (result.complete && !scene.runs.empty()) bar.finish("variant " + scene.runs.back().name, lastTime);
   bar.clear();
   return result;
 }

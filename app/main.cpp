@@ -2,6 +2,7 @@
 // then load -> select -> run, and the mapping of errors to exit codes (0 ok, 1 runtime, 2 bad input).
 #include "app/CalibrateCommand.hpp"
 #include "app/ColumnStudyRun.hpp"
+#include "app/DrawFigures.hpp"
 #include "app/OutputDirectory.hpp"
 #include "app/Run.hpp"
 #include "app/StopSignal.hpp"
@@ -35,6 +36,11 @@ Writes, under DIR (default: output/<scene name>/ in the current directory):
   <variant>/frames/          VTK polydata per frame for ParaView: particles_NNNNNN.vtp,
                              contacts_NNNNNN.vtp, walls.vtp, particles.pvd, contacts.pvd
   <variant>/run.h5           HDF5 record: frames, particles, walls, collisions, the scene
+  figures/<name>.png, .csv   the paper's figures the scene names ("figures"), drawn
+                             off-screen (no display needed) from the files above, and
+                             the numbers each one shows (docs/figures.md)
+  <variant>/frames/frame_NNNNNN.png   with --frames: every frame drawn (spheres coloured
+                             by speed, walls, the time)
 Each file is written as <name>.partial and renamed when complete. A scene without
 "variants" runs once as the variant "base". The scene format is docs/scenes.md, the
 VTK and HDF5 layout docs/output-format.md. DIR must be new or empty, or --force given.
@@ -70,6 +76,8 @@ int main(int argc, char** argv) {
   bool listVariants = false;
   bool quiet = false;
   bool force = false;
+  bool noFigures = false, drawOnly = false, frames = false;
+  std::string frameSize = "1280x720";
   app.add_option("SCENE.json", scenePath, "the scene file (a run scene, or a column study: docs/scenes.md)");
   app.add_option("-o,--output", outputDir, "output directory (default: output/<scene name>)")->type_name("DIR");
   app.add_option("--variant", variants, "run only this variant; repeat for several (default: all)")
@@ -80,6 +88,11 @@ int main(int argc, char** argv) {
   app.add_flag("--list-variants", listVariants, "print the scene's variants and exit");
   app.add_flag("-q,--quiet", quiet, "no progress bar and no per-variant lines");
   app.add_flag("--force", force, "replace the content of a non-empty output directory");
+  app.add_flag("--no-figures", noFigures, "run without drawing the scene's figures");
+  app.add_flag("--draw-only", drawOnly,
+               "run nothing: draw the figures (and --frames) from the results already in DIR");
+  app.add_flag("--frames", frames, "also draw every VTK frame of every variant to <variant>/frames/frame_NNNNNN.png");
+  app.add_option("--frame-size", frameSize, "size of the --frames pictures (default 1280x720)")->type_name("WxH");
   app.set_version_flag("--version", "fracviz " FRACVIZ_VERSION, "print the version and exit");
   app.footer(footer);
   fracviz::CalibrateOptions calibration;
@@ -127,10 +140,38 @@ int main(int argc, char** argv) {
     return exitOk;
   }
 
+  fracviz::DrawOptions draw;
+  {
+    int w = 0, h = 0;
+    char x = 0, rest = 0;
+    std::istringstream size(frameSize);
+    if (!(size >> w >> x >> h) || x != 'x' || size >> rest || w < 16 || h < 16 || w > 8192 || h > 8192)
+      return fail(exitBadInput, "--frame-size: expected WIDTHxHEIGHT in pixels, 16..8192 each, got '" + frameSize + "'");
+    draw.frameWidth = w;
+    draw.frameHeight = h;
+  }
+  if (noFigures && drawOnly) return fail(exitBadInput, "--no-figures and --draw-only exclude each other");
+  if (frames && scene.column) return fail(exitBadInput, "--frames: a column study writes no VTK frames");
+  draw.frames = frames;
+  draw.quiet = quiet;
+
   fracviz::RunOptions options;
   options.outputDir = outputDir.empty() ? std::filesystem::path("output") / scene.name : std::filesystem::path(outputDir);
   options.quiet = quiet;
   options.version = FRACVIZ_VERSION;
+  draw.outputDir = options.outputDir;
+  if (drawOnly) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(options.outputDir, ec))
+      return fail(exitBadInput, "--draw-only: " + options.outputDir.string() + " holds no results (run the scene first)");
+    try {
+      fracviz::drawFigures(scene, draw, std::cout);
+      if (draw.frames) fracviz::drawFrameSequences(scene, draw, std::cout);
+    } catch (const std::exception& e) {
+      return fail(exitRuntime, e.what());
+    }
+    return exitOk;
+  }
   try {
     fracviz::prepareOutputDirectory(options.outputDir, force, scenePath);
   } catch (const fracviz::OutputDirectoryError& e) {
@@ -144,6 +185,14 @@ int main(int argc, char** argv) {
                           : fracviz::runScene(scene, options, std::cout);
   } catch (const std::exception& e) {
     return fail(exitRuntime, e.what());
+  }
+  if (result.complete) {
+    try {
+      if (!noFigures) fracviz::drawFigures(scene, draw, std::cout);
+      if (draw.frames) fracviz::drawFrameSequences(scene, draw, std::cout);
+    } catch (const std::exception& e) {
+      return fail(exitRuntime, e.what());
+    }
   }
   if (!quiet) std::cout << "results in " << options.outputDir.string() << '\n';
   if (!result.complete) {

@@ -3,25 +3,27 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMesa REQUIRED IMPORTED_TARGET osmesa)
 find_package(VTK 9.1 REQUIRED COMPONENTS
-  CommonCore CommonDataModel ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2
+  CommonCore CommonDataModel CommonColor ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle
   FiltersCore FiltersSources FiltersGeneral IOImage IOXML IOInfovis)
 
 find_package(nlohmann_json 3 REQUIRED)
 
-add_library(fracviz_render STATIC OffscreenContext.cpp ResultTable.cpp)
+add_library(fracviz_render STATIC OffscreenContext.cpp ResultTable.cpp ChartPage.cpp PairTrace.cpp
+  TwoBodyFigures.cpp ColumnFigure.cpp VelocityFigure.cpp TimelineFigure.cpp Figures.cpp)
 target_include_directories(fracviz_render PUBLIC ${PROJECT_SOURCE_DIR})
 # OSMesa first: its GL symbols must win over libGL's that VTK links (see OffscreenContext.cpp).
 target_link_libraries(fracviz_render
   PUBLIC PkgConfig::OSMesa ${CMAKE_DL_LIBS} nlohmann_json::nlohmann_json
-         VTK::CommonCore VTK::CommonDataModel VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContext2D
+         VTK::CommonCore VTK::CommonDataModel VTK::CommonColor VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContext2D
          VTK::RenderingContextOpenGL2 VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType
          VTK::RenderingAnnotation VTK::InteractionStyle VTK::FiltersCore VTK::FiltersSources
          VTK::FiltersGeneral VTK::IOImage VTK::IOXML VTK::IOInfovis
-  PRIVATE fracviz_options)
+  PRIVATE fracviz_results fracviz_options)
 # VTK's GLEW must find our glXGetProcAddressARB and glewInit in the executable's dynamic symbols.
 target_link_options(fracviz_render INTERFACE "LINKER:--export-dynamic-symbol=glXGetProcAddressARB"
                                              "LINKER:--export-dynamic-symbol=glewInit")
 target_compile_features(fracviz_render PUBLIC cxx_std_20)
 
 # Figures and pictures (each file one figure or one tool; docs/figures.md).
+target_sources(fracviz_render PRIVATE TrajectoryFigure.cpp FrameSequence.cpp)

@@ -18,6 +18,8 @@ struct FigureVariant {
 struct FigureRequest {
   std::string name;                     // e.g. "fig6_trajectories"
   std::vector<FigureVariant> variants;  // in the order the scene lists them
+  std::vector<std::string> labels;      // legend labels, one per variant; empty: the variant names
+  int particle = 1;                     // fig7_velocities: the particle shown
   std::filesystem::path studyDirectory; // a column study's DIR (energy_lost.csv); empty otherwise
   std::filesystem::path png;            // DIR/figures/<name>.png
   std::filesystem::path csv;            // DIR/figures/<name>.csv: the numbers the picture shows

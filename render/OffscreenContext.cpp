@@ -115,6 +115,7 @@ vtkSmartPointer<vtkImageData> OffscreenContext::capture() {
   grab->SetInput(window_);
   grab->SetInputBufferTypeToRGB();
   grab->ReadFrontBufferOff();
+  grab->ShouldRerenderOff();  // rendered just above
   grab->Update();
   auto image = vtkSmartPointer<vtkImageData>::New();
   image->DeepCopy(grab->GetOutput());

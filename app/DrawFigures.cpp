@@ -1,0 +1,88 @@
+#include "app/DrawFigures.hpp"
+
+#include "app/ProgressBar.hpp"
+#include "render/FigureRequest.hpp"
+#include "render/Figures.hpp"
+#include "render/FrameSequence.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace fracviz {
+
+namespace {
+
+std::string elapsedSince(std::chrono::steady_clock::time_point start) {
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f s", s);
+  return text;
+}
+
+}  // namespace
+
+void drawFigures(const SceneSpec& scene, const DrawOptions& options, std::ostream& report) {
+  if (scene.figures.empty()) return;
+  const auto figuresDir = options.outputDir / "figures";
+  std::filesystem::create_directories(figuresDir);
+  for (const FigureSpec& figure : scene.figures) {
+    render::FigureRequest request;
+    request.name = figure.name;
+    request.labels = figure.labels;
+    request.particle = figure.particle;
+    request.width = figure.width;
+    request.height = figure.height;
+    request.png = figuresDir / (figure.name + ".png");
+    request.csv = figuresDir / (figure.name + ".csv");
+    if (scene.column) request.studyDirectory = options.outputDir;
+    std::string missing;
+    for (const std::string& name : figure.variants) {
+      const auto run = std::find_if(scene.runs.begin(), scene.runs.end(), [&](const RunSpec& r) { return r.name == name; });
+      if (run == scene.runs.end()) {
+        missing = name;
+        break;
+      }
+      request.variants.push_back({name, options.outputDir / name, run->resolved});
+    }
+    if (!missing.empty()) {
+      if (!options.quiet) report << figure.name << ": not drawn, variant " << missing << " was not run" << std::endl;
+      continue;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      render::drawFigure(request);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("figure " + figure.name + ": " + e.what());
+    }
+    if (!options.quiet)
+      report << "figures/" << figure.name << ".png drawn in " << elapsedSince(start) << std::endl;
+  }
+}
+
+void drawFrameSequences(const SceneSpec& scene, const DrawOptions& options, std::ostream& report) {
+  ProgressBar bar(ProgressBar::wanted(options.quiet));
+  for (const RunSpec& run : scene.runs) {
+    const auto start = std::chrono::steady_clock::now();
+    render::FrameSequenceOptions frames;
+    frames.width = options.frameWidth;
+    frames.height = options.frameHeight;
+    frames.progress = [&](std::size_t done, std::size_t total) {
+      bar.update(total ? static_cast<double>(done) / static_cast<double>(total) : 1.0, "frames of " + run.name, std::nan(""));
+    };
+    std::size_t count = 0;
+    try {
+      count = render::renderFrameSequence(options.outputDir / run.name, frames);
+    } catch (const std::exception& e) {
+      bar.clear();
+      throw std::runtime_error("frames of variant " + run.name + ": " + e.what());
+    }
+    bar.clear();
+    if (!options.quiet)
+      report << run.name << "/frames: " << count << " PNG frames drawn in " << elapsedSince(start) << std::endl;
+  }
+}
+
+}  // namespace fracviz

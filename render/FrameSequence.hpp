@@ -1,0 +1,24 @@
+#pragma once
+// A run's VTK frames as pictures (docs/output-format.md, "frames/"): every
+// frames/particles_NNNNNN.vtp of a variant drawn to frames/frame_NNNNNN.png, the spheres at their
+// true radius coloured by speed, the walls, the time; colour scale and camera fixed over the whole
+// sequence so that the pictures can be played as a film.
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+
+namespace fracviz::render {
+
+struct FrameSequenceOptions {
+  int width = 1280, height = 720;  // pixels
+  // Called after every picture written, with the number written so far and the number of frames.
+  std::function<void(std::size_t done, std::size_t total)> progress;
+};
+
+// Renders every frames/particles_NNNNNN.vtp of a variant directory to frames/frame_NNNNNN.png
+// (same NNNNNN), each PNG under a temporary name, then renamed. Returns the number of PNGs written.
+// Throws std::runtime_error naming the directory when it holds no VTK frames, or naming the file
+// when a frame cannot be read or lacks the arrays `radius`, `velocity` or the field `time`.
+std::size_t renderFrameSequence(const std::filesystem::path& variantDirectory, const FrameSequenceOptions& options);
+
+}  // namespace fracviz::render
