@@ -26,4 +26,5 @@ target_link_options(fracviz_render INTERFACE "LINKER:--export-dynamic-symbol=glX
 target_compile_features(fracviz_render PUBLIC cxx_std_20)
 
 # Figures and pictures (each file one figure or one tool; docs/figures.md).
+target_sources(fracviz_render PRIVATE ImageHash.cpp)
 target_sources(fracviz_render PRIVATE TrajectoryFigure.cpp FrameSequence.cpp)

@@ -22,3 +22,36 @@ catch_discover_tests(engine_tests TEST_PREFIX "'engine: '")
 
 # Scene loading, result writers and the command line (scene/, results/, app/).
 include(${CMAKE_CURRENT_SOURCE_DIR}/app_tests.cmake OPTIONAL)
+
+# Drawing off-screen and comparing pictures (render/): OSMesa, no display needed.
+add_executable(render_tests test_render.cpp)
+target_link_libraries(render_tests PRIVATE fracviz_render fracviz_catch_main fracviz_options)
+# DISPLAY is removed for these tests: they must draw without X. Under the sanitizers, the blocks
+# Mesa's OSMesa never frees are not reported (lsan.supp: libOSMesa only).
+set(fracviz_render_test_properties ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
+if(FRACVIZ_SANITIZE)
+  list(APPEND fracviz_render_test_properties
+       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+endif()
+catch_discover_tests(render_tests TEST_PREFIX "'render: '" PROPERTIES ${fracviz_render_test_properties})
+
+# The figure baselines (baselines/README.md): the comparison tool and checks of it on pictures it
+# draws itself (the figures' own baseline tests are added with the figures).
+add_executable(figure_check figure_check.cpp)
+target_link_libraries(figure_check PRIVATE fracviz_render fracviz_options)
+set(selftest_dir ${CMAKE_CURRENT_BINARY_DIR}/figure_check_selftest)
+foreach(check selftest same changed blank missing script)
+  add_test(NAME "figure_check: ${check}"
+           COMMAND ${CMAKE_COMMAND} -D FIGURE_CHECK=$<TARGET_FILE:figure_check> -D DIR=${selftest_dir}
+                   -D CHECK=${check} -D SCRIPT=${PROJECT_SOURCE_DIR}/scripts/update-baselines.sh
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/figure_check_test.cmake)
+  if(check STREQUAL "selftest")
+    set_tests_properties("figure_check: ${check}" PROPERTIES FIXTURES_SETUP figure_check_pictures)
+  else()
+    set_tests_properties("figure_check: ${check}" PROPERTIES FIXTURES_REQUIRED figure_check_pictures)
+  endif()
+  set_tests_properties("figure_check: ${check}" PROPERTIES ${fracviz_render_test_properties})
+endforeach()
+
+# The paper's figures against their baselines, drawn from real runs of the scenes.
+include(${CMAKE_CURRENT_SOURCE_DIR}/figures.cmake)

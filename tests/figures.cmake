@@ -1,0 +1,60 @@
+# The paper's figures under regression (docs/figures.md, baselines/README.md): fracviz draws them
+# with DISPLAY unset from real runs, each is compared with its baseline, drawing again gives the
+# same bytes, a changed conversion degree changes fig4_laws past the tolerance, and --frames draws
+# every VTK frame. Included from tests/CMakeLists.txt after render_tests and figure_check.
+set(figures_out ${CMAKE_CURRENT_BINARY_DIR}/figures_out)
+set(figures_properties ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
+if(FRACVIZ_SANITIZE)
+  list(APPEND figures_properties
+       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+endif()
+
+# fracviz_figure_scene(NAME SCENE FIGURE...): runs SCENE into figures_out/NAME (the fixture),
+# compares each FIGURE with tests/baselines/FIGURE.png and checks that drawing again is identical.
+function(fracviz_figure_scene name scene)
+  set(out ${figures_out}/${name})
+  add_test(NAME "figures: run ${name}"
+           COMMAND $<TARGET_FILE:fracviz> ${PROJECT_SOURCE_DIR}/${scene} -o ${out} --force --quiet)
+  set_tests_properties("figures: run ${name}" PROPERTIES FIXTURES_SETUP figures_${name} ${figures_properties})
+  foreach(figure ${ARGN})
+    add_test(NAME "figures: ${figure} matches its baseline"
+             COMMAND $<TARGET_FILE:figure_check> compare ${CMAKE_CURRENT_SOURCE_DIR}/baselines/${figure}.png
+                     ${out}/figures/${figure}.png)
+    set_tests_properties("figures: ${figure} matches its baseline" PROPERTIES
+                         FIXTURES_REQUIRED figures_${name} ${figures_properties})
+  endforeach()
+  add_test(NAME "figures: ${name} drawn again is byte-identical"
+           COMMAND ${CMAKE_COMMAND} -D CHECK=redraw -D FRACVIZ=$<TARGET_FILE:fracviz>
+                   -D SCENE=${PROJECT_SOURCE_DIR}/${scene} -D OUT=${out} "-D FIGURES=${ARGN}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/figures_test.cmake)
+  # After the baseline comparisons, which read the same files.
+  set_tests_properties("figures: ${name} drawn again is byte-identical" PROPERTIES
+                       FIXTURES_REQUIRED figures_${name} RESOURCE_LOCK figures_${name} ${figures_properties})
+endfunction()
+
+fracviz_figure_scene(two_particle scenes/two_particle.json fig2_fractional_alpha fig3_maps fig4_laws)
+fracviz_figure_scene(five_particle scenes/five_particle.json fig6_trajectories fig7_velocities fig8_timeline)
+# scenes/column.json takes minutes; its figure is tested on the same study cut to np = 1..8.
+fracviz_figure_scene(column_small tests/scenes/column_small.json fig5_column)
+
+# One input changed (the fractional law's a = 0.3197 -> 0.6): the hash must move past the tolerance.
+foreach(name fig4_input fig4_input_changed)
+  add_test(NAME "figures: run ${name}"
+           COMMAND $<TARGET_FILE:fracviz> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/${name}.json -o ${figures_out}/${name}
+                   --force --quiet)
+  set_tests_properties("figures: run ${name}" PROPERTIES FIXTURES_SETUP figures_${name} ${figures_properties})
+endforeach()
+add_test(NAME "figures: a changed conversion degree moves the fig4_laws hash past the tolerance"
+         COMMAND ${CMAKE_COMMAND} -D CHECK=changed -D FIGURE_CHECK=$<TARGET_FILE:figure_check>
+                 -D OLD=${figures_out}/fig4_input/figures/fig4_laws.png
+                 -D NEW=${figures_out}/fig4_input_changed/figures/fig4_laws.png
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/figures_test.cmake)
+set_tests_properties("figures: a changed conversion degree moves the fig4_laws hash past the tolerance" PROPERTIES
+                     FIXTURES_REQUIRED "figures_fig4_input;figures_fig4_input_changed" ${figures_properties})
+
+# --frames: one PNG per VTK frame, none blank, at the size asked for.
+add_test(NAME "figures: --frames draws every VTK frame of a variant"
+         COMMAND ${CMAKE_COMMAND} -D CHECK=frames -D FRACVIZ=$<TARGET_FILE:fracviz>
+                 -D FIGURE_CHECK=$<TARGET_FILE:figure_check> -D SCENE=${CMAKE_CURRENT_SOURCE_DIR}/scenes/box3d.json
+                 -D OUT=${figures_out}/frames -P ${CMAKE_CURRENT_SOURCE_DIR}/figures_test.cmake)
+set_tests_properties("figures: --frames draws every VTK frame of a variant" PROPERTIES ${figures_properties})
