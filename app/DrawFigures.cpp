@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <system_error>
 
 namespace fracviz {
 
@@ -27,7 +28,6 @@ std::string elapsedSince(std::chrono::steady_clock::time_point start) {
 void drawFigures(const SceneSpec& scene, const DrawOptions& options, std::ostream& report) {
   if (scene.figures.empty()) return;
   const auto figuresDir = options.outputDir / "figures";
-  std::filesystem::create_directories(figuresDir);
   for (const FigureSpec& figure : scene.figures) {
     render::FigureRequest request;
     request.name = figure.name;
@@ -41,18 +41,24 @@ void drawFigures(const SceneSpec& scene, const DrawOptions& options, std::ostrea
     std::string missing;
     for (const std::string& name : figure.variants) {
       const auto run = std::find_if(scene.runs.begin(), scene.runs.end(), [&](const RunSpec& r) { return r.name == name; });
+      std::error_code ec;
       if (run == scene.runs.end()) {
-        missing = name;
+        missing = name + " was not run";
+        break;
+      }
+      if (!std::filesystem::is_directory(options.outputDir / name, ec)) {  // --draw-only on a partial set
+        missing = name + " has no results in " + options.outputDir.string();
         break;
       }
       request.variants.push_back({name, options.outputDir / name, run->resolved});
     }
     if (!missing.empty()) {
-      if (!options.quiet) report << figure.name << ": not drawn, variant " << missing << " was not run" << std::endl;
+      if (!options.quiet) report << figure.name << ": not drawn, variant " << missing << std::endl;
       continue;
     }
     const auto start = std::chrono::steady_clock::now();
     try {
+      std::filesystem::create_directories(figuresDir);
       render::drawFigure(request);
     } catch (const std::exception& e) {
       throw std::runtime_error("figure " + figure.name + ": " + e.what());

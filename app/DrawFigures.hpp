@@ -16,8 +16,8 @@ struct DrawOptions {
   int frameWidth = 1280, frameHeight = 720;
 };
 
-// Draws every figure of `scene` whose variants all ran (are in scene.runs); a figure that needs a
-// variant not run (--variant) is skipped with a line saying so. When not quiet, writes one line per
+// Draws every figure of `scene` whose variants all ran (are in scene.runs and have a directory in
+// outputDir); a figure that needs a variant not run (--variant) is skipped with a line saying so. When not quiet, writes one line per
 // figure with the time it took. Throws std::runtime_error naming the figure on a failure.
 void drawFigures(const SceneSpec& scene, const DrawOptions& options, std::ostream& report);
 

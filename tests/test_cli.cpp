@@ -156,6 +156,9 @@ TEST_CASE("the help explains the outputs and the exit codes", "[cli]") {
   CHECK(o.out.find("run.h5") != std::string::npos);
   CHECK(o.out.find("particles_NNNNNN.vtp") != std::string::npos);
   CHECK(o.out.find("130, 143  stopped by SIGINT (Ctrl-C) or SIGTERM") != std::string::npos);
+  CHECK(o.out.find("figures/<name>.png") != std::string::npos);
+  CHECK(o.out.find("--draw-only") != std::string::npos);
+  CHECK(o.out.find("--frames") != std::string::npos);
 }
 
 TEST_CASE("the version flag prints the project version", "[cli]") {
@@ -391,4 +394,58 @@ TEST_CASE("the five-particle scene ends every collision and writes its particle 
   const std::string local = slurp(dir / "local_frame.csv");
   CHECK(local.rfind("time,pair,w_xi,w_eta,w_zeta\n0.00426", 0) == 0);  // from the 1-5 begin on
   CHECK(std::count(local.begin(), local.end(), '\n') > 10);
+}
+
+TEST_CASE("figures: drawn after the run from its files, skipped without their variants, redrawn by --draw-only",
+          "[cli][figures]") {
+  TempDir tmp;
+  const fs::path output = tmp.path() / "results";
+  std::vector<std::string> table1{goodScene.string(), "-o", output.string()};
+  for (const char* v : {"table1_linear1", "table1_linear2", "table1_nonlinear", "table1_hysteretic", "table1_fractional"})
+    table1.insert(table1.end(), {"--variant", v});
+
+  SECTION("a run draws the figures whose variants all ran, and says which it skipped") {
+    const Outcome o = fracviz(table1, tmp.path());
+    INFO("stdout: " << o.out << "stderr: " << o.err);
+    REQUIRE(o.exitCode == 0);
+    CHECK(o.out.find("fig2_fractional_alpha: not drawn, variant fig2_a=-0.2 was not run") != std::string::npos);
+    CHECK(o.out.find("figures/fig4_laws.png drawn in ") != std::string::npos);
+    CHECK(fs::file_size(output / "figures" / "fig4_laws.png") > 10000);
+    CHECK_FALSE(fs::exists(output / "figures" / "fig2_fractional_alpha.png"));
+    // The CSV holds the run's numbers: linear1's overlap at t = 0 is the first row of its time series.
+    std::istringstream series(slurp(output / "table1_linear1" / "timeseries.csv"));
+    std::string header, time, pair, overlapAtStart;
+    std::getline(series, header);
+    std::getline(series, time, ',');
+    std::getline(series, pair, ',');
+    std::getline(series, overlapAtStart, ',');  // time,pair,overlap,...
+    REQUIRE(time == "0");
+    CHECK(slurp(output / "figures" / "fig4_laws.csv")
+              .find("\"overlap\",\"time (s)\",\"overlap (m)\",\"linear1\",0," + overlapAtStart + "\n") != std::string::npos);
+  }
+  SECTION("--no-figures draws nothing; --draw-only then draws from the results and runs nothing") {
+    table1.push_back("--no-figures");
+    REQUIRE(fracviz(table1, tmp.path()).exitCode == 0);
+    CHECK_FALSE(fs::exists(output / "figures"));
+    const std::string summary = slurp(output / "summary.json");
+    const Outcome o = fracviz({goodScene.string(), "-o", output.string(), "--draw-only"}, tmp.path());
+    INFO("stdout: " << o.out << "stderr: " << o.err);
+    REQUIRE(o.exitCode == 0);
+    CHECK(fs::is_regular_file(output / "figures" / "fig4_laws.png"));
+    CHECK(fs::is_regular_file(output / "figures" / "fig4_laws.csv"));
+    CHECK(o.out.find("fig3_maps: not drawn, variant fig2_a=-0.2 has no results in " + output.string()) != std::string::npos);
+    CHECK(slurp(output / "summary.json") == summary);  // nothing ran
+    CHECK_FALSE(fs::exists(output / "fig2_a=0.3"));
+  }
+  SECTION("--draw-only without results, a bad --frame-size and --no-figures with --draw-only are bad input") {
+    const Outcome none = fracviz({goodScene.string(), "-o", (tmp.path() / "none").string(), "--draw-only"}, tmp.path());
+    CHECK(none.exitCode == 2);
+    CHECK(none.err.find("--draw-only: " + (tmp.path() / "none").string() + " holds no results") != std::string::npos);
+    const Outcome size = fracviz({goodScene.string(), "-o", output.string(), "--frames", "--frame-size", "big"}, tmp.path());
+    CHECK(size.exitCode == 2);
+    CHECK(size.err.find("--frame-size: expected WIDTHxHEIGHT in pixels, 16..8192 each, got 'big'") != std::string::npos);
+    const Outcome both = fracviz({goodScene.string(), "-o", output.string(), "--draw-only", "--no-figures"}, tmp.path());
+    CHECK(both.exitCode == 2);
+    CHECK_FALSE(fs::exists(output));
+  }
 }
