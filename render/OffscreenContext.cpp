@@ -1,17 +1,16 @@
 #include "render/OffscreenContext.hpp"
 
+#include "results/AtomicFile.hpp"
+
 #include <GL/osmesa.h>
 #include <dlfcn.h>
-#include <unistd.h>
+#include <vtkAutoInit.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkImageData.h>
 #include <vtkOutputWindow.h>
 #include <vtkPNGWriter.h>
 #include <vtkWindowToImageFilter.h>
-#include <vtkAutoInit.h>
 
-#include <cstdio>
-#include <fcntl.h>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -51,30 +50,6 @@ struct OffscreenContext::Mesa {
   std::vector<unsigned char> buffer;
 };
 
-namespace {
-
-// GLEW's initialisation prints "Missing GLX display" on stderr when it finds no X server; the
-// message is harmless here. Runs `f` with stderr pointed at /dev/null, then restores it.
-template <class F>
-void withStderrSilenced(F&& f) {
-  std::fflush(stderr);
-  const int saved = ::dup(STDERR_FILENO);
-  const int null = ::open("/dev/null", O_WRONLY);
-  if (saved >= 0 && null >= 0) ::dup2(null, STDERR_FILENO);
-  if (null >= 0) ::close(null);
-  try {
-    f();
-  } catch (...) {
-    std::fflush(stderr);
-    if (saved >= 0) { ::dup2(saved, STDERR_FILENO); ::close(saved); }
-    throw;
-  }
-  std::fflush(stderr);
-  if (saved >= 0) { ::dup2(saved, STDERR_FILENO); ::close(saved); }
-}
-
-}  // namespace
-
 OffscreenContext::OffscreenContext(int width, int height)
     : width_(width), height_(height), mesa_(std::make_unique<Mesa>()) {
   if (width < 16 || height < 16 || width > 8192 || height > 8192)
@@ -101,7 +76,16 @@ OffscreenContext::OffscreenContext(int width, int height)
   window_->SetIsCurrent(true);
   window_->SetOwnContext(false);
   window_->SetMultiSamples(0);
-  withStderrSilenced([&] { window_->OpenGLInit(); });
+  window_->OpenGLInit();
+  int major = 0, minor = 0;
+  window_->GetOpenGLVersion(major, minor);
+  if (major * 10 + minor < 32) {
+    window_ = nullptr;
+    OSMesaDestroyContext(mesa_->context);
+    mesa_->context = nullptr;
+    throw std::runtime_error("VTK could not draw into the OSMesa context: it sees OpenGL " + std::to_string(major) +
+                             "." + std::to_string(minor) + ", and needs 3.2 or later");
+  }
 }
 
 OffscreenContext::~OffscreenContext() {
@@ -124,7 +108,7 @@ vtkSmartPointer<vtkImageData> OffscreenContext::capture() {
 
 void OffscreenContext::writePng(const std::filesystem::path& file) {
   auto image = capture();
-  const auto partial = std::filesystem::path(file.string() + ".partial");
+  const auto partial = temporaryPath(file);
   auto writer = vtkSmartPointer<vtkPNGWriter>::New();
   writer->SetFileName(partial.string().c_str());
   writer->SetInputData(image);
@@ -134,7 +118,7 @@ void OffscreenContext::writePng(const std::filesystem::path& file) {
     std::filesystem::remove(partial, ignored);
     throw std::runtime_error("cannot write " + file.string());
   }
-  std::filesystem::rename(partial, file);
+  commitTemporary(file);
 }
 
 }  // namespace fracviz::render
