@@ -76,6 +76,12 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
       if (world) world->setObserver(nullptr);
       if (recorder) recorder->abandon(*world);
       const std::string when = world ? " at t = " + seconds(world->time()) + " s" : std::string();
+      try {  // summary.json says which run failed, where and why; the runs before it stay listed
+        summary.addFailed(run, world ? world->time() : 0.0, e.what());
+        summary.write();
+      } catch (const std::exception&) {
+        // the error being reported matters more than the summary
+      }
       throw std::runtime_error("variant " + run.name + " failed" + when + ": " + e.what());
     }
     done += run.duration;

@@ -237,12 +237,37 @@ void World::refreshCommitted(const StepSpan& span) {
   }
 }
 
-void World::commit(const MotionState& s, const StepSpan& span) {
-  if (!s.position.allFinite() || !s.velocity.allFinite() || !s.omega.allFinite()) {
-    std::ostringstream msg;
-    msg << "the state became non-finite between t = " << state_.t << " and t = " << s.t << " s";
-    throw std::runtime_error(msg.str());
+std::string World::nonFiniteReport(const MotionState& s) const {
+  std::ostringstream msg;
+  msg.precision(17);
+  msg << "the state became non-finite between t = " << state_.t << " and t = " << s.t << " s";
+  for (Eigen::Index i = 0; i < s.position.cols(); ++i) {
+    const bool position = s.position.col(i).allFinite(), velocity = s.velocity.col(i).allFinite(),
+               omega = s.omega.col(i).allFinite();
+    if (position && velocity && omega) continue;
+    const Sphere& sphere = spheres_[static_cast<std::size_t>(i)];
+    std::string what;
+    for (const auto& [ok, name] : {std::pair{position, "position"}, std::pair{velocity, "velocity"},
+                                   std::pair{omega, "angular velocity"}})
+      if (!ok) what += (what.empty() ? "" : ", ") + std::string(name);
+    msg << ": particle " << sphere.id << " (" << what << ")";
+    bool first = true;
+    for (const ActiveCollision& c : active_) {
+      if (c.i != i && (c.record.withWall || c.j != i)) continue;
+      msg << (first ? ", in collision " : ", ") << c.record.id << " (" << c.record.first
+          << (c.record.withWall ? "-w" : "-") << c.record.second << ", begun at t = " << c.record.beginTime
+          << " s, overlap " << c.geometry.overlap << " m, normal force " << c.force << " N)";
+      first = false;
+    }
+    if (first) msg << ", in no collision";
+    break;  // the first such particle: the one to look at
   }
+  return msg.str();
+}
+
+void World::commit(const MotionState& s, const StepSpan& span) {
+  if (!s.position.allFinite() || !s.velocity.allFinite() || !s.omega.allFinite())
+    throw std::runtime_error(nonFiniteReport(s));
   state_ = s;
   for (ActiveCollision& c : active_) {
     ContactGeometry g;

@@ -13,6 +13,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace fracviz {
@@ -104,6 +105,9 @@ class World {
     auto operator<=>(const Key&) const = default;
   };
 
+  // What to say when a trial state `s` is not finite: the time, the first particle concerned and
+  // the collisions it is in (overlap, force), so the user can find the contact that blew up.
+  std::string nonFiniteReport(const MotionState& s) const;
   ContactGeometry geometryOf(const MotionState& s, int i, int j, bool wall) const;
   double normalVelocityOf(const MotionState& s, const ContactGeometry& g, int i, int j, bool wall) const;
   NormalSample sampleOf(const MotionState& s, const ActiveCollision& c, ContactGeometry& g) const;

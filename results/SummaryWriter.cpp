@@ -45,6 +45,15 @@ void SummaryWriter::add(const RunSpec& run, const World& world, bool complete) {
   if (!complete) markIncomplete();
 }
 
+void SummaryWriter::addFailed(const RunSpec& run, double timeReached, const std::string& error) {
+  document_["variants"].push_back({{"name", run.name},
+                                   {"description", run.description},
+                                   {"complete", false},
+                                   {"time_reached", timeReached},
+                                   {"error", error}});
+  markIncomplete();
+}
+
 void SummaryWriter::write() const {
   AtomicFile out(file_);
   out.stream() << document_.dump(2) << '\n';

@@ -5,7 +5,8 @@
 //  "restitution", "residual_overlap", "peak_force", "end_criterion", "outcome"}]}]} with keys in this
 // order; NaN is written null. An unfinished collision (still going when the run ended) has no t_end,
 // collisional_time or restitution (null). `complete` is false for a run stopped early (SIGINT,
-// SIGTERM) and, at the top, once any run was; `time_reached` is the simulated time it got to.
+// SIGTERM) and, at the top, once any run was; `time_reached` is the simulated time it got to. A
+// failed run is {"name", "description", "complete": false, "time_reached", "error"}.
 #include "engine/World.hpp"
 #include "scene/Scene.hpp"
 
@@ -22,6 +23,10 @@ class SummaryWriter {
 
   // A run after world.finish(); `complete` is false if it was stopped before its duration.
   void add(const RunSpec& run, const World& world, bool complete = true);
+
+  // A run that failed (a non-finite state, an I/O error): listed with complete = false, the time
+  // it reached and the error; the scene is marked incomplete.
+  void addFailed(const RunSpec& run, double timeReached, const std::string& error);
 
   // The scene did not run to its end (a run was stopped, or a stop came between runs).
   void markIncomplete() { document_["complete"] = false; }

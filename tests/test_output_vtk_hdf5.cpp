@@ -693,3 +693,47 @@ TEST_CASE("output.vtk and output.hdf5 switch the 3D outputs off, the CSV files s
   CHECK(fs::is_regular_file(out / "base" / "timeseries.csv"));
   CHECK(fs::is_regular_file(out / "base" / "collisions.csv"));
 }
+
+TEST_CASE("a run whose state becomes non-finite stops naming the particle, collision and time, and its files stay valid and say incomplete",
+          "[output][failure]") {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out", err = tmp.path() / "stderr.txt";
+  const std::string command = quoted(FRACVIZ_EXE) + ' ' + quoted(sourceDir / "tests" / "scenes" / "blow_up.json") +
+                              " -q -o " + quoted(out) + " >/dev/null 2>" + quoted(err) + " </dev/null";
+  const int status = std::system(command.c_str());
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 1);
+  const std::string message = slurp(err);
+  INFO("stderr: " << message);
+  // k = 1e300 N/m: the first step in collision overflows.
+  CHECK(message.rfind("fracviz: variant base failed at t = ", 0) == 0);
+  CHECK(message.find("the state became non-finite between t = ") != std::string::npos);
+  CHECK(message.find(": particle 1 (") != std::string::npos);
+  CHECK(message.find("in collision 1 (1-7, begun at t = ") != std::string::npos);
+
+  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  CHECK(summary["complete"] == false);
+  REQUIRE(summary["variants"].size() == 1);
+  CHECK(summary["variants"][0]["complete"] == false);
+  CHECK(summary["variants"][0]["error"].get<std::string>().find("particle 1 (") != std::string::npos);
+  const double reached = summary["variants"][0]["time_reached"].get<double>();
+  CHECK(reached > 0);
+  CHECK(reached < 1e-5);
+
+  // No .partial file is left; run.h5 and the collections are complete files marked incomplete.
+  for (const auto& entry : fs::recursive_directory_iterator(out))
+    CHECK(entry.path().extension() != ".partial");
+  CHECK_FALSE(fs::exists(out / "base" / "timeseries.csv"));
+  const hid_t file = H5Fopen((out / "base" / "run.h5").string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  REQUIRE(file >= 0);
+  const hid_t root = H5Gopen2(file, "/", H5P_DEFAULT);
+  CHECK(readAttribute<int>(root, "complete", H5T_NATIVE_INT) == 0);
+  CHECK(readAttribute<double>(root, "time_reached", H5T_NATIVE_DOUBLE) == reached);
+  H5Gclose(root);
+  H5Fclose(file);
+  auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();
+  reader->SetFileName((out / "base" / "frames" / "particles_000000.vtp").string().c_str());
+  reader->Update();
+  CHECK(reader->GetOutput()->GetNumberOfPoints() == 2);
+  CHECK(fs::is_regular_file(out / "base" / "frames" / "particles.pvd"));
+}
