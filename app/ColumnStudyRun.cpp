@@ -4,6 +4,7 @@
 #include "engine/Calibration.hpp"
 #include "engine/FractionalLaw.hpp"
 #include "results/AtomicFile.hpp"
+#include "results/BuildInfo.hpp"
 #include "results/CsvNumber.hpp"
 
 #include <nlohmann/json.hpp>
@@ -90,6 +91,7 @@ RunResult runColumnStudy(const std::string& sceneName, const ColumnStudySpec& st
 
   nlohmann::json summary{{"scene", sceneName},
                          {"version", options.version},
+                         {"build", buildDescription()},
                          {"study", "column"},
                          {"target", {{"collisional_time", study.collisionalTime}, {"restitution", study.restitution}}},
                          {"laws", nlohmann::json::array()}};

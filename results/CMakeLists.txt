@@ -7,7 +7,12 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 add_library(fracviz_results STATIC
   AtomicFile.cpp CsvNumber.cpp TimeSeriesWriter.cpp CollisionLogWriter.cpp SummaryWriter.cpp
   FrameSchedule.cpp ParticleLoads.cpp WallQuad.cpp PvdCollection.cpp VtkFrameWriter.cpp Hdf5RunWriter.cpp
-  RunRecorder.cpp ParticleSeriesWriter.cpp)
+  RunRecorder.cpp ParticleSeriesWriter.cpp BuildInfo.cpp)
+# What BuildInfo.cpp records of this build (summary.json, run.h5).
+string(TOUPPER "${CMAKE_BUILD_TYPE}" fracviz_build_type_upper)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${fracviz_build_type_upper}}" fracviz_build_flags)
+set_source_files_properties(BuildInfo.cpp PROPERTIES COMPILE_DEFINITIONS
+  "FRACVIZ_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";FRACVIZ_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";FRACVIZ_BUILD_FLAGS=\"${fracviz_build_flags}\";FRACVIZ_SANITIZERS=\"$<IF:$<BOOL:${FRACVIZ_SANITIZE}>,address+undefined,off>\"")
 target_include_directories(fracviz_results PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fracviz_results PUBLIC fracviz_engine fracviz_scene nlohmann_json::nlohmann_json
                                       PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc VTK::IOXML HDF5::HDF5

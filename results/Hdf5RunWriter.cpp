@@ -1,6 +1,7 @@
 #include "results/Hdf5RunWriter.hpp"
 
 #include "results/AtomicFile.hpp"
+#include "results/BuildInfo.hpp"
 
 #include <hdf5.h>
 
@@ -318,6 +319,7 @@ Hdf5RunWriter::Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& r
   try {
     m.setText(m.file, "program", "fracviz");
     m.setText(m.file, "version", version);
+    m.setText(m.file, "build", buildDescription());
     m.setInt(m.file, "format_version", formatVersion);
     m.setText(m.file, "units", units);
     m.setText(m.file, "scene_name", run.resolved.value("name", std::string()));

@@ -1,6 +1,7 @@
 #include "results/SummaryWriter.hpp"
 
 #include "results/AtomicFile.hpp"
+#include "results/BuildInfo.hpp"
 #include "results/PairLabel.hpp"
 
 #include <algorithm>
@@ -15,7 +16,11 @@ Json number(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
 SummaryWriter::SummaryWriter(std::filesystem::path file, const std::string& scene, const std::string& version)
     : file_(std::move(file)) {
-  document_ = {{"scene", scene}, {"version", version}, {"complete", true}, {"variants", Json::array()}};
+  document_ = {{"scene", scene},
+               {"version", version},
+               {"build", buildDescription()},
+               {"complete", true},
+               {"variants", Json::array()}};
 }
 
 void SummaryWriter::add(const RunSpec& run, const World& world, bool complete) {

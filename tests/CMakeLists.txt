@@ -55,3 +55,23 @@ endforeach()
 
 # The paper's figures against their baselines, drawn from real runs of the scenes.
 include(${CMAKE_CURRENT_SOURCE_DIR}/figures.cmake)
+
+# The same scene twice gives the same bytes (docs/scenes.md, "Reproducibility"): spheres and walls
+# in a box, and the hysteretic and fractional laws (the fractional memory) head-on.
+find_program(FRACVIZ_H5DIFF h5diff)
+if(NOT FRACVIZ_H5DIFF)
+  message(WARNING "h5diff (hdf5-tools) not found: the reproducibility tests compare no run.h5")
+endif()
+foreach(case box3d two_particle)
+  if(case STREQUAL "box3d")
+    set(scene ${CMAKE_CURRENT_SOURCE_DIR}/scenes/box3d.json)
+    set(args "")
+  else()
+    set(scene ${PROJECT_SOURCE_DIR}/scenes/two_particle.json)
+    set(args "--variant;table1_hysteretic;--variant;table1_fractional")
+  endif()
+  add_test(NAME "reproducibility: ${case} run twice gives byte-identical results"
+           COMMAND ${CMAKE_COMMAND} -D FRACVIZ=$<TARGET_FILE:fracviz> -D SCENE=${scene}
+                   -D OUT=${CMAKE_CURRENT_BINARY_DIR}/reproducibility/${case} "-D ARGS=${args}"
+                   -D H5DIFF=${FRACVIZ_H5DIFF} -P ${CMAKE_CURRENT_SOURCE_DIR}/reproducibility_test.cmake)
+endforeach()
