@@ -3,6 +3,7 @@
 #include "app/CalibrateCommand.hpp"
 #include "app/ColumnStudyRun.hpp"
 #include "app/DrawFigures.hpp"
+#include "app/OutputEstimate.hpp"
 #include "app/OutputDirectory.hpp"
 #include "app/Run.hpp"
 #include "app/StopSignal.hpp"
@@ -76,7 +77,7 @@ int main(int argc, char** argv) {
   bool listVariants = false;
   bool quiet = false;
   bool force = false;
-  bool noFigures = false, drawOnly = false, frames = false;
+  bool noFigures = false, drawOnly = false, frames = false, largeOutput = false;
   std::string frameSize = "1280x720";
   app.add_option("SCENE.json", scenePath, "the scene file (a run scene, or a column study: docs/scenes.md)");
   app.add_option("-o,--output", outputDir, "output directory (default: output/<scene name>)")->type_name("DIR");
@@ -88,6 +89,8 @@ int main(int argc, char** argv) {
   app.add_flag("--list-variants", listVariants, "print the scene's variants and exit");
   app.add_flag("-q,--quiet", quiet, "no progress bar and no per-variant lines");
   app.add_flag("--force", force, "replace the content of a non-empty output directory");
+  app.add_flag("--large-output", largeOutput,
+               "write the outputs even when they are estimated above 20 GB or the free disk space");
   app.add_flag("--no-figures", noFigures, "run without drawing the scene's figures");
   app.add_flag("--draw-only", drawOnly,
                "run nothing: draw the figures (and --frames) from the results already in DIR");
@@ -171,6 +174,15 @@ int main(int argc, char** argv) {
       return fail(exitRuntime, e.what());
     }
     return exitOk;
+  }
+  if (!scene.column && !largeOutput) {  // before anything is written (docs/scenes.md, "Large outputs")
+    const fracviz::OutputEstimate estimate = fracviz::estimateOutput(scene);
+    const double limit = fracviz::outputLimit(options.outputDir);
+    if (estimate.bytes > limit)
+      return fail(exitBadInput, scenePath + ": the outputs would take about " + fracviz::bytesText(estimate.bytes) +
+                                    " (" + estimate.largest + "), more than the " + fracviz::bytesText(limit) +
+                                    " allowed here (20 GB, or the free space if less); raise output.every or "
+                                    "output.everyTime, switch off output.vtk / output.hdf5, or pass --large-output");
   }
   try {
     fracviz::prepareOutputDirectory(options.outputDir, force, scenePath);

@@ -1,0 +1,70 @@
+#include "app/OutputEstimate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <system_error>
+
+namespace fracviz {
+
+namespace {
+
+// Bytes measured on this project's outputs (scenes/box3d.json, scenes/five_particle.json):
+// a particles_/contacts_ .vtp pair costs about 7 kB plus 200 B per sphere (zlib-compressed XML);
+// run.h5 about 70 B per sphere and frame (compressed); particles.csv 190 B per sphere and frame;
+// timeseries.csv 100 B per traced pair and frame. Rounded up.
+constexpr double vtkPerFrame = 8e3, vtkPerSphere = 250, hdf5PerSphere = 80, particlesPerSphere = 200,
+                 tracePerPair = 110;
+constexpr double defaultLimit = 20e9;
+
+}  // namespace
+
+std::string bytesText(double bytes) {
+  const char* units[] = {"B", "kB", "MB", "GB", "TB", "PB"};
+  int u = 0;
+  while (bytes >= 1000 && u < 5) {
+    bytes /= 1000;
+    ++u;
+  }
+  char text[32];
+  std::snprintf(text, sizeof text, bytes < 10 && u > 0 ? "%.1f %s" : "%.0f %s", bytes, units[u]);
+  return text;
+}
+
+OutputEstimate estimateOutput(const SceneSpec& scene) {
+  OutputEstimate total;
+  double largest = -1;
+  for (const RunSpec& run : scene.runs) {
+    const double frames = 2 + (run.everyTime > 0 ? run.duration / run.everyTime
+                                                 : run.duration / run.settings.timeStep / run.every);
+    const double n = static_cast<double>(run.spheres.size());
+    const double vtk = run.vtk ? frames * (vtkPerFrame + vtkPerSphere * n) : 0;
+    const double hdf5 = run.hdf5 ? frames * hdf5PerSphere * n : 0;
+    const double csv = frames * (tracePerPair * static_cast<double>(run.trace.size()) +
+                                 (run.particleSeries ? particlesPerSphere * n : 0));
+    const double bytes = vtk + hdf5 + csv;
+    total.bytes += bytes;
+    total.frames += frames;
+    if (bytes > largest) {
+      largest = bytes;
+      char count[32];
+      std::snprintf(count, sizeof count, "%.3g", frames);
+      total.largest = run.name + ": " + count + " frames of " + std::to_string(run.spheres.size()) +
+                      " spheres, VTK frames " + bytesText(vtk) + ", run.h5 " + bytesText(hdf5) + ", CSV " +
+                      bytesText(csv);
+    }
+  }
+  return total;
+}
+
+double outputLimit(const std::filesystem::path& outputDir) {
+  // The nearest existing ancestor tells the filesystem the directory will be on.
+  std::error_code ec;
+  std::filesystem::path probe = std::filesystem::absolute(outputDir, ec);
+  while (!probe.empty() && !std::filesystem::exists(probe, ec) && probe != probe.parent_path()) probe = probe.parent_path();
+  const auto space = std::filesystem::space(probe, ec);
+  if (ec) return defaultLimit;
+  return std::min(defaultLimit, static_cast<double>(space.available));
+}
+
+}  // namespace fracviz
