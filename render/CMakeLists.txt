@@ -24,6 +24,9 @@ target_link_libraries(fracviz_render
 target_link_options(fracviz_render INTERFACE "LINKER:--export-dynamic-symbol=glXGetProcAddressARB"
                                              "LINKER:--export-dynamic-symbol=glewInit")
 target_compile_features(fracviz_render PUBLIC cxx_std_20)
+if(FRACVIZ_SANITIZE)
+  target_compile_definitions(fracviz_render PRIVATE FRACVIZ_LEAK_CHECKED)  # OffscreenContext.cpp
+endif()
 
 # Figures and pictures (each file one figure or one tool; docs/figures.md).
 target_sources(fracviz_render PRIVATE ImageHash.cpp)

@@ -36,6 +36,17 @@ __attribute__((visibility("default"))) unsigned int glewInit() {
 }
 }
 
+#ifdef FRACVIZ_LEAK_CHECKED
+// Built with LeakSanitizer (the sanitize preset): Mesa's OSMesa (Debian 12, libOSMesa.so.8) keeps
+// blocks it allocates in OSMesaMakeCurrent after OSMesaDestroyContext (27 blocks, 2.6 kB over the
+// render tests, with libOSMesa as the only frame under malloc). Only that library is suppressed:
+// a leak of ours (VTK objects, our buffers) has our frames and is still reported. Defined here, in
+// every program that draws, so that fracviz itself exits cleanly under the sanitizers.
+extern "C" __attribute__((visibility("default"))) const char* __lsan_default_suppressions() {
+  return "leak:libOSMesa.so\n";
+}
+#endif
+
 // The object factories of the modules that draw (vtk_module_autoinit would only reach the
 // translation units of this target; here they are registered once for every user).
 VTK_MODULE_INIT(vtkRenderingOpenGL2)

@@ -26,13 +26,9 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/app_tests.cmake OPTIONAL)
 # Drawing off-screen and comparing pictures (render/): OSMesa, no display needed.
 add_executable(render_tests test_render.cpp)
 target_link_libraries(render_tests PRIVATE fracviz_render fracviz_catch_main fracviz_options)
-# DISPLAY is removed for these tests: they must draw without X. Under the sanitizers, the blocks
-# Mesa's OSMesa never frees are not reported (lsan.supp: libOSMesa only).
+# DISPLAY is removed for these tests: they must draw without X. (Under the sanitizers, the blocks
+# Mesa's OSMesa never frees are suppressed by render/OffscreenContext.cpp itself.)
 set(fracviz_render_test_properties ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
-if(FRACVIZ_SANITIZE)
-  list(APPEND fracviz_render_test_properties
-       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
-endif()
 catch_discover_tests(render_tests TEST_PREFIX "'render: '" PROPERTIES ${fracviz_render_test_properties})
 
 # The figure baselines (baselines/README.md): the comparison tool and checks of it on pictures it

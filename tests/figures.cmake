@@ -4,10 +4,6 @@
 # every VTK frame. Included from tests/CMakeLists.txt after render_tests and figure_check.
 set(figures_out ${CMAKE_CURRENT_BINARY_DIR}/figures_out)
 set(figures_properties ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
-if(FRACVIZ_SANITIZE)
-  list(APPEND figures_properties
-       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
-endif()
 
 # fracviz_figure_scene(NAME SCENE FIGURE...): runs SCENE into figures_out/NAME (the fixture),
 # compares each FIGURE with tests/baselines/FIGURE.png and checks that drawing again is identical.
