@@ -7,6 +7,7 @@
 #include "app/OutputDirectory.hpp"
 #include "app/Run.hpp"
 #include "app/StopSignal.hpp"
+#include "app/TimeStepCheck.hpp"
 #include "engine/Calibration.hpp"
 #include "scene/JsonReader.hpp"
 #include "scene/SceneLoader.hpp"
@@ -175,6 +176,7 @@ int main(int argc, char** argv) {
     }
     return exitOk;
   }
+  for (const std::string& warning : fracviz::timeStepWarnings(scene)) std::cerr << "fracviz: warning: " << warning << '\n';
   if (!scene.column && !largeOutput) {  // before anything is written (docs/scenes.md, "Large outputs")
     const fracviz::OutputEstimate estimate = fracviz::estimateOutput(scene);
     const double limit = fracviz::outputLimit(options.outputDir);

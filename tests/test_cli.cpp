@@ -449,3 +449,21 @@ TEST_CASE("figures: drawn after the run from its files, skipped without their va
     CHECK_FALSE(fs::exists(output));
   }
 }
+
+TEST_CASE("a time step coarser than a tenth of the collisional time is warned about, naming both", "[cli][run]") {
+  TempDir tmp;
+  // time.step 2e-5 s against the Table 1 fractional law's t_c = 1e-4 s: 5 steps per collision.
+  const Outcome coarse = fracviz({(sourceDir / "tests" / "scenes" / "coarse_step.json").string(), "-q", "-o",
+                                  (tmp.path() / "coarse").string()},
+                                 tmp.path());
+  INFO("stderr: " << coarse.err);
+  CHECK(coarse.exitCode == 0);
+  CHECK(coarse.err.rfind("fracviz: warning: variant base: time.step 2e-05 s is more than 1/10 of the collisional time 9.99e-05 s "
+                         "of its lightest pair (m_eff = 7.07e-06 kg at 0.5 m/s)",
+                         0) == 0);
+  // The paper scene's 2e-6 s resolves it by 50 steps: no warning.
+  const Outcome fine = fracviz({goodScene.string(), "--variant", "table1_fractional", "-q", "-o", (tmp.path() / "fine").string()},
+                               tmp.path());
+  CHECK(fine.exitCode == 0);
+  CHECK(fine.err.empty());
+}
