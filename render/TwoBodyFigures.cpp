@@ -75,22 +75,18 @@ std::pair<double, double> overlapRange(const std::vector<Curve>& curves) {
   return {low - pad, high + pad};
 }
 
-void addTimePanels(ChartPage& page, int column, const std::vector<Curve>& curves, const std::string& title) {
-  const double until = windowEnd(curves);
+// One quantity (0 overlap, 1 relative velocity, 2 force) of every curve against time, to `until`.
+void fillTimePanel(Panel& panel, const std::vector<Curve>& curves, int quantity, double until) {
   const std::array<std::string, 3> yTitles{kOverlap, kVelocity, kForce};
-  for (int row = 0; row < 3; ++row) {
-    Panel& panel = page.panel(row, column);
-    panel.title = row == 0 ? title : "";
-    panel.xTitle = kTime;
-    panel.yTitle = yTitles[static_cast<std::size_t>(row)];
-    panel.xRange = {0.0, until};
-    for (std::size_t k = 0; k < curves.size(); ++k) {
-      const PairTrace& t = curves[k].trace;
-      const auto& values = row == 0 ? t.overlap : (row == 1 ? t.velocity : t.force);
-      panel.series.push_back(timeSeries(curves[k], values, until, k));
-    }
-    if (row == 0) panel.yRange = overlapRange(curves);
+  panel.xTitle = kTime;
+  panel.yTitle = yTitles[static_cast<std::size_t>(quantity)];
+  panel.xRange = {0.0, until};
+  for (std::size_t k = 0; k < curves.size(); ++k) {
+    const PairTrace& t = curves[k].trace;
+    const auto& values = quantity == 0 ? t.overlap : (quantity == 1 ? t.velocity : t.force);
+    panel.series.push_back(timeSeries(curves[k], values, until, k));
   }
+  if (quantity == 0) panel.yRange = overlapRange(curves);
 }
 
 void write(const ChartPage& page, const FigureRequest& request) {
@@ -106,8 +102,16 @@ void drawFractionalAlpha(const FigureRequest& request) {
   for (const auto& g : groups) columns += g.empty() ? 0 : 1;
   ChartPage page("Fig. 2: fractional law, two-body collision, by conversion degree a", 3, columns);
   int column = 0;
-  for (std::size_t g = 0; g < groups.size(); ++g)
-    if (!groups[g].empty()) addTimePanels(page, column++, groups[g], kGroupTitles[g]);
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    if (groups[g].empty()) continue;
+    const double until = windowEnd(groups[g]);
+    for (int row = 0; row < 3; ++row) {
+      Panel& panel = page.panel(row, column);
+      panel.title = row == 0 ? kGroupTitles[g] : "";
+      fillTimePanel(panel, groups[g], row, until);
+    }
+    ++column;
+  }
   write(page, request);
 }
 
@@ -154,19 +158,11 @@ void drawLaws(const FigureRequest& request) {
     curves.push_back(Curve{labelOf(request, i), readPairTrace(request.variants[i])});
   ChartPage page("Fig. 4: two-body collision, the five laws of Table 1", 1, 3);
   const double until = windowEnd(curves);
-  const std::array<std::string, 3> yTitles{kOverlap, kVelocity, kForce};
   const std::array<std::string, 3> titles{"overlap", "relative velocity", "force"};
   for (int column = 0; column < 3; ++column) {
     Panel& panel = page.panel(0, column);
     panel.title = titles[static_cast<std::size_t>(column)];
-    panel.xTitle = kTime;
-    panel.yTitle = yTitles[static_cast<std::size_t>(column)];
-    panel.xRange = {0.0, until};
-    for (std::size_t k = 0; k < curves.size(); ++k) {
-      const PairTrace& t = curves[k].trace;
-      const auto& values = column == 0 ? t.overlap : (column == 1 ? t.velocity : t.force);
-      panel.series.push_back(timeSeries(curves[k], values, until, k));
-    }
+    fillTimePanel(panel, curves, column, until);
   }
   write(page, request);
 }
