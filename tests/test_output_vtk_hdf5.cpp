@@ -706,7 +706,9 @@ TEST_CASE("a run whose state becomes non-finite stops naming the particle, colli
   const std::string message = slurp(err);
   INFO("stderr: " << message);
   // k = 1e300 N/m: the first step in collision overflows.
-  CHECK(message.rfind("fracviz: variant base failed at t = ", 0) == 0);
+  // The time-step check's trial collision fails first, and says so (a warning); then the run.
+  CHECK(message.rfind("fracviz: warning: variant base: a trial head-on collision at a twentieth of time.step failed (", 0) == 0);
+  CHECK(message.find("\nfracviz: variant base failed at t = ") != std::string::npos);
   CHECK(message.find("the state became non-finite between t = ") != std::string::npos);
   CHECK(message.find(": particle 1 (") != std::string::npos);
   CHECK(message.find("in collision 1 (1-7, begun at t = ") != std::string::npos);
