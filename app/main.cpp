@@ -154,7 +154,8 @@ int main(int argc, char** argv) {
     draw.frameWidth = w;
     draw.frameHeight = h;
   }
-  if (noFigures && drawOnly) return fail(exitBadInput, "--no-figures and --draw-only exclude each other");
+  if (noFigures && drawOnly && !frames)
+    return fail(exitBadInput, "--draw-only with --no-figures draws nothing (add --frames for the frame sequences only)");
   if (frames && scene.column) return fail(exitBadInput, "--frames: a column study writes no VTK frames");
   draw.frames = frames;
   draw.quiet = quiet;
@@ -169,7 +170,7 @@ int main(int argc, char** argv) {
     if (!std::filesystem::is_directory(options.outputDir, ec))
       return fail(exitBadInput, "--draw-only: " + options.outputDir.string() + " holds no results (run the scene first)");
     try {
-      fracviz::drawFigures(scene, draw, std::cout);
+      if (!noFigures) fracviz::drawFigures(scene, draw, std::cout);
       if (draw.frames) fracviz::drawFrameSequences(scene, draw, std::cout);
     } catch (const std::exception& e) {
       return fail(exitRuntime, e.what());

@@ -446,6 +446,7 @@ TEST_CASE("figures: drawn after the run from its files, skipped without their va
     CHECK(size.err.find("--frame-size: expected WIDTHxHEIGHT in pixels, 16..8192 each, got 'big'") != std::string::npos);
     const Outcome both = fracviz({goodScene.string(), "-o", output.string(), "--draw-only", "--no-figures"}, tmp.path());
     CHECK(both.exitCode == 2);
+    CHECK(both.err.find("--draw-only with --no-figures draws nothing (add --frames") != std::string::npos);
     CHECK_FALSE(fs::exists(output));
   }
 }
