@@ -22,7 +22,10 @@ void LinkedCells::findPairs(const Eigen::Matrix3Xd& position, const std::vector<
   const Eigen::Vector3d origin = position.rowwise().minCoeff();
   auto cellOf = [&](int i, int axis) {  // clamped: far-away spheres share the last cell
     const double cell = std::floor((position(axis, i) - origin[axis]) / cellSize);
-    return static_cast<std::int64_t>(std::min(cell, static_cast<double>(kOffset - 2)));
+    // Written so that NaN clamps too (inf / inf, a sphere more than DBL_MAX from the origin with a
+    // radius near DBL_MAX): converting NaN or inf to an integer is undefined (fuzz/README.md).
+    if (!(cell < static_cast<double>(kOffset - 2))) return kOffset - 2;
+    return static_cast<std::int64_t>(cell);
   };
   sorted_.resize(n);
   for (int i = 0; i < n; ++i) sorted_[i] = {key(cellOf(i, 0), cellOf(i, 1), cellOf(i, 2)), i};

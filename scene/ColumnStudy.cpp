@@ -2,6 +2,8 @@
 
 #include "scene/JsonReader.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <set>
 
 namespace fracviz {
@@ -13,6 +15,11 @@ ColumnLawSpec parseLaw(JsonReader r, std::set<std::string>& names) {
   const JsonReader nameReader = r.required("name");
   law.name = nameReader.string();
   if (law.name.empty()) nameReader.fail("must be a non-empty string");
+  // The name is a field of calibration.csv and energy_lost.csv, written as it is.
+  if (std::any_of(law.name.begin(), law.name.end(), [](char ch) {
+        return ch == ',' || ch == '"' || std::iscntrl(static_cast<unsigned char>(ch));
+      }))
+    nameReader.fail("must not hold a comma, a double quote or a control character (it is a CSV field)");
   if (!names.insert(law.name).second) nameReader.fail("must be unique among the laws");
 
   const JsonReader typeReader = r.required("type");

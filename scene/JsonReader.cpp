@@ -9,6 +9,65 @@ namespace fracviz {
 
 namespace {
 constexpr std::size_t maxDescribed = 60;
+
+// Shortens `text` to at most `size` bytes + "...", not inside a UTF-8 sequence.
+std::string shortened(std::string text, std::size_t size) {
+  if (text.size() <= size + 3) return text;
+  std::size_t cut = size;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // a continuation byte
+  return text.substr(0, cut) + "...";
+}
+
+bool plainKey(std::string_view key) {
+  return !key.empty() && key.size() <= maxDescribed && std::all_of(key.begin(), key.end(), [](char ch) {
+    return ch > ' ' && ch < 0x7f && ch != '.' && ch != '[' && ch != ']' && ch != '"';
+  });
+}
+
+// Length of the UTF-8 sequence starting at text[i], 0 if it is not one.
+std::size_t utf8Length(std::string_view text, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  const unsigned char lead = byte(i);
+  std::size_t n = lead < 0x80 ? 1 : lead >= 0xC2 && lead <= 0xDF ? 2 : lead >= 0xE0 && lead <= 0xEF ? 3
+                                   : lead >= 0xF0 && lead <= 0xF4 ? 4 : 0;
+  if (n == 0 || i + n > text.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k)
+    if ((byte(i + k) & 0xC0) != 0x80) return 0;
+  if (n == 3 && ((lead == 0xE0 && byte(i + 1) < 0xA0) || (lead == 0xED && byte(i + 1) >= 0xA0))) return 0;
+  if (n == 4 && ((lead == 0xF0 && byte(i + 1) < 0x90) || (lead == 0xF4 && byte(i + 1) >= 0x90))) return 0;
+  return n;
+}
+}  // namespace
+
+std::string memberPath(const std::string& path, std::string_view key) {
+  if (plainKey(key)) return path.empty() ? std::string(key) : path + "." + std::string(key);
+  const std::string quoted = printable(  // dump() keeps DEL
+      nlohmann::json(std::string(key)).dump(-1, ' ', /*ensure_ascii=*/true, nlohmann::json::error_handler_t::replace));
+  return path + "[" + (quoted.size() > maxDescribed ? quoted.substr(0, maxDescribed - 4) + "...\"" : quoted) + "]";
+}
+
+std::string printable(std::string_view text) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto ch = static_cast<unsigned char>(text[i]);
+    const std::size_t n = utf8Length(text, i);
+    if (n == 0) {
+      out += "\\x";
+      out += hex[ch >> 4];
+      out += hex[ch & 15];
+      ++i;
+    } else if (ch < 0x20 || ch == 0x7f) {
+      out += "\\u00";
+      out += hex[ch >> 4];
+      out += hex[ch & 15];
+      ++i;
+    } else {
+      out.append(text.substr(i, n));
+      i += n;
+    }
+  }
+  return out;
 }
 
 std::string formatNumber(double x) {
@@ -24,16 +83,13 @@ std::string describe(const nlohmann::json& value) {
   if (value.is_number_float())
     text = formatNumber(value.get<double>());  // dump() would write a non-finite number as null
   else
-    text = value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  if (text.size() > maxDescribed) text = text.substr(0, maxDescribed - 3) + "...";
-  return text;
+    text = printable(value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));  // dump() keeps DEL
+  return shortened(std::move(text), maxDescribed - 3);
 }
 
 JsonReader::JsonReader(const nlohmann::json& value, std::string path) : value_(&value), path_(std::move(path)) {}
 
-std::string JsonReader::pathOf(std::string_view key) const {
-  return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
-}
+std::string JsonReader::pathOf(std::string_view key) const { return memberPath(path_, key); }
 
 void JsonReader::fail(std::string_view expected) const {
   throw SceneError((path_.empty() ? std::string("(document)") : path_) + ": " + std::string(expected) + ", got " +

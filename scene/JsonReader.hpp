@@ -75,4 +75,13 @@ class JsonReader {
 // A number as written in messages: the shortest text that reads back the same (2e-06, 0.1).
 std::string formatNumber(double x);
 
+// The path of member `key` of the value at `path`: `time.step`, or, for a key that is not a short
+// run of printable ASCII (it comes from the file: a NUL, a newline, a dot, 5000 characters), the
+// key quoted and shortened, `output["\u0000"]`, so that a message is always one readable line.
+std::string memberPath(const std::string& path, std::string_view key);
+
+// `text` with control characters escaped (\u000a) and bytes that are not UTF-8 written as \xff:
+// for messages quoting the file (the JSON parser's "last read: ..." part).
+std::string printable(std::string_view text);
+
 }  // namespace fracviz

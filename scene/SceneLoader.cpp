@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <numbers>
@@ -28,6 +29,15 @@ bool isNameOf(const std::string& s, std::string_view punctuation) {
   return !s.empty() && s != "." && s != ".." && std::all_of(s.begin(), s.end(), [&](char ch) {
     return std::isalnum(static_cast<unsigned char>(ch)) || punctuation.find(ch) != std::string_view::npos;
   });
+}
+
+// Scene and variant names are directory names (output/<scene>/<variant>/): NAME_MAX bytes at most.
+constexpr std::size_t maxNameLength = 255;
+
+void checkNameLength(const JsonReader& reader, const std::string& name) {
+  if (name.size() > maxNameLength)
+    reader.fail("must be at most " + std::to_string(maxNameLength) + " characters long (it names a directory; " +
+                std::to_string(name.size()) + " given)");
 }
 
 // ---- laws ----------------------------------------------------------------------------------------
@@ -156,6 +166,13 @@ Bodies parseParticles(JsonReader list) {
     if (!hasMass && !hasDensity) throw SceneError(p.pathOf("mass") + ": required key is missing (or give density)");
     const double mass = hasMass ? massReader->positive()
                                 : 4.0 / 3.0 * std::numbers::pi * radius * radius * radius * densityReader->positive();
+    // Each number is finite and > 0, but what is made of them can overflow or underflow.
+    if (!(std::isfinite(mass) && mass > 0))
+      densityReader->fail("must give a finite mass 4/3 pi r^3 rho > 0 with radius " + formatNumber(radius) +
+                          " (the mass is " + formatNumber(mass) + ")");
+    if (const double inertia = Sphere::solid(id, radius, mass).inertia; !(std::isfinite(inertia) && inertia > 0))
+      p.failWith("the moment of inertia 2/5 m r^2 is " + formatNumber(inertia) + " (radius " + formatNumber(radius) +
+                 ", mass " + formatNumber(mass) + "); must be finite and > 0");
     const auto k = static_cast<Eigen::Index>(i);
     out.initial.position.col(k) = p.required("position").vector3();
     if (const auto v = p.optional("velocity")) out.initial.velocity.col(k) = v->vector3();
@@ -179,8 +196,11 @@ std::vector<Wall> parseWalls(JsonReader list) {
     wall.point = w.required("point").vector3();
     const JsonReader normalReader = w.required("normal");
     const Vec3 normal = normalReader.vector3();
-    if (!(normal.norm() > 0)) normalReader.fail("must be non-zero");
-    wall.normal = normal.normalized();
+    // Scaled by its largest component first: norm() overflows for components near 1e308 (a zero
+    // normal then) and underflows or loses its precision for subnormal ones (fuzz/README.md).
+    const double largest = normal.cwiseAbs().maxCoeff();
+    if (!(largest > 0)) normalReader.fail("must be non-zero");
+    wall.normal = (normal / largest).normalized();
     w.finish();
     walls.push_back(wall);
   }
@@ -257,6 +277,7 @@ RunSpec parseRun(const json& document, Header& header) {
   const JsonReader nameReader = root.required("name");
   header.name = nameReader.string();
   if (!isNameOf(header.name, "_-")) nameReader.fail("must be a non-empty name of letters, digits, _ and -");
+  checkNameLength(nameReader, header.name);
   if (const auto d = root.optional("description")) header.description = d->string();
   root.optional("variants");  // resolved by parseScene
 
@@ -352,7 +373,10 @@ std::vector<Variant> parseVariants(JsonReader list) {
     const JsonReader nameReader = item.required("name");
     v.name = nameReader.string();
     if (!isNameOf(v.name, "_.=+-")) nameReader.fail("must be a non-empty name of letters, digits and _ . = + -");
-    if (v.name == "summary.json") nameReader.fail("is reserved for the summary file");
+    checkNameLength(nameReader, v.name);
+    // Next to the variants' folders: summary.json (written as summary.json.partial first) and figures/.
+    if (v.name == "summary.json" || v.name == "summary.json.partial") nameReader.fail("is reserved for the summary file");
+    if (v.name == "figures") nameReader.fail("is reserved for the figures folder");
     if (const auto [it, inserted] = names.emplace(v.name, item.path()); !inserted)
       nameReader.fail("must be unique (" + it->second + " has the same name)");
     if (const auto d = item.optional("description")) v.description = d->string();
@@ -374,13 +398,24 @@ std::string withSource(const std::string& source, const std::string& message) {
 }
 
 // Duplicate keys would silently keep the last value: reject them while parsing, naming the path.
+// Nesting is limited too: nlohmann::json copies, compares, merges and prints values recursively, so
+// a document nested a few ten thousand levels deep overflows the stack (found by fuzz/); a scene
+// needs six levels.
 class DuplicateKeyCheck {
  public:
+  static constexpr std::size_t maxDepth = 100;
+
   bool operator()(int, json::parse_event_t event, json& parsed) {
     switch (event) {
       case json::parse_event_t::object_start:
       case json::parse_event_t::array_start:
         element();
+        if (frames_.size() >= maxDepth) {
+          std::string where = path();
+          if (where.size() > 60) where = where.substr(0, 57) + "...";
+          throw SceneError((where.empty() ? std::string("(document)") : where) + ": nested more than " +
+                           std::to_string(maxDepth) + " levels deep (a scene needs a handful)");
+        }
         frames_.push_back(Frame{event == json::parse_event_t::array_start, {}, {}, -1});
         break;
       case json::parse_event_t::object_end:
@@ -412,8 +447,7 @@ class DuplicateKeyCheck {
   }
   std::string path() const {
     std::string p;
-    for (const Frame& f : frames_)
-      p += f.array ? "[" + std::to_string(f.index) + "]" : (p.empty() ? "" : ".") + f.key;
+    for (const Frame& f : frames_) p = f.array ? p + "[" + std::to_string(f.index) + "]" : memberPath(p, f.key);
     return p;
   }
   std::vector<Frame> frames_;
@@ -428,6 +462,7 @@ SceneSpec parseStudy(const json& document) {
   const JsonReader nameReader = root.required("name");
   scene.name = nameReader.string();
   if (!isNameOf(scene.name, "_-")) nameReader.fail("must be a non-empty name of letters, digits, _ and -");
+  checkNameLength(nameReader, scene.name);
   if (const auto d = root.optional("description")) scene.description = d->string();
   const JsonReader study = root.required("study");
   if (!study.value().is_string() || study.string() != "column") study.fail("must be \"column\" (the only study)");
@@ -490,20 +525,22 @@ SceneSpec loadScene(const std::filesystem::path& file) {
   std::ostringstream buffer;
   buffer << in.rdbuf();
   if (in.bad() || buffer.bad()) throw SceneError(source + ": cannot be read");
-  const std::string text = buffer.str();
+  return parseSceneText(buffer.str(), source);
+}
 
+SceneSpec parseSceneText(const std::string& text, std::string sourceName) {
   json document;
   try {
     document = json::parse(text, DuplicateKeyCheck{});
   } catch (const SceneError& e) {
-    throw SceneError(withSource(source, e.what()));
+    throw SceneError(withSource(sourceName, e.what()));
   } catch (const json::exception& e) {
     // nlohmann's what() starts with "[json.exception.parse_error.101] parse error at line 2, column 7: ..."
     std::string what = e.what();
     if (what.starts_with("[")) what.erase(0, std::min(what.size(), what.find("] ") + 2));
-    throw SceneError(source + ": malformed JSON: " + what);
+    throw SceneError(withSource(sourceName, "malformed JSON: " + printable(what)));  // it quotes the file
   }
-  return parseScene(document, source);
+  return parseScene(document, std::move(sourceName));
 }
 
 }  // namespace fracviz

@@ -15,6 +15,10 @@ namespace fracviz {
 // `scenes/x.json: particles[1].radius: must be > 0, got -0.003`.
 SceneSpec loadScene(const std::filesystem::path& file);
 
+// Parses `text` as a scene file's content (JSON, duplicate keys rejected) and validates it: what
+// loadScene does once it has read the file. Messages start with `sourceName: ` unless it is empty.
+SceneSpec parseSceneText(const std::string& text, std::string sourceName);
+
 // Validates an already parsed document. Messages start with `sourceName: ` unless it is empty;
 // an error inside a variant is prefixed `variants[3] (a=1.1): `.
 SceneSpec parseScene(const nlohmann::json& document, std::string sourceName);
