@@ -64,10 +64,9 @@ long differing(const std::vector<T>& a, const std::vector<T>& b) {
   return n;
 }
 
-// A white unit sphere at (x, y, 0) seen from +z by a fixed camera (it does not follow the sphere),
-// on the kBackground colour. Visible half-width at z = 0: 10 tan(15 deg) = 2.68.
-vtkSmartPointer<vtkImageData> renderSphere(double x, double y = 0.0, double radius = 1.0) {
-  OffscreenContext ctx(kSize, kSize);
+// A white sphere at (x, y, 0) seen from +z by a fixed camera (it does not follow the sphere), on
+// the kBackground colour, added to `ctx`. Visible half-width at z = 0: 10 tan(15 deg) = 2.68.
+void addSphereScene(OffscreenContext& ctx, double x, double y, double radius) {
   auto sphere = vtkSmartPointer<vtkSphereSource>::New();
   sphere->SetCenter(x, y, 0.0);
   sphere->SetRadius(radius);
@@ -87,6 +86,12 @@ vtkSmartPointer<vtkImageData> renderSphere(double x, double y = 0.0, double radi
   camera->SetViewAngle(30.0);
   renderer->ResetCameraClippingRange();
   ctx.window()->AddRenderer(renderer);
+}
+
+// The sphere scene drawn in a context of its own.
+vtkSmartPointer<vtkImageData> renderSphere(double x, double y = 0.0, double radius = 1.0) {
+  OffscreenContext ctx(kSize, kSize);
+  addSphereScene(ctx, x, y, radius);
   return ctx.capture();
 }
 
@@ -197,21 +202,7 @@ TEST_CASE("a capture written as PNG reads back top row first", "[render]") {
   {
     // The sphere in the upper half of the picture.
     OffscreenContext ctx(kSize, kSize);
-    auto sphere = vtkSmartPointer<vtkSphereSource>::New();
-    sphere->SetCenter(0.0, 1.3, 0.0);
-    sphere->SetRadius(1.0);
-    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-    mapper->SetInputConnection(sphere->GetOutputPort());
-    auto actor = vtkSmartPointer<vtkActor>::New();
-    actor->SetMapper(mapper);
-    auto renderer = vtkSmartPointer<vtkRenderer>::New();
-    renderer->AddActor(actor);
-    renderer->SetBackground(kBackground[0], kBackground[1], kBackground[2]);
-    renderer->GetActiveCamera()->SetPosition(0.0, 0.0, 10.0);
-    renderer->GetActiveCamera()->SetFocalPoint(0.0, 0.0, 0.0);
-    renderer->GetActiveCamera()->SetViewAngle(30.0);
-    renderer->ResetCameraClippingRange();
-    ctx.window()->AddRenderer(renderer);
+    addSphereScene(ctx, 0.0, 1.3, 1.0);
     const Luminance inMemory = luminanceOf(*ctx.capture());
     ctx.writePng(png);
     const Luminance fromFile = readLuminance(png);
