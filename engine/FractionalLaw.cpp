@@ -1,4 +1,5 @@
 #include "engine/FractionalLaw.hpp"
+#include "engine/StateArchive.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -10,6 +11,8 @@ class ElasticState final : public NormalLawState {  // a = 0
   explicit ElasticState(double k) : k_(k) {}
   double force(const NormalSample& s, const StepSpan&) const override { return k_ * s.overlap; }
   void commit(const NormalSample&) override {}
+  void save(StateWriter&) const override {}  // no history
+  void restore(StateReader&) override {}
 
  private:
   double k_;
@@ -20,6 +23,8 @@ class ViscousState final : public NormalLawState {  // a = 1 (eq33, integer orde
   explicit ViscousState(double c) : c_(c) {}
   double force(const NormalSample& s, const StepSpan&) const override { return c_ * s.rate; }
   void commit(const NormalSample&) override {}
+  void save(StateWriter&) const override {}  // no history
+  void restore(StateReader&) override {}
 
  private:
   double c_;
@@ -33,6 +38,8 @@ class FractionalState final : public NormalLawState {
     return coefficient_ * memory_.evaluate(s, span);  // eq31
   }
   void commit(const NormalSample& s) override { memory_.append(s); }
+  void save(StateWriter& out) const override { memory_.save(out); }
+  void restore(StateReader& in) override { memory_.restore(in); }
 
  private:
   double coefficient_;

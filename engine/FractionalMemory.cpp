@@ -1,4 +1,5 @@
 #include "engine/FractionalMemory.hpp"
+#include "engine/StateArchive.hpp"
 
 #include <gsl/gsl_sf_gamma.h>
 
@@ -27,6 +28,22 @@ void FractionalMemory::append(const NormalSample& s) {
   t_.push_back(s.t);
   z_.push_back(s.overlap);
   rate_.push_back(s.rate);
+}
+
+void FractionalMemory::save(StateWriter& out) const {
+  out.putDoubles(t_);
+  out.putDoubles(z_);
+  out.putDoubles(rate_);
+}
+
+void FractionalMemory::restore(StateReader& in) {
+  std::vector<double> t = in.getDoubles(), z = in.getDoubles(), rate = in.getDoubles();
+  if (t.empty() || z.size() != t.size() || rate.size() != t.size())
+    throw StateArchiveError("a fractional memory's history has " + std::to_string(t.size()) + " times, " +
+                            std::to_string(z.size()) + " overlaps and " + std::to_string(rate.size()) + " rates");
+  t_ = std::move(t);
+  z_ = std::move(z);
+  rate_ = std::move(rate);
 }
 
 double FractionalMemory::evaluate(const NormalSample& s, const StepSpan& span) const {

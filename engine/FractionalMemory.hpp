@@ -8,6 +8,9 @@
 
 namespace fracviz {
 
+class StateWriter;
+class StateReader;
+
 // How zeta is represented on each history interval (docs/numerics.md):
 //   L1:    zeta piecewise linear between the committed points (derivative: the L1 scheme, slope =
 //          difference quotient; integral: product trapezoid). The default.
@@ -30,6 +33,10 @@ class FractionalMemory {
   double evaluate(const NormalSample& s, const StepSpan& span) const;
 
   std::size_t size() const { return t_.size(); }
+
+  // Checkpoints: the history points (t, zeta, zeta'); restore() replaces this memory's history.
+  void save(StateWriter& out) const;
+  void restore(StateReader& in);
 
  private:
   double derivativeBelowOne(const NormalSample& s) const;   // 0 < a < 1

@@ -1,4 +1,5 @@
 #include "engine/Integrator.hpp"
+#include "engine/StateArchive.hpp"
 
 #include <cmath>
 
@@ -65,6 +66,31 @@ void Integrator::accept(const MotionState& state, const MotionRates& rates) {
   e.acceleration = rates.acceleration;
   e.angularAcceleration = rates.angularAcceleration;
   count_ = std::min(count_ + 1, 4);
+}
+
+void Integrator::save(StateWriter& out) const {
+  out.putInt(head_);
+  out.putInt(count_);
+  for (const Entry& e : history_) {
+    out.putDouble(e.t);
+    out.putMatrix(e.velocity);
+    out.putMatrix(e.acceleration);
+    out.putMatrix(e.angularAcceleration);
+  }
+}
+
+void Integrator::restore(StateReader& in) {
+  const auto head = in.getInt(), count = in.getInt();
+  if (head < 0 || head > 3 || count < 0 || count > 4)
+    throw StateArchiveError("the integrator's history position is out of range");
+  head_ = static_cast<int>(head);
+  count_ = static_cast<int>(count);
+  for (Entry& e : history_) {
+    e.t = in.getDouble();
+    e.velocity = in.getMatrix();
+    e.acceleration = in.getMatrix();
+    e.angularAcceleration = in.getMatrix();
+  }
 }
 
 }  // namespace fracviz

@@ -11,6 +11,9 @@
 
 namespace fracviz {
 
+class StateWriter;
+class StateReader;
+
 // Rates of `state` (whose time is state.t) during the step `span`.
 using RateFunction = std::function<void(const MotionState& state, const StepSpan& span, MotionRates& out)>;
 
@@ -33,6 +36,10 @@ class Integrator {
   // Forget the rate history: the right-hand side changed discontinuously (a collision began or
   // ended), so the multistep formulas restart from RK4.
   void restart() { count_ = 0; }
+
+  // Checkpoints: the rate history and its position (engine/StateArchive.hpp).
+  void save(StateWriter& out) const;
+  void restore(StateReader& in);
 
  private:
   struct Entry {

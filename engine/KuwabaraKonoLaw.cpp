@@ -1,4 +1,5 @@
 #include "engine/KuwabaraKonoLaw.hpp"
+#include "engine/StateArchive.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +14,8 @@ class KuwabaraKonoState final : public NormalLawState {
     return root * (k_ * s.overlap + c_ * s.rate);
   }
   void commit(const NormalSample&) override {}
+  void save(StateWriter&) const override {}  // no history
+  void restore(StateReader&) override {}
 
  private:
   double k_, c_;

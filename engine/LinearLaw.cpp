@@ -1,4 +1,5 @@
 #include "engine/LinearLaw.hpp"
+#include "engine/StateArchive.hpp"
 
 namespace fracviz {
 namespace {
@@ -7,6 +8,8 @@ class LinearState final : public NormalLawState {
   LinearState(double k, double c) : k_(k), c_(c) {}
   double force(const NormalSample& s, const StepSpan&) const override { return k_ * s.overlap + c_ * s.rate; }
   void commit(const NormalSample&) override {}
+  void save(StateWriter&) const override {}  // no history
+  void restore(StateReader&) override {}
 
  private:
   double k_, c_;

@@ -6,6 +6,9 @@
 
 namespace fracviz {
 
+class StateWriter;
+class StateReader;
+
 // The normal kinematics of a collision at time t. `overlap` is measured from the collision's
 // reference (zero, or the residual overlap of an earlier collision of the pair: docs/physics.md).
 struct NormalSample {
@@ -33,6 +36,11 @@ class NormalLawState {
   // jumps (hysteretic loading -> unloading). The world locates that point like a collision event
   // so no integrator step straddles the kink. Laws without branches never change sign.
   virtual double branchIndicator(const NormalSample& /*s*/) const { return 1.0; }
+  // Checkpoints (engine/StateArchive.hpp): save() writes what commit() has accumulated; restore()
+  // reads it back into a state that the same law began in the same context. A state that keeps
+  // nothing writes nothing, but says so by overriding both.
+  virtual void save(StateWriter& out) const = 0;
+  virtual void restore(StateReader& in) = 0;
 };
 
 // What the world knows about a collision when it begins.

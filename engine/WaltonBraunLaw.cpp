@@ -1,4 +1,5 @@
 #include "engine/WaltonBraunLaw.hpp"
+#include "engine/StateArchive.hpp"
 
 #include <algorithm>
 
@@ -19,6 +20,14 @@ class WaltonBraunState final : public NormalLawState {
   }
   // The peak overlap (zeta' = 0) ends the loading branch.
   double branchIndicator(const NormalSample& s) const override { return loading_ ? s.rate : 1.0; }
+  void save(StateWriter& out) const override {
+    out.putDouble(maxOverlap_);
+    out.putBool(loading_);
+  }
+  void restore(StateReader& in) override {
+    maxOverlap_ = in.getDouble();
+    loading_ = in.getBool();
+  }
 
  private:
   double k1_, k2_;

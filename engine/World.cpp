@@ -1,9 +1,11 @@
 #include "engine/World.hpp"
 
 #include "engine/EventLocator.hpp"
+#include "engine/StateArchive.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -665,6 +667,184 @@ Vec3 World::angularMomentum() const {
          spheres_[k].inertia * Vec3(state_.omega.col(i));
   }
   return l;
+}
+
+namespace {
+// Tags that mark the parts of a saved world: a misaligned or foreign state fails where it starts.
+constexpr std::uint32_t worldTag = 0x57524C44;      // "WRLD"
+constexpr std::uint32_t collisionTag = 0x434F4C4C;  // "COLL"
+constexpr std::uint32_t endTag = 0x454E4421;        // "END!"
+constexpr std::int64_t worldFormat = 1;
+
+void put(StateWriter& out, const CollisionRecord& r) {
+  out.putInt(r.id);
+  out.putBool(r.withWall);
+  out.putInt(r.first);
+  out.putInt(r.second);
+  for (double v : {r.beginTime, r.endTime}) out.putDouble(v);
+  out.putInt(static_cast<int>(r.end));
+  out.putInt(static_cast<int>(r.outcome));
+  out.putBool(r.deformed);
+  out.putDouble(r.referenceOverlap);
+  out.putInt(r.clusterSize);
+  for (double v : {r.peakForce, r.minForce, r.peakOverlap, r.residualOverlap, r.normalVelocityBegin, r.normalVelocityEnd})
+    out.putDouble(v);
+}
+
+int getInt(StateReader& in, std::int64_t low, std::int64_t high, const char* what) {
+  const std::int64_t v = in.getInt();
+  if (v < low || v > high) throw StateArchiveError(std::string("the engine state holds ") + what + " " + std::to_string(v));
+  return static_cast<int>(v);
+}
+
+CollisionRecord getRecord(StateReader& in) {
+  CollisionRecord r;
+  r.id = getInt(in, 1, INT32_MAX, "a collision id");
+  r.withWall = in.getBool();
+  r.first = static_cast<int>(in.getInt());
+  r.second = static_cast<int>(in.getInt());
+  r.beginTime = in.getDouble();
+  r.endTime = in.getDouble();
+  r.end = static_cast<EndCriterion>(getInt(in, 0, static_cast<int>(EndCriterion::Unfinished), "an end criterion"));
+  r.outcome = static_cast<Outcome>(getInt(in, 0, static_cast<int>(Outcome::Unfinished), "an outcome"));
+  r.deformed = in.getBool();
+  r.referenceOverlap = in.getDouble();
+  r.clusterSize = getInt(in, 2, INT32_MAX, "a cluster size");
+  for (double* v : {&r.peakForce, &r.minForce, &r.peakOverlap, &r.residualOverlap, &r.normalVelocityBegin,
+                    &r.normalVelocityEnd})
+    *v = in.getDouble();
+  return r;
+}
+
+void put(StateWriter& out, const ContactGeometry& g) {
+  out.putDouble(g.overlap);
+  out.putDouble(g.width);
+  for (const Vec3* v : {&g.normal, &g.point, &g.branchI, &g.branchJ}) out.putVector(*v);
+}
+
+ContactGeometry getGeometry(StateReader& in) {
+  ContactGeometry g;
+  g.overlap = in.getDouble();
+  g.width = in.getDouble();
+  for (Vec3* v : {&g.normal, &g.point, &g.branchI, &g.branchJ}) *v = in.getVector();
+  return g;
+}
+
+void putMatrices(StateWriter& out, std::initializer_list<const Eigen::Matrix3Xd*> matrices) {
+  for (const Eigen::Matrix3Xd* m : matrices) out.putMatrix(*m);
+}
+}  // namespace
+
+void World::save(StateWriter& out) const {
+  out.putTag(worldTag);
+  out.putInt(worldFormat);
+  out.putSize(spheres_.size());
+  out.putSize(walls_.size());
+  out.putDouble(state_.t);
+  putMatrices(out, {&state_.position, &state_.velocity, &state_.omega});
+  putMatrices(out, {&rates_.velocity, &rates_.acceleration, &rates_.angularAcceleration});
+  integrator_.save(out);
+  out.putInt(gridIndex_);
+  out.putDouble(startTime_);
+  out.putInt(nextId_);
+  out.putSize(steps_);
+  out.putSize(events_);
+  out.putInt(stalled_);
+  out.putSize(residual_.size());
+  for (const auto& [key, overlap] : residual_) {
+    out.putInt(key.i);
+    out.putInt(key.j);
+    out.putBool(key.wall);
+    out.putDouble(overlap);
+  }
+  out.putSize(log_.size());
+  for (const CollisionRecord& r : log_) put(out, r);
+  out.putSize(active_.size());
+  for (const ActiveCollision& c : active_) {
+    out.putTag(collisionTag);
+    put(out, c.record);
+    out.putInt(c.i);
+    out.putInt(c.j);
+    for (const Vec3* v : {&c.frame.xi, &c.frame.eta, &c.frame.zeta}) out.putVector(*v);
+    put(out, c.geometry);
+    for (double v : {c.normalVelocity, c.rawForce, c.force, c.previousRawForce}) out.putDouble(v);
+    out.putInt(static_cast<int>(c.friction));
+    out.putVector(c.tangentialForce);
+    out.putDouble(c.requiredTangential);
+    c.law->save(out);
+  }
+  out.putTag(endTag);
+}
+
+void World::restore(StateReader& in) {
+  in.expectTag(worldTag, "a saved world");
+  if (in.getInt() != worldFormat) throw StateArchiveError("the engine state was saved in another format");
+  const std::size_t n = in.getSize(), walls = in.getSize();
+  if (n != spheres_.size() || walls != walls_.size())
+    throw StateArchiveError("the engine state holds " + std::to_string(n) + " spheres and " + std::to_string(walls) +
+                            " walls; this scene has " + std::to_string(spheres_.size()) + " and " +
+                            std::to_string(walls_.size()));
+  const auto columns = static_cast<Eigen::Index>(n);
+  auto matrix = [&](Eigen::Matrix3Xd& m) {
+    m = in.getMatrix();
+    if (m.cols() != columns) throw StateArchiveError("the engine state's motion has the wrong number of spheres");
+  };
+  MotionState state;
+  state.t = in.getDouble();
+  for (Eigen::Matrix3Xd* m : {&state.position, &state.velocity, &state.omega}) matrix(*m);
+  MotionRates rates;
+  for (Eigen::Matrix3Xd* m : {&rates.velocity, &rates.acceleration, &rates.angularAcceleration}) matrix(*m);
+  integrator_.restore(in);
+  const long long gridIndex = in.getInt();
+  const double startTime = in.getDouble();
+  const int nextId = getInt(in, 1, INT32_MAX, "a next collision id");
+  const std::size_t steps = in.getSize(), events = in.getSize();
+  const int stalled = getInt(in, 0, INT32_MAX, "a stall count");
+  const int sphereCount = static_cast<int>(n), wallCount = static_cast<int>(walls);
+  auto index = [&](bool wall, bool second) {
+    return getInt(in, 0, (wall && second ? wallCount : sphereCount) - 1, "a body index out of range:");
+  };
+  std::map<Key, double> residual;
+  for (std::size_t k = in.getSize(); k-- > 0;) {
+    const std::int64_t i = in.getInt(), j = in.getInt();
+    const bool wall = in.getBool();
+    if (i < 0 || i >= sphereCount || j < 0 || j >= (wall ? wallCount : sphereCount))
+      throw StateArchiveError("the engine state holds a residual overlap of bodies out of range");
+    residual[Key{static_cast<int>(i), static_cast<int>(j), wall}] = in.getDouble();
+  }
+  std::vector<CollisionRecord> log(in.getSize());
+  for (CollisionRecord& r : log) r = getRecord(in);
+  std::vector<ActiveCollision> active(in.getSize());
+  for (ActiveCollision& c : active) {
+    in.expectTag(collisionTag, "a collision in progress");
+    c.record = getRecord(in);
+    c.i = index(c.record.withWall, false);
+    c.j = index(c.record.withWall, true);
+    for (Vec3* v : {&c.frame.xi, &c.frame.eta, &c.frame.zeta}) *v = in.getVector();
+    c.geometry = getGeometry(in);
+    for (double* v : {&c.normalVelocity, &c.rawForce, &c.force, &c.previousRawForce}) *v = in.getDouble();
+    c.friction = static_cast<FrictionState>(getInt(in, 0, static_cast<int>(FrictionState::Sliding), "a friction state"));
+    c.tangentialForce = in.getVector();
+    c.requiredTangential = in.getDouble();
+    c.lawType = c.record.withWall ? laws_.walls.get() : laws_.spheres.get();
+    c.frictionLaw = c.record.withWall ? &laws_.wallFriction : &laws_.sphereFriction;
+    // The law's own state class for this collision (its a may depend on the cluster), then its history.
+    c.law = c.lawType->begin(NormalSample{c.record.beginTime, 0.0, c.record.normalVelocityBegin},
+                             CollisionContext{c.record.clusterSize});
+    c.law->restore(in);
+  }
+  in.expectTag(endTag, "the end of the saved world");
+  state_ = std::move(state);
+  rates_ = std::move(rates);
+  gridIndex_ = gridIndex;
+  startTime_ = startTime;
+  nextId_ = nextId;
+  steps_ = steps;
+  events_ = events;
+  stalled_ = stalled;
+  residual_ = std::move(residual);
+  log_ = std::move(log);
+  active_ = std::move(active);
 }
 
 }  // namespace fracviz

@@ -18,6 +18,9 @@
 
 namespace fracviz {
 
+class StateWriter;
+class StateReader;
+
 struct WorldSettings {
   double timeStep = 1e-6;         // the nominal step; events split it
   Vec3 gravity = Vec3::Zero();
@@ -68,6 +71,15 @@ class World {
   void advanceTo(double t);
   // Close the run: collisions still going are logged as unfinished.
   void finish();
+
+  // Checkpoints (engine/StateArchive.hpp): everything that decides the steps to come: the state,
+  // the rates and the integrator's history, every collision in progress with its law's history,
+  // frame and friction state, the residual overlaps, the log and the counters. restore() needs a
+  // World built from the same scene (same spheres, walls and laws); it then continues exactly as
+  // the saved one would have, bit for bit. Throws StateArchiveError if the state does not fit
+  // (the World is then half restored: discard it).
+  void save(StateWriter& out) const;
+  void restore(StateReader& in);
 
   using Observer = std::function<void(const World&, CommitKind)>;
   void setObserver(Observer o) { observer_ = std::move(o); }

@@ -1,0 +1,173 @@
+// Checkpoints of the engine (issue 8): a World saved mid-run and restored into a World built afresh
+// from the same bodies and laws continues bit for bit as the uninterrupted one, for every normal
+// law (and each range of the fractional law's a), with friction; a state that does not fit is refused.
+#include "engine/FractionalLaw.hpp"
+#include "engine/KuwabaraKonoLaw.hpp"
+#include "engine/LinearLaw.hpp"
+#include "engine/StateArchive.hpp"
+#include "engine/WaltonBraunLaw.hpp"
+#include "engine/World.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cstring>
+#include <random>
+
+using namespace fracviz;
+
+namespace {
+
+// 27 spheres (r = 3 mm, rho = 2500) on a loose lattice in a closed 24 mm box under gravity, thrown
+// at each other with speeds up to 0.6 m/s and spins up to 200 rad/s: many collisions, several at
+// once, with the walls and between spheres, in every friction state.
+struct Box {
+  std::shared_ptr<const NormalLaw> law;
+  bool friction = true;
+
+  std::unique_ptr<World> make() const {
+    const double r = 0.003, m = 4.0 / 3.0 * 3.14159265358979 * r * r * r * 2500;
+    std::vector<Sphere> spheres;
+    MotionState s;
+    s.position.resize(3, 27);
+    s.velocity.resize(3, 27);
+    s.omega.resize(3, 27);
+    std::mt19937 random(7);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    for (int k = 0; k < 27; ++k) {
+      spheres.push_back(Sphere::solid(k + 1, r, m));
+      s.position.col(k) = Vec3(k % 3 - 1, (k / 3) % 3 - 1, k / 9 - 1) * 0.0075 + Vec3(0, 0, 0.012);
+      s.velocity.col(k) = 0.6 * Vec3(unit(random), unit(random), unit(random));
+      s.omega.col(k) = 200 * Vec3(unit(random), unit(random), unit(random));
+    }
+    std::vector<Wall> walls;
+    for (int axis = 0; axis < 3; ++axis)
+      for (int side : {-1, 1}) {
+        Wall w;
+        w.id = static_cast<int>(walls.size()) + 1;
+        w.normal = Vec3::Zero();
+        w.normal[axis] = -side;
+        w.point = Vec3::Zero();
+        w.point[axis] = (axis == 2 ? (side > 0 ? 0.024 : 0.0) : side * 0.012);
+        walls.push_back(w);
+      }
+    FrictionParameters mu;
+    if (friction) {
+      mu.staticCoefficient = 0.4;
+      mu.dynamicCoefficient = 0.3;
+    }
+    WorldSettings settings;
+    settings.timeStep = 2e-6;
+    settings.gravity = Vec3(0, 0, -9.81);
+    return std::make_unique<World>(std::move(spheres), std::move(walls), std::move(s),
+                                   Interactions{law, law, mu, mu}, settings);
+  }
+};
+
+std::vector<unsigned char> saved(const World& w) {
+  StateWriter out;
+  w.save(out);
+  return out.bytes();
+}
+
+bool sameBits(const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b) {
+  return a.cols() == b.cols() && std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
+
+// Runs `box` for `total` steps, and again restored from a checkpoint after `at` steps; compares.
+void checkRestart(const Box& box, int at, int total, std::size_t minimumActive = 3) {
+  auto uninterrupted = box.make();
+  for (int k = 0; k < at; ++k) uninterrupted->step();
+  const std::vector<unsigned char> checkpoint = saved(*uninterrupted);
+  // The checkpoint is taken with collisions in progress, so their histories are in it.
+  REQUIRE(uninterrupted->active().size() >= minimumActive);
+  INFO("collisions in progress at the checkpoint: " << uninterrupted->active().size()
+                                                   << ", logged: " << uninterrupted->log().size());
+  for (int k = at; k < total; ++k) uninterrupted->step();
+
+  auto restarted = box.make();
+  StateReader in(checkpoint);
+  restarted->restore(in);
+  in.expectEnd();
+  CHECK(restarted->time() == Approx(2e-6 * at).epsilon(0.5));  // events split steps: roughly at the step
+  for (int k = at; k < total; ++k) restarted->step();
+
+  CHECK(uninterrupted->log().size() >= 10);
+  CHECK(restarted->stepCount() == uninterrupted->stepCount());
+  CHECK(restarted->eventCount() == uninterrupted->eventCount());
+  CHECK(std::memcmp(&restarted->state().t, &uninterrupted->state().t, sizeof(double)) == 0);
+  CHECK(sameBits(restarted->state().position, uninterrupted->state().position));
+  CHECK(sameBits(restarted->state().velocity, uninterrupted->state().velocity));
+  CHECK(sameBits(restarted->state().omega, uninterrupted->state().omega));
+  // Everything else (histories, log, frames, friction states, counters) through the saved bytes.
+  CHECK(saved(*restarted) == saved(*uninterrupted));
+}
+
+}  // namespace
+
+TEST_CASE("a world restored from a checkpoint continues bit-identically, for every normal law") {
+  const double k = 5000, c = 0.1;
+  struct Case {
+    const char* name;
+    std::shared_ptr<const NormalLaw> law;
+  };
+  const ConversionDegreeRule byCluster{ConversionDegreeRule::Kind::Derivative, 0.3, 0.3, 0.95};
+  const std::vector<Case> cases{
+      {"linear with tension", std::make_shared<LinearLaw>(k, c, true)},
+      {"linear clipped", std::make_shared<LinearLaw>(k, c, false)},
+      {"kuwabara-kono", std::make_shared<KuwabaraKonoLaw>(1.39e6, 33.8)},
+      {"walton-braun", std::make_shared<WaltonBraunLaw>(3924, 15697)},
+      {"fractional a = 0.3", std::make_shared<FractionalLaw>(k, c, 0.3)},
+      {"fractional a = 0.3, paper scheme", std::make_shared<FractionalLaw>(k, c, 0.3, FractionalScheme::Paper)},
+      {"fractional a = 1.4", std::make_shared<FractionalLaw>(k, c, 1.4)},
+      {"fractional a = -0.5", std::make_shared<FractionalLaw>(k, c, -0.5)},
+      {"fractional a = 0 (elastic)", std::make_shared<FractionalLaw>(k, c, 0.0)},
+      {"fractional, a by cluster size", std::make_shared<FractionalLaw>(k, c, byCluster)},
+  };
+  for (const Case& law : cases) {
+    SECTION(law.name) { checkRestart(Box{law.law, true}, 1500, 3000); }
+  }
+}
+
+TEST_CASE("a frictionless world restored from a checkpoint continues bit-identically") {
+  checkRestart(Box{std::make_shared<FractionalLaw>(5000, 0.1, 0.3), false}, 1500, 3000);
+}
+
+TEST_CASE("a checkpoint taken right after the start continues bit-identically") {
+  checkRestart(Box{std::make_shared<LinearLaw>(5000, 0.1, false), true}, 0, 2000, 0);
+}
+
+TEST_CASE("a saved world that does not fit is refused with what did not fit") {
+  const Box box{std::make_shared<FractionalLaw>(5000, 0.1, 0.3), true};
+  auto world = box.make();
+  for (int k = 0; k < 1500; ++k) world->step();
+  const std::vector<unsigned char> bytes = saved(*world);
+
+  SECTION("truncated") {
+    const std::vector<unsigned char> cut(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(bytes.size() / 2));
+    StateReader in(cut);
+    CHECK_THROWS_WITH(box.make()->restore(in), Catch::Contains("ends early"));
+  }
+  SECTION("another scene") {
+    std::vector<Sphere> one{Sphere::solid(1, 0.003, 1e-4)};
+    MotionState s;
+    s.position = Eigen::Matrix3Xd::Zero(3, 1);
+    s.velocity = s.omega = s.position;
+    auto law = std::make_shared<FractionalLaw>(5000, 0.1, 0.3);
+    World other(one, {}, s, Interactions{law, law, {}, {}}, WorldSettings{});
+    StateReader in(bytes);
+    CHECK_THROWS_WITH(other.restore(in), Catch::Contains("holds 27 spheres and 6 walls; this scene has 1 and 0"));
+  }
+  SECTION("not a saved world") {
+    std::vector<unsigned char> garbage(bytes.size(), 0x5a);
+    StateReader in(garbage);
+    CHECK_THROWS_WITH(box.make()->restore(in), Catch::Contains("expected a saved world"));
+  }
+  SECTION("bytes left over") {
+    std::vector<unsigned char> longer = bytes;
+    longer.push_back(0);
+    StateReader in(longer);
+    auto restored = box.make();
+    restored->restore(in);
+    CHECK_THROWS_WITH(in.expectEnd(), Catch::Contains("1 bytes left over"));
+  }
+}
