@@ -87,6 +87,25 @@ struct VtkFrameWriter::Impl {
     writePvd(dir / "contacts.pvd", "contacts", times);
   }
 
+  void setUp(const std::filesystem::path& framesDir, const World& world) {
+    dir = framesDir;
+    std::error_code ec;
+    std::filesystem::create_directories(framesDir, ec);
+    if (ec) throw std::runtime_error("cannot create " + framesDir.string() + ": " + ec.message());
+    // vtkZLibDataCompressor calls zlib's compress2() per array, which allocates and frees ~260 kB of
+    // deflate state each time; with glibc's default trim threshold (128 kB) every free returns the
+    // pages to the system and the next call faults them in again, which made a frame cost ~3 ms of
+    // system time. Keeping up to 32 MB of free heap makes it ~0.3 ms.
+    mallopt(M_TRIM_THRESHOLD, 32 * 1024 * 1024);
+    writer->WriteToOutputStringOn();
+    writer->SetDataModeToAppended();
+    writer->EncodeAppendedDataOff();  // raw binary
+    writer->SetCompressorTypeToZLib();
+    writer->SetHeaderTypeToUInt64();
+    setUpParticles(world);
+    setUpContacts();
+  }
+
   void setUpParticles(const World& world) {
     const auto n = static_cast<vtkIdType>(world.spheres().size());
     vtkNew<vtkPoints> points;
@@ -111,6 +130,10 @@ struct VtkFrameWriter::Impl {
       pRadius->SetValue(k, s.radius);
       pMass->SetValue(k, s.mass);
     }
+    // The writer caches these constant arrays' ranges at the first frame it writes, and from then
+    // on writes their XML elements in another (equivalent) form. Caching them here makes every
+    // frame the same bytes whether it is a run's first or a restarted run's first.
+    for (vtkDataArray* constant : std::initializer_list<vtkDataArray*>{particleIds, pRadius, pMass}) constant->GetRange();
     particles->GetFieldData()->AddArray(named(particleTime, "time", 1, 1));
   }
 
@@ -163,25 +186,35 @@ struct VtkFrameWriter::Impl {
 
 VtkFrameWriter::VtkFrameWriter(const std::filesystem::path& framesDir, const World& world)
     : impl_(std::make_unique<Impl>()) {
-  impl_->dir = framesDir;
-  std::error_code ec;
-  std::filesystem::create_directories(framesDir, ec);
-  if (ec) throw std::runtime_error("cannot create " + framesDir.string() + ": " + ec.message());
-  // vtkZLibDataCompressor calls zlib's compress2() per array, which allocates and frees ~260 kB of
-  // deflate state each time; with glibc's default trim threshold (128 kB) every free returns the
-  // pages to the system and the next call faults them in again, which made a frame cost ~3 ms of
-  // system time. Keeping up to 32 MB of free heap makes it ~0.3 ms.
-  mallopt(M_TRIM_THRESHOLD, 32 * 1024 * 1024);
-  vtkXMLPolyDataWriter* w = impl_->writer;
-  w->WriteToOutputStringOn();
-  w->SetDataModeToAppended();
-  w->EncodeAppendedDataOff();  // raw binary
-  w->SetCompressorTypeToZLib();
-  w->SetHeaderTypeToUInt64();
-  impl_->setUpParticles(world);
-  impl_->setUpContacts();
+  impl_->setUp(framesDir, world);
   impl_->writeWalls(world);
   impl_->writeCollections();
+}
+
+VtkFrameWriter::VtkFrameWriter(const std::filesystem::path& framesDir, const World& world, StateReader& resume)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.times = resume.getDoubles();
+  m.nextCollection = resume.getCount();
+  if (!std::filesystem::exists(framesDir / "walls.vtp"))
+    throw std::runtime_error("cannot continue " + framesDir.string() + ": walls.vtp is not there any more");
+  m.setUp(framesDir, world);
+  // Frames written after the checkpoint (before the run was stopped or killed) are written again.
+  for (std::size_t index = m.times.size();; ++index) {
+    bool found = false;
+    for (const char* stem : {"particles", "contacts"}) {
+      const std::filesystem::path frame = framesDir / frameFileName(stem, index);
+      std::error_code ignored;
+      found = std::filesystem::remove(frame, ignored) || found;
+      found = std::filesystem::remove(temporaryPath(frame), ignored) || found;
+    }
+    if (!found) break;
+  }
+}
+
+void VtkFrameWriter::save(StateWriter& out) const {
+  out.putDoubles(impl_->times);
+  out.putCount(impl_->nextCollection);
 }
 
 VtkFrameWriter::~VtkFrameWriter() = default;
@@ -201,6 +234,7 @@ void VtkFrameWriter::writeFrame(const World& world, const ParticleLoads& loads) 
   std::copy(loads.contacts.begin(), loads.contacts.end(), m.particleContacts->GetPointer(0));
   m.particleContacts->Modified();
   m.particleTime->SetValue(0, s.t);
+  m.particleTime->Modified();  // SetValue keeps the array's cached range, which the XML header writes
   m.particles->Modified();
   m.write(m.particles, m.dir / frameFileName("particles", index));
 
@@ -226,8 +260,12 @@ void VtkFrameWriter::writeFrame(const World& world, const ParticleLoads& loads) 
     m.overlap->SetValue(q, c.geometry.overlap);
     m.collisionId->SetValue(q, c.record.id);
   }
-  m.contactCoords->Modified();
   m.contactTime->SetValue(0, s.t);
+  // SetValue and GetPointer keep each array's cached range, which the XML header writes (RangeMin,
+  // RangeMax): without Modified() a frame would carry the range of an earlier frame.
+  for (vtkDataArray* array : std::initializer_list<vtkDataArray*>{m.contactCoords, m.normalForce, m.tangentialForce,
+                                                                  m.frictionState, m.overlap, m.collisionId, m.contactTime})
+    array->Modified();
   m.contacts->Modified();
   m.write(m.contacts, m.dir / frameFileName("contacts", index));
 
