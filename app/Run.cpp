@@ -1,12 +1,15 @@
 #include "app/Run.hpp"
 
 #include "app/ProgressBar.hpp"
+#include "engine/StateArchive.hpp"
 #include "results/AtomicFile.hpp"
+#include "results/BuildInfo.hpp"
 #include "results/CollisionLogWriter.hpp"
 #include "results/RunRecorder.hpp"
 #include "results/SummaryWriter.hpp"
 #include "scene/WorldBuilder.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -21,11 +24,50 @@ std::string seconds(double t) {
 }
 }  // namespace
 
+namespace {
+constexpr double timeSlack = 1e-9;  // as FrameSchedule: step times reach multiples of T within round-off
+
+// The first multiple of `every` after `t`.
+double nextMultiple(double t, double every) { return (std::floor(t / every + timeSlack) + 1) * every; }
+
+// A run's folder left by a run that stopped or was killed before its first checkpoint: it starts afresh.
+void clearFolder(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+  if (ec) throw std::runtime_error("cannot clear " + dir.string() + " to run it again: " + ec.message());
+}
+}  // namespace
+
 RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostream& report) {
   std::filesystem::create_directories(options.outputDir);
   SummaryWriter summary(options.outputDir / "summary.json", scene.name, options.version);
+  const Checkpoint* resume = options.resume;
+  if (resume) summary.restore(resume->summary);
   ProgressBar bar(ProgressBar::wanted(options.quiet));
   auto stopRequested = [&] { return options.stop != nullptr && *options.stop != 0; };
+  const std::filesystem::path checkpointFile = options.outputDir / "checkpoint.h5";
+  const bool checkpointing = options.checkpointEvery > 0 || options.checkpointOnStop;
+  auto checkpoint = [&](std::size_t index, const World* world, RunRecorder* recorder) {
+    Checkpoint c;
+    c.version = options.version;
+    c.build = buildDescription();
+    c.sceneSource = options.sceneSource;
+    c.sceneText = options.sceneText;
+    c.selection = options.selection;
+    c.checkpointEvery = options.checkpointEvery;
+    c.variantIndex = index;
+    c.variant = index < scene.runs.size() ? scene.runs[index].name : std::string();
+    c.summary = summary.text();
+    if (world && recorder) {
+      c.time = world->time();
+      StateWriter engine, outputs;
+      world->save(engine);
+      recorder->save(outputs);
+      c.engine = engine.bytes();
+      c.outputs = outputs.bytes();
+    }
+    writeCheckpoint(checkpointFile, c);
+  };
 
   double total = 0;
   for (const RunSpec& run : scene.runs) total += run.duration;
@@ -33,9 +75,15 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
   double lastTime = 0;
   RunResult result;
 
-  for (const RunSpec& run : scene.runs) {
+  for (std::size_t index = 0; index < scene.runs.size(); ++index) {
+    const RunSpec& run = scene.runs[index];
+    if (resume && index < resume->variantIndex) {  // finished before the checkpoint
+      done += run.duration;
+      continue;
+    }
+    const bool continued = resume && index == resume->variantIndex && !resume->engine.empty();
     if (stopRequested()) {  // between two runs: the next one does not start
-      result = RunResult{false, run.name, 0.0};
+      result = RunResult{false, run.name, 0.0, false, checkpointing};  // the checkpoint after the run before
       summary.markIncomplete();
       summary.write();
       break;
@@ -43,23 +91,44 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
     const std::filesystem::path dir = options.outputDir / run.name;
     std::unique_ptr<World> world;
     std::unique_ptr<RunRecorder> recorder;
-    bool complete = true;
+    bool complete = true, untilReached = false;
     try {
+      if (resume && index == resume->variantIndex && !continued) clearFolder(dir);
       std::filesystem::create_directories(dir);
       world = buildWorld(run);
-      recorder = std::make_unique<RunRecorder>(dir, run, *world, options.version);
+      if (continued) {
+        StateReader engine(resume->engine), outputs(resume->outputs);
+        world->restore(engine);
+        engine.expectEnd();
+        recorder = std::make_unique<RunRecorder>(dir, run, *world, outputs);
+        outputs.expectEnd();
+      } else {
+        recorder = std::make_unique<RunRecorder>(dir, run, *world, options.version);
+      }
       world->setObserver([&](const World& w, CommitKind kind) {
         recorder->observe(w, kind);
         bar.update((done + w.time()) / total, "variant " + run.name, w.time());
       });
-      recorder->observe(*world, CommitKind::Start);
+      if (!continued) recorder->observe(*world, CommitKind::Start);
+      double nextCheckpoint =
+          options.checkpointEvery > 0 ? nextMultiple(world->time(), options.checkpointEvery) : run.duration * 2 + 1;
       const double tolerance = run.settings.locateTolerance * run.settings.timeStep;  // as World::advanceTo
       while (world->time() < run.duration - tolerance) {
-        if (stopRequested()) {
+        untilReached = world->time() >= options.until - timeSlack * std::abs(options.until);
+        if (stopRequested() || untilReached) {
           complete = false;
           break;
         }
         world->step();
+        if (world->time() >= nextCheckpoint - timeSlack * options.checkpointEvery &&
+            world->time() < run.duration - tolerance) {
+          checkpoint(index, world.get(), recorder.get());
+          nextCheckpoint = nextMultiple(world->time(), options.checkpointEvery);
+        }
+      }
+      if (!complete && checkpointing) {  // where it stopped, before the files are closed
+        checkpoint(index, world.get(), recorder.get());
+        result.checkpointed = true;
       }
       recorder->writeFinalFrame(*world);
       world->finish();
@@ -71,6 +140,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
       resolved.commit();
       summary.add(run, *world, complete);
       summary.write();
+      if (complete && checkpointing && index + 1 < scene.runs.size()) checkpoint(index + 1, nullptr, nullptr);
     } catch (const std::exception& e) {
       bar.clear();
       if (world) world->setObserver(nullptr);
@@ -94,9 +164,16 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
              << (complete ? "" : " (stopped at t = " + seconds(world->time()) + " s)") << std::endl;
     }
     if (!complete) {
-      result = RunResult{false, run.name, world->time()};
+      result.complete = false;
+      result.untilReached = untilReached && !stopRequested();
+      result.variant = run.name;
+      result.time = world->time();
       break;
     }
+  }
+  if (result.complete) {
+    std::error_code ignored;  // every run is complete: nothing is left to restart
+    std::filesystem::remove(checkpointFile, ignored);
   }
   if (result.complete && !scene.runs.empty()) bar.finish("variant " + scene.runs.back().name, lastTime);
   bar.clear();

@@ -9,13 +9,18 @@
 #include "app/StopSignal.hpp"
 #include "app/TimeStepCheck.hpp"
 #include "engine/Calibration.hpp"
+#include "engine/StateArchive.hpp"
+#include "results/BuildInfo.hpp"
+#include "results/CheckpointFile.hpp"
 #include "scene/JsonReader.hpp"
 #include "scene/SceneLoader.hpp"
 #include "scene/SelectVariants.hpp"
+#include "scene/WorldBuilder.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -43,6 +48,9 @@ Writes, under DIR (default: output/<scene name>/ in the current directory):
                              the numbers each one shows (docs/figures.md)
   <variant>/frames/frame_NNNNNN.png   with --frames: every frame drawn (spheres coloured
                              by speed, walls, the time)
+  checkpoint.h5              with --checkpoint-every or --until, while the scene is not
+                             finished: the whole state, to continue with --restart
+                             (removed once every variant is complete)
 Each file is written as <name>.partial and renamed when complete. A scene without
 "variants" runs once as the variant "base". The scene format is docs/scenes.md, the
 VTK and HDF5 layout docs/output-format.md. DIR must be new or empty, or --force given.
@@ -57,7 +65,15 @@ Exit codes:
   130, 143  stopped by SIGINT (Ctrl-C) or SIGTERM: the run ends after its current
      step, every file is closed complete and valid, and run.h5 and summary.json
      say complete = false and the simulated time reached (a second signal of the
-     same kind ends fracviz at once))";
+     same kind ends fracviz at once); with --checkpoint-every, a checkpoint is
+     written there too
+
+Checkpoint and restart (docs/scenes.md):
+  fracviz SCENE.json --checkpoint-every 0.01     a checkpoint every 0.01 s simulated
+  fracviz SCENE.json --until 0.05                stop at t = 0.05 s with a checkpoint
+  fracviz --restart DIR/checkpoint.h5            continue, from a stop or a crash; the
+                             results are bit-identical to an uninterrupted run on the
+                             same build)";
 
 int fail(int code, const std::string& message) {
   std::cerr << "fracviz: " << message << '\n';
@@ -80,6 +96,8 @@ int main(int argc, char** argv) {
   bool force = false;
   bool noFigures = false, drawOnly = false, frames = false, largeOutput = false;
   std::string frameSize = "1280x720";
+  double checkpointEvery = 0, until = 0;
+  std::string restartFile;
   app.add_option("SCENE.json", scenePath, "the scene file (a run scene, or a column study: docs/scenes.md)");
   app.add_option("-o,--output", outputDir, "output directory (default: output/<scene name>)")->type_name("DIR");
   app.add_option("--variant", variants, "run only this variant; repeat for several (default: all)")
@@ -97,6 +115,22 @@ int main(int argc, char** argv) {
                "run nothing: draw the figures (and --frames) from the results already in DIR");
   app.add_flag("--frames", frames, "also draw every VTK frame of every variant to <variant>/frames/frame_NNNNNN.png");
   app.add_option("--frame-size", frameSize, "size of the --frames pictures (default 1280x720)")->type_name("WxH");
+  CLI::Option* checkpointOption =
+      app.add_option("--checkpoint-every", checkpointEvery,
+                     "write DIR/checkpoint.h5 every T seconds of simulated time, after each variant, and where the run "
+                     "is stopped; continue with --restart")
+          ->type_name("T");
+  CLI::Option* untilOption =
+      app.add_option("--until", until,
+                     "stop at the first step at or after simulated time T (in the variant being run), as after "
+                     "Ctrl-C, with a checkpoint: continue with --restart DIR/checkpoint.h5")
+          ->type_name("T");
+  CLI::Option* restartOption =
+      app.add_option("--restart", restartFile,
+                     "continue the run that wrote this checkpoint, in its folder, from where it stood: the result is "
+                     "bit-identical to an uninterrupted run (same build); its scene, variants and checkpoint interval "
+                     "come from the file")
+          ->type_name("CHECKPOINT.h5");
   app.set_version_flag("--version", "fracviz " FRACVIZ_VERSION, "print the version and exit");
   app.footer(footer);
   fracviz::CalibrateOptions calibration;
@@ -124,16 +158,65 @@ int main(int argc, char** argv) {
       return fail(exitRuntime, std::string("calibrate: ") + e.what());
     }
   }
-  if (scenePath.empty()) return fail(exitBadInput, "SCENE.json is required (see fracviz --help)");
+  if (checkpointOption->count() > 0 && !(checkpointEvery > 0 && std::isfinite(checkpointEvery)))
+    return fail(exitBadInput, "--checkpoint-every: must be a time > 0 in seconds, got " + checkpointOption->as<std::string>());
+  if (untilOption->count() > 0 && !(until > 0 && std::isfinite(until)))
+    return fail(exitBadInput, "--until: must be a time > 0 in seconds, got " + untilOption->as<std::string>());
 
   fracviz::SceneSpec scene;
+  std::string sceneText;
+  fracviz::Checkpoint checkpoint;
+  const bool restarting = restartOption->count() > 0;
+  if (restarting) {
+    for (const auto& [given, name] : {std::pair{!scenePath.empty(), "SCENE.json"}, std::pair{!outputDir.empty(), "--output"},
+                                      std::pair{!variants.empty(), "--variant"}, std::pair{force, "--force"},
+                                      std::pair{drawOnly, "--draw-only"}, std::pair{listVariants, "--list-variants"}})
+      if (given)
+        return fail(exitBadInput, std::string("--restart takes the scene, the variants and the output folder from the "
+                                              "checkpoint: leave out ") + name);
+    try {
+      checkpoint = fracviz::readCheckpoint(restartFile);
+    } catch (const std::exception& e) {
+      return fail(exitBadInput, e.what());
+    }
+    const std::string build = fracviz::buildDescription();
+    if (checkpoint.version != FRACVIZ_VERSION || checkpoint.build != build)
+      return fail(exitBadInput, "cannot restart from " + restartFile + ": it was written by fracviz " + checkpoint.version +
+                                    " (" + checkpoint.build + "), this is fracviz " FRACVIZ_VERSION " (" + build +
+                                    "); a bit-identical continuation needs the same build");
+    scenePath = checkpoint.sceneSource;
+    sceneText = checkpoint.sceneText;
+    variants = checkpoint.selection;
+    outputDir = std::filesystem::path(restartFile).parent_path().string();
+    if (outputDir.empty()) outputDir = ".";
+    if (checkpointOption->count() == 0) checkpointEvery = checkpoint.checkpointEvery;
+  }
+  if (scenePath.empty()) return fail(exitBadInput, "SCENE.json is required (see fracviz --help)");
+
   try {
-    scene = fracviz::loadScene(scenePath);
+    if (!restarting) sceneText = fracviz::readSceneText(scenePath);
+    scene = fracviz::parseSceneText(sceneText, scenePath);
     if (scene.column && (!variants.empty() || listVariants))
       throw fracviz::SceneError(scenePath + ": a column study has no variants (its laws and np are all run)");
     scene = fracviz::selectVariants(std::move(scene), variants);
   } catch (const fracviz::SceneError& e) {
-    return fail(exitBadInput, e.what());
+    return fail(exitBadInput, (restarting ? "the scene of " + restartFile + ": " : std::string()) + e.what());
+  }
+  if (scene.column && (checkpointOption->count() > 0 || untilOption->count() > 0))
+    return fail(exitBadInput, std::string(checkpointOption->count() > 0 ? "--checkpoint-every" : "--until") +
+                                  ": a column study is not checkpointed (its runs are short: run it again)");
+  if (restarting && (checkpoint.variantIndex >= scene.runs.size() || scene.runs[checkpoint.variantIndex].name != checkpoint.variant))
+    return fail(exitBadInput, "cannot restart from " + restartFile + ": its variant '" + checkpoint.variant +
+                                  "' is not run " + std::to_string(checkpoint.variantIndex + 1) + " of its scene");
+  if (restarting && !checkpoint.engine.empty()) {  // before any file is touched: does the state fit its scene?
+    try {
+      auto world = fracviz::buildWorld(scene.runs[checkpoint.variantIndex]);
+      fracviz::StateReader state(checkpoint.engine);
+      world->restore(state);
+      state.expectEnd();
+    } catch (const std::exception& e) {
+      return fail(exitBadInput, "cannot restart from " + restartFile + ": " + e.what());
+    }
   }
 
   if (listVariants) {
@@ -164,6 +247,13 @@ int main(int argc, char** argv) {
   options.outputDir = outputDir.empty() ? std::filesystem::path("output") / scene.name : std::filesystem::path(outputDir);
   options.quiet = quiet;
   options.version = FRACVIZ_VERSION;
+  options.checkpointEvery = checkpointEvery;
+  options.checkpointOnStop = checkpointEvery > 0 || untilOption->count() > 0;
+  if (untilOption->count() > 0) options.until = until;
+  options.sceneSource = scenePath;
+  options.sceneText = sceneText;
+  options.selection = variants;
+  if (restarting) options.resume = &checkpoint;
   draw.outputDir = options.outputDir;
   if (drawOnly) {
     std::error_code ec;
@@ -177,8 +267,10 @@ int main(int argc, char** argv) {
     }
     return exitOk;
   }
-  for (const std::string& warning : fracviz::timeStepWarnings(scene)) std::cerr << "fracviz: warning: " << warning << '\n';
-  if (!scene.column && !largeOutput) {  // before anything is written (docs/scenes.md, "Large outputs")
+  // A restart continues a run that passed these checks when it started, in the folder it wrote.
+  if (!restarting)
+    for (const std::string& warning : fracviz::timeStepWarnings(scene)) std::cerr << "fracviz: warning: " << warning << '\n';
+  if (!restarting && !scene.column && !largeOutput) {  // before anything is written (docs/scenes.md, "Large outputs")
     const fracviz::OutputEstimate estimate = fracviz::estimateOutput(scene);
     const double limit = fracviz::outputLimit(options.outputDir);
     if (estimate.bytes > limit)
@@ -188,7 +280,7 @@ int main(int argc, char** argv) {
                                     "output.everyTime, switch off output.vtk / output.hdf5, or pass --large-output");
   }
   try {
-    fracviz::prepareOutputDirectory(options.outputDir, force, scenePath);
+    if (!restarting) fracviz::prepareOutputDirectory(options.outputDir, force, scenePath);
   } catch (const fracviz::OutputDirectoryError& e) {
     return fail(e.badInput() ? exitBadInput : exitRuntime, e.what());
   }
@@ -210,11 +302,19 @@ int main(int argc, char** argv) {
     }
   }
   if (!quiet) std::cout << "results in " << options.outputDir.string() << '\n';
+  const std::string continuation =
+      result.checkpointed ? "; continue with: fracviz --restart " + (options.outputDir / "checkpoint.h5").string() : "";
+  if (!result.complete && result.untilReached) {
+    if (!quiet)
+      std::cout << "stopped at t = " << result.time << " s in variant " << result.variant << " (--until)" << continuation
+                << '\n';
+    return exitOk;
+  }
   if (!result.complete) {
     const int signal = fracviz::stopSignal;
     std::ostringstream message;
     message << "stopped by " << fracviz::signalName(signal) << ": variant " << result.variant << " at t = "
-            << result.time << " s; every file is complete up to there and marked complete = false";
+            << result.time << " s; every file is complete up to there and marked complete = false" << continuation;
     return fail(fracviz::exitCodeFor(signal), message.str());
   }
   return exitOk;

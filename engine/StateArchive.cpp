@@ -55,6 +55,12 @@ std::size_t StateReader::getSize() {
   return static_cast<std::size_t>(v);
 }
 
+std::uintmax_t StateReader::getCount() {
+  const std::int64_t v = getInt();
+  if (v < 0) throw StateArchiveError("the engine state holds a negative count at byte " + std::to_string(offset_ - 8));
+  return static_cast<std::uintmax_t>(v);
+}
+
 Eigen::Vector3d StateReader::getVector() {
   Eigen::Vector3d v;
   raw(v.data(), sizeof(double) * 3);

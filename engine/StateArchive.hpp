@@ -27,7 +27,8 @@ class StateWriter {
   void putDouble(double v) { raw(&v, sizeof v); }
   void putInt(std::int64_t v) { raw(&v, sizeof v); }
   void putBool(bool v) { putInt(v ? 1 : 0); }
-  void putSize(std::size_t v) { putInt(static_cast<std::int64_t>(v)); }
+  void putSize(std::size_t v) { putInt(static_cast<std::int64_t>(v)); }  // a length of what follows
+  void putCount(std::uintmax_t v) { putInt(static_cast<std::int64_t>(v)); }  // a counter, a file length
   void putVector(const Eigen::Vector3d& v) { raw(v.data(), sizeof(double) * 3); }
   void putMatrix(const Eigen::Matrix3Xd& m);  // columns, then the values
   void putDoubles(const std::vector<double>& v);
@@ -50,7 +51,8 @@ class StateReader {
   double getDouble();
   std::int64_t getInt();
   bool getBool();
-  std::size_t getSize();  // a count: throws if negative
+  std::size_t getSize();       // a length of what follows: throws if negative or beyond the bytes left
+  std::uintmax_t getCount();   // a counter: throws if negative
   Eigen::Vector3d getVector();
   Eigen::Matrix3Xd getMatrix();
   std::vector<double> getDoubles();

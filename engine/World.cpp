@@ -747,8 +747,8 @@ void World::save(StateWriter& out) const {
   out.putInt(gridIndex_);
   out.putDouble(startTime_);
   out.putInt(nextId_);
-  out.putSize(steps_);
-  out.putSize(events_);
+  out.putCount(steps_);
+  out.putCount(events_);
   out.putInt(stalled_);
   out.putSize(residual_.size());
   for (const auto& [key, overlap] : residual_) {
@@ -798,7 +798,7 @@ void World::restore(StateReader& in) {
   const long long gridIndex = in.getInt();
   const double startTime = in.getDouble();
   const int nextId = getInt(in, 1, INT32_MAX, "a next collision id");
-  const std::size_t steps = in.getSize(), events = in.getSize();
+  const std::uintmax_t steps = in.getCount(), events = in.getCount();
   const int stalled = getInt(in, 0, INT32_MAX, "a stall count");
   const int sphereCount = static_cast<int>(n), wallCount = static_cast<int>(walls);
   auto index = [&](bool wall, bool second) {
@@ -839,8 +839,8 @@ void World::restore(StateReader& in) {
   gridIndex_ = gridIndex;
   startTime_ = startTime;
   nextId_ = nextId;
-  steps_ = steps;
-  events_ = events;
+  steps_ = static_cast<std::size_t>(steps);
+  events_ = static_cast<std::size_t>(events);
   stalled_ = stalled;
   residual_ = std::move(residual);
   log_ = std::move(log);

@@ -2,6 +2,7 @@
 // A file that appears complete or not at all: written as `<name>.partial` in the same directory and
 // renamed to `<name>` by commit(). Destroyed without commit() (an error, an exception), the
 // temporary file is removed and an existing `<name>` is left untouched.
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 
@@ -12,16 +13,29 @@ namespace fracviz {
 std::filesystem::path temporaryPath(const std::filesystem::path& target);
 void commitTemporary(const std::filesystem::path& target);
 
+// A restart continues a file written before (app/Checkpointing): `<name>.partial` if it is still
+// there (the run was killed), else `<name>` (the run was stopped and completed its files), which
+// becomes `<name>.partial` again until it is complete once more. Returns the temporary path.
+// Throws std::runtime_error if neither exists.
+std::filesystem::path reopenTemporary(const std::filesystem::path& target);
+
 class AtomicFile {
  public:
   // Throws std::runtime_error if the temporary file cannot be created.
   explicit AtomicFile(std::filesystem::path target);
+  // Continues the file (reopenTemporary) from its first `size` bytes, cutting off what came after.
+  // Throws std::runtime_error if it is shorter.
+  AtomicFile(std::filesystem::path target, std::uintmax_t size);
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
   ~AtomicFile();
 
   std::ostream& stream() { return out_; }
   const std::filesystem::path& target() const { return target_; }
+
+  // Writes out what is buffered and returns the file's length (for a checkpoint). Throws
+  // std::runtime_error if a write failed.
+  std::uintmax_t flushedSize();
 
   // Flush, close and rename. Throws std::runtime_error if any write failed.
   void commit();

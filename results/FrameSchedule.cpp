@@ -36,4 +36,18 @@ bool FrameSchedule::isFrame(double time, CommitKind kind) {
   return frame;
 }
 
+void FrameSchedule::save(StateWriter& out) const {
+  out.putInt(steps_);
+  out.putDouble(start_);
+  out.putDouble(nextTime_);
+  out.putBool(lastWasFrame_);
+}
+
+void FrameSchedule::restore(StateReader& in) {
+  steps_ = in.getInt();
+  start_ = in.getDouble();
+  nextTime_ = in.getDouble();
+  lastWasFrame_ = in.getBool();
+}
+
 }  // namespace fracviz

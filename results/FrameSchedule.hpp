@@ -4,6 +4,7 @@
 // if `events`, every commit at a collision event (begin or end; also the Walton-Braun
 // loading/unloading switch, where the engine stops the step too). Every output that writes frames
 // (timeseries.csv, the VTK frames, run.h5) follows the same schedule, so frame k is the same state in all.
+#include "engine/StateArchive.hpp"
 #include "engine/World.hpp"
 
 namespace fracviz {
@@ -19,6 +20,10 @@ class FrameSchedule {
   // After the last commit of a run: true when that commit was not a frame, so the final state
   // should be written as one more frame.
   bool finalStateMissing() const { return !lastWasFrame_; }
+
+  // Checkpoints: where the schedule stands.
+  void save(StateWriter& out) const;
+  void restore(StateReader& in);
 
  private:
   int every_;

@@ -2,6 +2,7 @@
 
 #include "results/AtomicFile.hpp"
 #include "results/BuildInfo.hpp"
+#include "results/Hdf5Objects.hpp"
 
 #include <hdf5.h>
 
@@ -24,65 +25,8 @@ constexpr unsigned deflateLevel = 4;
 constexpr hsize_t chunkBytes = 64 * 1024;        // frames per chunk: about this many bytes
 constexpr hsize_t largeChunkBytes = 1024 * 1024;  // a frame larger than chunkBytes: split the particle axis
 
-// An HDF5 identifier, closed with its own close function.
-class Id {
- public:
-  using Closer = herr_t (*)(hid_t);
-  Id() = default;
-  Id(hid_t id, Closer closer) : id_(id), closer_(closer) {}
-  Id(Id&& o) noexcept : id_(std::exchange(o.id_, H5I_INVALID_HID)), closer_(o.closer_) {}
-  Id& operator=(Id&& o) noexcept {
-    if (this != &o) {
-      reset();
-      id_ = std::exchange(o.id_, H5I_INVALID_HID);
-      closer_ = o.closer_;
-    }
-    return *this;
-  }
-  Id(const Id&) = delete;
-  Id& operator=(const Id&) = delete;
-  ~Id() { reset(); }
-  operator hid_t() const { return id_; }
-  // Closes now; returns false if HDF5 reports an error.
-  bool reset() {
-    bool ok = true;
-    if (id_ >= 0 && closer_) ok = closer_(id_) >= 0;
-    id_ = H5I_INVALID_HID;
-    return ok;
-  }
-
- private:
-  hid_t id_ = H5I_INVALID_HID;
-  Closer closer_ = nullptr;
-};
-
-herr_t innermost(unsigned n, const H5E_error2_t* error, void* out) {
-  if (n == 0 && error && error->desc) *static_cast<std::string*>(out) = error->desc;
-  return 0;
-}
-
-// HDF5's own message for the error just reported (its automatic printing is off).
-std::string hdf5Reason() {
-  std::string reason;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, &reason);
-  H5Eclear2(H5E_DEFAULT);
-  return reason.empty() ? std::string("HDF5 error") : reason;
-}
-
-// The message is built only on failure: checks run for every frame.
-struct Failure {
-  std::string file;
-  [[noreturn]] void operator()(std::string_view what) const {
-    throw std::runtime_error("cannot write " + file + ": " + std::string(what) + ": " + hdf5Reason());
-  }
-  Id check(hid_t id, Id::Closer closer, std::string_view what) const {
-    if (id < 0) (*this)(what);
-    return Id(id, closer);
-  }
-  void check(herr_t status, std::string_view what) const {
-    if (status < 0) (*this)(what);
-  }
-};
+using hdf5::Failure;
+using hdf5::Id;
 
 // One column of the collision log; the struct is the table's memory layout.
 struct CollisionRow {
@@ -121,35 +65,9 @@ struct Hdf5RunWriter::Impl {
   int flushEvery = 100;
   bool closed = false;
 
-  Id textType() const {
-    Id t = fail.check(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
-    fail.check(H5Tset_size(t, H5T_VARIABLE), "string type");
-    fail.check(H5Tset_cset(t, H5T_CSET_UTF8), "string type");
-    return t;
-  }
-
-  Id attribute(hid_t object, const char* name, hid_t type) const {
-    if (H5Aexists(object, name) > 0) return fail.check(H5Aopen(object, name, H5P_DEFAULT), H5Aclose, name);
-    Id space = fail.check(H5Screate(H5S_SCALAR), H5Sclose, name);
-    return fail.check(H5Acreate2(object, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, name);
-  }
-
-  void setText(hid_t object, const char* name, const std::string& value) const {
-    Id type = textType();
-    Id a = attribute(object, name, type);
-    const char* text = value.c_str();
-    fail.check(H5Awrite(a, type, &text), name);
-  }
-
-  void setDouble(hid_t object, const char* name, double value) const {
-    Id a = attribute(object, name, H5T_IEEE_F64LE);
-    fail.check(H5Awrite(a, H5T_NATIVE_DOUBLE, &value), name);
-  }
-
-  void setInt(hid_t object, const char* name, int value) const {
-    Id a = attribute(object, name, H5T_STD_I32LE);
-    fail.check(H5Awrite(a, H5T_NATIVE_INT, &value), name);
-  }
+  void setText(hid_t object, const char* name, const std::string& value) const { hdf5::setText(fail, object, name, value); }
+  void setDouble(hid_t object, const char* name, double value) const { hdf5::setDouble(fail, object, name, value); }
+  void setInt(hid_t object, const char* name, int value) const { hdf5::setInt(fail, object, name, value); }
 
   Id group(const char* name) const {
     return fail.check(H5Gcreate2(file, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, name);
@@ -195,8 +113,25 @@ struct Hdf5RunWriter::Impl {
     return d;
   }
 
-  void series(Series& s, const char* name, std::vector<hsize_t> inner, const char* unit) {
-    s.dataset = extendible(frames, name, inner, H5T_IEEE_F64LE, sizeof(double), unit, 1024);
+  // A frame dataset: created, or with `resumeAt`, opened and cut back to its first *resumeAt frames.
+  void series(Series& s, const char* name, std::vector<hsize_t> inner, const char* unit,
+              const hsize_t* resumeAt = nullptr) {
+    if (resumeAt) {
+      s.dataset = fail.check(H5Dopen2(frames, name, H5P_DEFAULT), H5Dclose, name);
+      Id space = fail.check(H5Dget_space(s.dataset), H5Sclose, name);
+      std::array<hsize_t, 3> dims{0, 0, 0};
+      const int rank = H5Sget_simple_extent_ndims(space);
+      if (rank != 1 + static_cast<int>(inner.size()) || H5Sget_simple_extent_dims(space, dims.data(), nullptr) < 0 ||
+          !std::equal(inner.begin(), inner.end(), dims.begin() + 1))
+        fail(std::string("/frames/") + name + " does not have the checkpoint's shape");
+      if (dims[0] < *resumeAt)
+        fail(std::string("/frames/") + name + " has " + std::to_string(dims[0]) + " frames, fewer than the " +
+             std::to_string(*resumeAt) + " of the checkpoint");
+      dims[0] = *resumeAt;
+      fail.check(H5Dset_extent(s.dataset, dims.data()), name);
+    } else {
+      s.dataset = extendible(frames, name, inner, H5T_IEEE_F64LE, sizeof(double), unit, 1024);
+    }
     hsize_t elements = 1;
     for (hsize_t n : inner) elements *= n;
     s.memory = fail.check(H5Screate_simple(1, &elements, nullptr), H5Sclose, name);
@@ -286,6 +221,17 @@ struct Hdf5RunWriter::Impl {
     fail.check(H5Dwrite(d, memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, rows.data()), "/collisions");
   }
 
+  void allSeries(hsize_t n, const hsize_t* resumeAt) {
+    series(time, "time", {}, "s", resumeAt);
+    series(position, "position", {n, 3}, "m", resumeAt);
+    series(velocity, "velocity", {n, 3}, "m/s", resumeAt);
+    series(omega, "omega", {n, 3}, "rad/s", resumeAt);
+    series(force, "force", {n, 3}, "N", resumeAt);
+    series(torque, "torque", {n, 3}, "N m", resumeAt);
+    series(energyTranslation, "kinetic_energy_translational", {}, "J", resumeAt);
+    series(energyRotation, "kinetic_energy_rotational", {}, "J", resumeAt);
+  }
+
   void removeTemporary() {
     std::error_code ignored;
     std::filesystem::remove(temporaryPath(target), ignored);
@@ -313,7 +259,7 @@ Hdf5RunWriter::Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& r
   const std::filesystem::path temporary = temporaryPath(file);
   m.fail.file = temporary.string();
   m.flushEvery = std::max(1, run.flushEvery);
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions with HDF5's reason
+  hdf5::quietErrors();  // errors become exceptions with HDF5's reason
 
   m.file = m.fail.check(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "create");
   try {
@@ -360,20 +306,46 @@ Hdf5RunWriter::Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& r
     m.fixed(m.walls, "normal", {w, 3}, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, normals.data(), nullptr);
 
     m.frames = m.group("frames");
-    m.series(m.time, "time", {}, "s");
-    m.series(m.position, "position", {n, 3}, "m");
-    m.series(m.velocity, "velocity", {n, 3}, "m/s");
-    m.series(m.omega, "omega", {n, 3}, "rad/s");
-    m.series(m.force, "force", {n, 3}, "N");
-    m.series(m.torque, "torque", {n, 3}, "N m");
-    m.series(m.energyTranslation, "kinetic_energy_translational", {}, "J");
-    m.series(m.energyRotation, "kinetic_energy_rotational", {}, "J");
+    m.allSeries(n, nullptr);
     m.fail.check(H5Fflush(m.file, H5F_SCOPE_LOCAL), "flush");
   } catch (...) {
     m.closeAll();
     m.removeTemporary();
     throw;
   }
+}
+
+Hdf5RunWriter::Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& run, StateReader& resume)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.target = file;
+  m.count = resume.getCount();
+  m.fail.verb = "cannot continue";
+  m.fail.file = temporaryPath(file).string();
+  m.flushEvery = std::max(1, run.flushEvery);
+  hdf5::quietErrors();
+  const std::filesystem::path temporary = reopenTemporary(file);
+  m.file = m.fail.check(H5Fopen(temporary.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "reopen");
+  try {
+    m.particles = m.fail.check(H5Gopen2(m.file, "particles", H5P_DEFAULT), H5Gclose, "/particles");
+    m.walls = m.fail.check(H5Gopen2(m.file, "walls", H5P_DEFAULT), H5Gclose, "/walls");
+    m.frames = m.fail.check(H5Gopen2(m.file, "frames", H5P_DEFAULT), H5Gclose, "/frames");
+    m.allSeries(static_cast<hsize_t>(run.spheres.size()), &m.count);
+    if (H5Lexists(m.file, "collisions", H5P_DEFAULT) > 0)  // a stopped run's log: close() writes it again
+      m.fail.check(H5Ldelete(m.file, "collisions", H5P_DEFAULT), "remove the stopped run's /collisions");
+    m.setInt(m.file, "complete", 0);
+    m.fail.check(H5Fflush(m.file, H5F_SCOPE_LOCAL), "flush");
+    m.fail.verb = "cannot write";
+  } catch (...) {
+    m.closeAll();  // the file stays as it was found, under its .partial name
+    throw;
+  }
+}
+
+void Hdf5RunWriter::save(StateWriter& out) {
+  Impl& m = *impl_;
+  m.fail.check(H5Fflush(m.file, H5F_SCOPE_LOCAL), "flush");
+  out.putCount(m.count);
 }
 
 Hdf5RunWriter::~Hdf5RunWriter() {

@@ -8,6 +8,7 @@
 // run.h5.partial, flushed every `flushEvery` frames, and renamed by close(). HDF5 stays in the
 // implementation: this header needs no HDF5. HDF5's automatic error printing is turned off; its
 // messages become the exceptions' text.
+#include "engine/StateArchive.hpp"
 #include "engine/World.hpp"
 #include "results/ParticleLoads.hpp"
 #include "scene/Scene.hpp"
@@ -24,6 +25,10 @@ class Hdf5RunWriter {
   // Creates `file`.partial with everything known before the first frame (complete = 0).
   // Throws std::runtime_error naming the file and HDF5's reason.
   Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& run, const World& world, const std::string& version);
+  // Continues the run.h5 of a checkpoint (`resume`: what save() wrote): reopened, its frame
+  // datasets cut back to the checkpoint's frames, /collisions (of a stopped run) removed until
+  // close() writes it again. Throws std::runtime_error naming the file and HDF5's reason.
+  Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& run, StateReader& resume);
   Hdf5RunWriter(const Hdf5RunWriter&) = delete;
   Hdf5RunWriter& operator=(const Hdf5RunWriter&) = delete;
   // Without close(): the file is closed and the .partial removed.
@@ -37,6 +42,9 @@ class Hdf5RunWriter {
   void close(const World& world, bool complete);
 
   std::size_t frames() const;
+
+  // For a checkpoint: flushes the file to disk and saves the number of frames.
+  void save(StateWriter& out);
 
  private:
   struct Impl;

@@ -9,7 +9,7 @@
 namespace fracviz {
 
 ParticleSeriesWriter::ParticleSeriesWriter(const std::filesystem::path& dir, const World& world, bool particles,
-                                           std::vector<std::pair<int, int>> localFrames) {
+                                           std::vector<std::pair<int, int>> localFrames, StateReader* resume) {
   for (const Sphere& s : world.spheres()) ids_.push_back(s.id);
   auto indexOf = [&](int id) {
     const auto it = std::find(ids_.begin(), ids_.end(), id);
@@ -17,14 +17,14 @@ ParticleSeriesWriter::ParticleSeriesWriter(const std::filesystem::path& dir, con
     return static_cast<int>(it - ids_.begin());
   };
   for (const auto& [a, b] : localFrames) localFrames_.emplace_back(indexOf(a), indexOf(b));
-  if (particles) {
-    particles_ = std::make_unique<AtomicFile>(dir / "particles.csv");
-    particles_->stream() << "time,id,x,y,z,vx,vy,vz,wx,wy,wz\n";
-  }
-  if (!localFrames_.empty()) {
-    local_ = std::make_unique<AtomicFile>(dir / "local_frame.csv");
-    local_->stream() << "time,pair,w_xi,w_eta,w_zeta\n";
-  }
+  auto open = [&](const char* name, const char* header) {
+    if (resume) return std::make_unique<AtomicFile>(dir / name, resume->getCount());
+    auto file = std::make_unique<AtomicFile>(dir / name);
+    file->stream() << header;
+    return file;
+  };
+  if (particles) particles_ = open("particles.csv", "time,id,x,y,z,vx,vy,vz,wx,wy,wz\n");
+  if (!localFrames_.empty()) local_ = open("local_frame.csv", "time,pair,w_xi,w_eta,w_zeta\n");
 }
 
 void ParticleSeriesWriter::writeFrame(const World& world) {
@@ -57,6 +57,11 @@ void ParticleSeriesWriter::writeFrame(const World& world) {
       local_->stream() << line << '\n';
     }
   }
+}
+
+void ParticleSeriesWriter::save(StateWriter& out) {  // in the constructor's order
+  if (particles_) out.putCount(particles_->flushedSize());
+  if (local_) out.putCount(local_->flushedSize());
 }
 
 void ParticleSeriesWriter::commit() {

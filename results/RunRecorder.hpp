@@ -28,6 +28,13 @@ class RunRecorder {
  public:
   // `dir` exists. Throws std::runtime_error if a file cannot be created.
   RunRecorder(const std::filesystem::path& dir, const RunSpec& run, const World& world, const std::string& version);
+  // Continues the files of a checkpoint (`resume`: what save() wrote, `world` restored from the
+  // same checkpoint): each is cut back to where it stood, and the run goes on from the next commit.
+  RunRecorder(const std::filesystem::path& dir, const RunSpec& run, const World& world, StateReader& resume);
+
+  // For a checkpoint, after the commit just observed: puts every file's content on disk and saves
+  // where each stands and where the frame schedule is.
+  void save(StateWriter& out);
 
   // Every commit, in order, starting with CommitKind::Start before the first step.
   void observe(const World& world, CommitKind kind);
@@ -48,7 +55,7 @@ class RunRecorder {
 
   FrameSchedule schedule_;
   ParticleLoads loads_;
-  TimeSeriesWriter series_;
+  std::optional<TimeSeriesWriter> series_;  // always there once constructed
   std::unique_ptr<ParticleSeriesWriter> particles_;
   std::unique_ptr<VtkFrameWriter> vtk_;
   std::unique_ptr<Hdf5RunWriter> hdf5_;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace fracviz {
 
@@ -63,6 +64,13 @@ void SummaryWriter::write() const {
   AtomicFile out(file_);
   out.stream() << document_.dump(2) << '\n';
   out.commit();
+}
+
+void SummaryWriter::restore(const std::string& text) {
+  Json document = Json::parse(text, nullptr, false);
+  if (!document.is_object() || !document.contains("variants") || !document["variants"].is_array())
+    throw std::runtime_error("the checkpoint's summary is not a summary.json document");
+  document_ = std::move(document);
 }
 
 }  // namespace fracviz

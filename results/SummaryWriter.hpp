@@ -36,6 +36,11 @@ class SummaryWriter {
 
   const nlohmann::ordered_json& document() const { return document_; }
 
+  // Checkpoints: the document so far as text, and back (throws std::runtime_error if `text` is not
+  // a summary document).
+  std::string text() const { return document_.dump(); }
+  void restore(const std::string& text);
+
  private:
   std::filesystem::path file_;
   nlohmann::ordered_json document_;

@@ -8,8 +8,9 @@
 namespace fracviz {
 
 TimeSeriesWriter::TimeSeriesWriter(const std::filesystem::path& file, const World& world,
-                                   const std::vector<std::pair<int, int>>& trace)
-    : file_(file) {
+                                   const std::vector<std::pair<int, int>>& trace,
+                                   StateReader* resume)
+    : file_(resume ? AtomicFile(file, resume->getCount()) : AtomicFile(file)) {
   auto indexOf = [&](int id) {
     const auto& spheres = world.spheres();
     for (std::size_t k = 0; k < spheres.size(); ++k)
@@ -17,7 +18,7 @@ TimeSeriesWriter::TimeSeriesWriter(const std::filesystem::path& file, const Worl
     throw std::invalid_argument("TimeSeriesWriter: no sphere has id " + std::to_string(id));
   };
   for (auto [a, b] : trace) trace_.push_back(Traced{indexOf(a), indexOf(b), pairLabel(a, b, false)});
-  file_.stream() << "time,pair,overlap,normal_velocity,normal_force,in_collision\n";
+  if (!resume) file_.stream() << "time,pair,overlap,normal_velocity,normal_force,in_collision\n";
 }
 
 void TimeSeriesWriter::writeFrame(const World& world) {

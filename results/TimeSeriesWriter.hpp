@@ -2,6 +2,7 @@
 // timeseries.csv (docs/scenes.md): `time,pair,overlap,normal_velocity,normal_force,in_collision`.
 // A frame (the caller decides which states are frames: RunRecorder, FrameSchedule) has one row per
 // traced pair (in contact or not) and one per collision in progress that is not traced.
+#include "engine/StateArchive.hpp"
 #include "engine/World.hpp"
 #include "results/AtomicFile.hpp"
 
@@ -15,14 +16,18 @@ namespace fracviz {
 class TimeSeriesWriter {
  public:
   // `trace`: pairs of sphere ids (validated by the scene loader). Writes the header.
+  // With `resume` (what save() wrote at a checkpoint): continue the file from there, no header.
   TimeSeriesWriter(const std::filesystem::path& file, const World& world,
-                   const std::vector<std::pair<int, int>>& trace);
+                   const std::vector<std::pair<int, int>>& trace, StateReader* resume = nullptr);
 
   // The rows of the world's committed state.
   void writeFrame(const World& world);
 
   // Complete the file (rename from .partial).
   void commit() { file_.commit(); }
+
+  // For a checkpoint: puts everything written on disk and saves the file's length.
+  void save(StateWriter& out) { out.putCount(file_.flushedSize()); }
 
  private:
   struct Traced {

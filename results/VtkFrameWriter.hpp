@@ -11,6 +11,7 @@
 // when complete. The VTK objects live in the implementation: this header needs no VTK.
 // Constructing one raises glibc's heap trim threshold (process-wide; see the constructor: VTK's
 // zlib compression would otherwise cost a page-fault storm per file).
+#include "engine/StateArchive.hpp"
 #include "engine/World.hpp"
 #include "results/ParticleLoads.hpp"
 
@@ -24,6 +25,9 @@ class VtkFrameWriter {
  public:
   // Creates `framesDir` and writes walls.vtp and empty collections. Throws std::runtime_error.
   VtkFrameWriter(const std::filesystem::path& framesDir, const World& world);
+  // Continues the frames of a checkpoint (`resume`: what save() wrote): walls.vtp stays as it is,
+  // frame files past the checkpoint's last frame are removed. Throws std::runtime_error.
+  VtkFrameWriter(const std::filesystem::path& framesDir, const World& world, StateReader& resume);
   VtkFrameWriter(const VtkFrameWriter&) = delete;
   VtkFrameWriter& operator=(const VtkFrameWriter&) = delete;
   ~VtkFrameWriter();
@@ -36,6 +40,9 @@ class VtkFrameWriter {
   void close();
 
   std::size_t frames() const;
+
+  // For a checkpoint: the frames' times (every frame file is complete once written).
+  void save(StateWriter& out) const;
 
  private:
   struct Impl;

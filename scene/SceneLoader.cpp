@@ -376,6 +376,7 @@ std::vector<Variant> parseVariants(JsonReader list) {
     checkNameLength(nameReader, v.name);
     // Next to the variants' folders: summary.json (written as summary.json.partial first) and figures/.
     if (v.name == "summary.json" || v.name == "summary.json.partial") nameReader.fail("is reserved for the summary file");
+    if (v.name == "checkpoint.h5" || v.name == "checkpoint.h5.partial") nameReader.fail("is reserved for the checkpoint file");
     if (v.name == "figures") nameReader.fail("is reserved for the figures folder");
     if (const auto [it, inserted] = names.emplace(v.name, item.path()); !inserted)
       nameReader.fail("must be unique (" + it->second + " has the same name)");
@@ -515,7 +516,9 @@ SceneSpec parseScene(const json& document, std::string sourceName) {
   }
 }
 
-SceneSpec loadScene(const std::filesystem::path& file) {
+SceneSpec loadScene(const std::filesystem::path& file) { return parseSceneText(readSceneText(file), file.string()); }
+
+std::string readSceneText(const std::filesystem::path& file) {
   const std::string source = file.string();
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) throw SceneError(source + ": no such file");
@@ -525,7 +528,7 @@ SceneSpec loadScene(const std::filesystem::path& file) {
   std::ostringstream buffer;
   buffer << in.rdbuf();
   if (in.bad() || buffer.bad()) throw SceneError(source + ": cannot be read");
-  return parseSceneText(buffer.str(), source);
+  return buffer.str();
 }
 
 SceneSpec parseSceneText(const std::string& text, std::string sourceName) {

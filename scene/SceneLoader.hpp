@@ -15,6 +15,10 @@ namespace fracviz {
 // `scenes/x.json: particles[1].radius: must be > 0, got -0.003`.
 SceneSpec loadScene(const std::filesystem::path& file);
 
+// The content of `file` (loadScene's first half: a checkpoint keeps the text it ran). SceneError
+// if it is missing, a directory or unreadable.
+std::string readSceneText(const std::filesystem::path& file);
+
 // Parses `text` as a scene file's content (JSON, duplicate keys rejected) and validates it: what
 // loadScene does once it has read the file. Messages start with `sourceName: ` unless it is empty.
 SceneSpec parseSceneText(const std::string& text, std::string sourceName);

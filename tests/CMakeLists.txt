@@ -72,3 +72,23 @@ foreach(case box3d two_particle)
                    -D OUT=${CMAKE_CURRENT_BINARY_DIR}/reproducibility/${case} "-D ARGS=${args}"
                    -D H5DIFF=${FRACVIZ_H5DIFF} -P ${CMAKE_CURRENT_SOURCE_DIR}/reproducibility_test.cmake)
 endforeach()
+
+# Checkpoint and restart (issue 8): a run stopped with --until, or killed with SIGKILL once it has
+# written a checkpoint, and continued with --restart ends with the same files as the uninterrupted
+# run, byte for byte (run.h5: by h5diff). Cases: walls and the fractional memory (box3d), friction
+# and the particle series (five_particle), several variants with a trace (two_particle), a kill.
+if(FRACVIZ_H5DIFF)
+  set(fracviz_restart_cases
+    "box3d|${PROJECT_SOURCE_DIR}/scenes/box3d.json|0.02|until:0.05"
+    "five_particle friction|${PROJECT_SOURCE_DIR}/scenes/five_particle.json|0.005|until:0.012|--variant|a=0.01"
+    "two_particle three variants|${PROJECT_SOURCE_DIR}/scenes/two_particle.json|0.0003|until:0.0005|--variant|table1_hysteretic|--variant|table1_fractional|--variant|fig2_a=1.1"
+    "five_particle killed|${PROJECT_SOURCE_DIR}/scenes/five_particle.json|0.002|kill|--variant|a=0.97")
+  foreach(case IN LISTS fracviz_restart_cases)
+    string(REPLACE "|" ";" fields "${case}")
+    list(POP_FRONT fields name scene every mode)
+    string(MAKE_C_IDENTIFIER "${name}" folder)
+    add_test(NAME "restart: ${name} (${mode}) ends bit-identical to the uninterrupted run"
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:fracviz> ${scene}
+                     ${CMAKE_CURRENT_BINARY_DIR}/restart/${folder} ${FRACVIZ_H5DIFF} ${every} ${mode} ${fields})
+  endforeach()
+endif()

@@ -1,4 +1,5 @@
 // The fracviz command line as a user runs it: exit codes, messages, and what it writes (or not).
+#include "RunFracviz.hpp"
 #include "TempDir.hpp"
 
 #include <catch2/catch.hpp>
@@ -17,53 +18,16 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+using fracviz_test::fracviz;
+using fracviz_test::Outcome;
+using fracviz_test::quoted;
+using fracviz_test::slurp;
 
 namespace {
 
 const fs::path sourceDir = FRACVIZ_SOURCE_DIR;
 const fs::path badScenes = sourceDir / "tests" / "bad_scenes";
 const fs::path goodScene = sourceDir / "scenes" / "two_particle.json";
-
-std::string quoted(const std::string& s) {
-  std::string q(1, '\'');
-  for (char ch : s) {
-    if (ch == '\'')
-      q.append("'\\''");
-    else
-      q.push_back(ch);
-  }
-  q.push_back('\'');
-  return q;
-}
-
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-struct Outcome {
-  int exitCode = -1;
-  std::string out, err;
-};
-
-// Runs fracviz with `args` (each one shell-quoted) in the directory `cwd`.
-Outcome fracviz(const std::vector<std::string>& args, const fs::path& cwd) {
-  const fs::path out = cwd / "stdout.txt", err = cwd / "stderr.txt";
-  std::ostringstream command;
-  command << "cd " << quoted(cwd.string()) << " && " << quoted(FRACVIZ_EXE);
-  for (const std::string& a : args) command << ' ' << quoted(a);
-  command << " >" << quoted(out.string()) << " 2>" << quoted(err.string()) << " </dev/null";
-  const int status = std::system(command.str().c_str());
-  Outcome o;
-  o.exitCode = status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  o.out = slurp(out);
-  o.err = slurp(err);
-  fs::remove(out);
-  fs::remove(err);
-  return o;
-}
 
 struct Expectation {
   std::string file, message;
