@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <variant>
 
 namespace fracviz {
 namespace {
@@ -30,32 +31,57 @@ class ViscousState final : public NormalLawState {  // a = 1 (eq33, integer orde
   double c_;
 };
 
+// The collision's memory: the exact sums or the fast approximation, same interface.
 class FractionalState final : public NormalLawState {
  public:
-  FractionalState(double coefficient, double a, FractionalScheme scheme, const NormalSample& b)
-      : coefficient_(coefficient), memory_(a, scheme, b) {}
+  using Memory = std::variant<FractionalMemory, FastFractionalMemory>;
+  FractionalState(double coefficient, Memory memory) : coefficient_(coefficient), memory_(std::move(memory)) {}
   double force(const NormalSample& s, const StepSpan& span) const override {
-    return coefficient_ * memory_.evaluate(s, span);  // eq31
+    return coefficient_ * std::visit([&](const auto& m) { return m.evaluate(s, span); }, memory_);  // eq31
   }
-  void commit(const NormalSample& s) override { memory_.append(s); }
-  void save(StateWriter& out) const override { memory_.save(out); }
-  void restore(StateReader& in) override { memory_.restore(in); }
+  void commit(const NormalSample& s) override {
+    std::visit([&](auto& m) { m.append(s); }, memory_);
+  }
+  void save(StateWriter& out) const override {
+    std::visit([&](const auto& m) { m.save(out); }, memory_);
+  }
+  void restore(StateReader& in) override {
+    std::visit([&](auto& m) { m.restore(in); }, memory_);
+  }
 
  private:
   double coefficient_;
-  FractionalMemory memory_;
+  Memory memory_;
 };
 }  // namespace
 
-FractionalLaw::FractionalLaw(double stiffness, double damping, double conversionDegree, FractionalScheme scheme)
-    : FractionalLaw(stiffness, damping, ConversionDegreeRule::constant(conversionDegree), scheme) {}
+FractionalLaw::FractionalLaw(double stiffness, double damping, double conversionDegree, FractionalScheme scheme,
+                             FractionalMemoryChoice memory)
+    : FractionalLaw(stiffness, damping, ConversionDegreeRule::constant(conversionDegree), scheme, memory) {}
 
-FractionalLaw::FractionalLaw(double stiffness, double damping, ConversionDegreeRule rule, FractionalScheme scheme)
-    : k_(stiffness), c_(damping), rule_(rule), scheme_(scheme) {
+FractionalLaw::FractionalLaw(double stiffness, double damping, ConversionDegreeRule rule, FractionalScheme scheme,
+                             FractionalMemoryChoice memory)
+    : k_(stiffness), c_(damping), rule_(rule), scheme_(scheme), memory_(memory) {
   const double a = rule_.base;
   if (!(a > -2.0 && a < 2.0)) throw std::invalid_argument("FractionalLaw: conversion degree must lie in (-2, 2)");
   if (rule_.kind != ConversionDegreeRule::Kind::Constant && !(rule_.ceiling > -2.0 && rule_.ceiling < 2.0))
     throw std::invalid_argument("FractionalLaw: the rule's ceiling must lie in (-2, 2)");
+  if (memory_ == FractionalMemoryChoice::Fast && a <= -1.0)
+    throw std::invalid_argument("FractionalLaw: the fast memory needs a in (-1, 2)");
+  if (usesFastMemory(a)) kernelFor(a);  // built once here, not at the first collision
+}
+
+bool FractionalLaw::usesFastMemory(double a) const {
+  return memory_ != FractionalMemoryChoice::Exact && FastFractionalMemory::available(a);
+}
+
+std::shared_ptr<const SumOfExponentials> FractionalLaw::kernelFor(double a) const {
+  if (!usesFastMemory(a)) return nullptr;
+  const double alpha = FastFractionalMemory::kernelExponent(a);
+  const std::lock_guard<std::mutex> lock(kernels_->mutex);
+  auto& kernel = kernels_->byOrder[alpha];
+  if (!kernel) kernel = std::make_shared<const SumOfExponentials>(alpha);
+  return kernel;
 }
 
 double FractionalLaw::coefficientFor(double a) const { return std::pow(c_, a) * std::pow(k_, 1.0 - a); }
@@ -64,7 +90,11 @@ std::unique_ptr<NormalLawState> FractionalLaw::start(const NormalSample& atBegin
   const double a = rule_.at(context.clusterSize);
   if (a == 0.0) return std::make_unique<ElasticState>(k_);
   if (a == 1.0) return std::make_unique<ViscousState>(c_);
-  return std::make_unique<FractionalState>(coefficientFor(a), a, scheme_, atBegin);
+  if (usesFastMemory(a))
+    return std::make_unique<FractionalState>(
+        coefficientFor(a), FractionalState::Memory(std::in_place_type<FastFractionalMemory>, a, scheme_, atBegin, kernelFor(a)));
+  return std::make_unique<FractionalState>(
+      coefficientFor(a), FractionalState::Memory(std::in_place_type<FractionalMemory>, a, scheme_, atBegin));
 }
 
 }  // namespace fracviz

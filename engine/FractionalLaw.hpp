@@ -2,19 +2,34 @@
 // The fractional interaction law (eq31): R = max(0, c^a k^(1-a) D^a zeta) for zeta >= 0,
 // with D^a the operator of eq32 (a > 0) or the Riemann-Liouville integral of order -a (a < 0).
 #include "engine/ConversionDegreeRule.hpp"
+#include "engine/FastFractionalMemory.hpp"
 #include "engine/FractionalMemory.hpp"
 #include "engine/NormalLaw.hpp"
+#include "engine/SumOfExponentials.hpp"
+
+#include <map>
+#include <mutex>
 
 namespace fracviz {
+
+// Which memory each collision keeps (docs/numerics.md, "Fast memory"; scene key `memory`):
+//   FastWhereAvailable: FastFractionalMemory where its bound holds (-1 < a < 2), else the exact sums.
+//                       The default.
+//   Exact:              FractionalMemory (the exact sums, O(history) per evaluation).
+//   Fast:               as FastWhereAvailable, but the law's a must allow it (else invalid_argument).
+enum class FractionalMemoryChoice { FastWhereAvailable, Exact, Fast };
 
 class FractionalLaw final : public NormalLaw {
  public:
   // conversionDegree a in (-2, 2). a = 0: R = k zeta; a = 1: R = c zeta' (ordinary derivative).
   FractionalLaw(double stiffness, double damping, double conversionDegree,
-                FractionalScheme scheme = FractionalScheme::L1);
+                FractionalScheme scheme = FractionalScheme::L1,
+                FractionalMemoryChoice memory = FractionalMemoryChoice::FastWhereAvailable);
   // a chosen per collision at its begin from the size of its cluster (Fig. 5); k and c fixed.
+  // With a rule, a collision whose a has no fast memory (a <= -1) keeps the exact sums.
   FractionalLaw(double stiffness, double damping, ConversionDegreeRule rule,
-                FractionalScheme scheme = FractionalScheme::L1);
+                FractionalScheme scheme = FractionalScheme::L1,
+                FractionalMemoryChoice memory = FractionalMemoryChoice::FastWhereAvailable);
   std::string name() const override { return "fractional"; }
 
   // K = c^a k^(1-a): the only dimensional group of m zeta'' = -K D^a zeta (PAPER_NOTES section 3).
@@ -22,6 +37,11 @@ class FractionalLaw final : public NormalLaw {
   double coefficientFor(double a) const;
   double conversionDegree() const { return rule_.base; }
   const ConversionDegreeRule& rule() const { return rule_; }
+  FractionalMemoryChoice memory() const { return memory_; }
+  // True if a collision with conversion degree a keeps the fast memory.
+  bool usesFastMemory(double a) const;
+  // The sum of exponentials for a (built once per a, shared by the collisions), or null.
+  std::shared_ptr<const SumOfExponentials> kernelFor(double a) const;
 
  private:
   std::unique_ptr<NormalLawState> start(const NormalSample& atBegin, const CollisionContext& context) const override;
@@ -29,6 +49,12 @@ class FractionalLaw final : public NormalLaw {
   double k_, c_;
   ConversionDegreeRule rule_;
   FractionalScheme scheme_;
+  FractionalMemoryChoice memory_;
+  struct KernelCache {  // per a: collisions of a rule-based law may have several
+    std::mutex mutex;
+    std::map<double, std::shared_ptr<const SumOfExponentials>> byOrder;
+  };
+  std::shared_ptr<KernelCache> kernels_ = std::make_shared<KernelCache>();
 };
 
 }  // namespace fracviz

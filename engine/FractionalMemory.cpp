@@ -67,9 +67,7 @@ double FractionalMemory::derivativeBelowOne(const NormalSample& s) const {
   const double p = 1.0 - a_;
   double sum = 0;
   forEachInterval(s, [&](const NormalSample& from, const NormalSample& to) {
-    const double slope =
-        scheme_ == FractionalScheme::L1 ? (to.overlap - from.overlap) / (to.t - from.t) : to.rate;  // A_l
-    sum += slope * (std::pow(s.t - from.t, p) - std::pow(s.t - to.t, p));
+    sum += interval::derivativeTerm(interval::slope(from, to, scheme_), from, to, s.t, p);  // A_l
   });
   return sum * invGamma1_;  // eq45
 }
@@ -80,20 +78,12 @@ double FractionalMemory::derivativeAboveOne(const NormalSample& s, const StepSpa
   const double p = 2.0 - a_;
   double sum = 0;
   forEachInterval(s, [&](const NormalSample& from, const NormalSample& to) {
-    const double curvature = (to.rate - from.rate) / (to.t - from.t);  // A_l
-    sum += curvature * (std::pow(s.t - from.t, p) - std::pow(s.t - to.t, p));
+    sum += interval::derivativeTerm(interval::curvature(from, to), from, to, s.t, p);  // A_l
   });
   const double caputo = sum * invGamma1_;  // eq45, n = 2
 
-  const double tb = t_.front();
-  double initialKernel = 0;  // mean of (t - t_b)^(1-a) / Gamma(2-a) over the step
-  if (span.to > span.from) {
-    initialKernel = (std::pow(span.to - tb, p) - std::pow(std::max(span.from - tb, 0.0), p)) /
-                    (span.to - span.from) * invGamma1_;
-  } else if (s.t > tb) {
-    initialKernel = std::pow(s.t - tb, 1.0 - a_) * invGamma2_;
-  }
-  return rate_.front() * initialKernel + caputo;
+  // mean of (t - t_b)^(1-a) / Gamma(2-a) over the step
+  return rate_.front() * interval::initialKernel(t_.front(), span, s.t, a_, invGamma1_, invGamma2_) + caputo;
 }
 
 // Riemann-Liouville integral of order beta = -a (eq34), discretised by eq46.
@@ -101,16 +91,7 @@ double FractionalMemory::integral(const NormalSample& s) const {
   const double beta = -a_;
   double sum = 0;
   forEachInterval(s, [&](const NormalSample& from, const NormalSample& to) {
-    const double ua = s.t - from.t, ub = s.t - to.t;
-    const double ka = std::pow(ua, beta), kb = std::pow(ub, beta);
-    if (scheme_ == FractionalScheme::Paper) {
-      sum += to.overlap * (ka - kb) * invGamma1_;  // eq46: B_l = zeta(t_l)
-      return;
-    }
-    // zeta linear on the interval: the exact integral of (z0 + slope (tau - t0)) (t - tau)^(b-1) / Gamma(b)
-    // = (z0 + slope ua)(ua^b - ub^b) / Gamma(b+1) - slope (ua^(b+1) - ub^(b+1)) b / Gamma(b+2)
-    const double slope = (to.overlap - from.overlap) / (to.t - from.t);
-    sum += (from.overlap + slope * ua) * (ka - kb) * invGamma1_ - slope * (ka * ua - kb * ub) * beta * invGamma2_;
+    sum += interval::integralTerm(from, to, s.t, beta, scheme_, invGamma1_, invGamma2_);  // eq46
   });
   return sum;
 }

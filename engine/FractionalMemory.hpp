@@ -1,7 +1,9 @@
 #pragma once
 // The memory of the fractional operator over one collision's own step history (eq32-eq34),
 // evaluated with the discrete sums eq45 (derivative) and eq46 (integral) on non-uniform steps.
-// Exact sums: O(history) per evaluation. A fast approximation can replace this class later.
+// Exact sums: O(history) per evaluation. engine/FastFractionalMemory.hpp is the fast approximation
+// behind the same interface (the scene's `memory` key).
+#include "engine/FractionalIntervals.hpp"
 #include "engine/NormalLaw.hpp"
 
 #include <vector>
@@ -10,13 +12,6 @@ namespace fracviz {
 
 class StateWriter;
 class StateReader;
-
-// How zeta is represented on each history interval (docs/numerics.md):
-//   L1:    zeta piecewise linear between the committed points (derivative: the L1 scheme, slope =
-//          difference quotient; integral: product trapezoid). The default.
-//   Paper: eq45/eq46 as written: A_l = zeta'(t_l), B_l = zeta(t_l), the value at each interval's
-//          right end, held constant over the interval.
-enum class FractionalScheme { L1, Paper };
 
 class FractionalMemory {
  public:

@@ -79,7 +79,20 @@ std::shared_ptr<const NormalLaw> parseLaw(JsonReader r) {
       else if (v != "l1")
         s->fail("must be one of l1, paper");
     }
-    law = std::make_shared<FractionalLaw>(k, c, a, scheme);
+    // docs/numerics.md, "Fast memory": fast where its bound holds (-1 < a < 2), the exact sums elsewhere.
+    FractionalMemoryChoice memory = FractionalMemoryChoice::FastWhereAvailable;
+    if (const auto m = r.optional("memory")) {
+      const json& v = m->value();
+      if (v == "exact")
+        memory = FractionalMemoryChoice::Exact;
+      else if (v != "fast")
+        m->fail("must be one of exact, fast");
+      else if (a <= -1.0)
+        m->fail("must be exact for a = " + formatNumber(a) + " (the fast memory needs a in (-1, 2))");
+      else
+        memory = FractionalMemoryChoice::Fast;
+    }
+    law = std::make_shared<FractionalLaw>(k, c, a, scheme, memory);
   }
   r.finish();
   return law;
