@@ -25,12 +25,12 @@ case $mode in
   kill)
     "$fracviz" "$scene" -o "$out/pieces" -q --no-figures --checkpoint-every "$every" "$@" &
     pid=$!
-    for _ in $(seq 600); do  # up to 60 s for the first checkpoint
+    for _ in $(seq 6000); do  # up to 60 s for the first checkpoint
       [ -e "$out/pieces/checkpoint.h5" ] && break
-      sleep 0.1
+      sleep 0.01
     done
     [ -e "$out/pieces/checkpoint.h5" ] || { kill -9 $pid; fail "no checkpoint was written within 60 s"; }
-    sleep 0.5
+    sleep 0.1  # past the checkpoint: the files have more than it recorded
     kill -9 $pid 2>/dev/null || fail "the run ended before it could be killed: make it longer"
     wait $pid 2>/dev/null
     ls "$out"/pieces/*/*.partial >/dev/null 2>&1 || fail "the killed run left no .partial file: it was not mid-run"
