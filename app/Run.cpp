@@ -22,9 +22,7 @@ std::string seconds(double t) {
   std::snprintf(text, sizeof text, "%.6g", t);
   return text;
 }
-}  // namespace
 
-namespace {
 constexpr double timeSlack = 1e-9;  // as FrameSchedule: step times reach multiples of T within round-off
 
 // The first multiple of `every` after `t`.
