@@ -34,11 +34,9 @@ ColumnLawSpec parseLaw(JsonReader r, std::set<std::string>& names) {
   if (law.type == ColumnLawSpec::Type::Fractional) {
     if (auto a = r.optional("a")) law.conversionDegree = a->inInterval(0.0, false, 1.0, false);
     if (auto rule = r.optional("rule")) {
-      const std::string kind = rule->value().is_string() ? rule->string() : "";
-      if (kind == "constant") law.rule = ConversionDegreeRule::Kind::Constant;
-      else if (kind == "scale") law.rule = ConversionDegreeRule::Kind::Scale;
-      else if (kind == "derivative") law.rule = ConversionDegreeRule::Kind::Derivative;
-      else rule->fail("must be one of constant, scale, derivative");
+      constexpr ConversionDegreeRule::Kind kinds[] = {ConversionDegreeRule::Kind::Constant, ConversionDegreeRule::Kind::Scale,
+                                                      ConversionDegreeRule::Kind::Derivative};
+      law.rule = kinds[rule->oneOf({"constant", "scale", "derivative"})];
     }
     if (auto slope = r.optional("slope")) {
       if (law.rule != ConversionDegreeRule::Kind::Derivative) slope->failWith("only the derivative rule has a slope");

@@ -91,6 +91,16 @@ JsonReader::JsonReader(const nlohmann::json& value, std::string path) : value_(&
 
 std::string JsonReader::pathOf(std::string_view key) const { return memberPath(path_, key); }
 
+std::size_t JsonReader::oneOf(std::initializer_list<std::string_view> names) const {
+  std::size_t index = 0;
+  std::string list;
+  for (std::string_view name : names) {
+    if (value_->is_string() && value_->get_ref<const std::string&>() == name) return index;
+    list += (index++ == 0 ? "" : ", ") + std::string(name);
+  }
+  fail("must be one of " + list);
+}
+
 void JsonReader::fail(std::string_view expected) const {
   throw SceneError((path_.empty() ? std::string("(document)") : path_) + ": " + std::string(expected) + ", got " +
                    describe(*value_));

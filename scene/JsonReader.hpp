@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstddef>
+#include <initializer_list>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -55,6 +56,8 @@ class JsonReader {
   bool boolean() const;
   std::string string() const;
   Vec3 vector3() const;                 // an array of 3 finite numbers
+  // A string from a fixed set: its index in `names`; else `must be one of a, b, got <the value>`.
+  std::size_t oneOf(std::initializer_list<std::string_view> names) const;
 
   // Checked numbers: `must be > 0, got -0.003` and so on.
   double positive() const;              // > 0

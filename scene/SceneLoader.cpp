@@ -72,25 +72,14 @@ std::shared_ptr<const NormalLaw> parseLaw(JsonReader r) {
     const double c = r.required("c").positive();
     const double a = r.required("a").inInterval(-2.0, false, 2.0, false);
     FractionalScheme scheme = FractionalScheme::L1;
-    if (const auto s = r.optional("scheme")) {
-      const json& v = s->value();
-      if (v == "paper")
-        scheme = FractionalScheme::Paper;
-      else if (v != "l1")
-        s->fail("must be one of l1, paper");
-    }
+    if (const auto s = r.optional("scheme"))
+      scheme = s->oneOf({"l1", "paper"}) == 0 ? FractionalScheme::L1 : FractionalScheme::Paper;
     // docs/numerics.md, "Fast memory": fast where its bound holds (-1 < a < 2), the exact sums elsewhere.
     FractionalMemoryChoice memory = FractionalMemoryChoice::FastWhereAvailable;
     if (const auto m = r.optional("memory")) {
-      const json& v = m->value();
-      if (v == "exact")
-        memory = FractionalMemoryChoice::Exact;
-      else if (v != "fast")
-        m->fail("must be one of exact, fast");
-      else if (a <= -1.0)
+      memory = m->oneOf({"exact", "fast"}) == 0 ? FractionalMemoryChoice::Exact : FractionalMemoryChoice::Fast;
+      if (memory == FractionalMemoryChoice::Fast && a <= -1.0)
         m->fail("must be exact for a = " + formatNumber(a) + " (the fast memory needs a in (-1, 2))");
-      else
-        memory = FractionalMemoryChoice::Fast;
     }
     law = std::make_shared<FractionalLaw>(k, c, a, scheme, memory);
   }
@@ -118,15 +107,8 @@ FrictionParameters parseFriction(JsonReader r) {
   } else if (!(p.eps2 > p.eps1)) {
     r.failWith("eps1 (" + formatNumber(p.eps1) + ") must be below eps2 (" + formatNumber(p.eps2) + ")");
   }
-  if (const auto d = r.optional("direction")) {
-    const json& v = d->value();
-    if (v == "vector")
-      p.direction = FrictionDirection::Vector;
-    else if (v == "per-component")
-      p.direction = FrictionDirection::PerComponent;
-    else
-      d->fail("must be one of vector, per-component");
-  }
+  if (const auto d = r.optional("direction"))
+    p.direction = d->oneOf({"vector", "per-component"}) == 0 ? FrictionDirection::Vector : FrictionDirection::PerComponent;
   if (const auto lever = r.optional("rollingLever")) p.rollingLever = lever->nonNegative();
   r.finish();
   return p;
