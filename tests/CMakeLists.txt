@@ -89,7 +89,7 @@ if(FRACVIZ_H5DIFF)
     list(POP_FRONT fields name scene every mode)
     string(MAKE_C_IDENTIFIER "${name}" folder)
     add_test(NAME "restart: ${name} (${mode}) ends bit-identical to the uninterrupted run"
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:fracviz> ${scene}
+             COMMAND ${CMAKE_COMMAND} -E env "CMAKE=${CMAKE_COMMAND}" bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:fracviz> ${scene}
                      ${CMAKE_CURRENT_BINARY_DIR}/restart/${folder} ${FRACVIZ_H5DIFF} ${every} ${mode} ${fields})
   endforeach()
 endif()

@@ -1,12 +1,12 @@
 #!/bin/bash
 # A run stopped or killed and continued with --restart ends bit-identical to the uninterrupted run
 # (issue 8, "Checkpoint and restart"): the same files, every one byte for byte but run.h5, whose
-# datasets and attributes h5diff compares (its bytes differ by HDF5's object timestamps).
+# datasets and attributes h5diff compares (compare_outputs.cmake).
 #   restart_test.sh FRACVIZ SCENE OUT H5DIFF EVERY MODE [fracviz args...]
 # EVERY: --checkpoint-every; MODE: until:T (stop with --until T, then restart) or kill (SIGKILL the
 # run once it has written a checkpoint, then restart from that checkpoint).
 set -u
-fracviz=$1 scene=$2 out=$3 h5diff=$4 every=$5 mode=$6
+fracviz=$1 scene=$2 out=$(realpath -m "$3") h5diff=$4 every=$5 mode=$6
 shift 6
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
@@ -42,15 +42,6 @@ stopped_at=$(h5dump -a /time "$out/pieces/checkpoint.h5" 2>/dev/null | sed -n 's
 "$fracviz" --restart "$out/pieces/checkpoint.h5" -q --no-figures || fail "the restart failed"
 [ -e "$out/pieces/checkpoint.h5" ] && fail "the restarted run, complete, left its checkpoint behind"
 
-(cd "$out/whole" && find . -type f | sort) >"$out/whole.files"
-(cd "$out/pieces" && find . -type f | sort) >"$out/pieces.files"
-diff "$out/whole.files" "$out/pieces.files" >/dev/null || fail "different files: $(diff "$out/whole.files" "$out/pieces.files" | head -5)"
-report=$(diff -r -q -x '*.h5' "$out/whole" "$out/pieces") || fail "the files differ: $(echo "$report" | head -5)"
-h5=0
-while read -r name; do
-  "$h5diff" "$out/whole/$name" "$out/pieces/$name" >/dev/null || fail "$name: the datasets differ"
-  h5=$((h5 + 1))
-done < <(grep '\.h5$' "$out/whole.files")
-files=$(wc -l <"$out/whole.files")
-[ "$files" -ge 5 ] || fail "only $files files: the runs wrote too little"
-echo "stopped at t = ${stopped_at:-?} s ($mode), restarted: $files files identical ($h5 run.h5 by h5diff, the rest byte for byte)"
+report=$("${CMAKE:-cmake}" -D "FIRST=$out/whole" -D "SECOND=$out/pieces" -D "H5DIFF=$h5diff" \
+  -P "$(dirname "$0")/compare_outputs.cmake" 2>&1) || fail "$(echo "$report" | head -8)"
+echo "stopped at t = ${stopped_at:-?} s ($mode), restarted: ${report#-- }"
