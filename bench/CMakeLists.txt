@@ -4,3 +4,6 @@ target_link_libraries(fracviz_dense_scene PRIVATE fracviz_options)
 # Exact vs fast fractional memory, ns per step at contact ages 1e2..1e5 (docs/numerics.md, "Fast memory").
 add_executable(fracviz_fractional_memory_bench fractional_memory_bench.cpp)
 target_link_libraries(fracviz_fractional_memory_bench PRIVATE fracviz_engine fracviz_options)
+# The packing engine alone on a scene, ns per particle-step (bench/dense.sh's fracviz "packing" rows).
+add_executable(fracviz_packing_run packing_run.cpp)
+target_link_libraries(fracviz_packing_run PRIVATE fracviz_engine fracviz_scene fracviz_options)

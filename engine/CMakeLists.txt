@@ -5,7 +5,13 @@ add_library(fracviz_engine STATIC
   SumOfExponentials.cpp FractionalLaw.cpp
   CollisionRecord.cpp EventLocator.cpp Integrator.cpp LinkedCells.cpp World.cpp
   HeadOnCollision.cpp Calibration.cpp HardSphereLine.cpp ConversionDegreeRule.cpp
-  ColumnExperiment.cpp TorsionSlidingFunctions.cpp Friction.cpp StateArchive.cpp)
+  ColumnExperiment.cpp TorsionSlidingFunctions.cpp Friction.cpp StateArchive.cpp
+  CollisionOutcome.cpp DriftCrossing.cpp NeighbourList.cpp PackingWorld.cpp)
 target_include_directories(fracviz_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fracviz_engine PUBLIC Eigen3::Eigen GSL::gsl PRIVATE fracviz_options)
 target_compile_features(fracviz_engine PUBLIC cxx_std_20)
+# The packing engine's loops (engine/Parallel.hpp); without OpenMP (clang without libomp) they run on one thread.
+find_package(OpenMP COMPONENTS CXX)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(fracviz_engine PRIVATE OpenMP::OpenMP_CXX)
+endif()

@@ -11,6 +11,8 @@ class LinearLaw final : public NormalLaw {
   LinearLaw(double stiffness, double damping, bool allowTension);
   bool allowsTension() const override { return allowTension_; }
   std::string name() const override { return "linear"; }
+  double stiffness() const { return k_; }
+  double damping() const { return c_; }
 
  private:
   std::unique_ptr<NormalLawState> start(const NormalSample& atBegin, const CollisionContext& context) const override;

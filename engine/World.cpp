@@ -1,5 +1,6 @@
 #include "engine/World.hpp"
 
+#include "engine/CollisionOutcome.hpp"
 #include "engine/EventLocator.hpp"
 #include "engine/StateArchive.hpp"
 
@@ -580,20 +581,13 @@ void World::begin(const Candidate& cand) {
 }
 
 Outcome World::classify(const ActiveCollision& c, EndCriterion criterion) const {
-  if (criterion == EndCriterion::ForceDecayed) return Outcome::Adhesion;  // Def. 6
   const bool wall = c.record.withWall;
   const ContactGeometry g = geometryOf(state_, c.i, c.j, wall);
   const Vec3 wi = state_.omega.col(c.i);
   const Vec3 wj = wall ? Vec3::Zero() : Vec3(state_.omega.col(c.j));
   const Vec3 vj = wall ? Vec3::Zero() : Vec3(state_.velocity.col(c.j));
   const RelativeVelocity u = relativeVelocity(g, state_.velocity.col(c.i), wi, vj, wj);
-  const double tolerance = 1e-6 * std::abs(c.record.normalVelocityBegin);
-  const Vec3& n = g.normal;
-  if (std::abs(u.normal) > tolerance && u.normal * c.record.normalVelocityBegin < 0) return Outcome::Rebound;
-  if (std::abs((wi - wj).dot(n)) * radius_[c.i] > tolerance) return Outcome::Torsion;
-  if ((u.linear - u.linear.dot(n) * n).norm() > tolerance) return Outcome::Sliding;
-  if ((u.rotational - u.rotational.dot(n) * n).norm() > tolerance) return Outcome::Rolling;
-  return Outcome::Stick;
+  return classifyOutcome(criterion, g, u, wi, wj, radius_[c.i], c.record.normalVelocityBegin);
 }
 
 void World::end(std::size_t index, EndCriterion criterion) {

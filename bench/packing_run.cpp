@@ -1,0 +1,102 @@
+// Times the packing engine (engine/PackingWorld.hpp) on a scene: the steps alone, as LAMMPS' "Loop
+// time" times its run alone. Loads SCENE.json with the scene loader (its first variant), runs
+// --steps steps on --threads threads and prints one line of key=value pairs (bench/dense.sh reads it):
+//   packing: spheres=N steps=S threads=T skin=M setup_seconds=X seconds=X ns_per_particle_step=X
+//            pair_contacts_per_sphere=X wall_contacts=N neighbour_builds=N collisions_ended=N kinetic_energy=X
+// Usage: fracviz_packing_run SCENE.json [--steps S] [--threads T] [--skin M]
+#include "engine/PackingWorld.hpp"
+#include "scene/SceneLoader.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <string_view>
+
+namespace {
+
+[[noreturn]] void usage(int code) {
+  std::fputs("Usage: fracviz_packing_run SCENE.json [--steps S] [--threads T] [--skin M]\n"
+             "Runs the scene's first variant on the packing engine (velocity Verlet, neighbour list with a skin,\n"
+             "per-contact event location) for S steps (default: the scene's duration) on T threads (default:\n"
+             "OpenMP's, OMP_NUM_THREADS) with skin M metres (default: a tenth of the smallest diameter), and\n"
+             "prints the time of the steps alone in ns per particle-step, with the contacts at the end.\n",
+             code == 0 ? stdout : stderr);
+  std::exit(code);
+}
+
+long number(std::string_view key, const char* text) {
+  char* end = nullptr;
+  const long value = std::strtol(text, &end, 10);
+  if (end == text || *end != '\0' || value < 0) {
+    std::fprintf(stderr, "fracviz_packing_run: %s: expected a whole number >= 0, got \"%s\"\n", key.data(), text);
+    std::exit(2);
+  }
+  return value;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scene;
+  long steps = -1, threads = 0;
+  double skin = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (arg == "-h" || arg == "--help") usage(0);
+    const bool valued = arg == "--steps" || arg == "--threads" || arg == "--skin";
+    if (valued && i + 1 >= argc) {
+      std::fprintf(stderr, "fracviz_packing_run: %s needs a value\n", argv[i]);
+      return 2;
+    }
+    if (arg == "--steps") steps = number(arg, argv[++i]);
+    else if (arg == "--threads") threads = number(arg, argv[++i]);
+    else if (arg == "--skin") {
+      char* end = nullptr;
+      skin = std::strtod(argv[++i], &end);
+      if (*end != '\0' || !(skin > 0)) {
+        std::fprintf(stderr, "fracviz_packing_run: --skin: expected metres > 0, got \"%s\"\n", argv[i]);
+        return 2;
+      }
+    } else if (arg.starts_with("-") || !scene.empty()) {
+      std::fprintf(stderr, "fracviz_packing_run: unexpected argument \"%s\" (--help)\n", argv[i]);
+      return 2;
+    } else scene = arg;
+  }
+  if (scene.empty()) usage(2);
+  try {
+    using Clock = std::chrono::steady_clock;
+    const auto setupStart = Clock::now();
+    const fracviz::SceneSpec spec = fracviz::loadScene(scene);
+    if (spec.runs.empty()) throw std::runtime_error(scene + ": no runs (a column study?)");
+    const fracviz::RunSpec& run = spec.runs.front();
+    fracviz::PackingSettings settings;
+    settings.timeStep = run.settings.timeStep;
+    settings.gravity = run.settings.gravity;
+    settings.decayThreshold = run.settings.decayThreshold;
+    settings.touchTolerance = run.settings.touchTolerance;
+    settings.threads = static_cast<int>(threads);
+    settings.skin = skin;
+    fracviz::PackingWorld world(run.spheres, run.walls, run.initial, run.laws, settings);
+    if (steps < 0) steps = std::lround(run.duration / run.settings.timeStep);
+    const auto start = Clock::now();
+    for (long s = 0; s < steps; ++s) world.step();
+    const auto stop = Clock::now();
+    const double seconds = std::chrono::duration<double>(stop - start).count();
+    const double setup = std::chrono::duration<double>(start - setupStart).count();
+    const double n = static_cast<double>(world.spheres().size());
+    const std::size_t ended = world.log().size();
+    std::printf("packing: spheres=%zu steps=%ld threads=%d skin=%.6g setup_seconds=%.6g seconds=%.6g "
+                "ns_per_particle_step=%.6g pair_contacts_per_sphere=%.6g wall_contacts=%zu neighbour_builds=%zu "
+                "collisions_ended=%zu kinetic_energy=%.10g\n",
+                world.spheres().size(), steps, world.threads(), world.settings().skin, setup, seconds,
+                steps > 0 ? seconds * 1e9 / (n * static_cast<double>(steps)) : 0.0,
+                2.0 * static_cast<double>(world.contactCount()) / n, world.wallContactCount(),
+                world.neighbours().builds(), ended, world.kineticEnergy());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fracviz_packing_run: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,465 @@
+#include "engine/PackingWorld.hpp"
+
+#include "engine/CollisionOutcome.hpp"
+#include "engine/ContactGeometry.hpp"
+#include "engine/DriftCrossing.hpp"
+#include "engine/LinearLaw.hpp"
+#include "engine/Parallel.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+namespace fracviz {
+
+struct PackingLawKernel {
+  const NormalLaw* law = nullptr;
+  bool linear = false, tension = false;
+  double k = 0, c = 0;  // the linear law's, evaluated inline (no virtual call, no state)
+  explicit PackingLawKernel(const NormalLaw& l) : law(&l), tension(l.allowsTension()) {
+    if (const auto* lin = dynamic_cast<const LinearLaw*>(&l)) {
+      linear = true;
+      k = lin->stiffness();
+      c = lin->damping();
+    }
+  }
+};
+
+// A neighbour entry's status, kept apart from its state (PackingContact) so that the hot loop reads
+// one byte for the common case, a pair that is apart.
+enum PackingStatus : std::uint8_t {
+  Apart = 0,     // no collision and no residual overlap: the slot's state is unused
+  Active = 1,    // a collision in progress
+  Residual = 2,  // no collision, but the last one left the pair overlapping (the re-contact rule)
+};
+
+// What every step of a collision reads and writes (32 bytes: two slots per cache line).
+struct PackingContact {
+  // Active: the overlap this collision started from (re-contact rule, docs/physics.md). Residual:
+  // the overlap the last collision of the pair left.
+  double reference = 0;
+  double raw = 0;  // the law's value at the last step (eq25's interpolation, eq26's trend)
+  double peakForce = 0, peakOverlap = 0;
+};
+
+// What only its begin and end read, and the laws other than the linear one.
+struct PackingHistory {
+  double beginTime = 0, normalVelocityBegin = 0;
+  double minForce = 0;  // written only when the law turns attractive
+  std::unique_ptr<NormalLawState> law;
+};
+
+struct PackingEnded {
+  int i = 0, j = 0;
+  bool wall = false;
+  CollisionRecord record;
+};
+
+namespace {
+
+// A collision begins at t_b (Def. 1), located inside the step. Out of line: the hot loop stays small.
+[[gnu::noinline]] void beginCollision(std::uint8_t& status, PackingContact& c, PackingHistory& history,
+                                      const PackingLawKernel& law, double beginTime, double rate) {
+  // During the drift the relative velocity is constant, so the rate at t is the rate at t_b too.
+  status = Active;
+  history.beginTime = beginTime;
+  history.normalVelocityBegin = rate;
+  history.minForce = 0;
+  c.peakForce = c.peakOverlap = 0;
+  if (law.linear) {
+    c.raw = law.c * rate;
+  } else {
+    c.raw = 0;
+    history.law = law.law->begin(NormalSample{beginTime, 0.0, rate}, CollisionContext{2});
+  }
+}
+
+// A collision ends at endTime by `why`: its record (times, criterion, history; the caller's onEnd adds
+// the bodies and the outcome), and the slot keeps the residual overlap (re-contact rule).
+template <class OnEnd>
+[[gnu::noinline]] void endCollision(std::uint8_t& status, PackingContact& c, PackingHistory& history, EndCriterion why,
+                                    double endTime, double overlap, double rate, double raw, OnEnd& onEnd) {
+  CollisionRecord record;
+  record.beginTime = history.beginTime;
+  record.endTime = std::max(endTime, history.beginTime);
+  record.end = why;
+  record.deformed = why == EndCriterion::ForceVanished || why == EndCriterion::ForceDecayed;
+  record.referenceOverlap = c.reference;
+  record.peakForce = c.peakForce;
+  record.minForce = std::min(history.minForce, raw);
+  record.peakOverlap = c.peakOverlap;
+  record.residualOverlap = overlap;
+  record.normalVelocityBegin = history.normalVelocityBegin;
+  record.normalVelocityEnd = rate;
+  history.law.reset();
+  c.reference = overlap > 0 ? overlap : 0;
+  status = overlap > 0 ? Residual : Apart;
+  onEnd(record);
+}
+
+// One contact's step at time t (the end of the step [t - h, t]): its begin (Def. 1, past the
+// reference), its force, its end (eq24, eq25, eq26). lead(reference) is the time before t at which
+// the overlap crossed the reference inside the drift (engine/DriftCrossing.hpp). Returns the applied
+// normal force (0 once the collision has ended).
+template <class Lead, class OnEnd>
+double advance(std::uint8_t& status, PackingContact& c, PackingHistory& history, const PackingLawKernel& law,
+               double overlap, double rate, double t, double h, double decayThreshold, Lead&& lead, OnEnd&& onEnd) {
+  if (status == Apart) c.reference = 0;
+  const double zeta = overlap - c.reference;
+  if (status != Active) {
+    if (zeta <= 0) {
+      if (overlap <= 0) status = Apart;  // separated: the residual is forgotten
+      return 0;
+    }
+    beginCollision(status, c, history, law, t - lead(c.reference), rate);
+  }
+  const NormalSample sample{t, zeta, rate};
+  const double raw = law.linear ? law.k * zeta + law.c * rate : history.law->force(sample, StepSpan{t - h, t});
+  if (zeta <= 0) [[unlikely]] {  // eq24
+    endCollision(status, c, history, EndCriterion::OverlapClosed, t - lead(c.reference), overlap, rate, raw, onEnd);
+    return 0;
+  }
+  if (!law.tension && raw <= 0) [[unlikely]] {  // eq25
+    endCollision(status, c, history, EndCriterion::ForceVanished, t - interpolatedCrossing(c.raw, raw, h), overlap,
+                 rate, raw, onEnd);
+    return 0;
+  }
+  if (raw > 0 && raw < decayThreshold * c.peakForce && 2 * raw - c.raw > 0) [[unlikely]] {  // eq26
+    endCollision(status, c, history, EndCriterion::ForceDecayed, t, overlap, rate, raw, onEnd);
+    return 0;
+  }
+  if (history.law) history.law->commit(sample);
+  const double applied = law.tension ? raw : std::max(raw, 0.0);  // eq31
+  c.raw = raw;
+  c.peakForce = std::max(c.peakForce, applied);
+  if (raw < history.minForce) history.minForce = raw;
+  c.peakOverlap = std::max(c.peakOverlap, overlap);
+  return applied;
+}
+
+// Moves the slots of the old rows that hold a state to the same pair in the new rows (both sorted).
+struct Slots {
+  std::vector<std::uint8_t>& status;
+  std::vector<PackingContact>& contacts;
+  std::vector<PackingHistory>& histories;
+};
+template <class PartnerOld, class PartnerNew>
+void carry(Slots from, std::size_t oldBegin, std::size_t oldEnd, PartnerOld oldPartner, Slots to,
+           std::size_t newBegin, std::size_t newEnd, PartnerNew newPartner) {
+  std::size_t k = newBegin;
+  for (std::size_t e = oldBegin; e < oldEnd; ++e) {
+    if (from.status[e] == Apart) continue;
+    const int partner = oldPartner(e);
+    while (k < newEnd && newPartner(k) < partner) ++k;
+    if (k < newEnd && newPartner(k) == partner) {
+      to.status[k] = from.status[e];
+      to.contacts[k] = from.contacts[e];
+      to.histories[k] = std::move(from.histories[e]);
+    }
+    // else: unreachable for a pair that overlaps (it is inside the new list's reach)
+  }
+}
+
+}  // namespace
+
+PackingWorld::PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls, MotionState initial,
+                           Interactions laws, PackingSettings settings)
+    : spheres_(std::move(spheres)), walls_(std::move(walls)), laws_(std::move(laws)), settings_(settings),
+      threads_(threadsFor(settings.threads)), state_(std::move(initial)),
+      neighbours_(1.0, threads_) {  // replaced below, once the skin is known
+  const auto n = static_cast<Eigen::Index>(spheres_.size());
+  if (state_.position.cols() != n || state_.velocity.cols() != n || state_.omega.cols() != n)
+    throw std::invalid_argument("PackingWorld: the initial state must have one column per sphere");
+  if (!laws_.spheres || !laws_.walls) throw std::invalid_argument("PackingWorld: both normal laws must be set");
+  if (laws_.sphereFriction.enabled() || laws_.wallFriction.enabled())
+    throw std::invalid_argument("PackingWorld: friction is not implemented in the packing engine yet; use World");
+  if (!(settings_.timeStep > 0) || !std::isfinite(settings_.timeStep))
+    throw std::invalid_argument("PackingWorld: the time step must be > 0");
+  if (!(settings_.skin >= 0) || !std::isfinite(settings_.skin))
+    throw std::invalid_argument("PackingWorld: the skin must be >= 0 (0: a tenth of the smallest diameter)");
+  if (settings_.threads < 0) throw std::invalid_argument("PackingWorld: threads must be >= 0 (0: OpenMP's default)");
+  for (const Sphere& s : spheres_) {
+    if (!(s.radius > 0) || !(s.mass > 0)) throw std::invalid_argument("PackingWorld: every sphere needs radius > 0 and mass > 0");
+    radius_.push_back(s.radius);
+    inverseMass_.push_back(1 / s.mass);
+  }
+  if (settings_.skin == 0 && n > 0) settings_.skin = 0.2 * *std::min_element(radius_.begin(), radius_.end());
+  neighbours_ = NeighbourList(settings_.skin > 0 ? settings_.skin : 1.0, threads_);
+  sphereLaw_ = std::make_unique<PackingLawKernel>(*laws_.spheres);
+  wallLaw_ = std::make_unique<PackingLawKernel>(*laws_.walls);
+  endedByThread_.resize(static_cast<std::size_t>(threads_));
+  startTime_ = state_.t;
+  acceleration_.setZero(3, n);
+
+  neighbours_.build(state_.position, radius_, walls_);
+  pairContacts_.resize(neighbours_.pairCount());
+  wallContacts_.resize(neighbours_.wallPairCount());
+  pairHistories_.resize(neighbours_.pairCount());
+  wallHistories_.resize(neighbours_.wallPairCount());
+  pairStatus_.assign(neighbours_.pairCount(), Apart);
+  wallStatus_.assign(neighbours_.wallPairCount(), Apart);
+  pairForce_.setZero(3, static_cast<Eigen::Index>(neighbours_.pairCount()));
+  // Bodies touching at t = 0 (as World: within the tolerance times the smaller radius) start from
+  // that overlap; deeper overlaps are errors.
+  auto admit = [&](std::uint8_t& status, PackingContact& c, double overlap, double smaller, const std::string& what) {
+    if (overlap <= 0) return;
+    const double touch = settings_.touchTolerance * smaller;
+    if (overlap > touch) {
+      std::ostringstream msg;
+      msg << what << " overlap by " << overlap << " m at t = " << state_.t << " (touching allows " << touch << " m)";
+      throw std::invalid_argument(msg.str());
+    }
+    c.reference = overlap;
+    status = Residual;
+  };
+  for (std::size_t i = 0; i < spheres_.size(); ++i) {
+    const Vec3 xi = state_.position.col(static_cast<Eigen::Index>(i));
+    for (std::size_t e = neighbours_.first(i); e < neighbours_.first(i + 1); ++e) {
+      const auto j = static_cast<std::size_t>(neighbours_.partner(e));
+      admit(pairStatus_[e], pairContacts_[e], sphereSphere(xi, radius_[i], state_.position.col(static_cast<Eigen::Index>(j)), radius_[j]).overlap,
+            std::min(radius_[i], radius_[j]),
+            "spheres " + std::to_string(spheres_[i].id) + " and " + std::to_string(spheres_[j].id));
+    }
+    for (std::size_t e = neighbours_.firstWall(i); e < neighbours_.firstWall(i + 1); ++e) {
+      const Wall& w = walls_[static_cast<std::size_t>(neighbours_.wall(e))];
+      admit(wallStatus_[e], wallContacts_[e], radius_[i] - w.distance(xi), radius_[i],
+            "sphere " + std::to_string(spheres_[i].id) + " and wall " + std::to_string(w.id));
+    }
+  }
+  computeAccelerations(false);
+  collectEnded();
+}
+
+PackingWorld::~PackingWorld() = default;
+PackingWorld::PackingWorld(PackingWorld&&) noexcept = default;
+
+void PackingWorld::computeAccelerations(bool kick) {
+  const double t = state_.t, h = settings_.timeStep, decay = settings_.decayThreshold;
+  const Eigen::Index n = state_.position.cols();
+  const Eigen::Matrix3Xd& x = state_.position;
+  Eigen::Matrix3Xd& v = state_.velocity;
+  const PackingLawKernel& sphereLaw = *sphereLaw_;
+  const PackingLawKernel& wallLaw = *wallLaw_;
+  FRACVIZ_OMP(omp parallel num_threads(threads_))
+  {
+    std::vector<PackingEnded>& ended = endedByThread_[static_cast<std::size_t>(currentThread())];
+    // Pass 1: every pair once, by the thread that owns its first sphere.
+    FRACVIZ_OMP(omp for schedule(static))
+    for (Eigen::Index ii = 0; ii < n; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
+      const Vec3 xi = x.col(ii), vi = v.col(ii);
+      const double ri = radius_[i];
+      for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e) {
+        const int jj = neighbours_.partner(e);
+        const auto j = static_cast<std::size_t>(jj);
+        const Vec3 d = Vec3(x.col(jj)) - xi;
+        const double reach = ri + radius_[j], distance2 = d.squaredNorm();
+        std::uint8_t& status = pairStatus_[e];
+        if (distance2 >= reach * reach && status != Active) {  // apart: the common case, read only
+          if (status == Residual) status = Apart;
+          continue;
+        }
+        const double distance = std::sqrt(distance2);
+        const Vec3 normal = d * (1 / distance);  // from i towards j
+        const Vec3 u = Vec3(v.col(jj)) - vi;
+        const double rate = -u.dot(normal);  // d overlap / dt, > 0 approaching
+        const double R = advance(
+            status, pairContacts_[e], pairHistories_[e], sphereLaw, reach - distance, rate, t, h, decay,
+            [&](double reference) { return pairCrossing(d, u, reach - reference, h); },
+            [&](CollisionRecord& record) {
+              const Vec3 wi = state_.omega.col(ii), wj = state_.omega.col(jj);
+              const ContactGeometry g = sphereSphere(xi, ri, x.col(jj), radius_[j]);
+              record.outcome = classifyOutcome(record.end, g, relativeVelocity(g, vi, wi, v.col(jj), wj), wi, wj, ri,
+                                               record.normalVelocityBegin);
+              ended.push_back(PackingEnded{static_cast<int>(i), jj, false, record});
+            });
+        pairForce_.col(static_cast<Eigen::Index>(e)) = -R * normal;  // on i (eq30: -R_zeta); zero unless Active
+      }
+    }
+    // Pass 2: each sphere sums its pairs in the list's order, then its walls, then kicks.
+    FRACVIZ_OMP(omp for schedule(static))
+    for (Eigen::Index ii = 0; ii < n; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
+      Vec3 force = Vec3::Zero();
+      for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e)
+        force += pairForce_.col(static_cast<Eigen::Index>(e));
+      for (std::size_t k = neighbours_.firstIncoming(i), last = neighbours_.firstIncoming(i + 1); k < last; ++k)
+        force -= pairForce_.col(static_cast<Eigen::Index>(neighbours_.incoming(k)));
+      const Vec3 xi = x.col(ii), vi = v.col(ii);
+      const double ri = radius_[i];
+      for (std::size_t e = neighbours_.firstWall(i), last = neighbours_.firstWall(i + 1); e < last; ++e) {
+        const int w = neighbours_.wall(e);
+        const Wall& wall = walls_[static_cast<std::size_t>(w)];
+        const double overlap = ri - wall.distance(xi);
+        std::uint8_t& status = wallStatus_[e];
+        if (overlap <= 0 && status != Active) {
+          if (status == Residual) status = Apart;
+          continue;
+        }
+        const double rate = -vi.dot(wall.normal);
+        const double R = advance(
+            status, wallContacts_[e], wallHistories_[e], wallLaw, overlap, rate, t, h, decay,
+            [&](double reference) { return wallCrossing(overlap - reference, rate, h); },
+            [&](CollisionRecord& record) {
+              const Vec3 wi = state_.omega.col(ii);
+              const ContactGeometry g = sphereWall(xi, ri, wall);
+              record.outcome = classifyOutcome(record.end, g, relativeVelocity(g, vi, wi, Vec3::Zero(), Vec3::Zero()),
+                                               wi, Vec3::Zero(), ri, record.normalVelocityBegin);
+              record.withWall = true;
+              ended.push_back(PackingEnded{static_cast<int>(i), w, true, record});
+            });
+        force += R * wall.normal;  // the wall's normal points into free space
+      }
+      const Vec3 a = settings_.gravity + force * inverseMass_[i];
+      acceleration_.col(ii) = a;
+      if (kick) v.col(ii) += 0.5 * h * a;
+    }
+  }
+}
+
+void PackingWorld::collectEnded() {
+  std::vector<PackingEnded>& all = endedByThread_.front();
+  for (std::size_t k = 1; k < endedByThread_.size(); ++k) {
+    std::move(endedByThread_[k].begin(), endedByThread_[k].end(), std::back_inserter(all));
+    endedByThread_[k].clear();
+  }
+  if (all.empty()) return;
+  // The thread count must not change the log: order by sphere, then pairs before walls, then partner.
+  std::sort(all.begin(), all.end(), [](const PackingEnded& a, const PackingEnded& b) {
+    return std::tie(a.i, a.wall, a.j) < std::tie(b.i, b.wall, b.j);
+  });
+  for (PackingEnded& e : all) {
+    CollisionRecord& r = e.record;
+    r.id = static_cast<int>(log_.size()) + 1;
+    r.first = spheres_[static_cast<std::size_t>(e.i)].id;
+    r.second = e.wall ? walls_[static_cast<std::size_t>(e.j)].id : spheres_[static_cast<std::size_t>(e.j)].id;
+    log_.push_back(r);
+  }
+  all.clear();
+}
+
+void PackingWorld::rebuildNeighbours() {
+  NeighbourList before = neighbours_;
+  neighbours_.build(state_.position, radius_, walls_);
+  std::vector<PackingContact> pairs(neighbours_.pairCount()), walls(neighbours_.wallPairCount());
+  std::vector<PackingHistory> pairHistories(neighbours_.pairCount()), wallHistories(neighbours_.wallPairCount());
+  std::vector<std::uint8_t> pairStatus(neighbours_.pairCount(), Apart), wallStatus(neighbours_.wallPairCount(), Apart);
+  const auto n = static_cast<Eigen::Index>(spheres_.size());
+  FRACVIZ_OMP(omp parallel for schedule(static) num_threads(threads_))
+  for (Eigen::Index ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    carry(Slots{pairStatus_, pairContacts_, pairHistories_}, before.first(i), before.first(i + 1),
+          [&](std::size_t e) { return before.partner(e); }, Slots{pairStatus, pairs, pairHistories}, neighbours_.first(i),
+          neighbours_.first(i + 1), [&](std::size_t e) { return neighbours_.partner(e); });
+    carry(Slots{wallStatus_, wallContacts_, wallHistories_}, before.firstWall(i), before.firstWall(i + 1),
+          [&](std::size_t e) { return before.wall(e); }, Slots{wallStatus, walls, wallHistories}, neighbours_.firstWall(i),
+          neighbours_.firstWall(i + 1), [&](std::size_t e) { return neighbours_.wall(e); });
+  }
+  pairContacts_.swap(pairs);
+  wallContacts_.swap(walls);
+  pairHistories_.swap(pairHistories);
+  wallHistories_.swap(wallHistories);
+  pairStatus_.swap(pairStatus);
+  wallStatus_.swap(wallStatus);
+  pairForce_.setZero(3, static_cast<Eigen::Index>(neighbours_.pairCount()));  // the collisions' forces follow
+}
+
+void PackingWorld::step() {
+  const double h = settings_.timeStep;
+  const Eigen::Index n = state_.position.cols();
+  bool moved = false;
+  FRACVIZ_OMP(omp parallel for schedule(static) num_threads(threads_) reduction(|| : moved))
+  for (Eigen::Index i = 0; i < n; ++i) {  // half kick and drift (velocity Verlet), and the list's check
+    state_.velocity.col(i) += 0.5 * h * acceleration_.col(i);
+    state_.position.col(i) += h * state_.velocity.col(i);
+    if (neighbours_.movedFar(i, state_.position.col(i))) moved = true;
+  }
+  ++steps_;
+  state_.t = startTime_ + static_cast<double>(steps_) * h;
+  if (moved) rebuildNeighbours();
+  computeAccelerations(true);
+  collectEnded();
+  if (!state_.velocity.allFinite()) {
+    std::ostringstream msg;
+    msg << "the velocities became non-finite at t = " << state_.t << " s";
+    throw std::runtime_error(msg.str());
+  }
+}
+
+void PackingWorld::advanceTo(double t) {
+  const double tolerance = 1e-9 * settings_.timeStep;
+  while (state_.t < t - tolerance) step();
+}
+
+void PackingWorld::finish() {
+  auto unfinished = [&](const PackingContact& c, PackingHistory& history, std::size_t i, int partner, bool wall,
+                        double overlap, double rate) {
+    CollisionRecord r;
+    r.id = static_cast<int>(log_.size()) + 1;
+    r.withWall = wall;
+    r.first = spheres_[i].id;
+    r.second = wall ? walls_[static_cast<std::size_t>(partner)].id : spheres_[static_cast<std::size_t>(partner)].id;
+    r.beginTime = history.beginTime;
+    r.referenceOverlap = c.reference;
+    r.peakForce = c.peakForce;
+    r.minForce = history.minForce;
+    r.peakOverlap = c.peakOverlap;
+    r.residualOverlap = overlap;
+    r.normalVelocityBegin = history.normalVelocityBegin;
+    r.normalVelocityEnd = rate;
+    log_.push_back(r);
+    history.law.reset();
+  };
+  const Eigen::Matrix3Xd& x = state_.position;
+  const Eigen::Matrix3Xd& v = state_.velocity;
+  for (std::size_t i = 0; i < spheres_.size(); ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    for (std::size_t e = neighbours_.first(i); e < neighbours_.first(i + 1); ++e) {
+      if (pairStatus_[e] != Active) continue;
+      pairStatus_[e] = Apart;
+      const int j = neighbours_.partner(e);
+      const ContactGeometry g = sphereSphere(x.col(ii), radius_[i], x.col(j), radius_[static_cast<std::size_t>(j)]);
+      unfinished(pairContacts_[e], pairHistories_[e], i, j, false, g.overlap, (Vec3(v.col(ii)) - Vec3(v.col(j))).dot(g.normal));
+    }
+    for (std::size_t e = neighbours_.firstWall(i); e < neighbours_.firstWall(i + 1); ++e) {
+      if (wallStatus_[e] != Active) continue;
+      wallStatus_[e] = Apart;
+      const int w = neighbours_.wall(e);
+      const Wall& wall = walls_[static_cast<std::size_t>(w)];
+      unfinished(wallContacts_[e], wallHistories_[e], i, w, true, radius_[i] - wall.distance(x.col(ii)), -Vec3(v.col(ii)).dot(wall.normal));
+    }
+  }
+}
+
+std::size_t PackingWorld::contactCount() const {
+  return static_cast<std::size_t>(std::count(pairStatus_.begin(), pairStatus_.end(), Active));
+}
+
+std::size_t PackingWorld::wallContactCount() const {
+  return static_cast<std::size_t>(std::count(wallStatus_.begin(), wallStatus_.end(), Active));
+}
+
+Vec3 PackingWorld::contactForce(int sphere) const {
+  return spheres_[static_cast<std::size_t>(sphere)].mass * (Vec3(acceleration_.col(sphere)) - settings_.gravity);
+}
+
+double PackingWorld::kineticEnergy() const {
+  double e = 0;
+  for (std::size_t k = 0; k < spheres_.size(); ++k) {
+    const auto i = static_cast<Eigen::Index>(k);
+    e += 0.5 * spheres_[k].mass * state_.velocity.col(i).squaredNorm() +
+         0.5 * spheres_[k].inertia * state_.omega.col(i).squaredNorm();
+  }
+  return e;
+}
+
+Vec3 PackingWorld::momentum() const {
+  Vec3 p = Vec3::Zero();
+  for (std::size_t k = 0; k < spheres_.size(); ++k) p += spheres_[k].mass * state_.velocity.col(static_cast<Eigen::Index>(k));
+  return p;
+}
+
+}  // namespace fracviz

@@ -1,0 +1,107 @@
+#pragma once
+// A fixed-step engine for dense packings (issue 7), beside the event-located World.
+//
+// World locates every collision event by re-stepping the whole system (Defs. 1-3 to 1e-9 of a
+// step), which is exact but costs O(N) per event: a settling packing has an event every few
+// microseconds. PackingWorld takes the standard DEM step instead, velocity Verlet with one force
+// evaluation per step (as LAMMPS' nve/sphere), and locates each contact's begin and end inside the
+// step from that pair's own motion: between the two half kicks every sphere drifts on a straight
+// line, so the pair's crossing time is the root of a quadratic (engine/DriftCrossing.hpp). The
+// collision log gets those times; the normal law's history (the fractional memory) starts at the
+// located t_b. The forces themselves are sampled at the step points, as in LAMMPS.
+//
+// The hot loop: a Verlet neighbour list with a skin (engine/NeighbourList.hpp), one contact slot
+// per list entry (its state and law history, carried across rebuilds), no allocation per step, and
+// OpenMP over the spheres. Each pair's force is computed once, by the thread that owns its first
+// sphere, and each sphere sums its own pairs, then the pairs listed against it, then its walls, in
+// the list's order: the result is the same bit for bit for any thread count.
+//
+// Scope, for now: spheres and plane walls, gravity, every normal law (the linear law inline, the
+// others through NormalLawState), eq24-eq26 ends and the re-contact rule as in World. Not yet:
+// friction (a scene with friction is refused), observers, checkpoints; clusters count as binary
+// (a conversion degree that depends on the cluster size sees 2).
+#include "engine/Body.hpp"
+#include "engine/CollisionRecord.hpp"
+#include "engine/NeighbourList.hpp"
+#include "engine/NormalLaw.hpp"
+#include "engine/World.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace fracviz {
+
+struct PackingContact;    // one neighbour entry's collision state, what every step touches (engine/PackingWorld.cpp)
+struct PackingHistory;    // the rest of it: what only its begin and end touch, and the law's own state
+struct PackingLawKernel;  // a normal law, with the linear law's coefficients inline
+struct PackingEnded;      // a collision that ended in the current step, before it is logged
+
+struct PackingSettings {
+  double timeStep = 1e-6;
+  Vec3 gravity = Vec3::Zero();
+  double skin = 0;               // neighbour-list skin in m; 0: a tenth of the smallest diameter
+  int threads = 0;               // 0: OpenMP's default (OMP_NUM_THREADS)
+  double decayThreshold = 1e-6;  // eq26, as WorldSettings
+  double touchTolerance = 1e-9;  // as WorldSettings
+};
+
+class PackingWorld {
+ public:
+  // Throws std::invalid_argument for a configuration it cannot run (friction, missing laws, bad
+  // settings, overlaps at t = 0 beyond the touch tolerance), with what and where.
+  PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls, MotionState initial, Interactions laws,
+               PackingSettings settings);
+  ~PackingWorld();
+  PackingWorld(PackingWorld&&) noexcept;
+
+  void step();                // one time step
+  void advanceTo(double t);   // steps until time >= t (within 1e-9 of a step)
+  void finish();              // contacts still going are logged as unfinished
+
+  double time() const { return state_.t; }
+  const MotionState& state() const { return state_; }
+  const std::vector<Sphere>& spheres() const { return spheres_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  const PackingSettings& settings() const { return settings_; }
+  // Ended collisions in the order they ended (within a step: by sphere, then partner, walls last);
+  // ids number the log in that order.
+  const std::vector<CollisionRecord>& log() const { return log_; }
+  std::size_t stepCount() const { return steps_; }
+  std::size_t contactCount() const;      // sphere-sphere collisions in progress
+  std::size_t wallContactCount() const;  // sphere-wall collisions in progress
+  const NeighbourList& neighbours() const { return neighbours_; }
+  int threads() const { return threads_; }
+
+  Vec3 contactForce(int sphere) const;  // m (a - g) at the current state
+  double kineticEnergy() const;         // translational + rotational
+  Vec3 momentum() const;
+
+ private:
+  // The forces at the state (t, x, and v at the half step), with the contacts' begins and ends;
+  // kick: then the second half kick of velocity Verlet.
+  void computeAccelerations(bool kick);
+  void rebuildNeighbours();     // the list, with every contact slot carried to its new entry
+  void collectEnded();
+
+  std::vector<Sphere> spheres_;
+  std::vector<double> radius_, inverseMass_;
+  std::vector<Wall> walls_;
+  Interactions laws_;
+  PackingSettings settings_;
+  int threads_ = 1;
+  MotionState state_;
+  Eigen::Matrix3Xd acceleration_;
+  Eigen::Matrix3Xd pairForce_;  // per neighbour entry: the force on its first sphere
+  NeighbourList neighbours_;
+  std::vector<PackingContact> pairContacts_, wallContacts_;  // per neighbour entry
+  std::vector<PackingHistory> pairHistories_, wallHistories_;
+  std::vector<std::uint8_t> pairStatus_, wallStatus_;         // PackingStatus, per neighbour entry
+  std::unique_ptr<PackingLawKernel> sphereLaw_, wallLaw_;
+  std::vector<std::vector<PackingEnded>> endedByThread_;
+  std::vector<CollisionRecord> log_;
+  double startTime_ = 0;
+  std::size_t steps_ = 0;
+};
+
+}  // namespace fracviz

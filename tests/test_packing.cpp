@@ -1,0 +1,329 @@
+// The packing engine (engine/PackingWorld.hpp): its neighbour list, its per-contact event location,
+// its collisions against closed forms and against the event-located World, and its threads.
+#include "TwoBody.hpp"
+
+#include "engine/DriftCrossing.hpp"
+#include "engine/FractionalLaw.hpp"
+#include "engine/LinearLaw.hpp"
+#include "engine/NeighbourList.hpp"
+#include "engine/PackingWorld.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <set>
+#include <tuple>
+
+using namespace fracviz;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+PackingWorld packingOf(const World& w, std::shared_ptr<const NormalLaw> law, double timeStep, int threads = 1) {
+  PackingSettings s;
+  s.timeStep = timeStep;
+  s.gravity = w.settings().gravity;
+  s.threads = threads;
+  return PackingWorld(w.spheres(), w.walls(), w.state(), Interactions{law, law}, s);
+}
+
+CollisionRecord firstCollision(PackingWorld& w, double maxTime) {
+  while (w.log().empty() && w.time() < maxTime) w.step();
+  if (w.log().empty()) w.finish();
+  return w.log().front();
+}
+
+// n^3 spheres of radius r on a jittered cubic lattice in a box of six walls, under gravity: the
+// settling packing of bench/dense_scene.cpp, small.
+struct Packing {
+  std::vector<Sphere> spheres;
+  std::vector<Wall> walls;
+  MotionState state;
+};
+Packing lattice(int n, double r = 1.5e-3, double gap = 1e-5, double jitter = 5e-3) {
+  Packing p;
+  const double spacing = 2 * r * (1 + gap), side = n * spacing, mass = 4.0 / 3.0 * pi * r * r * r * 2500;
+  std::mt19937_64 random(7);
+  auto uniform = [&] { return static_cast<double>(random() >> 11) * 0x1p-52 - 1.0; };
+  const int count = n * n * n;
+  p.state.position.resize(3, count);
+  p.state.velocity.resize(3, count);
+  p.state.omega.setZero(3, count);
+  int k = 0;
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x, ++k) {
+        p.spheres.push_back(Sphere::solid(k + 1, r, mass));
+        p.state.position.col(k) = Vec3((x + 0.5) * spacing, (y + 0.5) * spacing, (z + 0.5) * spacing);
+        p.state.velocity.col(k) = jitter * Vec3(uniform(), uniform(), uniform());
+      }
+  for (int axis = 0; axis < 3; ++axis) {
+    const Vec3 normal = Vec3::Unit(axis);
+    p.walls.push_back(Wall{2 * axis + 1, Vec3::Zero(), normal});
+    p.walls.push_back(Wall{2 * axis + 2, side * normal, -normal});
+  }
+  return p;
+}
+
+PackingWorld settle(const Packing& p, int threads, double skin, std::shared_ptr<const NormalLaw> law = nullptr) {
+  if (!law) law = std::make_shared<LinearLaw>(1e5, 0.4, false);
+  PackingSettings s;
+  s.timeStep = 1e-6;
+  s.gravity = Vec3(0, 0, -9.81);
+  s.threads = threads;
+  s.skin = skin;
+  return PackingWorld(p.spheres, p.walls, p.state, Interactions{law, law}, s);
+}
+
+void requireSameLog(const std::vector<CollisionRecord>& a, const std::vector<CollisionRecord>& b) {
+  REQUIRE(a.size() == b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    INFO("collision " << k);
+    REQUIRE(a[k].first == b[k].first);
+    REQUIRE(a[k].second == b[k].second);
+    REQUIRE(a[k].withWall == b[k].withWall);
+    REQUIRE(a[k].beginTime == b[k].beginTime);
+    REQUIRE(a[k].endTime == b[k].endTime);
+    REQUIRE(a[k].end == b[k].end);
+    REQUIRE(a[k].peakForce == b[k].peakForce);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("the neighbour list holds exactly the pairs and walls within reach plus the skin", "[packing]") {
+  std::mt19937_64 random(11);
+  auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * static_cast<double>(random() >> 11) * 0x1p-53; };
+  const int n = 600;
+  Eigen::Matrix3Xd x(3, n);
+  std::vector<double> radius(n);
+  for (int i = 0; i < n; ++i) {
+    x.col(i) = Vec3(uniform(0, 0.05), uniform(0, 0.05), uniform(0, 0.02));
+    radius[static_cast<std::size_t>(i)] = uniform(5e-4, 2e-3);
+  }
+  x.col(n - 1) = Vec3(3.0, -2.0, 1.0);  // far from the rest: the grid must not grow with it
+  const std::vector<Wall> walls{Wall{1, Vec3::Zero(), Vec3::UnitZ()}, Wall{2, Vec3(0.05, 0, 0), -Vec3::UnitX()}};
+  const double skin = 3e-4;
+  for (int threads : {1, 2}) {
+    NeighbourList list(skin, threads);
+    list.build(x, radius, walls);
+    std::set<std::pair<int, int>> expected, found;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        const double reach = radius[static_cast<std::size_t>(i)] + radius[static_cast<std::size_t>(j)] + skin;
+        if ((x.col(j) - x.col(i)).squaredNorm() < reach * reach) expected.emplace(i, j);
+      }
+    std::size_t walled = 0;
+    for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
+      int previous = -1;
+      for (std::size_t e = list.first(i); e < list.first(i + 1); ++e) {
+        REQUIRE(list.partner(e) > previous);  // increasing partners, all > i
+        previous = list.partner(e);
+        found.emplace(static_cast<int>(i), list.partner(e));
+      }
+      REQUIRE(previous != static_cast<int>(i));
+      for (std::size_t e = list.firstWall(i); e < list.firstWall(i + 1); ++e) {
+        const Wall& w = walls[static_cast<std::size_t>(list.wall(e))];
+        REQUIRE(w.distance(x.col(static_cast<Eigen::Index>(i))) < radius[i] + skin);
+        ++walled;
+      }
+      // The transposed rows: exactly the entries whose partner is i.
+      for (std::size_t k = list.firstIncoming(i); k < list.firstIncoming(i + 1); ++k)
+        REQUIRE(list.partner(list.incoming(k)) == static_cast<int>(i));
+    }
+    std::size_t nearWalls = 0;
+    for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i)
+      for (const Wall& w : walls) nearWalls += w.distance(x.col(static_cast<Eigen::Index>(i))) < radius[i] + skin ? 1 : 0;
+    REQUIRE(expected.size() > 100);
+    REQUIRE(found == expected);
+    REQUIRE(list.firstIncoming(static_cast<std::size_t>(n)) == list.pairCount());
+    REQUIRE(walled == nearWalls);
+    REQUIRE(walled > 10);
+    // Stale once a sphere has moved more than half the skin, not before.
+    Eigen::Matrix3Xd moved = x;
+    moved(0, 5) += 0.49 * skin;
+    REQUIRE_FALSE(list.stale(moved));
+    moved(0, 5) += 0.02 * skin;
+    REQUIRE(list.stale(moved));
+    moved(0, 5) = std::nan("");
+    REQUIRE(list.stale(moved));
+    REQUIRE_THROWS_WITH(list.build(moved, radius, walls), "the position of sphere index 5 became non-finite");
+  }
+}
+
+TEST_CASE("a drift crossing is the exact root of the pair's straight-line motion", "[packing]") {
+  // j approaches i head-on at 2 m/s plus a sideways 1 m/s; the drift ends with |d| = reach - 1e-7.
+  const Vec3 u(-2.0, 1.0, 0.0);
+  const double reach = 3e-3, h = 1e-6;
+  const double s0 = 0.37 * h;  // the true crossing, 0.37 h before the step's end
+  // d(s) = d - s u must have |d(s0)| = reach: start from the crossing point and drift on.
+  const Vec3 atCrossing = reach * Vec3(1, 0.2, 0).normalized();
+  const Vec3 d = atCrossing + s0 * u;
+  REQUIRE(d.norm() < reach);
+  CHECK(std::abs(pairCrossing(d, u, reach, h) - s0) < 1e-15 * h * 1e3);
+  // Outside now, inside at the start: the overlap closed (eq24) at the latest crossing.
+  const Vec3 receding = -u;
+  const Vec3 dOut = atCrossing + s0 * receding;
+  REQUIRE(dOut.norm() > reach);
+  CHECK(std::abs(pairCrossing(dOut, receding, reach, h) - s0) < 1e-12 * h);
+  // No relative motion: the start. A crossing outside the step is clamped to it.
+  CHECK(pairCrossing(d, Vec3::Zero(), reach, h) == h);
+  CHECK(pairCrossing(atCrossing + 3 * h * u, u, reach, h) == h);
+  CHECK(wallCrossing(2e-7, 0.5, h) == Approx(4e-7).epsilon(1e-14));
+  CHECK(wallCrossing(-1e-7, -0.5, h) == Approx(2e-7).epsilon(1e-14));
+  CHECK(interpolatedCrossing(3.0, -1.0, h) == Approx(0.25 * h).epsilon(1e-14));
+}
+
+TEST_CASE("packing: a head-on linear collision begins where the drift says and matches the closed form",
+          "[packing]") {
+  // linear1 (tension allowed: it ends where the overlap closes): t_c = pi / omega_d,
+  // e = exp(-zeta pi / sqrt(1 - zeta^2)) for the oscillator m_eff zeta'' + c zeta' + k zeta = 0.
+  testing::TwoBody setup;
+  const double k = 1e5, c = 0.2;
+  const double omega = std::sqrt(k / setup.effectiveMass), zeta = c / (2 * std::sqrt(k * setup.effectiveMass));
+  const double tc = pi / (omega * std::sqrt(1 - zeta * zeta)), e = std::exp(-zeta * pi / std::sqrt(1 - zeta * zeta));
+  const auto law = std::make_shared<LinearLaw>(k, c, true);
+  std::vector<double> timeError, restitutionError;
+  for (double h : {tc / 400, tc / 800, tc / 1600}) {
+    setup.timeStep = h;
+    const auto world = testing::makeTwoBody(setup, law);
+    PackingWorld packing = packingOf(*world, law, h);
+    const CollisionRecord r = firstCollision(packing, 10 * tc);
+    INFO("h = " << h);
+    REQUIRE(r.end == EndCriterion::OverlapClosed);
+    REQUIRE(r.outcome == Outcome::Rebound);
+    // Nothing acts before the contact, so the drift is the true motion: t_b = gap / v to rounding,
+    // although it falls inside a step.
+    // The bound: the rounding of the positions' sums, one unit in the last place (of x ~ 6e-3 m) per step.
+    const double steps = r.beginTime / h, ulp = std::nextafter(6e-3, 1.0) - 6e-3;
+    CAPTURE(r.beginTime - setup.gap / setup.impactSpeed, steps * ulp / setup.impactSpeed);
+    CHECK(std::abs(r.beginTime - setup.gap / setup.impactSpeed) < steps * ulp / setup.impactSpeed);
+    CHECK(std::fmod(r.beginTime, h) > 0.01 * h);
+    timeError.push_back(r.collisionalTime() / tc - 1);
+    restitutionError.push_back(r.restitution() / e - 1);
+  }
+  // Velocity Verlet samples the damping at the half-step velocity, half a step late: the time and
+  // the restitution converge at first order in h (each halving of h halves the error), from below
+  // 1e-3 at 400 steps per collision.
+  CAPTURE(timeError, restitutionError);
+  for (const auto* error : {&timeError, &restitutionError}) {
+    CHECK(std::abs((*error)[0]) < 1e-3);
+    CHECK((*error)[1] / (*error)[0] == Approx(0.5).margin(0.02));
+    CHECK((*error)[2] / (*error)[1] == Approx(0.5).margin(0.02));
+  }
+}
+
+TEST_CASE("packing: two threads give the same packing bit for bit, and so does a list rebuilt 100 times",
+          "[packing]") {
+  const Packing p = lattice(8);  // 512 spheres settling in a box: contacts begin and end every step
+  // The spheres start 30 nm apart and jam at once: a 20 nm skin rebuilds every few steps.
+  PackingWorld one = settle(p, 1, 3e-4), two = settle(p, 2, 3e-4), rebuilt = settle(p, 1, 2e-8);
+  REQUIRE(two.threads() == 2);  // the engine is built with OpenMP
+  for (int s = 0; s < 400; ++s) {
+    one.step();
+    two.step();
+    rebuilt.step();
+  }
+  INFO("collisions ended: " << one.log().size() << ", in progress: " << one.contactCount() << " + "
+                            << one.wallContactCount() << " with walls, list builds " << rebuilt.neighbours().builds());
+  REQUIRE(one.log().size() > 1000);
+  REQUIRE(one.contactCount() > 300);
+  REQUIRE(one.wallContactCount() > 20);
+  // The small skin rebuilds the list every few steps, carrying every collision (its history,
+  // its residual overlap) to its new entry; the summation order does not depend on the list.
+  REQUIRE(rebuilt.neighbours().builds() > 100);
+  REQUIRE(one.neighbours().builds() == 1);
+  for (const PackingWorld* other : {&two, &rebuilt}) {
+    REQUIRE(other->state().position == one.state().position);
+    REQUIRE(other->state().velocity == one.state().velocity);
+    REQUIRE(other->contactCount() == one.contactCount());
+    requireSameLog(other->log(), one.log());
+  }
+  // Momentum: the walls and gravity are the only external forces, and both are accounted for:
+  // with walls removed the total momentum changes by M g t exactly (checked below on a free cloud).
+  Packing cloud = lattice(4, 1.5e-3, 1e-5, 0.2);
+  cloud.walls.clear();
+  PackingWorld free = settle(cloud, 2, 3e-4);
+  const Vec3 before = free.momentum();
+  double mass = 0;
+  for (const Sphere& s : cloud.spheres) mass += s.mass;
+  for (int s = 0; s < 300; ++s) free.step();
+  REQUIRE(free.log().size() > 10);
+  const Vec3 expected = before + mass * Vec3(0, 0, -9.81) * free.time();
+  CHECK((free.momentum() - expected).norm() < 1e-12 * mass * 0.2);
+}
+
+TEST_CASE("packing: a sphere dropped on a wall and a fractional head-on collision agree with the event-located World",
+          "[packing]") {
+  SECTION("linear2 (R >= 0) against a wall under gravity") {
+    testing::TwoBody setup;
+    setup.withWall = true;
+    setup.effectiveMass = 3.5e-5;
+    setup.impactSpeed = 0.3;
+    setup.timeStep = 1e-7;
+    const auto law = std::make_shared<LinearLaw>(1e5, 0.4, false);
+    const auto world = testing::makeTwoBody(setup, law);
+    const CollisionRecord exact = testing::firstCollision(*world, 1e-2);
+    PackingWorld packing = packingOf(*testing::makeTwoBody(setup, law), law, setup.timeStep);
+    const CollisionRecord fixed = firstCollision(packing, 1e-2);
+    REQUIRE(exact.end == EndCriterion::ForceVanished);
+    REQUIRE(fixed.end == EndCriterion::ForceVanished);
+    REQUIRE(fixed.withWall);
+    // t_c is ~190 steps: the fixed step's errors are of order h / t_c.
+    CHECK(fixed.beginTime == Approx(exact.beginTime).epsilon(1e-9));
+    CHECK(fixed.collisionalTime() == Approx(exact.collisionalTime()).epsilon(5e-3));
+    CHECK(fixed.restitution() == Approx(exact.restitution()).epsilon(1e-2));
+    CHECK(fixed.peakForce == Approx(exact.peakForce).epsilon(5e-3));
+  }
+  SECTION("fractional a = 0.3 (the fast memory through the law's own state), sphere against sphere") {
+    testing::TwoBody setup;
+    setup.timeStep = 1e-8;
+    const auto law = std::make_shared<FractionalLaw>(1e5, 0.3, 0.3);
+    const CollisionRecord exact = testing::firstCollision(*testing::makeTwoBody(setup, law), 1e-2);
+    PackingWorld packing = packingOf(*testing::makeTwoBody(setup, law), law, setup.timeStep);
+    const CollisionRecord fixed = firstCollision(packing, 1e-2);
+    REQUIRE(exact.end == fixed.end);
+    CAPTURE(exact.collisionalTime(), fixed.collisionalTime(), exact.restitution(), fixed.restitution());
+    CHECK(fixed.beginTime == Approx(exact.beginTime).epsilon(1e-9));
+    CHECK(fixed.collisionalTime() == Approx(exact.collisionalTime()).epsilon(2e-3));
+    CHECK(fixed.restitution() == Approx(exact.restitution()).epsilon(5e-3));
+  }
+}
+
+TEST_CASE("packing: what it cannot run is refused, with what and where", "[packing]") {
+  const Packing p = lattice(2);
+  const auto law = std::make_shared<LinearLaw>(1e5, 0.4, false);
+  Interactions withFriction{law, law};
+  withFriction.sphereFriction.staticCoefficient = 0.5;
+  REQUIRE(withFriction.sphereFriction.enabled());
+  REQUIRE_THROWS_WITH(PackingWorld(p.spheres, p.walls, p.state, withFriction, PackingSettings{}),
+                      "PackingWorld: friction is not implemented in the packing engine yet; use World");
+  MotionState overlapping = p.state;
+  overlapping.position.col(1) = overlapping.position.col(0) + Vec3(2.9e-3, 0, 0);
+  REQUIRE_THROWS_WITH(PackingWorld(p.spheres, p.walls, overlapping, Interactions{law, law}, PackingSettings{}),
+                      Catch::Matchers::StartsWith("spheres 1 and 2 overlap by 0.0001 m at t = 0"));
+  PackingSettings badStep;
+  badStep.timeStep = 0;
+  REQUIRE_THROWS_WITH(PackingWorld(p.spheres, p.walls, p.state, Interactions{law, law}, badStep),
+                      "PackingWorld: the time step must be > 0");
+  // Touching within the tolerance (1e-9 of the radius) is not an error: the pair starts from that
+  // overlap, and a collision begins only past it (the re-contact rule).
+  MotionState touching = p.state;
+  touching.velocity.setZero();
+  touching.position.col(1) = touching.position.col(0) + Vec3(3e-3 - 1e-13, 0, 0);
+  PackingWorld resting(p.spheres, p.walls, touching, Interactions{law, law}, PackingSettings{});
+  for (int s = 0; s < 10; ++s) resting.step();
+  CHECK(resting.contactCount() == 0);
+  touching.velocity.col(1) = Vec3(-0.01, 0, 0);
+  PackingWorld approaching(p.spheres, p.walls, touching, Interactions{law, law}, PackingSettings{});
+  approaching.step();
+  REQUIRE(approaching.contactCount() == 1);
+  approaching.finish();
+  REQUIRE(approaching.log().size() == 1);
+  CHECK(approaching.log()[0].end == EndCriterion::Unfinished);
+  CHECK(approaching.log()[0].referenceOverlap == Approx(1e-13).epsilon(1e-3));
+  CHECK(std::abs(approaching.log()[0].beginTime) < 1e-9 * 1e-6);  // it moves into the pair from the start
+}
