@@ -272,11 +272,12 @@ TEST_CASE("packing: a sphere dropped on a wall and a fractional head-on collisio
     REQUIRE(exact.end == EndCriterion::ForceVanished);
     REQUIRE(fixed.end == EndCriterion::ForceVanished);
     REQUIRE(fixed.withWall);
-    // t_c is ~190 steps: the fixed step's errors are of order h / t_c.
+    // t_c is 550 steps: the fixed step's errors are of order h / t_c = 1.8e-3 (measured: time 3e-4,
+    // restitution 4.9e-4, peak force 8.3e-4).
     CHECK(fixed.beginTime == Approx(exact.beginTime).epsilon(1e-9));
-    CHECK(fixed.collisionalTime() == Approx(exact.collisionalTime()).epsilon(5e-3));
-    CHECK(fixed.restitution() == Approx(exact.restitution()).epsilon(1e-2));
-    CHECK(fixed.peakForce == Approx(exact.peakForce).epsilon(5e-3));
+    CHECK(fixed.collisionalTime() == Approx(exact.collisionalTime()).epsilon(2e-3));
+    CHECK(fixed.restitution() == Approx(exact.restitution()).epsilon(2e-3));
+    CHECK(fixed.peakForce == Approx(exact.peakForce).epsilon(2e-3));
   }
   SECTION("fractional a = 0.3 (the fast memory through the law's own state), sphere against sphere") {
     testing::TwoBody setup;
@@ -287,9 +288,10 @@ TEST_CASE("packing: a sphere dropped on a wall and a fractional head-on collisio
     const CollisionRecord fixed = firstCollision(packing, 1e-2);
     REQUIRE(exact.end == fixed.end);
     CAPTURE(exact.collisionalTime(), fixed.collisionalTime(), exact.restitution(), fixed.restitution());
+    // t_c is 3000 steps: h / t_c = 3.4e-4 bounds the errors (measured: time 1e-9, restitution 1.1e-6).
     CHECK(fixed.beginTime == Approx(exact.beginTime).epsilon(1e-9));
-    CHECK(fixed.collisionalTime() == Approx(exact.collisionalTime()).epsilon(2e-3));
-    CHECK(fixed.restitution() == Approx(exact.restitution()).epsilon(5e-3));
+    CHECK(fixed.collisionalTime() == Approx(exact.collisionalTime()).epsilon(3.4e-4));
+    CHECK(fixed.restitution() == Approx(exact.restitution()).epsilon(3.4e-4));
   }
 }
 
