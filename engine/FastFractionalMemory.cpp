@@ -4,7 +4,9 @@
 #include <gsl/gsl_sf_gamma.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace fracviz {
@@ -22,6 +24,59 @@ double rampIntegral(double s, double d) {
   else
     f = (-std::expm1(-x) - x * std::exp(-x)) / (x * x);
   return f * d * d;
+}
+
+
+// The per-exponential factors of one interval length d (fold) or one age (history), cached per
+// thread for the last few (kernel, length) pairs: on uniform steps (the packing engine, World between
+// events) every collision asks for the same few, and exp/expm1 of 116 rates per call were the fast
+// memory's cost. The values are the same calls' results, so the sums are unchanged bit for bit.
+struct Factors {
+  std::uint64_t kernel = 0;  // SumOfExponentials::id(); 0: empty
+  double length = 0;
+  std::vector<double> first, second, third;
+};
+
+template <class Fill>
+const Factors& cached(std::array<Factors, 4>& cache, std::size_t& next, const SumOfExponentials& k, double length,
+                      Fill fill) {
+  for (const Factors& f : cache)
+    if (f.kernel == k.id() && f.length == length) return f;
+  Factors& f = cache[next];
+  next = (next + 1) % cache.size();
+  f.kernel = k.id();
+  f.length = length;
+  fill(f);
+  return f;
+}
+
+// exp(-s_i d), decayIntegral(s_i, d), rampIntegral(s_i, d).
+const Factors& foldFactors(const SumOfExponentials& k, double d) {
+  thread_local std::array<Factors, 4> cache;
+  thread_local std::size_t next = 0;
+  return cached(cache, next, k, d, [&](Factors& f) {
+    const std::vector<double>& rate = k.rates();
+    f.first.resize(rate.size());
+    f.second.resize(rate.size());
+    f.third.resize(rate.size());
+    for (std::size_t i = 0; i < rate.size(); ++i) {
+      f.first[i] = std::exp(-rate[i] * d);
+      f.second[i] = decayIntegral(rate[i], d);
+      f.third[i] = rampIntegral(rate[i], d);
+    }
+  });
+}
+
+// w_i exp(-s_i age).
+const Factors& historyFactors(const SumOfExponentials& k, double age) {
+  thread_local std::array<Factors, 4> cache;
+  thread_local std::size_t next = 0;
+  return cached(cache, next, k, age, [&](Factors& f) {
+    const std::vector<double>& rate = k.rates();
+    const std::vector<double>& weight = k.weights();
+    f.first.resize(rate.size());
+    for (std::size_t i = 0; i < rate.size(); ++i) f.first[i] = weight[i] * std::exp(-rate[i] * age);
+  });
 }
 
 }  // namespace
@@ -75,7 +130,6 @@ void FastFractionalMemory::fold() {
   const NormalSample from = window_[0], to = window_[1];
   const double d = to.t - from.t;
   if (d > 0) {
-    const std::vector<double>& rate = kernel_->rates();
     // g on the interval: constant (A_l of eq45; B_l of eq46, paper) or linear (eq46, L1).
     double constant = 0, ramp = 0;  // g(tau) = constant - ramp (t_l - tau)
     switch (range_) {
@@ -86,10 +140,11 @@ void FastFractionalMemory::fold() {
         if (scheme_ == FractionalScheme::L1) ramp = (to.overlap - from.overlap) / d;
         break;
     }
+    const Factors& f = foldFactors(*kernel_, d);
     for (std::size_t i = 0; i < accumulator_.size(); ++i) {
-      double added = constant * decayIntegral(rate[i], d);
-      if (ramp != 0) added -= ramp * rampIntegral(rate[i], d);
-      accumulator_[i] = accumulator_[i] * std::exp(-rate[i] * d) + added;
+      double added = constant * f.second[i];
+      if (ramp != 0) added -= ramp * f.third[i];
+      accumulator_[i] = accumulator_[i] * f.first[i] + added;
     }
   }
   std::copy(window_.begin() + 1, window_.begin() + static_cast<std::ptrdiff_t>(count_), window_.begin());
@@ -99,10 +154,9 @@ void FastFractionalMemory::fold() {
 double FastFractionalMemory::history(double t) const {
   const double age = t - window_[0].t;
   if (window_[0].t == tb_) return 0.0;  // nothing folded yet
-  const std::vector<double>& rate = kernel_->rates();
-  const std::vector<double>& weight = kernel_->weights();
+  const std::vector<double>& weighted = historyFactors(*kernel_, age).first;
   double sum = 0;
-  for (std::size_t i = 0; i < accumulator_.size(); ++i) sum += weight[i] * std::exp(-rate[i] * age) * accumulator_[i];
+  for (std::size_t i = 0; i < accumulator_.size(); ++i) sum += weighted[i] * accumulator_[i];
   return sum;
 }
 

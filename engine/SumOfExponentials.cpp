@@ -3,6 +3,7 @@
 #include <gsl/gsl_integration.h>
 #include <gsl/gsl_sf_gamma.h>
 
+#include <atomic>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -24,10 +25,12 @@ FixedWorkspace fixedRule(const gsl_integration_fixed_type* type, std::size_t n, 
   return w;
 }
 
+std::atomic<std::uint64_t> kernelsBuilt{0};
+
 }  // namespace
 
 SumOfExponentials::SumOfExponentials(double alpha, double delta, double horizon)
-    : alpha_(alpha), delta_(delta), horizon_(horizon) {
+    : id_(++kernelsBuilt), alpha_(alpha), delta_(delta), horizon_(horizon) {
   if (!(alpha > 0.0 && alpha < 1.0)) throw std::invalid_argument("SumOfExponentials: alpha must lie in (0, 1)");
   if (!(delta > 0.0 && horizon > delta)) throw std::invalid_argument("SumOfExponentials: need 0 < delta < horizon");
   // Built in the scaled time x = t / delta in [1, R]; s_i = sigma_i / delta, w_i = omega_i delta^-alpha.

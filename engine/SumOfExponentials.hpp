@@ -6,6 +6,7 @@
 // Gauss-Legendre panels above it, here in u = ln s (panels of width 2, 9 nodes each) up to
 // s = 26/delta, where exp(-t s) < 5e-12 for every t >= delta. Nodes and weights from GSL.
 // Built once per alpha and shared (const) by every collision of a law.
+#include <cstdint>
 #include <vector>
 
 namespace fracviz {
@@ -31,7 +32,11 @@ class SumOfExponentials {
   // sum_i w_i exp(-s_i t) ~ t^(-alpha) for delta <= t <= horizon.
   double operator()(double t) const;
 
+  // Unique per built kernel (never reused in a process): a key for caches of values derived from it.
+  std::uint64_t id() const { return id_; }
+
  private:
+  std::uint64_t id_;
   double alpha_, delta_, horizon_;
   std::vector<double> rate_, weight_;
 };
