@@ -1,15 +1,23 @@
 #!/usr/bin/env bash
 # Dense-packing benchmark (issue 7): fracviz against Debian's LAMMPS on the same scene.
 # n^3 spheres on a cubic lattice settling under gravity in a box of 6 walls (bench/dense_scene.cpp
-# writes both codes' inputs). For each n and case, REPEATS rounds of: fracviz at STEPS steps,
-# fracviz at 1 step (its setup: parsing, building, the time-step trial, writing), LAMMPS
-# gran/hooke/history, LAMMPS pair granular -- alternating, in one invocation. Writes bench/REPORT.md
-# (medians, ns per particle-step, fracviz / LAMMPS, peak RSS, contacts per sphere at the end, CPU).
-# bench/README.md explains the scene, the parameter mapping and the options. No timing assertions.
+# writes both codes' inputs). fracviz is measured with its fixed-step packing engine
+# (engine/PackingWorld.hpp, driver bench/packing_run.cpp: fracviz_packing_run), which times the steps
+# alone as LAMMPS' "Loop time" does. For each n and case, REPEATS rounds that alternate the codes:
+# packing 1 thread, LAMMPS gran/hooke/history, packing 2 threads, LAMMPS pair granular. Cases:
+#   linear-off        packing 1t and 2t, LAMMPS hooke and granular
+#   linear-on         LAMMPS only (the packing engine refuses friction for now; its rows say so)
+#   fractional-fast   packing 1t and 2t (LAMMPS has no fractional law), FRACTIONAL_STEPS steps
+#   fractional-exact  packing 1t at the --exact-n sizes only, EXACT_STEPS steps (it is O(steps^2))
+# Optionally (--event-n) the event-located engine too, the `fracviz` command line (World), at a few steps.
+# Writes bench/REPORT.md: medians, ns per particle-step, the ratios against the issue's targets,
+# peak RSS, contacts at the end, the CPU, load averages, the commands. bench/README.md explains it all.
+# No timing assertions.
 #
 # Usage: bench/dense.sh [--quick] [--n "20 40 60"] [--steps S] [--repeats R] [--cases "..."]
-#                       [--fracviz-n "20 40"] [--fracviz-steps S] [--fracviz-repeats R] [--no-build] [--no-lammps]
-#                       [--report FILE] [--keep DIR]
+#                       [--threads "1 2"] [--skin M] [--fractional-n "LIST"] [--fractional-steps S]
+#                       [--exact-n "20"] [--exact-steps S] [--event-n "LIST"] [--fracviz-steps S]
+#                       [--fracviz-repeats R] [--no-build] [--no-lammps] [--report FILE] [--keep DIR]
 # Env: BUILD_DIR (default: the release preset's build/release), DENSE_TIMEOUT (seconds per run, default 0 = none).
 { # the whole script is read before it runs, so editing it during a (long) run cannot derail it
 set -euo pipefail
@@ -17,11 +25,17 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 
 n_list="20 40 60"         # N = 8,000, 64,000, 216,000
-steps=2000
+steps=1000                # linear packing runs and LAMMPS
 repeats=3
-cases="linear-off linear-on fractional-exact fractional-fast"
-fracviz_n=""              # default: n_list
-fracviz_steps=""          # default: steps
+cases="linear-off linear-on fractional-fast fractional-exact"
+threads_list="1 2"        # packing engine thread counts (the exact case runs at the first only)
+skin=""                   # packing skin in m; default the engine's: a tenth of d, as LAMMPS' neighbor 0.0003
+fractional_n=""           # default: n_list
+fractional_steps=200      # fast memory: its cost per step does not grow with the steps (bench/MEMORY_REPORT.md)
+exact_n="20"
+exact_steps=200
+event_n=""                # the event engine (`fracviz` CLI): off by default, ~2e4 times slower than LAMMPS
+fracviz_steps=5
 fracviz_repeats=""        # default: repeats
 build=1
 lammps=1
@@ -29,14 +43,22 @@ report="$root/bench/REPORT.md"
 keep=""
 quick=0
 invocation="bench/dense.sh $*"
+[ -n "${BUILD_DIR:-}" ] && invocation="BUILD_DIR=$BUILD_DIR $invocation"
+[ -n "${DENSE_TIMEOUT:-}" ] && invocation="DENSE_TIMEOUT=$DENSE_TIMEOUT $invocation"
 while [ $# -gt 0 ]; do
   case "$1" in
-    --quick) quick=1; n_list="20"; steps=200; repeats=1; fracviz_steps=${fracviz_steps:-3}; shift ;;  # fracviz: before the first contacts
+    --quick) quick=1; n_list="20"; steps=200; repeats=1; fractional_steps=50; exact_steps=50; fracviz_steps=3; shift ;;
     --n) n_list=$2; shift 2 ;;
     --steps) steps=$2; shift 2 ;;
     --repeats) repeats=$2; shift 2 ;;
     --cases) cases=$2; shift 2 ;;
-    --fracviz-n) fracviz_n=$2; shift 2 ;;
+    --threads) threads_list=$2; shift 2 ;;
+    --skin) skin=$2; shift 2 ;;
+    --fractional-n) fractional_n=$2; shift 2 ;;
+    --fractional-steps) fractional_steps=$2; shift 2 ;;
+    --exact-n) exact_n=$2; shift 2 ;;
+    --exact-steps) exact_steps=$2; shift 2 ;;
+    --event-n|--fracviz-n) event_n=$2; shift 2 ;;
     --fracviz-steps) fracviz_steps=$2; shift 2 ;;
     --fracviz-repeats) fracviz_repeats=$2; shift 2 ;;
     --no-build) build=0; shift ;;
@@ -47,11 +69,14 @@ while [ $# -gt 0 ]; do
     *) echo "dense.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
-fracviz_n=${fracviz_n:-$n_list}
-fracviz_steps=${fracviz_steps:-$steps}
+fractional_n=${fractional_n:-$n_list}
 fracviz_repeats=${fracviz_repeats:-$repeats}
 timeout_s=${DENSE_TIMEOUT:-0}
-[ "$fracviz_steps" -ge 2 ] || { echo "dense.sh: --fracviz-steps must be >= 2 (1 step is the setup run)" >&2; exit 2; }
+[ -n "$event_n" ] && { [ "$fracviz_steps" -ge 2 ] || { echo "dense.sh: --fracviz-steps must be >= 2 (1 step is the setup run)" >&2; exit 2; }; }
+for c in $cases; do
+  case $c in linear-off|linear-on|fractional-fast|fractional-exact) ;; *) echo "dense.sh: unknown case $c" >&2; exit 2 ;; esac
+done
+first_threads=${threads_list%% *}
 
 # --- tools: LAMMPS (Debian's lammps, binary lmp) and GNU time --------------------------------------
 install_pkg() {  # install_pkg PACKAGE: apt-get as root, else ask for it
@@ -65,30 +90,42 @@ install_pkg() {  # install_pkg PACKAGE: apt-get as root, else ask for it
 [ -x /usr/bin/time ] || install_pkg time
 if [ "$lammps" = 1 ] && ! command -v lmp >/dev/null; then install_pkg lammps; fi
 
-# --- build: Release fracviz and the scene generator ------------------------------------------------
+# --- build: Release packing driver and scene generator (and the fracviz CLI for --event-n) ---------
+targets="fracviz_packing_run fracviz_dense_scene"
+[ -n "$event_n" ] && targets="$targets fracviz"
 if [ -n "${BUILD_DIR:-}" ]; then
   build_dir=$BUILD_DIR
   if [ "$build" = 1 ]; then
     cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DFRACVIZ_BUILD_TESTS=OFF >/dev/null
-    cmake --build "$build_dir" -j2 --target fracviz fracviz_dense_scene >/dev/null
+    # shellcheck disable=SC2086  # targets is a list
+    cmake --build "$build_dir" -j2 --target $targets >/dev/null
   fi
 else
   build_dir=$root/build/release
   if [ "$build" = 1 ]; then
     cmake --preset release >/dev/null
-    cmake --build --preset release -j2 --target fracviz fracviz_dense_scene >/dev/null
+    # shellcheck disable=SC2086
+    cmake --build --preset release -j2 --target $targets >/dev/null
   fi
 fi
 fracviz=$build_dir/app/fracviz
+packing=$build_dir/bench/fracviz_packing_run
 generator=$build_dir/bench/fracviz_dense_scene
-[ -x "$fracviz" ] && [ -x "$generator" ] || { echo "dense.sh: no $fracviz or $generator (build first, or set BUILD_DIR)" >&2; exit 1; }
+if [ ! -x "$packing" ] || [ ! -x "$generator" ]; then
+  echo "dense.sh: no $packing or $generator (build first, or set BUILD_DIR)" >&2; exit 1
+fi
+[ -z "$event_n" ] || [ -x "$fracviz" ] || { echo "dense.sh: no $fracviz (needed by --event-n)" >&2; exit 1; }
 
 if [ -n "$keep" ]; then work=$keep; mkdir -p "$work"; else work=$(mktemp -d); trap 'rm -rf "$work"' EXIT; fi
 results=$work/results.tsv
-: >"$results"   # n case code repeat ns_wall ns_cpu rss_kb setup_s pair_per_sphere wall_contacts steps engine_steps/events note
+: >"$results"   # columns: see `header` below
+header="n case code repeat threads steps ns_wall ns_cpu rss_kb setup_s pair_per_sphere wall_contacts neighbour_builds kinetic_energy_J extra note"
+commands=$work/commands.txt
+: >"$commands"
 cores=$(nproc)             # before OMP_NUM_THREADS, which GNU nproc honours
-export OMP_NUM_THREADS=1   # one thread, one MPI rank (lmp is run directly, not through mpirun)
+export OMP_NUM_THREADS=1   # LAMMPS: one thread, one MPI rank (lmp is run directly); the packing runs get --threads
 load_start=$(cut -d' ' -f1-3 /proc/loadavg)
+started=$(date +%s)
 
 timed() {  # timed OUT CMD...: runs CMD with GNU time; OUT gets "wall user sys maxrss_kb"; returns CMD's status
   local out=$1; shift
@@ -104,20 +141,104 @@ timed() {  # timed OUT CMD...: runs CMD with GNU time; OUT gets "wall user sys m
   return $status
 }
 
+# note_command CMD...: the command as run, once, with the work directory written WORK; note_line LINE: as given
+note_line() {
+  local line=${1//"$work"/WORK}
+  grep -qxF -- "$line" "$commands" || echo "$line" >>"$commands"
+}
+note_command() { local line; line=$(printf '%q ' "$@"); note_line "${line% }"; }
+
 in_list() { case " $2 " in *" $1 "*) return 0 ;; *) return 1 ;; esac; }
 
-# generate DIR n law friction steps [memory]: the scene files under DIR/scene.*
+# row FIELDS...: one results line (16 fields, tab-separated)
+row() { local IFS=$'\t'; echo "$*" >>"$results"; }
+
+# generate DIR n law friction steps [memory]: the scene files DIR/scene.*
 generate() {
   local dir=$1 n=$2 law=$3 friction=$4 s=$5 memory=${6:-}
   mkdir -p "$dir"
-  "$generator" --n "$n" --law "$law" --friction "$friction" --steps "$s" --out "$dir/scene" \
-    ${memory:+--memory "$memory"} >"$dir/generator.txt"
+  local cmd=("$generator" --n "$n" --law "$law" --friction "$friction" --steps "$s" --out "$dir/scene")
+  [ -n "$memory" ] && cmd+=(--memory "$memory")
+  note_command "${cmd[@]}"
+  "${cmd[@]}" >"$dir/generator.txt"
 }
 
-# run_fracviz DIR n case repeat memory_note: one timed run at fracviz_steps, one at 1 step
-run_fracviz() {
-  local dir=$1 n=$2 case=$3 rep=$4 note=$5
+# packing_cmd DIR steps threads: the packing driver's command line into the array pcmd
+packing_cmd() {
+  pcmd=("$packing" "$1/scene/scene.json" --steps "$2" --threads "$3")
+  [ -n "$skin" ] && pcmd+=(--skin "$skin")
+  return 0
+}
+
+# run_packing DIR n case repeat threads steps: one timed packing-engine run; the step time is its own
+run_packing() {
+  local dir=$1 n=$2 case=$3 rep=$4 t=$5 s=$6
+  local N=$((n * n * n)) status=0 code="packing-${5}t" pcmd
+  packing_cmd "$dir" "$s" "$t"
+  note_command /usr/bin/time -f '%e %U %S %M' "${pcmd[@]}"
+  timed "$dir/time_packing_$t.txt" "${pcmd[@]}" >"$dir/packing_$t.txt" 2>"$dir/packing_$t.err" || status=$?
+  local line; line=$(grep -m1 '^packing: ' "$dir/packing_$t.txt" || true)
+  if [ $status -ne 0 ] || [ -z "$line" ]; then
+    local why="exit $status"; [ $status -eq 124 ] && why="stopped after DENSE_TIMEOUT = $timeout_s s"
+    why="$why: $(tail -n 1 "$dir/packing_$t.err" 2>/dev/null || true)"
+    if [ $status -eq 1 ] && grep -q 'friction is not implemented' "$dir/packing_$t.err"; then
+      # refused at setup, as it will be at every thread count: one row per thread count, no more runs
+      why="not supported: the packing engine has no friction yet (${why#exit 1: })"
+      echo "  packing n=$n $case: $why"
+      for t in $pthreads; do row "$n" "$case" "packing-${t}t" - "$t" "$s" nan nan nan nan nan nan nan nan - "$why"; done
+      refused=1
+      return 0
+    fi
+    echo "  $code n=$n $case: $why" >&2
+    row "$n" "$case" "$code" "$rep" "$t" "$s" nan nan nan nan nan nan nan nan - "$why"
+    return 0
+  fi
+  read -r _ user sys rss <"$dir/time_packing_$t.txt"
+  echo "$line" | awk -v n="$n" -v c="$case" -v code="$code" -v r="$rep" -v N="$N" -v cpu="$(awk "BEGIN { print $user + $sys }")" \
+      -v rss="$rss" 'BEGIN { OFS = "\t" }
+    { for (i = 2; i <= NF; i++) { split($i, kv, "="); v[kv[1]] = kv[2] } }
+    END { # cpu: user + system of the whole process less the (single-threaded) setup, per particle-step
+          ns_cpu = (v["steps"] > 0) ? (cpu - v["setup_seconds"]) / (N * v["steps"]) * 1e9 : "nan"
+          print n, c, code, r, v["threads"], v["steps"], v["ns_per_particle_step"], sprintf("%.6g", ns_cpu), rss,
+                v["setup_seconds"], v["pair_contacts_per_sphere"], v["wall_contacts"], v["neighbour_builds"],
+                v["kinetic_energy"], "ended " v["collisions_ended"], "-" }' >>"$results"
+  printf '    %s: %s ns/particle-step, %s MB\n' "$code" "$(echo "$line" | sed -n 's/.*ns_per_particle_step=\([^ ]*\).*/\1/p')" "$((rss / 1024))"
+}
+
+# run_lammps DIR n case repeat style: one timed LAMMPS run; the loop time is LAMMPS' own
+run_lammps() {
+  local dir=$1 n=$2 case=$3 rep=$4 style=$5
   local N=$((n * n * n)) status=0
+  note_line "cd $(printf %q "$dir/scene") && OMP_NUM_THREADS=1 $(printf '%q ' /usr/bin/time -f '%e %U %S %M' lmp -nocite -in "scene.$style.lmp" -log "../lammps_$style.log" -screen none)"
+  (cd "$dir/scene" && timed "../time_$style.txt" lmp -nocite -in "scene.$style.lmp" -log "../lammps_$style.log" -screen none) || status=$?
+  if [ $status -ne 0 ]; then
+    local why; why="exit $status ($(grep -m1 ERROR "$dir/lammps_$style.log" || true))"
+    echo "  lammps-$style n=$n $case: $why" >&2
+    row "$n" "$case" "lammps-$style" "$rep" 1 "$steps" nan nan nan nan nan nan nan nan - "$why"
+    return 0
+  fi
+  read -r wall _ _ rss <"$dir/time_$style.txt"
+  # "Loop time of T on 1 procs for S steps with N atoms" (the first: the timed run, not the run 0),
+  # then "P% CPU use with 1 MPI tasks x 1 OpenMP threads", "Neighbor list builds = B"; the thermo line
+  # "S N KE" at the end of the run; the contacts line printed after the run 0
+  awk -v n="$n" -v c="$case" -v r="$rep" -v N="$N" -v S="$steps" -v st="$style" -v wall="$wall" -v rss="$rss" '
+    BEGIN { OFS = "\t" }
+    /^Loop time of/ { if (!loop) loop = $4; inrun = 0 }
+    inrun && $1 == S && NF >= 3 && !ke { ke = $3 }
+    /^ *Step +Atoms +KinEng/ && !loop { inrun = 1 }
+    /% CPU use with/ && !cpu { cpu = $1; sub("%", "", cpu) }
+    /^Neighbor list builds/ && builds == "" { builds = $5 }
+    /^contacts: pair contacts per sphere/ { z = $6; sub(",", "", z); w = $9 }
+    END { print n, c, "lammps-" st, r, 1, S, sprintf("%.6g", loop / (N * S) * 1e9), sprintf("%.6g", loop * cpu / 100 / (N * S) * 1e9),
+                rss, sprintf("%.4g", wall - loop), z, w, builds, ke, "-", "-" }' "$dir/lammps_$style.log" >>"$results"
+  printf '    lammps-%s: %s ns/atom-step\n' "$style" "$(tail -n 1 "$results" | cut -f7)"
+}
+
+# run_event DIR n case repeat: the event engine (`fracviz` CLI): one timed run at fracviz_steps, one at 1 step
+run_event() {
+  local dir=$1 n=$2 case=$3 rep=$4
+  local N=$((n * n * n)) status=0
+  note_command /usr/bin/time -f '%e %U %S %M' "$fracviz" "$dir/full/scene.json" -o "$dir/out_full" --force --no-figures
   timed "$dir/time_full.txt" "$fracviz" "$dir/full/scene.json" -o "$dir/out_full" --force --no-figures \
     >"$dir/fracviz_full.txt" 2>"$dir/fracviz_full.err" || status=$?
   if [ $status -ne 0 ]; then
@@ -129,11 +250,11 @@ run_fracviz() {
       dt=$(sed -n 's/^dt=//p' "$dir/full/scene.params")
       why="stopped after DENSE_TIMEOUT = $timeout_s s at t = ${reached:-?} s of $(awk "BEGIN { print $fracviz_steps * $dt }") s (${done_line:-no summary})"
     fi
-    [ "$note" = "-" ] || why="$why; $note"
-    echo "  fracviz n=$n $case: $why ($(tail -n 1 "$dir/fracviz_full.err" 2>/dev/null || true))" >&2
-    printf '%s\t%s\tfracviz\t%s\tnan\tnan\tnan\tnan\tnan\tnan\tnan\tnan\t%s\n' "$n" "$case" "$rep" "$why" >>"$results"
+    echo "  fracviz-event n=$n $case: $why ($(tail -n 1 "$dir/fracviz_full.err" 2>/dev/null || true))" >&2
+    row "$n" "$case" fracviz-event "$rep" 1 "$fracviz_steps" nan nan nan nan nan nan nan nan - "$why"
     return 0
   fi
+  note_command /usr/bin/time -f '%e %U %S %M' "$fracviz" "$dir/setup/scene.json" -o "$dir/out_setup" --force --no-figures
   timed "$dir/time_setup.txt" "$fracviz" "$dir/setup/scene.json" -o "$dir/out_setup" --force --no-figures \
     >"$dir/fracviz_setup.txt" 2>"$dir/fracviz_setup.err" || true
   read -r w1 u1 s1 rss <"$dir/time_full.txt"
@@ -148,206 +269,229 @@ run_fracviz() {
                                END { printf "%.6g %d", 2 * p / N, w }' "$dir/out_full/base/collisions.csv")
   awk -v n="$n" -v c="$case" -v r="$rep" -v N="$N" -v S="$fracviz_steps" -v w1="$w1" -v w0="$w0" \
       -v c1="$(awk "BEGIN{print $u1+$s1}")" -v c0="$(awk "BEGIN{print $u0+$s0}")" -v rss="$rss" \
-      -v ct="$contacts" -v fs="${fsteps:-?}" -v fe="${fevents:-?}" -v note="$note" 'BEGIN {
-        split(ct, k, " ");
-        printf "%s\t%s\tfracviz\t%s\t%.6g\t%.6g\t%s\t%.4g\t%s\t%s\t%s\t%s/%s\t%s\n", n, c, r,
-               (w1 - w0) / (N * (S - 1)) * 1e9, (c1 - c0) / (N * (S - 1)) * 1e9, rss, w0, k[1], k[2], S, fs, fe, note }' >>"$results"
+      -v ct="$contacts" -v fs="${fsteps:-?}" -v fe="${fevents:-?}" 'BEGIN {
+        split(ct, k, " "); OFS = "\t"
+        print n, c, "fracviz-event", r, 1, S, sprintf("%.6g", (w1 - w0) / (N * (S - 1)) * 1e9), sprintf("%.6g", (c1 - c0) / (N * (S - 1)) * 1e9),
+              rss, sprintf("%.4g", w0), k[1], k[2], "-", "-", "engine steps/events " fs "/" fe, "-" }' >>"$results"
+  printf '    fracviz-event: %s ns/particle-step\n' "$(tail -n 1 "$results" | cut -f7)"
   rm -rf "$dir/out_setup"
 }
 
-# run_lammps DIR n case repeat style: one timed LAMMPS run; the loop time is LAMMPS' own
-run_lammps() {
-  local dir=$1 n=$2 case=$3 rep=$4 style=$5
-  local N=$((n * n * n)) status=0
-  (cd "$dir/lammps" && timed "../time_$style.txt" lmp -nocite -in "scene.$style.lmp" -log "../lammps_$style.log" -screen none) || status=$?
-  if [ $status -ne 0 ]; then
-    echo "  lammps-$style n=$n $case: exit $status ($(grep -m1 ERROR "$dir/lammps_$style.log" || true))" >&2
-    printf '%s\t%s\tlammps-%s\t%s\tnan\tnan\tnan\tnan\tnan\tnan\tnan\tnan\t%s\n' "$n" "$case" "$style" "$rep" "exit $status" >>"$results"
-    return 0
-  fi
-  read -r wall _ _ rss <"$dir/time_$style.txt"
-  # "Loop time of T on 1 procs for S steps with N atoms" (the first: the timed run, not the run 0),
-  # then "Performance: ..." and "P% CPU use with 1 MPI tasks x 1 OpenMP threads"
-  awk -v n="$n" -v c="$case" -v r="$rep" -v N="$N" -v S="$steps" -v st="$style" -v wall="$wall" -v rss="$rss" '
-    /^Loop time of/ && !loop { loop = $4 }
-    /% CPU use with/ && !cpu { cpu = $1; sub("%", "", cpu) }
-    /^contacts: pair contacts per sphere/ { z = $6; sub(",", "", z); w = $9 }
-    END { printf "%s\t%s\tlammps-%s\t%s\t%.6g\t%.6g\t%s\t%.4g\t%s\t%s\t%s\t-\t-\n", n, c, st, r,
-          loop / (N * S) * 1e9, loop * cpu / 100 / (N * S) * 1e9, rss, wall - loop, z, w, S }' "$dir/lammps_$style.log" >>"$results"
-}
-
-echo "dense benchmark: n = $n_list (fracviz: $fracviz_n), $steps steps (fracviz: $fracviz_steps), $repeats repeats (fracviz: $fracviz_repeats), cases: $cases"
-echo "work directory: $work"
+echo "dense benchmark: n = $n_list, $steps steps (fractional fast: $fractional_steps at n = $fractional_n; exact: $exact_steps at n = $exact_n),"
+echo "  $repeats repeats, packing threads: $threads_list, cases: $cases${event_n:+; event engine at n = $event_n, $fracviz_steps steps}"
+echo "work directory: $work; load average $load_start"
 for n in $n_list; do
   for case in $cases; do
     dir=$work/n$n/$case
     law=${case%%-*}; variant=${case#*-}
-    note="-"
     case $law in
-      linear) friction=$variant; memory="" ;;
-      fractional) friction=off; memory=$variant ;;
-      *) echo "dense.sh: unknown case $case" >&2; exit 2 ;;
+      linear) friction=$variant; memory=""; s=$steps; pthreads=$threads_list ;;
+      *) friction=off; memory=$variant
+         if [ "$variant" = fast ]; then s=$fractional_steps; in_list "$n" "$fractional_n" || continue; pthreads=$threads_list
+         else s=$exact_steps; in_list "$n" "$exact_n" || continue; pthreads=$first_threads; fi ;;
     esac
-    run_fr=0; in_list "$n" "$fracviz_n" && run_fr=1
     run_lm=0; [ "$lammps" = 1 ] && [ "$law" = linear ] && run_lm=1
-    [ $run_fr = 1 ] || [ $run_lm = 1 ] || continue
-    if [ $run_fr = 1 ]; then
+    run_ev=0; in_list "$n" "$event_n" && run_ev=1
+    generate "$dir/scene" "$n" "$law" "$friction" "$s" "$memory"
+    if [ $run_ev = 1 ]; then
       generate "$dir/full" "$n" "$law" "$friction" "$fracviz_steps" "$memory"
       generate "$dir/setup" "$n" "$law" "$friction" 1 "$memory"
-      if [ -n "$memory" ] && ! "$fracviz" "$dir/setup/scene.json" -o "$dir/probe" --force --no-figures --quiet >/dev/null 2>"$dir/probe.err"; then
-        if grep -q 'memory: unknown key\|unknown key.*memory' "$dir/probe.err"; then
-          if [ "$memory" = exact ]; then  # the loader has no "memory" key yet: its one memory is the exact sums
-            generate "$dir/full" "$n" "$law" "$friction" "$fracviz_steps"
-            generate "$dir/setup" "$n" "$law" "$friction" 1
-            note="no memory key in the loader: its default (exact sums)"
-          else
-            echo "  n=$n $case: skipped, this fracviz has no \"memory\": \"$memory\" ($(tail -n 1 "$dir/probe.err"))"
-            printf '%s\t%s\tfracviz\t-\tnan\tnan\tnan\tnan\tnan\tnan\tnan\tnan\t%s\n' "$n" "$case" "not supported by this build" >>"$results"
-            run_fr=0
-          fi
-        fi
-      fi
-      rm -rf "$dir/probe"
     fi
-    [ $run_fr = 1 ] || [ $run_lm = 1 ] || continue
-    if [ $run_lm = 1 ]; then
-      generate "$dir/lammps" "$n" "$law" "$friction" "$steps"
-    fi
-    rounds=0
-    [ $run_lm = 1 ] && rounds=$repeats
-    [ $run_fr = 1 ] && [ "$fracviz_repeats" -gt "$rounds" ] && rounds=$fracviz_repeats
-    for rep in $(seq "$rounds"); do
-      echo "  n=$n $case round $rep/$rounds"
-      [ $run_fr = 1 ] && [ "$rep" -le "$fracviz_repeats" ] && run_fracviz "$dir" "$n" "$case" "$rep" "$note"
-      if [ $run_lm = 1 ] && [ "$rep" -le "$repeats" ]; then
-        run_lammps "$dir" "$n" "$case" "$rep" hooke
-        run_lammps "$dir" "$n" "$case" "$rep" granular
-      fi
+    # the order in a round: packing t1, LAMMPS hooke, packing t2, LAMMPS granular (alternating)
+    order=""; lstyles=""; [ $run_lm = 1 ] && lstyles="hooke granular"
+    # shellcheck disable=SC2086  # pthreads is a list
+    set -- $pthreads
+    for style in $lstyles; do
+      if [ $# -gt 0 ]; then order="$order packing:$1"; shift; fi
+      order="$order lammps:$style"
     done
-    if [ $run_lm = 1 ] && [ $run_fr = 1 ] && [ "$fracviz_steps" != "$steps" ]; then
-      # fracviz runs fewer steps: LAMMPS once more at fracviz's step count, untimed, for the contacts at the same time
+    for t in "$@"; do order="$order packing:$t"; done
+    refused=0   # set by run_packing when the engine refuses the scene (friction): no more packing runs here
+    rounds=$repeats
+    [ $run_ev = 1 ] && [ "$fracviz_repeats" -gt "$rounds" ] && rounds=$fracviz_repeats
+    for rep in $(seq "$rounds"); do
+      echo "  n=$n $case round $rep/$rounds ($(( $(date +%s) - started )) s, load $(cut -d' ' -f1 /proc/loadavg))"
+      [ $run_ev = 1 ] && [ "$rep" -le "$fracviz_repeats" ] && run_event "$dir" "$n" "$case" "$rep"
+      [ "$rep" -le "$repeats" ] || continue
+      for item in $order; do
+        case $item in
+          packing:*) [ "$refused" = 0 ] && run_packing "$dir" "$n" "$case" "$rep" "${item#packing:}" "$s" ;;
+          lammps:*) run_lammps "$dir" "$n" "$case" "$rep" "${item#lammps:}" ;;
+        esac
+      done
+    done
+    if [ $run_ev = 1 ] && [ $run_lm = 1 ] && [ "$fracviz_steps" != "$steps" ]; then
+      # the event engine runs fewer steps: LAMMPS once more at its step count, untimed, for the contacts at the same time
       generate "$dir/lammps_short" "$n" "$law" "$friction" "$fracviz_steps"
       (cd "$dir/lammps_short" && lmp -nocite -in scene.hooke.lmp -log ../lammps_short.log -screen none) &&
-        awk -v n="$n" -v c="$case" -v S="$fracviz_steps" '/^contacts: pair contacts per sphere/ { z = $6; sub(",", "", z); w = $9 }
-          END { printf "%s\t%s\tlammps-hooke@%s\t-\tnan\tnan\tnan\tnan\t%s\t%s\t%s\t-\tuntimed: the contacts after fracviz'"'"'s step count\n", n, c, S, z, w, S }' \
+        awk -v n="$n" -v c="$case" -v S="$fracviz_steps" 'BEGIN { OFS = "\t" }
+          /^contacts: pair contacts per sphere/ { z = $6; sub(",", "", z); w = $9 }
+          END { print n, c, "lammps-hooke@" S, "-", 1, S, "nan", "nan", "nan", "nan", z, w, "nan", "nan", "-", "untimed: the contacts after the event engine'"'"'s step count" }' \
           "$dir/lammps_short.log" >>"$results"
-      rm -f "$dir/lammps_short/scene.data"
+      rm -rf "$dir/lammps_short"
     fi
-    [ $run_fr = 1 ] && rm -rf "$dir/out_full" "$dir/full/scene.json" "$dir/setup/scene.json"
-    [ $run_lm = 1 ] && rm -f "$dir/lammps/scene.data"
+    rm -f "$dir/scene/scene.json" "$dir/scene/scene.data"
+    [ $run_ev = 1 ] && rm -rf "$dir/out_full" "$dir/full/scene.json" "$dir/setup/scene.json" "$dir/full/scene.data" "$dir/setup/scene.data"
   done
 done
 load_end=$(cut -d' ' -f1-3 /proc/loadavg)
+elapsed=$(( $(date +%s) - started ))
 
 # --- report -------------------------------------------------------------------------------------
-# medians per (n, case, code): ns_wall ns_cpu rss setup; contacts and steps from the first repeat
+# medians per (n, case, code) over the repeats that ran: every numeric column; steps, extra and
+# note from the first row; then the count of repeats
 medians=$work/medians.tsv
 awk -F'\t' '
   function median(list,   v, m, i, j, t) {
     m = split(list, v, " ")
-    for (i = 2; i <= m; i++) { t = v[i] + 0; for (j = i - 1; j >= 1 && v[j] + 0 > t; j--) v[j + 1] = v[j]; v[j + 1] = t }
     if (m == 0) return "nan"
+    for (i = 2; i <= m; i++) { t = v[i] + 0; for (j = i - 1; j >= 1 && v[j] + 0 > t; j--) v[j + 1] = v[j]; v[j + 1] = t }
     return (m % 2) ? v[(m + 1) / 2] : (v[m / 2] + v[m / 2 + 1]) / 2
   }
+  function isnum(x) { return x ~ /^-?[0-9.]+([eE][-+]?[0-9]+)?$/ }
   { key = $1 "\t" $2 "\t" $3
-    if (!(key in seen)) { seen[key] = 1; order[++k] = key; z[key] = $9; w[key] = $10; st[key] = $11; ev[key] = $12; note[key] = $13 }
-    if ($5 != "nan") { a[key] = a[key] " " $5; b[key] = b[key] " " $6; c[key] = c[key] " " $7; d[key] = d[key] " " $8; cnt[key]++ } }
-  END { for (i = 1; i <= k; i++) { x = order[i]
-          printf "%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n", x, median(a[x]), median(b[x]), median(c[x]), median(d[x]),
-                 z[x], w[x], st[x], ev[x], (cnt[x] + 0) " " note[x] } }' "$results" >"$medians"
+    if (!(key in seen)) { seen[key] = 1; order[++k] = key; th[key] = $5; st[key] = $6; ex[key] = $15; note[key] = $16 }
+    if ($7 != "nan") cnt[key]++
+    for (f = 7; f <= 14; f++) if (isnum($f)) col[key, f] = col[key, f] " " $f }
+  END { OFS = "\t"
+        for (i = 1; i <= k; i++) { x = order[i]; line = x OFS th[x] OFS st[x]
+          for (f = 7; f <= 14; f++) line = line OFS median(col[x, f])
+          print line, ex[x], note[x], cnt[x] + 0 } }' "$results" >"$medians"
+# medians.tsv: 1 n 2 case 3 code 4 threads 5 steps 6 ns_wall 7 ns_cpu 8 rss_kb 9 setup 10 pair 11 wall 12 builds 13 ke 14 extra 15 note 16 runs
 
 cpu_model=$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -n 1)
 lammps_version=$( (lmp -h 2>/dev/null || true) | sed -n 's/^Large-scale Atomic\/Molecular Massively Parallel Simulator - \(.*\)$/\1/p' | head -n 1)
 lammps_pkg=$(dpkg-query -W -f '${Version}' lammps 2>/dev/null || echo '?')
-commit=$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo '?')
-dirty=$( (git -C "$root" status --porcelain --untracked-files=no 2>/dev/null || true) | wc -l)
-params=$( (ls "$work"/n*/linear-*/lammps/scene.params "$work"/n*/*/full/scene.params 2>/dev/null || true) | head -n 1)
+# read-only, and without the index refresh that could take the index lock
+commit=$(git --no-optional-locks -C "$root" rev-parse --short HEAD 2>/dev/null || echo '?')
+dirty=$( (git --no-optional-locks -C "$root" status --porcelain --untracked-files=no 2>/dev/null || true) | wc -l)
+compiler=$(sed -n 's/^CMAKE_CXX_COMPILER:[^=]*=//p' "$build_dir/CMakeCache.txt" 2>/dev/null | head -n 1)
+compiler_version=$( ("${compiler:-c++}" --version 2>/dev/null || true) | head -n 1)
+params=$( (ls "$work"/n*/linear-*/scene/scene.params "$work"/n*/*/scene/scene.params 2>/dev/null || true) | head -n 1)
 p() { [ -n "$params" ] && sed -n "s/^$1=//p" "$params"; }
+smallest=${n_list%% *}
+largest=${n_list##* }
 
 {
   echo "# Dense-packing benchmark: fracviz and LAMMPS"
   echo
   echo "<!-- generated by bench/dense.sh; edit bench/README.md, not this file -->"
-  echo "Produced by \`$invocation\` on $(date -u +%Y-%m-%d), $cpu_model, $cores cores, load average"
-  echo "$load_start at the start and $load_end at the end. $("$fracviz" --version 2>/dev/null | head -n 1) at $commit"
-  echo "($([ "$dirty" -eq 0 ] && echo "clean tree" || echo "$dirty files modified in the tree")), Release, $build_dir;"
+  echo "Produced by \`$invocation\` on $(date -u +%Y-%m-%d) in $((elapsed / 60)) min $((elapsed % 60)) s:"
+  echo "CPU $cpu_model, $cores cores; load average (1, 5, 15 min) $load_start at the start and $load_end at the end."
+  echo "fracviz at commit $commit ($([ "$dirty" -eq 0 ] && echo "clean tree" || echo "$dirty tracked files modified in the tree")), Release build in $build_dir (${compiler_version:-?});"
   echo "LAMMPS ${lammps_version:-?} (Debian lammps $lammps_pkg), \`lmp\` run directly: 1 MPI rank, OMP_NUM_THREADS=1."
   [ "$quick" = 1 ] && echo "**Quick mode**: one small size, few steps, one repeat; not a measurement to quote."
-  if [ "$quick" = 0 ] && { [ "$n_list" != "20 40 60" ] || [ "$fracviz_n" != "$n_list" ] || [ "$fracviz_steps" != "$steps" ]; }; then
-    echo "**Not the issue's full run** (N = 8,000, 64,000, 216,000 for both codes at the same step count): sizes"
-    echo "n = $n_list for LAMMPS, n = $fracviz_n for fracviz, $steps and $fracviz_steps steps."
+  if [ "$quick" = 0 ] && [ "$n_list" != "20 40 60" ]; then
+    echo "**Not the issue's full run** (N = 8,000, 64,000, 216,000): n = $n_list."
   fi
   echo
   echo "Scene (bench/dense_scene.cpp, details in bench/README.md): n^3 spheres d = $(p diameter) m, $(p density) kg/m^3,"
   echo "on a cubic lattice of spacing $(printf '%.8g' "$(p spacing)") m in a box of 6 walls of side n x spacing, gravity -9.81 z,"
   echo "random initial velocities up to $(p jitter) m/s per component (seed $(p seed)); k = $(p k) N/m, c = $(p c) N s/m"
   echo "(sphere-sphere and sphere-wall), dt = $(p dt) s: collision time $(printf '%.3g' "$(p tc_pair)") s = $(printf '%.0f' "$(p steps_per_collision_pair)") steps for a pair,"
-  echo "$(printf '%.3g' "$(p tc_wall)") s = $(printf '%.0f' "$(p steps_per_collision_wall)") steps on a wall, pair restitution $(printf '%.2f' "$(p restitution_pair)") (unclipped closed form)."
+  echo "$(printf '%.3g' "$(p tc_wall)") s = $(printf '%.0f' "$(p steps_per_collision_wall)") steps on a wall. Both codes: velocity Verlet, one force evaluation per step,"
+  echo "a Verlet neighbour list with skin $(p skin) m (0.1 d)."
   echo "LAMMPS: gamma_n = c/m_eff = $(printf '%.6g' "$(p gamma_n_pair)") 1/s (pairs), $(printf '%.6g' "$(p gamma_n_wall)") 1/s (walls); pair granular: hooke, damping velocity, eta_n0 = c;"
-  echo "both with limit_damping (R >= 0 as fracviz's linear law). Friction on: mu = $(p mu), LAMMPS kt = 2/7 kn, gamma_t = gamma_n/2;"
-  echo "fracviz's friction is its own torsion-sliding/rolling law (docs/physics.md), not a tangential spring: the"
-  echo "friction-on rows compare costs of different friction models, not of one model."
-  echo "Fractional: k = $(p k), c = $(printf '%.6g' "$(p fractional_c)") N s/m (= sqrt(k m/2): the linear law's time scale), a = $(p a); fracviz only."
+  echo "both with limit_damping (R >= 0 as fracviz's linear law). Friction on (LAMMPS only): mu = $(p mu), kt = 2/7 kn, gamma_t = gamma_n/2."
+  echo "Fractional (fracviz only): k = $(p k), c = $(printf '%.6g' "$(p fractional_c)") N s/m (= sqrt(k m/2): the linear law's time scale), a = $(p a),"
+  echo "memory \"fast\" (sum of exponentials) or \"exact\" (the full history sums)."
   echo
-  echo "Timing: LAMMPS from its own \"Loop time\" (the run alone, setup excluded); fracviz from GNU time over a"
-  echo "$fracviz_steps-step run minus a 1-step run of the same scene (reading, building, time-step trial and writing"
-  echo "excluded), divided by (steps - 1). ns/particle-step = time / (N x steps). \"cpu\" scales LAMMPS' loop time by its"
-  echo "reported CPU use and takes user + system time for fracviz: on a shared machine it is the steadier number."
-  echo "Peak RSS: GNU time's maximum resident set size of the whole process. Contacts at the end: pairs in contact"
-  echo "per sphere (twice the pair contacts / N: fracviz's collisions still going, LAMMPS' compute contact/atom) and"
-  echo "sphere-wall contacts (fracviz: wall collisions going; LAMMPS: spheres closer to a wall than their radius)."
-  echo "Medians over the repeats that ran (count in the last column)."
-  [ "$fracviz_steps" != "$steps" ] && echo "**fracviz ran $fracviz_steps steps, LAMMPS $steps**: the same scene, not the same stretch of its settling."
+  echo "Steps: linear packing runs and LAMMPS $steps; fractional-fast $fractional_steps (n = $fractional_n); fractional-exact $exact_steps"
+  echo "(n = $exact_n, its cost per step grows with the contacts' age)${event_n:+; event engine $fracviz_steps (n = $event_n)}. $repeats rounds per n and case, the codes"
+  echo "alternating within each round (packing ${first_threads}t, LAMMPS hooke, packing 2t, LAMMPS granular)."
   echo
-  echo "| N | case | code | ns/particle-step (wall) | (cpu) | fracviz / this | peak RSS (MB) | setup (s) | pair contacts per sphere | wall contacts | steps | fracviz engine steps / events | runs |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "Timing: fracviz's packing engine (\`fracviz_packing_run\`) times its steps alone with std::chrono::steady_clock"
+  echo "(loading the JSON scene and building the world are \"setup\"); LAMMPS from its own \"Loop time\" (setup: the rest"
+  echo "of its wall time, reading the data file and the final \`run 0\`). ns/particle-step = time / (N x steps), wall clock."
+  echo "\"cpu\": LAMMPS' loop time times its reported CPU use; packing: user + system time of the process less its setup"
+  echo "time (approximate; at 2 threads it is the sum over both threads, spinning included). Peak RSS: GNU time's maximum"
+  echo "resident set size of the whole process (with the scene loaded: the JSON parse is part of it). Medians over the"
+  echo "repeats (count in the last column). Contacts at the end: pair contacts per sphere (2 x pairs / N) and sphere-wall"
+  echo "contacts. **They differ slightly by definition**: LAMMPS' \`compute contact/atom\` counts every overlapping pair"
+  echo "(and a sphere is on a wall when closer to it than its radius); the packing engine counts collisions in progress,"
+  echo "and a pair whose force vanished while it still overlaps has ended in fracviz (eq25) but still counts in LAMMPS."
+  echo "Neighbour builds: LAMMPS' \"Neighbor list builds\" of the run (the setup's build not counted); the packing engine's"
+  echo "count includes its first build. Kinetic energy at the end (J): translational + rotational for the packing engine,"
+  echo "LAMMPS' thermo \`ke\` (translational; without friction nothing spins)."
+  echo
+  echo "## Results"
+  echo
+  echo "| N | case | code | threads | steps | ns/particle-step (wall) | (cpu) | packing-1t / this | peak RSS (MB) | setup (s) | pair contacts per sphere | wall contacts | neighbour builds | kinetic energy (J) | runs, note |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   awk -F'\t' '
-    { key = $1 "\t" $2; if ($3 == "fracviz") fr[key] = $4; row[NR] = $0 }
-    END { for (i = 1; i <= NR; i++) { split(row[i], f, "\t"); key = f[1] "\t" f[2]
-            ratio = (f[3] != "fracviz" && (key in fr) && fr[key] != "nan" && f[4] != "nan" && f[4] > 0) ? sprintf("%.3g", fr[key] / f[4]) : ""
-            rss = (f[6] == "nan") ? "" : sprintf("%.0f", f[6] / 1024)
-            ns = (f[4] == "nan") ? "n/a" : sprintf("%.4g", f[4]); cpu = (f[5] == "nan") ? "" : sprintf("%.4g", f[5])
-            setup = (f[7] == "nan") ? "" : sprintf("%.3g", f[7])
-            printf "| %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", f[1] * f[1] * f[1], f[2], f[3], ns, cpu,
-                   ratio, rss, setup, (f[8] == "nan" ? "" : f[8]), (f[9] == "nan" ? "" : f[9]), (f[10] == "nan" ? "" : f[10]), f[11], f[12] } }' "$medians"
+    function num(x, fmt) { return (x == "nan" || x == "") ? "" : sprintf(fmt, x) }
+    { key = $1 "\t" $2; if ($3 == "packing-1t" && $6 != "nan") p1[key] = $6; line[NR] = $0 }
+    END { for (i = 1; i <= NR; i++) { split(line[i], f, "\t"); key = f[1] "\t" f[2]
+            ratio = (f[3] != "packing-1t" && (key in p1) && f[6] != "nan" && f[6] > 0) ? sprintf("%.3g", p1[key] / f[6]) : ""
+            ns = (f[6] == "nan") ? "n/a" : sprintf("%.4g", f[6])
+            extra = (f[14] == "-") ? "" : "; " f[14]
+            note = (f[15] == "-") ? "" : "; " f[15]
+            printf "| %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s%s%s |\n", f[1] ^ 3, f[2], f[3], f[4], f[5], ns,
+                   num(f[7], "%.4g"), ratio, (f[8] == "nan" ? "" : sprintf("%.0f", f[8] / 1024)), num(f[9], "%.3g"), num(f[10], "%.4g"), num(f[11], "%d"),
+                   num(f[12], "%d"), num(f[13], "%.6g"), f[16], extra, note } }' "$medians"
+  echo
+  echo "## The issue's targets"
+  echo
+  echo "Wall-clock medians. Speedup = packing-1t / packing-2t. fractional / linear: the same n, 1 thread, fractional-fast"
+  echo "at $fractional_steps steps against linear-off at $steps (the fast memory's cost per step does not depend on the step count)."
+  echo "N-scaling: ns/particle-step at N divided by that at N = $((smallest ** 3)); the issue's target is for N = 216,000."
+  echo
+  echo "| quantity | N | value | target | verdict |"
+  echo "|---|---|---|---|---|"
+  awk -F'\t' -v nl="$n_list" -v small="$smallest" -v large="$largest" '
+    { v[$1 "\t" $2 "\t" $3] = $6 }
+    function get(n, c, code,   x) { x = n "\t" c "\t" code; return (x in v && v[x] != "nan" && v[x] > 0) ? v[x] : "" }
+    function line(what, n, a, b, target, op, lim,   r, verdict) {
+      if (a == "" || b == "") { printf "| %s | %d | n/a | %s | n/a |\n", what, n ^ 3, target; return }
+      r = a / b
+      verdict = (op == "<=") ? (r <= lim ? "met" : "not met") : (r >= lim ? "met" : "not met")
+      if (target == "") verdict = ""
+      printf "| %s | %d | %.3g | %s | %s |\n", what, n ^ 3, r, target, verdict }
+    END { m = split(nl, ns, " ")
+      for (j = 1; j <= m; j++) line("packing-1t / lammps-hooke (linear-off)", ns[j], get(ns[j], "linear-off", "packing-1t"), get(ns[j], "linear-off", "lammps-hooke"), "<= 1.0", "<=", 1.0)
+      for (j = 1; j <= m; j++) line("packing-2t / lammps-hooke (linear-off)", ns[j], get(ns[j], "linear-off", "packing-2t"), get(ns[j], "linear-off", "lammps-hooke"), "", "<=", 1.0)
+      for (j = 1; j <= m; j++) line("2-thread speedup (linear-off)", ns[j], get(ns[j], "linear-off", "packing-1t"), get(ns[j], "linear-off", "packing-2t"), ">= 1.6", ">=", 1.6)
+      for (j = 1; j <= m; j++) if (get(ns[j], "fractional-fast", "packing-1t") != "")
+        line("2-thread speedup (fractional-fast)", ns[j], get(ns[j], "fractional-fast", "packing-1t"), get(ns[j], "fractional-fast", "packing-2t"), ">= 1.6", ">=", 1.6)
+      for (j = 1; j <= m; j++) line("fractional-fast / linear-off (packing-1t)", ns[j], get(ns[j], "fractional-fast", "packing-1t"), get(ns[j], "linear-off", "packing-1t"), "<= 1.5", "<=", 1.5)
+      for (j = 1; j <= m; j++) if (get(ns[j], "fractional-exact", "packing-1t") != "")
+        line("fractional-exact / fractional-fast (packing-1t)", ns[j], get(ns[j], "fractional-exact", "packing-1t"), get(ns[j], "fractional-fast", "packing-1t"), "", "<=", 1)
+      for (j = 2; j <= m; j++) line("N-scaling packing-1t (linear-off)", ns[j], get(ns[j], "linear-off", "packing-1t"), get(small, "linear-off", "packing-1t"), "<= 1.25", "<=", 1.25)
+      for (j = 2; j <= m; j++) line("N-scaling packing-2t (linear-off)", ns[j], get(ns[j], "linear-off", "packing-2t"), get(small, "linear-off", "packing-2t"), "<= 1.25", "<=", 1.25)
+      for (j = 2; j <= m; j++) if (get(ns[j], "fractional-fast", "packing-1t") != "")
+        line("N-scaling packing-1t (fractional-fast)", ns[j], get(ns[j], "fractional-fast", "packing-1t"), get(small, "fractional-fast", "packing-1t"), "<= 1.25", "<=", 1.25)
+      for (j = 2; j <= m; j++) line("N-scaling lammps-hooke (linear-off), for reference", ns[j], get(ns[j], "linear-off", "lammps-hooke"), get(small, "linear-off", "lammps-hooke"), "", "<=", 1)
+    }' "$medians"
   echo
   echo "Cost per particle-step as N grows (wall-clock ns, medians):"
   echo
   echo "| code | case |$(for n in $n_list; do printf ' N = %d |' $((n * n * n)); done)"
-  echo "|---|---|$(for n in $n_list; do printf -- '---|'; done)"
+  echo "|---|---|$(for _ in $n_list; do printf -- '---|'; done)"
   awk -F'\t' -v nl="$n_list" '
-    $3 !~ /@/ { key = $3 "\t" $2; if (!(key in seen)) { seen[key] = 1; order[++k] = key }; v[key "\t" $1] = $4 }
+    $3 !~ /@/ { key = $3 "\t" $2; if (!(key in seen)) { seen[key] = 1; order[++k] = key }; v[key "\t" $1] = $6 }
     END { m = split(nl, ns, " ")
           for (i = 1; i <= k; i++) { split(order[i], f, "\t"); line = "| " f[1] " | " f[2] " |"
             for (j = 1; j <= m; j++) { x = order[i] "\t" ns[j]; line = line " " ((x in v && v[x] != "nan") ? sprintf("%.4g", v[x]) : "") " |" }
             print line } }' "$medians"
   echo
-  echo "Fractional memory, the same scene (fracviz, wall-clock ns per particle-step):"
+  notes=$(awk -F'\t' '$16 != "-" && $16 != "" { printf "- N = %d, %s, %s: %s\n", $1 ^ 3, $2, $3, $16 }' "$results" | sort -u)
+  if [ -n "$notes" ]; then
+    echo "Notes from the runs:"
+    echo
+    echo "$notes"
+    echo
+  fi
+  echo "## Commands"
   echo
-  echo "| N | exact | fast | exact / fast |"
-  echo "|---|---|---|---|"
-  awk -F'\t' '$3 == "fracviz" && $2 ~ /^fractional-/ { v[$1 "\t" $2] = $4; if (!($1 in s)) { s[$1] = 1; o[++k] = $1 } }
-    END { for (i = 1; i <= k; i++) { e = v[o[i] "\tfractional-exact"]; f = v[o[i] "\tfractional-fast"]
-            printf "| %d | %s | %s | %s |\n", o[i] ^ 3, (e == "" || e == "nan") ? "n/a" : sprintf("%.4g", e),
-                   (f == "" || f == "nan") ? "n/a" : sprintf("%.4g", f),
-                   (e != "" && f != "" && e != "nan" && f != "nan" && f > 0) ? sprintf("%.3g", e / f) : "" } }' "$medians"
-  echo
-  echo "Notes from the runs (last column \"runs\": repeats measured, then any note):"
-  echo
-  awk -F'\t' '$13 != "-" && $13 != "" { printf "- N = %d, %s, %s: %s\n", $1 ^ 3, $2, $3, $13 }' "$results" | sort -u
-  echo
-  echo "Commands (per case directory; scene files written by \`$generator\`):"
+  echo "As run, in order of first use (WORK: the work directory; each case's scene files are WORK/nN/CASE/scene/scene.*):"
   echo
   echo '```'
-  echo "fracviz_dense_scene --n N --law linear|fractional --friction off|on --steps S [--memory exact|fast] --out DIR/scene"
-  echo "/usr/bin/time -f '%e %U %S %M' $fracviz scene.json -o OUT --force --no-figures      # at S and at 1 step"
-  echo "cd lammps && OMP_NUM_THREADS=1 /usr/bin/time -f '%e %U %S %M' lmp -nocite -in scene.hooke.lmp -log LOG -screen none"
-  echo "cd lammps && OMP_NUM_THREADS=1 /usr/bin/time -f '%e %U %S %M' lmp -nocite -in scene.granular.lmp -log LOG -screen none"
+  cat "$commands"
   echo '```'
-  lmpfile=$( (ls "$work"/n*/linear-*/lammps/scene.hooke.lmp 2>/dev/null || true) | head -n 1)
+  lmpfile=$( (ls "$work"/n*/linear-off/scene/scene.hooke.lmp "$work"/n*/linear-*/scene/scene.hooke.lmp 2>/dev/null || true) | head -n 1)
   if [ -n "$lmpfile" ]; then
     echo
-    echo "The LAMMPS inputs of the first case, gran/hooke/history and pair granular (friction $(sed -n 's/^friction=//p' "${lmpfile%.hooke.lmp}.params")):"
+    echo "The LAMMPS inputs of the first linear case, gran/hooke/history and pair granular (friction $(sed -n 's/^friction=//p' "${lmpfile%.hooke.lmp}.params")):"
     echo
     echo '```'
     grep -E '^(pair_style|pair_coeff|fix|neighbor|neigh_modify|timestep|run) ' "$lmpfile"
@@ -356,12 +500,12 @@ p() { [ -n "$params" ] && sed -n "s/^$1=//p" "$params"; }
     echo '```'
   fi
   echo
-  echo "Raw rows (n case code repeat ns_wall ns_cpu rss_kb setup_s pair_per_sphere wall_contacts steps engine_steps/events note):"
+  echo "Raw rows ($header):"
   echo
   echo '```'
   cat "$results"
   echo '```'
 } >"$report"
-echo "wrote $report"
+echo "wrote $report ($elapsed s)"
 exit 0
 }
