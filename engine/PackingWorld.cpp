@@ -4,6 +4,7 @@
 #include "engine/ContactGeometry.hpp"
 #include "engine/DriftCrossing.hpp"
 #include "engine/LinearLaw.hpp"
+#include "engine/MotionTotals.hpp"
 #include "engine/Parallel.hpp"
 
 #include <algorithm>
@@ -446,20 +447,8 @@ Vec3 PackingWorld::contactForce(int sphere) const {
   return spheres_[static_cast<std::size_t>(sphere)].mass * (Vec3(acceleration_.col(sphere)) - settings_.gravity);
 }
 
-double PackingWorld::kineticEnergy() const {
-  double e = 0;
-  for (std::size_t k = 0; k < spheres_.size(); ++k) {
-    const auto i = static_cast<Eigen::Index>(k);
-    e += 0.5 * spheres_[k].mass * state_.velocity.col(i).squaredNorm() +
-         0.5 * spheres_[k].inertia * state_.omega.col(i).squaredNorm();
-  }
-  return e;
-}
+double PackingWorld::kineticEnergy() const { return fracviz::kineticEnergy(spheres_, state_); }
 
-Vec3 PackingWorld::momentum() const {
-  Vec3 p = Vec3::Zero();
-  for (std::size_t k = 0; k < spheres_.size(); ++k) p += spheres_[k].mass * state_.velocity.col(static_cast<Eigen::Index>(k));
-  return p;
-}
+Vec3 PackingWorld::momentum() const { return fracviz::momentum(spheres_, state_); }
 
 }  // namespace fracviz

@@ -2,6 +2,7 @@
 
 #include "engine/CollisionOutcome.hpp"
 #include "engine/EventLocator.hpp"
+#include "engine/MotionTotals.hpp"
 #include "engine/StateArchive.hpp"
 
 #include <algorithm>
@@ -636,32 +637,11 @@ Vec3 World::contactTorque(int sphere) const {
   return spheres_[sphere].inertia * Vec3(rates_.angularAcceleration.col(sphere));
 }
 
-double World::kineticEnergy() const {
-  double e = 0;
-  for (std::size_t k = 0; k < spheres_.size(); ++k) {
-    const auto i = static_cast<Eigen::Index>(k);
-    e += 0.5 * spheres_[k].mass * state_.velocity.col(i).squaredNorm() +
-         0.5 * spheres_[k].inertia * state_.omega.col(i).squaredNorm();
-  }
-  return e;
-}
+double World::kineticEnergy() const { return fracviz::kineticEnergy(spheres_, state_); }
 
-Vec3 World::momentum() const {
-  Vec3 p = Vec3::Zero();
-  for (std::size_t k = 0; k < spheres_.size(); ++k)
-    p += spheres_[k].mass * state_.velocity.col(static_cast<Eigen::Index>(k));
-  return p;
-}
+Vec3 World::momentum() const { return fracviz::momentum(spheres_, state_); }
 
-Vec3 World::angularMomentum() const {
-  Vec3 l = Vec3::Zero();
-  for (std::size_t k = 0; k < spheres_.size(); ++k) {
-    const auto i = static_cast<Eigen::Index>(k);
-    l += spheres_[k].mass * Vec3(state_.position.col(i)).cross(Vec3(state_.velocity.col(i))) +
-         spheres_[k].inertia * Vec3(state_.omega.col(i));
-  }
-  return l;
-}
+Vec3 World::angularMomentum() const { return fracviz::angularMomentum(spheres_, state_); }
 
 namespace {
 // Tags that mark the parts of a saved world: a misaligned or foreign state fails where it starts.
