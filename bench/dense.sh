@@ -122,6 +122,8 @@ results=$work/results.tsv
 header="n case code repeat threads steps ns_wall ns_cpu rss_kb setup_s pair_per_sphere wall_contacts neighbour_builds kinetic_energy_J extra note"
 commands=$work/commands.txt
 : >"$commands"
+messages=$work/messages.txt
+: >"$messages"
 cores=$(nproc)             # before OMP_NUM_THREADS, which GNU nproc honours
 export OMP_NUM_THREADS=1   # LAMMPS: one thread, one MPI rank (lmp is run directly); the packing runs get --threads
 load_start=$(cut -d' ' -f1-3 /proc/loadavg)
@@ -146,7 +148,14 @@ note_line() {
   local line=${1//"$work"/WORK}
   grep -qxF -- "$line" "$commands" || echo "$line" >>"$commands"
 }
-note_command() { local line; line=$(printf '%q ' "$@"); note_line "${line% }"; }
+note_command() { local line; line=$(quote "$@"); note_line "$line"; }
+quote() {  # quote ARGS...: the words as a shell would need them, single-quoted only where needed
+  local a out=""
+  for a in "$@"; do
+    if [[ $a =~ ^[A-Za-z0-9_./=:,+@%-]+$ ]]; then out="$out $a"; else out="$out '${a//\'/\'\\\'\'}'"; fi
+  done
+  printf '%s' "${out# }"
+}
 
 in_list() { case " $2 " in *" $1 "*) return 0 ;; *) return 1 ;; esac; }
 
@@ -183,7 +192,8 @@ run_packing() {
     why="$why: $(tail -n 1 "$dir/packing_$t.err" 2>/dev/null || true)"
     if [ $status -eq 1 ] && grep -q 'friction is not implemented' "$dir/packing_$t.err"; then
       # refused at setup, as it will be at every thread count: one row per thread count, no more runs
-      why="not supported: the packing engine has no friction yet (${why#exit 1: })"
+      echo "- N = $N, $case: the packing engine's message (exit 1): ${why#exit 1: }" >>"$messages"
+      why="not supported: the packing engine has no friction yet"
       echo "  packing n=$n $case: $why"
       for t in $pthreads; do row "$n" "$case" "packing-${t}t" - "$t" "$s" nan nan nan nan nan nan nan nan - "$why"; done
       refused=1
@@ -209,7 +219,7 @@ run_packing() {
 run_lammps() {
   local dir=$1 n=$2 case=$3 rep=$4 style=$5
   local N=$((n * n * n)) status=0
-  note_line "cd $(printf %q "$dir/scene") && OMP_NUM_THREADS=1 $(printf '%q ' /usr/bin/time -f '%e %U %S %M' lmp -nocite -in "scene.$style.lmp" -log "../lammps_$style.log" -screen none)"
+  note_line "cd $(quote "$dir/scene") && OMP_NUM_THREADS=1 $(quote /usr/bin/time -f '%e %U %S %M' lmp -nocite -in "scene.$style.lmp" -log "../lammps_$style.log" -screen none)"
   (cd "$dir/scene" && timed "../time_$style.txt" lmp -nocite -in "scene.$style.lmp" -log "../lammps_$style.log" -screen none) || status=$?
   if [ $status -ne 0 ]; then
     local why; why="exit $status ($(grep -m1 ERROR "$dir/lammps_$style.log" || true))"
@@ -474,11 +484,15 @@ largest=${n_list##* }
             for (j = 1; j <= m; j++) { x = order[i] "\t" ns[j]; line = line " " ((x in v && v[x] != "nan") ? sprintf("%.4g", v[x]) : "") " |" }
             print line } }' "$medians"
   echo
-  notes=$(awk -F'\t' '$16 != "-" && $16 != "" { printf "- N = %d, %s, %s: %s\n", $1 ^ 3, $2, $3, $16 }' "$results" | sort -u)
-  if [ -n "$notes" ]; then
+  notes=$(awk -F'\t' '$16 != "-" && $16 != "" { x = sprintf("N = %d %s %s", $1 ^ 3, $2, $3)
+                         if (!($16 in seen)) { seen[$16] = 1; order[++k] = $16 }
+                         if (!((x, $16) in had)) { had[x, $16] = 1; where[$16] = where[$16] (where[$16] == "" ? "" : ", ") x } }
+                       END { for (i = 1; i <= k; i++) printf "- %s: %s\n", order[i], where[order[i]] }' "$results")
+  if [ -n "$notes" ] || [ -s "$messages" ]; then
     echo "Notes from the runs:"
     echo
-    echo "$notes"
+    [ -n "$notes" ] && echo "$notes"
+    sort -u "$messages"
     echo
   fi
   echo "## Commands"

@@ -205,12 +205,12 @@ PackingWorld::PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls,
   pairForce_.setZero(3, static_cast<Eigen::Index>(neighbours_.pairCount()));
   // Bodies touching at t = 0 (as World: within the tolerance times the smaller radius) start from
   // that overlap; deeper overlaps are errors.
-  auto admit = [&](std::uint8_t& status, PackingContact& c, double overlap, double smaller, const std::string& what) {
+  auto admit = [&](std::uint8_t& status, PackingContact& c, double overlap, double smaller, auto&& what) {
     if (overlap <= 0) return;
     const double touch = settings_.touchTolerance * smaller;
     if (overlap > touch) {
       std::ostringstream msg;
-      msg << what << " overlap by " << overlap << " m at t = " << state_.t << " (touching allows " << touch << " m)";
+      msg << what() << " overlap by " << overlap << " m at t = " << state_.t << " (touching allows " << touch << " m)";
       throw std::invalid_argument(msg.str());
     }
     c.reference = overlap;
@@ -220,14 +220,16 @@ PackingWorld::PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls,
     const Vec3 xi = state_.position.col(static_cast<Eigen::Index>(i));
     for (std::size_t e = neighbours_.first(i); e < neighbours_.first(i + 1); ++e) {
       const auto j = static_cast<std::size_t>(neighbours_.partner(e));
-      admit(pairStatus_[e], pairContacts_[e], sphereSphere(xi, radius_[i], state_.position.col(static_cast<Eigen::Index>(j)), radius_[j]).overlap,
-            std::min(radius_[i], radius_[j]),
-            "spheres " + std::to_string(spheres_[i].id) + " and " + std::to_string(spheres_[j].id));
+      const double overlap = sphereSphere(xi, radius_[i], state_.position.col(static_cast<Eigen::Index>(j)), radius_[j]).overlap;
+      admit(pairStatus_[e], pairContacts_[e], overlap, std::min(radius_[i], radius_[j]), [&] {
+        return "spheres " + std::to_string(spheres_[i].id) + " and " + std::to_string(spheres_[j].id);
+      });
     }
     for (std::size_t e = neighbours_.firstWall(i); e < neighbours_.firstWall(i + 1); ++e) {
       const Wall& w = walls_[static_cast<std::size_t>(neighbours_.wall(e))];
-      admit(wallStatus_[e], wallContacts_[e], radius_[i] - w.distance(xi), radius_[i],
-            "sphere " + std::to_string(spheres_[i].id) + " and wall " + std::to_string(w.id));
+      admit(wallStatus_[e], wallContacts_[e], radius_[i] - w.distance(xi), radius_[i], [&] {
+        return "sphere " + std::to_string(spheres_[i].id) + " and wall " + std::to_string(w.id);
+      });
     }
   }
   computeAccelerations(false);
