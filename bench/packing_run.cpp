@@ -2,8 +2,9 @@
 // time" times its run alone. Loads SCENE.json with the scene loader (its first variant), runs
 // --steps steps on --threads threads and prints one line of key=value pairs (bench/dense.sh reads it):
 //   packing: spheres=N steps=S threads=T skin=M setup_seconds=X seconds=X ns_per_particle_step=X
-//            pair_contacts_per_sphere=X wall_contacts=N neighbour_builds=N collisions_ended=N kinetic_energy=X
-// Usage: fracviz_packing_run SCENE.json [--steps S] [--threads T] [--skin M]
+//            pair_contacts_per_sphere=X wall_contacts=N neighbour_builds=N collisions_ended=N collision_log=on|off
+//            kinetic_energy=X
+// Usage: fracviz_packing_run SCENE.json [--steps S] [--threads T] [--skin M] [--no-log]
 #include "engine/PackingWorld.hpp"
 #include "scene/SceneLoader.hpp"
 
@@ -17,11 +18,12 @@
 namespace {
 
 [[noreturn]] void usage(int code) {
-  std::fputs("Usage: fracviz_packing_run SCENE.json [--steps S] [--threads T] [--skin M]\n"
+  std::fputs("Usage: fracviz_packing_run SCENE.json [--steps S] [--threads T] [--skin M] [--no-log]\n"
              "Runs the scene's first variant on the packing engine (velocity Verlet, neighbour list with a skin,\n"
              "per-contact event location) for S steps (default: the scene's duration) on T threads (default:\n"
              "OpenMP's, OMP_NUM_THREADS) with skin M metres (default: a tenth of the smallest diameter), and\n"
-             "prints the time of the steps alone in ns per particle-step, with the contacts at the end.\n",
+             "prints the time of the steps alone in ns per particle-step, with the contacts at the end.\n"
+             "--no-log: count the collisions that end without recording them (no collision log; LAMMPS keeps none).\n",
              code == 0 ? stdout : stderr);
   std::exit(code);
 }
@@ -42,9 +44,14 @@ int main(int argc, char** argv) {
   std::string scene;
   long steps = -1, threads = 0;
   double skin = 0;
+  bool log = true;
   for (int i = 1; i < argc; ++i) {
     const std::string_view arg = argv[i];
     if (arg == "-h" || arg == "--help") usage(0);
+    if (arg == "--no-log") {
+      log = false;
+      continue;
+    }
     const bool valued = arg == "--steps" || arg == "--threads" || arg == "--skin";
     if (valued && i + 1 >= argc) {
       std::fprintf(stderr, "fracviz_packing_run: %s needs a value\n", argv[i]);
@@ -78,6 +85,7 @@ int main(int argc, char** argv) {
     settings.touchTolerance = run.settings.touchTolerance;
     settings.threads = static_cast<int>(threads);
     settings.skin = skin;
+    settings.collisionLog = log;
     fracviz::PackingWorld world(run.spheres, run.walls, run.initial, run.laws, settings);
     if (steps < 0) steps = std::lround(run.duration / run.settings.timeStep);
     const auto start = Clock::now();
@@ -86,14 +94,14 @@ int main(int argc, char** argv) {
     const double seconds = std::chrono::duration<double>(stop - start).count();
     const double setup = std::chrono::duration<double>(start - setupStart).count();
     const double n = static_cast<double>(world.spheres().size());
-    const std::size_t ended = world.log().size();
+    const std::size_t ended = world.endedCount();
     std::printf("packing: spheres=%zu steps=%ld threads=%d skin=%.6g setup_seconds=%.6g seconds=%.6g "
                 "ns_per_particle_step=%.6g pair_contacts_per_sphere=%.6g wall_contacts=%zu neighbour_builds=%zu "
-                "collisions_ended=%zu kinetic_energy=%.10g\n",
+                "collisions_ended=%zu collision_log=%s kinetic_energy=%.10g\n",
                 world.spheres().size(), steps, world.threads(), world.settings().skin, setup, seconds,
                 steps > 0 ? seconds * 1e9 / (n * static_cast<double>(steps)) : 0.0,
                 2.0 * static_cast<double>(world.contactCount()) / n, world.wallContactCount(),
-                world.neighbours().builds(), ended, world.kineticEnergy());
+                world.neighbours().builds(), ended, log ? "on" : "off", world.kineticEnergy());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fracviz_packing_run: %s\n", e.what());

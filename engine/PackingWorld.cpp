@@ -239,16 +239,19 @@ PackingWorld::PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls,
 PackingWorld::~PackingWorld() = default;
 PackingWorld::PackingWorld(PackingWorld&&) noexcept = default;
 
-void PackingWorld::computeAccelerations(bool kick) {
+bool PackingWorld::computeAccelerations(bool kick) {
   const double t = state_.t, h = settings_.timeStep, decay = settings_.decayThreshold;
   const Eigen::Index n = state_.position.cols();
   const Eigen::Matrix3Xd& x = state_.position;
   Eigen::Matrix3Xd& v = state_.velocity;
   const PackingLawKernel& sphereLaw = *sphereLaw_;
   const PackingLawKernel& wallLaw = *wallLaw_;
+  bool finite = true;
   FRACVIZ_OMP(omp parallel num_threads(threads_))
   {
     std::vector<PackingEnded>& ended = endedByThread_[static_cast<std::size_t>(currentThread())];
+    const bool logging = settings_.collisionLog;
+    std::size_t unlogged = 0;  // ends counted, not recorded (no collision log)
     // Pass 1: every pair once, by the thread that owns its first sphere.
     FRACVIZ_OMP(omp for schedule(static))
     for (Eigen::Index ii = 0; ii < n; ++ii) {
@@ -273,6 +276,10 @@ void PackingWorld::computeAccelerations(bool kick) {
             status, pairContacts_[e], pairHistories_[e], sphereLaw, reach - distance, rate, t, h, decay,
             [&](double reference) { return pairCrossing(d, u, reach - reference, h); },
             [&](CollisionRecord& record) {
+              if (!logging) {
+                ++unlogged;
+                return;
+              }
               const Vec3 wi = state_.omega.col(ii), wj = state_.omega.col(jj);
               const ContactGeometry g = sphereSphere(xi, ri, x.col(jj), radius_[j]);
               record.outcome = classifyOutcome(record.end, g, relativeVelocity(g, vi, wi, v.col(jj), wj), wi, wj, ri,
@@ -283,7 +290,7 @@ void PackingWorld::computeAccelerations(bool kick) {
       }
     }
     // Pass 2: each sphere sums its pairs in the list's order, then its walls, then kicks.
-    FRACVIZ_OMP(omp for schedule(static))
+    FRACVIZ_OMP(omp for schedule(static) reduction(&& : finite))
     for (Eigen::Index ii = 0; ii < n; ++ii) {
       const auto i = static_cast<std::size_t>(ii);
       Vec3 force = Vec3::Zero();
@@ -307,6 +314,10 @@ void PackingWorld::computeAccelerations(bool kick) {
             status, wallContacts_[e], wallHistories_[e], wallLaw, overlap, rate, t, h, decay,
             [&](double reference) { return wallCrossing(overlap - reference, rate, h); },
             [&](CollisionRecord& record) {
+              if (!logging) {
+                ++unlogged;
+                return;
+              }
               const Vec3 wi = state_.omega.col(ii);
               const ContactGeometry g = sphereWall(xi, ri, wall);
               record.outcome = classifyOutcome(record.end, g, relativeVelocity(g, vi, wi, Vec3::Zero(), Vec3::Zero()),
@@ -319,8 +330,12 @@ void PackingWorld::computeAccelerations(bool kick) {
       const Vec3 a = settings_.gravity + force * inverseMass_[i];
       acceleration_.col(ii) = a;
       if (kick) v.col(ii) += 0.5 * h * a;
+      finite = finite && v.col(ii).allFinite();
     }
+    FRACVIZ_OMP(omp atomic)
+    ended_ += unlogged;
   }
+  return finite;
 }
 
 void PackingWorld::collectEnded() {
@@ -330,6 +345,7 @@ void PackingWorld::collectEnded() {
     endedByThread_[k].clear();
   }
   if (all.empty()) return;
+  ended_ += all.size();
   // The thread count must not change the log: order by sphere, then pairs before walls, then partner.
   std::sort(all.begin(), all.end(), [](const PackingEnded& a, const PackingEnded& b) {
     return std::tie(a.i, a.wall, a.j) < std::tie(b.i, b.wall, b.j);
@@ -383,9 +399,9 @@ void PackingWorld::step() {
   ++steps_;
   state_.t = startTime_ + static_cast<double>(steps_) * h;
   if (moved) rebuildNeighbours();
-  computeAccelerations(true);
+  const bool finite = computeAccelerations(true);
   collectEnded();
-  if (!state_.velocity.allFinite()) {
+  if (!finite) {
     std::ostringstream msg;
     msg << "the velocities became non-finite at t = " << state_.t << " s";
     throw std::runtime_error(msg.str());
@@ -413,7 +429,7 @@ void PackingWorld::finish() {
     r.residualOverlap = overlap;
     r.normalVelocityBegin = history.normalVelocityBegin;
     r.normalVelocityEnd = rate;
-    log_.push_back(r);
+    if (settings_.collisionLog) log_.push_back(r);
     history.law.reset();
   };
   const Eigen::Matrix3Xd& x = state_.position;

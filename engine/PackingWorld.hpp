@@ -44,6 +44,10 @@ struct PackingSettings {
   int threads = 0;               // 0: OpenMP's default (OMP_NUM_THREADS)
   double decayThreshold = 1e-6;  // eq26, as WorldSettings
   double touchTolerance = 1e-9;  // as WorldSettings
+  // false: collisions that end are counted (endedCount) but not recorded. A settling packing ends
+  // about 10 collisions per sphere per 1000 steps (rattling), so its log grows by ~1 KB per sphere
+  // per 1000 steps.
+  bool collisionLog = true;
 };
 
 class PackingWorld {
@@ -67,6 +71,7 @@ class PackingWorld {
   // Ended collisions in the order they ended (within a step: by sphere, then partner, walls last);
   // ids number the log in that order.
   const std::vector<CollisionRecord>& log() const { return log_; }
+  std::size_t endedCount() const { return ended_; }  // collisions ended so far, logged or not
   std::size_t stepCount() const { return steps_; }
   std::size_t contactCount() const;      // sphere-sphere collisions in progress
   std::size_t wallContactCount() const;  // sphere-wall collisions in progress
@@ -79,8 +84,8 @@ class PackingWorld {
 
  private:
   // The forces at the state (t, x, and v at the half step), with the contacts' begins and ends;
-  // kick: then the second half kick of velocity Verlet.
-  void computeAccelerations(bool kick);
+  // kick: then the second half kick of velocity Verlet. False if a velocity is then not finite.
+  bool computeAccelerations(bool kick);
   void rebuildNeighbours();     // the list, with every contact slot carried to its new entry
   void collectEnded();
 
@@ -102,6 +107,7 @@ class PackingWorld {
   std::vector<CollisionRecord> log_;
   double startTime_ = 0;
   std::size_t steps_ = 0;
+  std::size_t ended_ = 0;
 };
 
 }  // namespace fracviz

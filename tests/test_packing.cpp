@@ -68,9 +68,11 @@ Packing lattice(int n, double r = 1.5e-3, double gap = 1e-5, double jitter = 5e-
   return p;
 }
 
-PackingWorld settle(const Packing& p, int threads, double skin, std::shared_ptr<const NormalLaw> law = nullptr) {
+PackingWorld settle(const Packing& p, int threads, double skin, std::shared_ptr<const NormalLaw> law = nullptr,
+                    bool collisionLog = true) {
   if (!law) law = std::make_shared<LinearLaw>(1e5, 0.4, false);
   PackingSettings s;
+  s.collisionLog = collisionLog;
   s.timeStep = 1e-6;
   s.gravity = Vec3(0, 0, -9.81);
   s.threads = threads;
@@ -220,12 +222,14 @@ TEST_CASE("packing: two threads give the same packing bit for bit, and so does a
           "[packing]") {
   const Packing p = lattice(8);  // 512 spheres settling in a box: contacts begin and end every step
   // The spheres start 30 nm apart and jam at once: a 20 nm skin rebuilds every few steps.
-  PackingWorld one = settle(p, 1, 3e-4), two = settle(p, 2, 3e-4), rebuilt = settle(p, 1, 2e-8);
+  PackingWorld one = settle(p, 1, 3e-4), two = settle(p, 2, 3e-4), rebuilt = settle(p, 1, 2e-8),
+               unlogged = settle(p, 2, 3e-4, nullptr, false);
   REQUIRE(two.threads() == 2);  // the engine is built with OpenMP
   for (int s = 0; s < 400; ++s) {
     one.step();
     two.step();
     rebuilt.step();
+    unlogged.step();
   }
   INFO("collisions ended: " << one.log().size() << ", in progress: " << one.contactCount() << " + "
                             << one.wallContactCount() << " with walls, list builds " << rebuilt.neighbours().builds());
@@ -242,6 +246,11 @@ TEST_CASE("packing: two threads give the same packing bit for bit, and so does a
     REQUIRE(other->contactCount() == one.contactCount());
     requireSameLog(other->log(), one.log());
   }
+  // Without the collision log the motion is the same and the ends are counted.
+  REQUIRE(unlogged.state().position == one.state().position);
+  REQUIRE(unlogged.log().empty());
+  REQUIRE(unlogged.endedCount() == one.log().size());
+  REQUIRE(one.endedCount() == one.log().size());
   // Momentum: the walls and gravity are the only external forces, and both are accounted for:
   // with walls removed the total momentum changes by M g t exactly (checked below on a free cloud).
   Packing cloud = lattice(4, 1.5e-3, 1e-5, 0.2);
