@@ -136,8 +136,15 @@ void NeighbourList::build(const Eigen::Matrix3Xd& position, const std::vector<do
   for (int j : partner_) ++firstIncoming_[static_cast<std::size_t>(j) + 1];
   for (std::size_t j = 0; j < count; ++j) firstIncoming_[j + 1] += firstIncoming_[j];
   incoming_.resize(partner_.size());
+  lowestOwner_.resize(count);
+  for (std::size_t j = 0; j < count; ++j) lowestOwner_[j] = static_cast<int>(j);
   std::vector<std::size_t> fill(firstIncoming_.begin(), firstIncoming_.end() - 1);
-  for (std::size_t e = 0; e < partner_.size(); ++e) incoming_[fill[static_cast<std::size_t>(partner_[e])]++] = e;
+  for (std::size_t i = 0; i < count; ++i)
+    for (std::size_t e = first_[i]; e < first_[i + 1]; ++e) {
+      const auto j = static_cast<std::size_t>(partner_[e]);
+      if (fill[j] == firstIncoming_[j]) lowestOwner_[j] = static_cast<int>(i);  // owners come in increasing order
+      incoming_[fill[j]++] = e;
+    }
 }
 
 }  // namespace fracviz

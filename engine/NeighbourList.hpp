@@ -42,6 +42,9 @@ class NeighbourList {
   // Entries whose partner is sphere j: incoming()[firstIncoming(j) .. firstIncoming(j + 1)).
   std::size_t firstIncoming(std::size_t j) const { return firstIncoming_[j]; }
   std::size_t incoming(std::size_t k) const { return incoming_[k]; }
+  // The smallest sphere that lists j as a partner (j itself if none): a loop in increasing sphere
+  // order has computed every pair of j once it reaches j, if it started at or below this.
+  int lowestOwner(std::size_t j) const { return lowestOwner_[j]; }
   // Sphere-wall entries: firstWall(i) .. firstWall(i + 1) - 1 belong to sphere i, wall index wall(e).
   std::size_t wallPairCount() const { return wall_.size(); }
   std::size_t firstWall(std::size_t i) const { return firstWall_[i]; }
@@ -54,7 +57,7 @@ class NeighbourList {
   std::size_t builds_ = 0;
   Eigen::Matrix3Xd built_;  // positions at the last build
   std::vector<std::size_t> first_, firstIncoming_, incoming_, firstWall_;
-  std::vector<int> partner_, wall_;
+  std::vector<int> partner_, wall_, lowestOwner_;
   // Cells (scratch, kept to avoid allocating at every build).
   std::vector<std::int64_t> cellOf_;
   std::vector<std::size_t> cellStart_;

@@ -246,15 +246,15 @@ bool PackingWorld::computeAccelerations(bool kick) {
   Eigen::Matrix3Xd& v = state_.velocity;
   const PackingLawKernel& sphereLaw = *sphereLaw_;
   const PackingLawKernel& wallLaw = *wallLaw_;
+  const bool logging = settings_.collisionLog;
   bool finite = true;
-  FRACVIZ_OMP(omp parallel num_threads(threads_))
+  FRACVIZ_OMP(omp parallel num_threads(threads_) reduction(&& : finite))
   {
     std::vector<PackingEnded>& ended = endedByThread_[static_cast<std::size_t>(currentThread())];
-    const bool logging = settings_.collisionLog;
     std::size_t unlogged = 0;  // ends counted, not recorded (no collision log)
-    // Pass 1: every pair once, by the thread that owns its first sphere.
-    FRACVIZ_OMP(omp for schedule(static))
-    for (Eigen::Index ii = 0; ii < n; ++ii) {
+
+    // The pairs of sphere i, each computed once: the force on i goes to pairForce_ (read by both).
+    auto pairs = [&](Eigen::Index ii) {
       const auto i = static_cast<std::size_t>(ii);
       const Vec3 xi = x.col(ii), vi = v.col(ii);
       const double ri = radius_[i];
@@ -288,10 +288,10 @@ bool PackingWorld::computeAccelerations(bool kick) {
             });
         pairForce_.col(static_cast<Eigen::Index>(e)) = -R * normal;  // on i (eq30: -R_zeta); zero unless Active
       }
-    }
-    // Pass 2: each sphere sums its pairs in the list's order, then its walls, then kicks.
-    FRACVIZ_OMP(omp for schedule(static) reduction(&& : finite))
-    for (Eigen::Index ii = 0; ii < n; ++ii) {
+    };
+    // Sphere i's total: its own pairs in the list's order, the pairs listed against it, its walls;
+    // then the half kick.
+    auto gather = [&](Eigen::Index ii) {
       const auto i = static_cast<std::size_t>(ii);
       Vec3 force = Vec3::Zero();
       for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e)
@@ -331,7 +331,21 @@ bool PackingWorld::computeAccelerations(bool kick) {
       acceleration_.col(ii) = a;
       if (kick) v.col(ii) += 0.5 * h * a;
       finite = finite && v.col(ii).allFinite();
+    };
+
+    // One sweep in increasing order over this thread's block of spheres: partners come after their
+    // owner, so when the sweep reaches sphere j every pair of j is done if all its owners are in
+    // the block, and nobody else reads j's velocity: j is gathered (and kicked) at once, while its
+    // data is in cache. Spheres with an owner in an earlier block wait for the barrier. The sums
+    // are the same whichever way a sphere is reached, so the result does not depend on the blocks.
+    const auto [from, to] = blockOf(n);
+    for (Eigen::Index i = from; i < to; ++i) {
+      pairs(i);
+      if (neighbours_.lowestOwner(static_cast<std::size_t>(i)) >= from) gather(i);
     }
+    FRACVIZ_OMP(omp barrier)
+    for (Eigen::Index i = from; i < to; ++i)
+      if (neighbours_.lowestOwner(static_cast<std::size_t>(i)) < from) gather(i);
     FRACVIZ_OMP(omp atomic)
     ended_ += unlogged;
   }
