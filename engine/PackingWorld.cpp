@@ -132,11 +132,11 @@ double advance(std::uint8_t& status, PackingContact& c, PackingHistory& history,
     endCollision(status, c, history, EndCriterion::ForceDecayed, t, overlap, rate, raw, onEnd);
     return 0;
   }
-  if (history.law) history.law->commit(sample);
+  if (!law.linear) history.law->commit(sample);
   const double applied = law.tension ? raw : std::max(raw, 0.0);  // eq31
   c.raw = raw;
   c.peakForce = std::max(c.peakForce, applied);
-  if (raw < history.minForce) history.minForce = raw;
+  if (raw < 0 && raw < history.minForce) history.minForce = raw;  // the linear law reads no history otherwise
   c.peakOverlap = std::max(c.peakOverlap, overlap);
   return applied;
 }
