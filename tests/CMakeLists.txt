@@ -18,7 +18,8 @@ add_executable(engine_tests
   test_friction.cpp
   test_checkpoint_state.cpp
   test_fast_memory.cpp
-  test_packing.cpp)
+  test_packing.cpp
+  AllocationCount.cpp)
 target_link_libraries(engine_tests PRIVATE fracviz_engine fracviz_catch_main fracviz_options)
 # The quotes survive catch_discover_tests' cmake -D round trip, which would strip the trailing space.
 catch_discover_tests(engine_tests TEST_PREFIX "'engine: '")

@@ -1,5 +1,6 @@
 // The packing engine (engine/PackingWorld.hpp): its neighbour list, its per-contact event location,
 // its collisions against closed forms and against the event-located World, and its threads.
+#include "AllocationCount.hpp"
 #include "TwoBody.hpp"
 
 #include "engine/DriftCrossing.hpp"
@@ -337,4 +338,18 @@ TEST_CASE("packing: what it cannot run is refused, with what and where", "[packi
   CHECK(approaching.log()[0].end == EndCriterion::Unfinished);
   CHECK(approaching.log()[0].referenceOverlap == Approx(1e-13).epsilon(1e-3));
   CHECK(std::abs(approaching.log()[0].beginTime) < 1e-9 * 1e-6);  // it moves into the pair from the start
+}
+
+TEST_CASE("packing: a step of the linear law allocates nothing", "[packing]") {
+  // 512 spheres settling, contacts beginning and ending every step, on two threads; the collision
+  // log off (it grows by design). After a warm-up (OpenMP's own set-up), 300 steps: no allocation.
+  const Packing p = lattice(8);
+  PackingWorld world = settle(p, 2, 3e-4, nullptr, false);
+  for (int s = 0; s < 20; ++s) world.step();
+  const std::size_t before = testing::allocationCount(), endedBefore = world.endedCount();
+  for (int s = 0; s < 300; ++s) world.step();
+  const std::size_t during = testing::allocationCount() - before;
+  REQUIRE(world.endedCount() - endedBefore > 1000);  // collisions did begin and end meanwhile
+  REQUIRE(world.neighbours().builds() == 1);
+  CHECK(during == 0);
 }
