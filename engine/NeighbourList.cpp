@@ -112,12 +112,17 @@ void NeighbourList::build(const Eigen::Matrix3Xd& position, const std::vector<do
     std::size_t pairs = 0, nearby = 0;
     visit(i, [&](int) { ++pairs; });
     for (std::size_t w = 0; w < walls.size(); ++w) nearby += nearWall(i, w) ? 1 : 0;
-    first_[static_cast<std::size_t>(i) + 1] = pairs;
-    firstWall_[static_cast<std::size_t>(i) + 1] = nearby;
+    first_[static_cast<std::size_t>(i) + 1] = static_cast<std::uint32_t>(pairs);  // < 27 cells' spheres
+    firstWall_[static_cast<std::size_t>(i) + 1] = static_cast<std::uint32_t>(nearby);
   }
+  std::size_t pairs = 0, nearWalls = 0;
   for (std::size_t i = 0; i < count; ++i) {
-    first_[i + 1] += first_[i];
-    firstWall_[i + 1] += firstWall_[i];
+    pairs += first_[i + 1];
+    nearWalls += firstWall_[i + 1];
+    if (pairs > UINT32_MAX || nearWalls > UINT32_MAX)
+      throw std::runtime_error("the neighbour list would hold more than 2^32 - 1 entries");
+    first_[i + 1] = static_cast<std::uint32_t>(pairs);
+    firstWall_[i + 1] = static_cast<std::uint32_t>(nearWalls);
   }
   partner_.resize(first_[count]);
   wall_.resize(firstWall_[count]);
@@ -138,12 +143,12 @@ void NeighbourList::build(const Eigen::Matrix3Xd& position, const std::vector<do
   incoming_.resize(partner_.size());
   lowestOwner_.resize(count);
   for (std::size_t j = 0; j < count; ++j) lowestOwner_[j] = static_cast<int>(j);
-  std::vector<std::size_t> fill(firstIncoming_.begin(), firstIncoming_.end() - 1);
+  std::vector<std::uint32_t> fill(firstIncoming_.begin(), firstIncoming_.end() - 1);
   for (std::size_t i = 0; i < count; ++i)
     for (std::size_t e = first_[i]; e < first_[i + 1]; ++e) {
       const auto j = static_cast<std::size_t>(partner_[e]);
       if (fill[j] == firstIncoming_[j]) lowestOwner_[j] = static_cast<int>(i);  // owners come in increasing order
-      incoming_[fill[j]++] = e;
+      incoming_[fill[j]++] = static_cast<std::uint32_t>(e);
     }
 }
 

@@ -56,7 +56,8 @@ class NeighbourList {
   int threads_;
   std::size_t builds_ = 0;
   Eigen::Matrix3Xd built_;  // positions at the last build
-  std::vector<std::size_t> first_, firstIncoming_, incoming_, firstWall_;
+  // 32-bit rows: half the bytes a step streams through (at most 2^32 - 1 entries: build() checks).
+  std::vector<std::uint32_t> first_, firstIncoming_, incoming_, firstWall_;
   std::vector<int> partner_, wall_, lowestOwner_;
   // Cells (scratch, kept to avoid allocating at every build).
   std::vector<std::int64_t> cellOf_;
