@@ -31,6 +31,8 @@ double rampIntegral(double s, double d) {
 // thread for the last few (kernel, length) pairs: on uniform steps (the packing engine, World between
 // events) every collision asks for the same few, and exp/expm1 of 116 rates per call were the fast
 // memory's cost. The values are the same calls' results, so the sums are unchanged bit for bit.
+// Least recently used first out: the one length of a uniform step stays while the irregular ones
+// (a collision's first interval, from t_b inside a step) come and go.
 struct Factors {
   std::uint64_t kernel = 0;  // SumOfExponentials::id(); 0: empty
   double length = 0;
@@ -38,23 +40,23 @@ struct Factors {
 };
 
 template <class Fill>
-const Factors& cached(std::array<Factors, 4>& cache, std::size_t& next, const SumOfExponentials& k, double length,
-                      Fill fill) {
-  for (const Factors& f : cache)
-    if (f.kernel == k.id() && f.length == length) return f;
-  Factors& f = cache[next];
-  next = (next + 1) % cache.size();
-  f.kernel = k.id();
-  f.length = length;
-  fill(f);
-  return f;
+const Factors& cached(std::array<Factors, 4>& cache, const SumOfExponentials& k, double length, Fill fill) {
+  std::size_t at = 0;
+  while (at < cache.size() && !(cache[at].kernel == k.id() && cache[at].length == length)) ++at;
+  if (at == cache.size()) {  // a miss: refill the least recently used
+    at = cache.size() - 1;
+    cache[at].kernel = k.id();
+    cache[at].length = length;
+    fill(cache[at]);
+  }
+  std::rotate(cache.begin(), cache.begin() + static_cast<std::ptrdiff_t>(at), cache.begin() + static_cast<std::ptrdiff_t>(at) + 1);
+  return cache.front();  // the most recently used first
 }
 
 // exp(-s_i d), decayIntegral(s_i, d), rampIntegral(s_i, d).
 const Factors& foldFactors(const SumOfExponentials& k, double d) {
   thread_local std::array<Factors, 4> cache;
-  thread_local std::size_t next = 0;
-  return cached(cache, next, k, d, [&](Factors& f) {
+  return cached(cache, k, d, [&](Factors& f) {
     const std::vector<double>& rate = k.rates();
     f.first.resize(rate.size());
     f.second.resize(rate.size());
@@ -70,8 +72,7 @@ const Factors& foldFactors(const SumOfExponentials& k, double d) {
 // w_i exp(-s_i age).
 const Factors& historyFactors(const SumOfExponentials& k, double age) {
   thread_local std::array<Factors, 4> cache;
-  thread_local std::size_t next = 0;
-  return cached(cache, next, k, age, [&](Factors& f) {
+  return cached(cache, k, age, [&](Factors& f) {
     const std::vector<double>& rate = k.rates();
     const std::vector<double>& weight = k.weights();
     f.first.resize(rate.size());
