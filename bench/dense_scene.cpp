@@ -45,7 +45,7 @@ struct Options {
   double c = 0.4;             // N s/m (linear law)
   std::optional<double> fractionalC;  // N s/m; default sqrt(k m_eff): the linear law's time scale
   double a = 0.3197;          // fractional order
-  std::string memory;         // fractional "memory" key ("exact" | "fast"); empty: not written (the loader has no such key yet)
+  std::string memory;         // fractional "memory" key ("exact" | "fast"); empty: not written (the loader's default: fast where it applies)
   double mu = 0.5;            // friction coefficient when --friction on
   double jitter = 5e-3;       // m/s
   std::uint64_t seed = 7;
@@ -222,7 +222,7 @@ void writeFracviz(const Options& o, const Derived& d, const std::vector<Sphere>&
   } else {
     f << "  \"laws\": {\"spheres\": {\"type\": \"fractional\", \"k\": " << num(o.k) << ", \"c\": " << num(d.fractionalC)
       << ", \"a\": " << num(o.a);
-    if (!o.memory.empty()) f << ", \"memory\": \"" << o.memory << "\"";  // not in the loader yet (issue 7)
+    if (!o.memory.empty()) f << ", \"memory\": \"" << o.memory << "\"";
     f << "}},\n";
   }
   if (o.friction)  // rolling resistance off: LAMMPS' gran/hooke/history has none

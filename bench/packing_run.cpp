@@ -3,17 +3,23 @@
 // --steps steps on --threads threads and prints one line of key=value pairs (bench/dense.sh reads it):
 //   packing: spheres=N steps=S threads=T skin=M setup_seconds=X seconds=X ns_per_particle_step=X
 //            pair_contacts_per_sphere=X wall_contacts=N neighbour_builds=N collisions_ended=N collision_log=on|off
-//            kinetic_energy=X
+//            engine_rss_mb=X kinetic_energy=X
+// engine_rss_mb: the process's resident memory after the run, with the scene's JSON freed (the
+// engine, its collision log, and what the C++ runtime keeps); the peak during loading is higher.
 // Usage: fracviz_packing_run SCENE.json [--steps S] [--threads T] [--skin M] [--no-log]
 #include "engine/PackingWorld.hpp"
 #include "scene/SceneLoader.hpp"
 
+#include <malloc.h>
+
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <cstdlib>
 #include <exception>
 #include <string>
 #include <string_view>
+#include <unistd.h>
 
 namespace {
 
@@ -26,6 +32,14 @@ namespace {
              "--no-log: count the collisions that end without recording them (no collision log; LAMMPS keeps none).\n",
              code == 0 ? stdout : stderr);
   std::exit(code);
+}
+
+// The process's resident memory now, in MB (/proc/self/statm: pages), or -1.
+double residentMegabytes() {
+  std::ifstream statm("/proc/self/statm");
+  double size = 0, resident = -1;
+  if (!(statm >> size >> resident)) return -1;
+  return resident * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
 long number(std::string_view key, const char* text) {
@@ -75,9 +89,11 @@ int main(int argc, char** argv) {
   try {
     using Clock = std::chrono::steady_clock;
     const auto setupStart = Clock::now();
-    const fracviz::SceneSpec spec = fracviz::loadScene(scene);
+    fracviz::SceneSpec spec = fracviz::loadScene(scene);
     if (spec.runs.empty()) throw std::runtime_error(scene + ": no runs (a column study?)");
-    const fracviz::RunSpec& run = spec.runs.front();
+    fracviz::RunSpec run = std::move(spec.runs.front());
+    spec = {};
+    run.resolved = {};  // the scene's JSON document: not the engine's memory
     fracviz::PackingSettings settings;
     settings.timeStep = run.settings.timeStep;
     settings.gravity = run.settings.gravity;
@@ -88,6 +104,8 @@ int main(int argc, char** argv) {
     settings.collisionLog = log;
     fracviz::PackingWorld world(run.spheres, run.walls, run.initial, run.laws, settings);
     if (steps < 0) steps = std::lround(run.duration / run.settings.timeStep);
+    run = {};
+    malloc_trim(0);  // return the loader's freed memory, so that the RSS after the run is the engine's
     const auto start = Clock::now();
     for (long s = 0; s < steps; ++s) world.step();
     const auto stop = Clock::now();
@@ -97,11 +115,11 @@ int main(int argc, char** argv) {
     const std::size_t ended = world.endedCount();
     std::printf("packing: spheres=%zu steps=%ld threads=%d skin=%.6g setup_seconds=%.6g seconds=%.6g "
                 "ns_per_particle_step=%.6g pair_contacts_per_sphere=%.6g wall_contacts=%zu neighbour_builds=%zu "
-                "collisions_ended=%zu collision_log=%s kinetic_energy=%.10g\n",
+                "collisions_ended=%zu collision_log=%s engine_rss_mb=%.1f kinetic_energy=%.10g\n",
                 world.spheres().size(), steps, world.threads(), world.settings().skin, setup, seconds,
                 steps > 0 ? seconds * 1e9 / (n * static_cast<double>(steps)) : 0.0,
                 2.0 * static_cast<double>(world.contactCount()) / n, world.wallContactCount(),
-                world.neighbours().builds(), ended, log ? "on" : "off", world.kineticEnergy());
+                world.neighbours().builds(), ended, log ? "on" : "off", residentMegabytes(), world.kineticEnergy());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fracviz_packing_run: %s\n", e.what());
