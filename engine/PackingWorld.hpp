@@ -11,8 +11,9 @@
 // located t_b. The forces themselves are sampled at the step points, as in LAMMPS.
 //
 // The hot loop: a Verlet neighbour list with a skin (engine/NeighbourList.hpp), one contact slot
-// per list entry (its state and law history, carried across rebuilds), no allocation per step, and
-// OpenMP over the spheres. Each pair's force is computed once, by the thread that owns its first
+// per list entry (its state and law history, carried across rebuilds), no allocation per step for
+// the linear law (the collision log grows unless PackingSettings::collisionLog is off; the other
+// laws allocate their state when a collision begins), and OpenMP over the spheres. Each pair's force is computed once, by the thread that owns its first
 // sphere, and each sphere sums its own pairs, then the pairs listed against it, then its walls, in
 // the list's order: the result is the same bit for bit for any thread count.
 //
