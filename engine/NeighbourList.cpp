@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -57,14 +58,14 @@ void NeighbourList::build(const Eigen::Matrix3Xd& position, const std::vector<do
   const double rmax = *std::max_element(radius.begin(), radius.end());
   const Eigen::Vector3d lo = position.rowwise().minCoeff(), hi = position.rowwise().maxCoeff();
   double edge = 2 * rmax + skin_;
-  std::int64_t dims[3];
-  auto layout = [&] {
-    for (int a = 0; a < 3; ++a) dims[a] = static_cast<std::int64_t>(std::floor((hi[a] - lo[a]) / edge)) + 1;
-  };
   const double cap = 8.0 * static_cast<double>(n) + 27;
-  for (layout(); static_cast<double>(dims[0]) * static_cast<double>(dims[1]) * static_cast<double>(dims[2]) > cap;
-       layout())
-    edge *= 2;
+  auto along = [&](int a) {  // cells along axis a, as a double (no overflow for spheres far apart)
+    const double extent = std::min(hi[a] - lo[a], std::numeric_limits<double>::max());  // inf for |x| near DBL_MAX
+    return std::floor(std::min(extent / edge, cap)) + 1;
+  };
+  while (along(0) * along(1) * along(2) > cap) edge *= 2;
+  std::int64_t dims[3];
+  for (int a = 0; a < 3; ++a) dims[a] = static_cast<std::int64_t>(along(a));
   auto axisCell = [&](Eigen::Index i, int a) {
     const auto c = static_cast<std::int64_t>(std::floor((position(a, i) - lo[a]) / edge));
     return std::clamp<std::int64_t>(c, 0, dims[a] - 1);

@@ -108,6 +108,13 @@ TEST_CASE("the neighbour list holds exactly the pairs and walls within reach plu
     radius[static_cast<std::size_t>(i)] = uniform(5e-4, 2e-3);
   }
   x.col(n - 1) = Vec3(3.0, -2.0, 1.0);  // far from the rest: the grid must not grow with it
+  {  // nor overflow: two spheres 1.6e308 m apart (the extent is inf in doubles)
+    NeighbourList far(1e-3);
+    Eigen::Matrix3Xd apart(3, 3);
+    apart << -8e307, 8e307, 0, 0, 0, 0, 0, 0, 1e-3;
+    far.build(apart, {1e-3, 1e-3, 1e-3}, {});
+    REQUIRE(far.pairCount() == 0);
+  }
   const std::vector<Wall> walls{Wall{1, Vec3::Zero(), Vec3::UnitZ()}, Wall{2, Vec3(0.05, 0, 0), -Vec3::UnitX()}};
   const double skin = 3e-4;
   for (int threads : {1, 2}) {
