@@ -2,6 +2,7 @@
 // own file, so that no call site sees malloc and free inlined (GCC's -Wmismatched-new-delete).
 #include "AllocationCount.hpp"
 
+#if FRACVIZ_COUNTS_ALLOCATIONS
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -19,3 +20,4 @@ void* operator new(std::size_t size) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#endif

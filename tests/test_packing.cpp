@@ -347,6 +347,7 @@ TEST_CASE("packing: what it cannot run is refused, with what and where", "[packi
   CHECK(std::abs(approaching.log()[0].beginTime) < 1e-9 * 1e-6);  // it moves into the pair from the start
 }
 
+#if FRACVIZ_COUNTS_ALLOCATIONS  // not under AddressSanitizer (tests/AllocationCount.hpp)
 TEST_CASE("packing: a step of the linear law allocates nothing", "[packing]") {
   // 512 spheres settling, contacts beginning and ending every step, on two threads; the collision
   // log off (it grows by design). After a warm-up (OpenMP's own set-up), 300 steps: no allocation.
@@ -360,3 +361,4 @@ TEST_CASE("packing: a step of the linear law allocates nothing", "[packing]") {
   REQUIRE(world.neighbours().builds() == 1);
   CHECK(during == 0);
 }
+#endif
