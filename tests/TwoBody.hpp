@@ -10,8 +10,10 @@ inline std::unique_ptr<World> makeTwoBody(const TwoBody& p, std::shared_ptr<cons
   return headOnWorld(p, std::move(law));
 }
 
-// Runs until the first collision has ended (or `maxTime`), returns its record.
-inline CollisionRecord firstCollision(World& w, double maxTime) {
+// Runs until the first collision has ended (or `maxTime`), returns its record. Any engine with
+// step(), time(), log() and finish(): World, PackingWorld.
+template <class Engine>
+CollisionRecord firstCollision(Engine& w, double maxTime) {
   while (w.log().empty() && w.time() < maxTime) w.step();
   if (w.log().empty()) w.finish();
   return w.log().front();

@@ -31,12 +31,6 @@ PackingWorld packingOf(const World& w, std::shared_ptr<const NormalLaw> law, dou
   return PackingWorld(w.spheres(), w.walls(), w.state(), Interactions{law, law}, s);
 }
 
-CollisionRecord firstCollision(PackingWorld& w, double maxTime) {
-  while (w.log().empty() && w.time() < maxTime) w.step();
-  if (w.log().empty()) w.finish();
-  return w.log().front();
-}
-
 // n^3 spheres of radius r on a jittered cubic lattice in a box of six walls, under gravity: the
 // settling packing of bench/dense_scene.cpp, small.
 struct Packing {
@@ -201,7 +195,7 @@ TEST_CASE("packing: a head-on linear collision begins where the drift says and m
     setup.timeStep = h;
     const auto world = testing::makeTwoBody(setup, law);
     PackingWorld packing = packingOf(*world, law, h);
-    const CollisionRecord r = firstCollision(packing, 10 * tc);
+    const CollisionRecord r = testing::firstCollision(packing, 10 * tc);
     INFO("h = " << h);
     REQUIRE(r.end == EndCriterion::OverlapClosed);
     REQUIRE(r.outcome == Outcome::Rebound);
@@ -285,7 +279,7 @@ TEST_CASE("packing: a sphere dropped on a wall and a fractional head-on collisio
     const auto world = testing::makeTwoBody(setup, law);
     const CollisionRecord exact = testing::firstCollision(*world, 1e-2);
     PackingWorld packing = packingOf(*testing::makeTwoBody(setup, law), law, setup.timeStep);
-    const CollisionRecord fixed = firstCollision(packing, 1e-2);
+    const CollisionRecord fixed = testing::firstCollision(packing, 1e-2);
     REQUIRE(exact.end == EndCriterion::ForceVanished);
     REQUIRE(fixed.end == EndCriterion::ForceVanished);
     REQUIRE(fixed.withWall);
@@ -302,7 +296,7 @@ TEST_CASE("packing: a sphere dropped on a wall and a fractional head-on collisio
     const auto law = std::make_shared<FractionalLaw>(1e5, 0.3, 0.3);
     const CollisionRecord exact = testing::firstCollision(*testing::makeTwoBody(setup, law), 1e-2);
     PackingWorld packing = packingOf(*testing::makeTwoBody(setup, law), law, setup.timeStep);
-    const CollisionRecord fixed = firstCollision(packing, 1e-2);
+    const CollisionRecord fixed = testing::firstCollision(packing, 1e-2);
     REQUIRE(exact.end == fixed.end);
     CAPTURE(exact.collisionalTime(), fixed.collisionalTime(), exact.restitution(), fixed.restitution());
     // t_c is 3000 steps: h / t_c = 3.4e-4 bounds the errors (measured: time 1e-9, restitution 1.1e-6).
