@@ -26,13 +26,6 @@ bool NeighbourList::stale(const Eigen::Matrix3Xd& position) const {
   return moved;
 }
 
-bool NeighbourList::update(const Eigen::Matrix3Xd& position, const std::vector<double>& radius,
-                           const std::vector<Wall>& walls) {
-  if (!stale(position)) return false;
-  build(position, radius, walls);
-  return true;
-}
-
 void NeighbourList::build(const Eigen::Matrix3Xd& position, const std::vector<double>& radius,
                           const std::vector<Wall>& walls) {
   const Eigen::Index n = position.cols();

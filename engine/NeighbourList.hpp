@@ -21,9 +21,6 @@ class NeighbourList {
   // skin > 0, in m. threads: as threadsFor (engine/Parallel.hpp).
   explicit NeighbourList(double skin, int threads = 0);
 
-  // Rebuilds from the positions if they moved too far since the last build (or there was none).
-  // Returns true if it rebuilt.
-  bool update(const Eigen::Matrix3Xd& position, const std::vector<double>& radius, const std::vector<Wall>& walls);
   void build(const Eigen::Matrix3Xd& position, const std::vector<double>& radius, const std::vector<Wall>& walls);
   // Largest displacement of a sphere since the last build exceeds skin / 2 (or there was no build).
   bool stale(const Eigen::Matrix3Xd& position) const;
