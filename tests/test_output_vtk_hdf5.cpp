@@ -8,6 +8,7 @@
 #include "scene/SceneLoader.hpp"
 #include "scene/WorldBuilder.hpp"
 #include "TempDir.hpp"
+#include "VtkReadBack.hpp"
 
 #include <catch2/catch.hpp>
 #include <hdf5.h>
@@ -42,6 +43,10 @@ namespace fs = std::filesystem;
 using fracviz::CommitKind;
 using fracviz::FrameSchedule;
 using fracviz::Vec3;
+using fracviz_test::arrayOf;
+using fracviz_test::pointOf;
+using fracviz_test::readPolyData;
+using fracviz_test::tupleOf;
 
 namespace {
 
@@ -136,36 +141,6 @@ Reference referenceRun(const fs::path& sceneFile) {
 }
 
 // ---- reading back -----------------------------------------------------------------------------
-
-vtkSmartPointer<vtkPolyData> readPolyData(const fs::path& file) {
-  vtkNew<vtkXMLPolyDataReader> reader;
-  reader->SetFileName(file.c_str());
-  reader->Update();
-  INFO(file.string());
-  REQUIRE(reader->GetErrorCode() == 0);
-  vtkSmartPointer<vtkPolyData> out = reader->GetOutput();
-  REQUIRE(out != nullptr);
-  return out;
-}
-
-Vec3 pointOf(vtkPolyData* data, vtkIdType k) {
-  double p[3];
-  data->GetPoint(k, p);
-  return Vec3(p[0], p[1], p[2]);
-}
-
-Vec3 tupleOf(vtkDataArray* a, vtkIdType k) {
-  double t[3];
-  a->GetTuple(k, t);
-  return Vec3(t[0], t[1], t[2]);
-}
-
-vtkDataArray* arrayOf(vtkFieldData* data, const char* name) {
-  INFO("array " << name);
-  vtkDataArray* a = data->GetArray(name);
-  REQUIRE(a != nullptr);
-  return a;
-}
 
 bool close(const Vec3& a, const Vec3& b, double tolerance) { return (a - b).norm() <= tolerance; }
 
