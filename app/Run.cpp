@@ -45,7 +45,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
   auto stopRequested = [&] { return options.stop != nullptr && *options.stop != 0; };
   const std::filesystem::path checkpointFile = options.outputDir / "checkpoint.h5";
   const bool checkpointing = options.checkpointEvery > 0 || options.checkpointOnStop;
-  auto checkpoint = [&](std::size_t index, const World* world, RunRecorder* recorder) {
+  auto checkpoint = [&](std::size_t index, const Simulation* world, RunRecorder* recorder) {
     Checkpoint c;
     c.version = options.version;
     c.build = buildDescription();
@@ -67,6 +67,11 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
     writeCheckpoint(checkpointFile, c);
   };
 
+  if (checkpointing)
+    for (const RunSpec& run : scene.runs)
+      if (run.engine == EngineKind::Packing)
+        throw std::invalid_argument("variant " + run.name +
+                                    ": the packing engine (engine.type \"packing\") has no checkpoints yet");
   double total = 0;
   for (const RunSpec& run : scene.runs) total += run.duration;
   double done = 0;
@@ -87,13 +92,13 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
       break;
     }
     const std::filesystem::path dir = options.outputDir / run.name;
-    std::unique_ptr<World> world;
+    std::unique_ptr<Simulation> world;
     std::unique_ptr<RunRecorder> recorder;
     bool complete = true, untilReached = false;
     try {
       if (resume && index == resume->variantIndex && !continued) clearFolder(dir);
       std::filesystem::create_directories(dir);
-      world = buildWorld(run);
+      world = buildSimulation(run, options.threads);
       if (continued) {
         StateReader engine(resume->engine), outputs(resume->outputs);
         world->restore(engine);
@@ -103,7 +108,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
       } else {
         recorder = std::make_unique<RunRecorder>(dir, run, *world, options.version);
       }
-      world->setObserver([&](const World& w, CommitKind kind) {
+      world->observeCommits([&](const Simulation& w, CommitKind kind) {
         recorder->observe(w, kind);
         bar.update((done + w.time()) / total, "variant " + run.name, w.time());
       });
@@ -130,7 +135,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
       }
       recorder->writeFinalFrame(*world);
       world->finish();
-      world->setObserver(nullptr);
+      world->observeCommits(nullptr);
       recorder->close(*world, complete);
       writeCollisionLog(dir / "collisions.csv", world->log());
       AtomicFile resolved(dir / "scene.json");
@@ -141,7 +146,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
       if (complete && checkpointing && index + 1 < scene.runs.size()) checkpoint(index + 1, nullptr, nullptr);
     } catch (const std::exception& e) {
       bar.clear();
-      if (world) world->setObserver(nullptr);
+      if (world) world->observeCommits(nullptr);
       if (recorder) recorder->abandon(*world);
       const std::string when = world ? " at t = " + seconds(world->time()) + " s" : std::string();
       try {  // summary.json says which run failed, where and why; the runs before it stay listed

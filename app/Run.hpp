@@ -20,6 +20,7 @@ struct RunOptions {
   std::string version;     // written into summary.json and run.h5
   // Checked between steps: non-zero stops the run cleanly (StopSignal.hpp). May be null.
   const volatile std::sig_atomic_t* stop = nullptr;
+  int threads = 0;         // the packing engine's threads (0: OpenMP's default); the event engine has one
 
   // Checkpoints (docs/scenes.md, "Checkpoint and restart"), written to outputDir/checkpoint.h5:
   // every `checkpointEvery` seconds of simulated time (0: never), after each run but the last, and
@@ -50,6 +51,8 @@ struct RunResult {
 // after its step, every file is closed and committed with complete = false, and no further run starts.
 // A failure (the engine's std::runtime_error, an I/O error) is rethrown as std::runtime_error naming
 // the variant and the simulated time; files of the runs finished before it stay complete.
+// Throws std::invalid_argument before any run starts if checkpointing is asked of a run whose
+// engine cannot checkpoint (the packing engine).
 // With options.resume, the runs before the checkpoint's are skipped (their files are complete), the
 // checkpoint's run continues from its state and files, and the runs after it follow.
 RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostream& report);

@@ -97,6 +97,7 @@ int main(int argc, char** argv) {
   bool noFigures = false, drawOnly = false, frames = false, largeOutput = false;
   std::string frameSize = "1280x720";
   double checkpointEvery = 0, until = 0;
+  int threads = 0;
   std::string restartFile;
   app.add_option("SCENE.json", scenePath, "the scene file (a run scene, or a column study: docs/scenes.md)");
   app.add_option("-o,--output", outputDir, "output directory (default: output/<scene name>)")->type_name("DIR");
@@ -115,6 +116,11 @@ int main(int argc, char** argv) {
                "run nothing: draw the figures (and --frames) from the results already in DIR");
   app.add_flag("--frames", frames, "also draw every VTK frame of every variant to <variant>/frames/frame_NNNNNN.png");
   app.add_option("--frame-size", frameSize, "size of the --frames pictures (default 1280x720)")->type_name("WxH");
+  CLI::Option* threadsOption =
+      app.add_option("--threads", threads,
+                     "threads of the packing engine (scenes with \"engine\": {\"type\": \"packing\"}); default: "
+                     "OMP_NUM_THREADS, else every core. The results do not depend on it. The event engine has one")
+          ->type_name("N");
   CLI::Option* checkpointOption =
       app.add_option("--checkpoint-every", checkpointEvery,
                      "write DIR/checkpoint.h5 every T seconds of simulated time, after each variant, and where the run "
@@ -162,6 +168,8 @@ int main(int argc, char** argv) {
     return fail(exitBadInput, "--checkpoint-every: must be a time > 0 in seconds, got " + checkpointOption->as<std::string>());
   if (untilOption->count() > 0 && !(until > 0 && std::isfinite(until)))
     return fail(exitBadInput, "--until: must be a time > 0 in seconds, got " + untilOption->as<std::string>());
+  if (threadsOption->count() > 0 && !(threads >= 1 && threads <= 1024))
+    return fail(exitBadInput, "--threads: must be an integer from 1 to 1024, got " + threadsOption->as<std::string>());
 
   fracviz::SceneSpec scene;
   std::string sceneText;
@@ -205,6 +213,12 @@ int main(int argc, char** argv) {
   if (scene.column && (checkpointOption->count() > 0 || untilOption->count() > 0))
     return fail(exitBadInput, std::string(checkpointOption->count() > 0 ? "--checkpoint-every" : "--until") +
                                   ": a column study is not checkpointed (its runs are short: run it again)");
+  if (checkpointOption->count() > 0 || untilOption->count() > 0)
+    for (const auto& run : scene.runs)
+      if (run.engine == fracviz::EngineKind::Packing)
+        return fail(exitBadInput, std::string(checkpointOption->count() > 0 ? "--checkpoint-every" : "--until") +
+                                      ": variant " + run.name +
+                                      " runs on the packing engine (engine.type \"packing\"), which has no checkpoints yet");
   if (restarting && (checkpoint.variantIndex >= scene.runs.size() || scene.runs[checkpoint.variantIndex].name != checkpoint.variant))
     return fail(exitBadInput, "cannot restart from " + restartFile + ": its variant '" + checkpoint.variant +
                                   "' is not run " + std::to_string(checkpoint.variantIndex + 1) + " of its scene");
@@ -246,6 +260,7 @@ int main(int argc, char** argv) {
   fracviz::RunOptions options;
   options.outputDir = outputDir.empty() ? std::filesystem::path("output") / scene.name : std::filesystem::path(outputDir);
   options.quiet = quiet;
+  options.threads = threads;
   options.version = FRACVIZ_VERSION;
   options.checkpointEvery = checkpointEvery;
   options.checkpointOnStop = checkpointEvery > 0 || untilOption->count() > 0;

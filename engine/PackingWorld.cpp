@@ -420,6 +420,7 @@ void PackingWorld::step() {
     msg << "the velocities became non-finite at t = " << state_.t << " s";
     throw std::runtime_error(msg.str());
   }
+  if (observer_) observer_(*this, CommitKind::Step);
 }
 
 void PackingWorld::advanceTo(double t) {
@@ -477,6 +478,68 @@ std::size_t PackingWorld::wallContactCount() const {
 
 Vec3 PackingWorld::contactForce(int sphere) const {
   return spheres_[static_cast<std::size_t>(sphere)].mass * (Vec3(acceleration_.col(sphere)) - settings_.gravity);
+}
+
+Vec3 PackingWorld::contactTorque(int) const { return Vec3::Zero(); }
+
+ContactGeometry PackingWorld::pairGeometry(int i, int j) const {
+  return sphereSphere(state_.position.col(i), radius_[static_cast<std::size_t>(i)], state_.position.col(j),
+                      radius_[static_cast<std::size_t>(j)]);
+}
+
+double PackingWorld::pairNormalVelocity(int i, int j) const {
+  return (Vec3(state_.velocity.col(i)) - Vec3(state_.velocity.col(j))).dot(pairGeometry(i, j).normal);
+}
+
+std::vector<ContactView> PackingWorld::contacts() const {
+  std::vector<ContactView> out;
+  auto view = [&](std::size_t i, int j, bool wall, const PackingContact& c, const PackingHistory& history,
+                  const ContactGeometry& g, double rate, const PackingLawKernel& law) {
+    ContactView v;
+    v.i = static_cast<int>(i);
+    v.j = j;
+    v.record.withWall = wall;
+    v.record.first = spheres_[i].id;
+    v.record.second = wall ? walls_[static_cast<std::size_t>(j)].id : spheres_[static_cast<std::size_t>(j)].id;
+    v.record.beginTime = history.beginTime;
+    v.record.normalVelocityBegin = history.normalVelocityBegin;
+    v.record.referenceOverlap = c.reference;
+    v.record.peakForce = c.peakForce;
+    v.record.minForce = history.minForce;
+    v.record.peakOverlap = c.peakOverlap;
+    v.geometry = g;
+    v.normalVelocity = rate;
+    v.force = law.tension ? c.raw : std::max(c.raw, 0.0);  // eq31, at the last step
+    v.frame = ContactFrame::atBegin(g.normal);
+    out.push_back(v);
+  };
+  const Eigen::Matrix3Xd& x = state_.position;
+  const Eigen::Matrix3Xd& v = state_.velocity;
+  for (std::size_t i = 0; i < spheres_.size(); ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    for (std::size_t e = neighbours_.first(i); e < neighbours_.first(i + 1); ++e) {
+      if (pairStatus_[e] != Active) continue;
+      const int j = neighbours_.partner(e);
+      const ContactGeometry g = pairGeometry(static_cast<int>(i), j);
+      view(i, j, false, pairContacts_[e], pairHistories_[e], g, (Vec3(v.col(ii)) - Vec3(v.col(j))).dot(g.normal), *sphereLaw_);
+    }
+    for (std::size_t e = neighbours_.firstWall(i); e < neighbours_.firstWall(i + 1); ++e) {
+      if (wallStatus_[e] != Active) continue;
+      const int w = neighbours_.wall(e);
+      const Wall& wall = walls_[static_cast<std::size_t>(w)];
+      view(i, w, true, wallContacts_[e], wallHistories_[e], sphereWall(x.col(ii), radius_[i], wall),
+           -Vec3(v.col(ii)).dot(wall.normal), *wallLaw_);
+    }
+  }
+  return out;
+}
+
+void PackingWorld::save(StateWriter&) const {
+  throw std::logic_error("PackingWorld: checkpoints are not implemented in the packing engine yet");
+}
+
+void PackingWorld::restore(StateReader&) {
+  throw std::logic_error("PackingWorld: checkpoints are not implemented in the packing engine yet");
 }
 
 double PackingWorld::kineticEnergy() const { return fracviz::kineticEnergy(spheres_, state_); }

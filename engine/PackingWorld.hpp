@@ -19,12 +19,14 @@
 //
 // Scope, for now: spheres and plane walls, gravity, every normal law (the linear law inline, the
 // others through NormalLawState), eq24-eq26 ends and the re-contact rule as in World. Not yet:
-// friction (a scene with friction is refused), observers, checkpoints; clusters count as binary
-// (a conversion degree that depends on the cluster size sees 2).
+// friction (a scene with friction is refused), checkpoints; clusters count as binary (a
+// conversion degree that depends on the cluster size sees 2). A run reaches it through the
+// scene's "engine": {"type": "packing"} (scene/WorldBuilder.hpp).
 #include "engine/Body.hpp"
 #include "engine/CollisionRecord.hpp"
 #include "engine/NeighbourList.hpp"
 #include "engine/NormalLaw.hpp"
+#include "engine/Simulation.hpp"
 #include "engine/World.hpp"
 
 #include <cstdint>
@@ -51,7 +53,7 @@ struct PackingSettings {
   bool collisionLog = true;
 };
 
-class PackingWorld {
+class PackingWorld final : public Simulation {
  public:
   // Throws std::invalid_argument for a configuration it cannot run (friction, missing laws, bad
   // settings, overlaps at t = 0 beyond the touch tolerance), with what and where.
@@ -60,26 +62,37 @@ class PackingWorld {
   ~PackingWorld();
   PackingWorld(PackingWorld&&) noexcept;
 
-  void step();                // one time step
+  void step() override;       // one time step
   void advanceTo(double t);   // steps until time >= t (within 1e-9 of a step)
-  void finish();              // contacts still going are logged as unfinished
+  void finish() override;     // contacts still going are logged as unfinished
 
-  double time() const { return state_.t; }
-  const MotionState& state() const { return state_; }
-  const std::vector<Sphere>& spheres() const { return spheres_; }
-  const std::vector<Wall>& walls() const { return walls_; }
+  double time() const override { return state_.t; }
+  const MotionState& state() const override { return state_; }
+  const std::vector<Sphere>& spheres() const override { return spheres_; }
+  const std::vector<Wall>& walls() const override { return walls_; }
   const PackingSettings& settings() const { return settings_; }
   // Ended collisions in the order they ended (within a step: by sphere, then partner, walls last);
   // ids number the log in that order.
-  const std::vector<CollisionRecord>& log() const { return log_; }
+  const std::vector<CollisionRecord>& log() const override { return log_; }
   std::size_t endedCount() const { return ended_; }  // collisions ended so far, logged or not
-  std::size_t stepCount() const { return steps_; }
+  std::size_t stepCount() const override { return steps_; }
+  std::size_t eventCount() const override { return 0; }  // no step is split: events are located per contact
+  // By sphere, then partner (walls after the spheres). A collision gets its id when it ends, so
+  // record.id is 0 here; the frame is eq02's at the current normal (nothing carries it).
+  std::vector<ContactView> contacts() const override;
+  ContactGeometry pairGeometry(int i, int j) const override;
+  double pairNormalVelocity(int i, int j) const override;
   std::size_t contactCount() const;      // sphere-sphere collisions in progress
   std::size_t wallContactCount() const;  // sphere-wall collisions in progress
   const NeighbourList& neighbours() const { return neighbours_; }
   int threads() const { return threads_; }
 
-  Vec3 contactForce(int sphere) const;  // m (a - g) at the current state
+  Vec3 contactForce(int sphere) const override;  // m (a - g) at the current state
+  Vec3 contactTorque(int sphere) const override;  // zero: without friction every force is central
+  void observeCommits(CommitObserver observer) override { observer_ = std::move(observer); }  // each step
+  bool canCheckpoint() const override { return false; }
+  void save(StateWriter& out) const override;  // throw std::logic_error (not implemented yet)
+  void restore(StateReader& in) override;
   double kineticEnergy() const;         // translational + rotational
   Vec3 momentum() const;
 
@@ -106,6 +119,7 @@ class PackingWorld {
   std::unique_ptr<PackingLawKernel> sphereLaw_, wallLaw_;
   std::vector<std::vector<PackingEnded>> endedByThread_;
   std::vector<CollisionRecord> log_;
+  CommitObserver observer_;
   double startTime_ = 0;
   std::size_t steps_ = 0;
   std::size_t ended_ = 0;

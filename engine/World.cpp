@@ -623,6 +623,23 @@ void World::finish() {
   active_.clear();
 }
 
+std::vector<ContactView> World::contacts() const {
+  std::vector<ContactView> out;
+  out.reserve(active_.size());
+  for (const ActiveCollision& c : active_)
+    out.push_back(ContactView{c.i, c.j, c.record, c.geometry, c.normalVelocity, c.force, c.tangentialForce, c.friction,
+                              c.frame});
+  return out;
+}
+
+void World::observeCommits(CommitObserver observer) {
+  if (!observer) {
+    observer_ = nullptr;
+    return;
+  }
+  observer_ = [observer = std::move(observer)](const World& w, CommitKind kind) { observer(w, kind); };
+}
+
 ContactGeometry World::pairGeometry(int i, int j) const { return geometryOf(state_, i, j, false); }
 
 double World::pairNormalVelocity(int i, int j) const {

@@ -9,6 +9,7 @@
 #include "engine/Integrator.hpp"
 #include "engine/LinkedCells.hpp"
 #include "engine/NormalLaw.hpp"
+#include "engine/Simulation.hpp"
 
 #include <functional>
 #include <map>
@@ -56,21 +57,17 @@ struct ActiveCollision {
   double requiredTangential = 0;        // rolling/static: the constraint force before the mu_s N bound
 };
 
-// What an observer is told about a committed state. The world itself reports Step and Event;
-// Start is for observers that record the initial state before the first step.
-enum class CommitKind { Start, Step, Event };
-
-class World {
+class World final : public Simulation {
  public:
   World(std::vector<Sphere> spheres, std::vector<Wall> walls, MotionState initial, Interactions laws,
         WorldSettings settings);
 
   // Advance to the next multiple of the time step, or to the first collision event before it.
-  void step();
+  void step() override;
   // Step until time >= t.
   void advanceTo(double t);
   // Close the run: collisions still going are logged as unfinished.
-  void finish();
+  void finish() override;
 
   // Checkpoints (engine/StateArchive.hpp): everything that decides the steps to come: the state,
   // the rates and the integrator's history, every collision in progress with its law's history,
@@ -78,32 +75,35 @@ class World {
   // World built from the same scene (same spheres, walls and laws); it then continues exactly as
   // the saved one would have, bit for bit. Throws StateArchiveError if the state does not fit
   // (the World is then half restored: discard it).
-  void save(StateWriter& out) const;
-  void restore(StateReader& in);
+  bool canCheckpoint() const override { return true; }
+  void save(StateWriter& out) const override;
+  void restore(StateReader& in) override;
 
   using Observer = std::function<void(const World&, CommitKind)>;
   void setObserver(Observer o) { observer_ = std::move(o); }
+  void observeCommits(CommitObserver observer) override;
 
-  double time() const { return state_.t; }
-  const MotionState& state() const { return state_; }
+  double time() const override { return state_.t; }
+  const MotionState& state() const override { return state_; }
   const MotionRates& rates() const { return rates_; }
-  const std::vector<Sphere>& spheres() const { return spheres_; }
-  const std::vector<Wall>& walls() const { return walls_; }
+  const std::vector<Sphere>& spheres() const override { return spheres_; }
+  const std::vector<Wall>& walls() const override { return walls_; }
   const WorldSettings& settings() const { return settings_; }
   const std::vector<ActiveCollision>& active() const { return active_; }
-  const std::vector<CollisionRecord>& log() const { return log_; }
-  std::size_t stepCount() const { return steps_; }
-  std::size_t eventCount() const { return events_; }
+  std::vector<ContactView> contacts() const override;  // active(), as the outputs read it
+  const std::vector<CollisionRecord>& log() const override { return log_; }
+  std::size_t stepCount() const override { return steps_; }
+  std::size_t eventCount() const override { return events_; }
 
   // Geometry and normal kinematics of any sphere pair at the current state (in contact or not).
-  ContactGeometry pairGeometry(int i, int j) const;
-  double pairNormalVelocity(int i, int j) const;
+  ContactGeometry pairGeometry(int i, int j) const override;
+  double pairNormalVelocity(int i, int j) const override;
 
   // Per-sphere loads at the current state, read from the rates: the sum of the contact forces
   // m (a - g) and of the contact torques J alpha on sphere `sphere` (an index; zero when it is in
   // no collision).
-  Vec3 contactForce(int sphere) const;
-  Vec3 contactTorque(int sphere) const;
+  Vec3 contactForce(int sphere) const override;
+  Vec3 contactTorque(int sphere) const override;
 
   double kineticEnergy() const;  // translational + rotational
   Vec3 momentum() const;

@@ -5,7 +5,7 @@
 // loading/unloading switch, where the engine stops the step too). Every output that writes frames
 // (timeseries.csv, the VTK frames, run.h5) follows the same schedule, so frame k is the same state in all.
 #include "engine/StateArchive.hpp"
-#include "engine/World.hpp"
+#include "engine/Simulation.hpp"
 
 namespace fracviz {
 

@@ -251,7 +251,7 @@ struct Hdf5RunWriter::Impl {
   }
 };
 
-Hdf5RunWriter::Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& run, const World& world,
+Hdf5RunWriter::Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& run, const Simulation& world,
                              const std::string& version)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
@@ -356,7 +356,7 @@ Hdf5RunWriter::~Hdf5RunWriter() {
 
 std::size_t Hdf5RunWriter::frames() const { return static_cast<std::size_t>(impl_->count); }
 
-void Hdf5RunWriter::writeFrame(const World& world, const ParticleLoads& loads) {
+void Hdf5RunWriter::writeFrame(const Simulation& world, const ParticleLoads& loads) {
   Impl& m = *impl_;
   const MotionState& s = world.state();
   double translational = 0, rotational = 0;
@@ -380,7 +380,7 @@ void Hdf5RunWriter::writeFrame(const World& world, const ParticleLoads& loads) {
   }
 }
 
-void Hdf5RunWriter::close(const World& world, bool complete) {
+void Hdf5RunWriter::close(const Simulation& world, bool complete) {
   Impl& m = *impl_;
   if (m.closed) return;
   m.writeCollisions(world.log());

@@ -9,7 +9,7 @@
 // implementation: this header needs no HDF5. HDF5's automatic error printing is turned off; its
 // messages become the exceptions' text.
 #include "engine/StateArchive.hpp"
-#include "engine/World.hpp"
+#include "engine/Simulation.hpp"
 #include "results/ParticleLoads.hpp"
 #include "scene/Scene.hpp"
 
@@ -24,7 +24,7 @@ class Hdf5RunWriter {
  public:
   // Creates `file`.partial with everything known before the first frame (complete = 0).
   // Throws std::runtime_error naming the file and HDF5's reason.
-  Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& run, const World& world, const std::string& version);
+  Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& run, const Simulation& world, const std::string& version);
   // Continues the run.h5 of a checkpoint (`resume`: what save() wrote): reopened, its frame
   // datasets cut back to the checkpoint's frames, /collisions (of a stopped run) removed until
   // close() writes it again. Throws std::runtime_error naming the file and HDF5's reason.
@@ -35,11 +35,11 @@ class Hdf5RunWriter {
   ~Hdf5RunWriter();
 
   // The world's committed state as the next frame.
-  void writeFrame(const World& world, const ParticleLoads& loads);
+  void writeFrame(const Simulation& world, const ParticleLoads& loads);
 
   // After world.finish(): writes /collisions from world.log(), `complete` and `time_reached`
   // (world.time()), closes the file and renames it. Throws std::runtime_error.
-  void close(const World& world, bool complete);
+  void close(const Simulation& world, bool complete);
 
   std::size_t frames() const;
 

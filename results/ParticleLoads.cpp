@@ -4,7 +4,7 @@
 
 namespace fracviz {
 
-void ParticleLoads::update(const World& world) {
+void ParticleLoads::update(const Simulation& world, const std::vector<ContactView>& active) {
   const auto n = static_cast<Eigen::Index>(world.spheres().size());
   if (force.cols() != n) {
     force.resize(3, n);
@@ -16,7 +16,7 @@ void ParticleLoads::update(const World& world) {
     torque.col(k) = world.contactTorque(static_cast<int>(k));
   }
   std::fill(contacts.begin(), contacts.end(), 0);
-  for (const ActiveCollision& c : world.active()) {
+  for (const ContactView& c : active) {
     ++contacts[static_cast<std::size_t>(c.i)];
     if (!c.record.withWall) ++contacts[static_cast<std::size_t>(c.j)];
   }

@@ -1,8 +1,8 @@
 #pragma once
 // Per-sphere loads at a committed state, for the frame writers: the contact force and torque
-// (World::contactForce / contactTorque) and the number of collisions each sphere is in.
+// (Simulation::contactForce / contactTorque) and the number of collisions each sphere is in.
 // Sized once per run; update() reuses the storage.
-#include "engine/World.hpp"
+#include "engine/Simulation.hpp"
 
 #include <Eigen/Core>
 #include <vector>
@@ -14,7 +14,7 @@ struct ParticleLoads {
   Eigen::Matrix3Xd torque;  // N m
   std::vector<int> contacts;
 
-  void update(const World& world);
+  void update(const Simulation& world, const std::vector<ContactView>& contacts);
 };
 
 }  // namespace fracviz

@@ -8,7 +8,7 @@
 
 namespace fracviz {
 
-ParticleSeriesWriter::ParticleSeriesWriter(const std::filesystem::path& dir, const World& world, bool particles,
+ParticleSeriesWriter::ParticleSeriesWriter(const std::filesystem::path& dir, const Simulation& world, bool particles,
                                            std::vector<std::pair<int, int>> localFrames, StateReader* resume) {
   for (const Sphere& s : world.spheres()) ids_.push_back(s.id);
   auto indexOf = [&](int id) {
@@ -27,7 +27,7 @@ ParticleSeriesWriter::ParticleSeriesWriter(const std::filesystem::path& dir, con
   if (!localFrames_.empty()) local_ = open("local_frame.csv", "time,pair,w_xi,w_eta,w_zeta\n");
 }
 
-void ParticleSeriesWriter::writeFrame(const World& world) {
+void ParticleSeriesWriter::writeFrame(const Simulation& world, const std::vector<ContactView>& contacts) {
   const MotionState& s = world.state();
   std::string line;
   if (particles_) {
@@ -44,7 +44,7 @@ void ParticleSeriesWriter::writeFrame(const World& world) {
     }
   }
   for (const auto& [a, b] : localFrames_) {
-    for (const ActiveCollision& c : world.active()) {
+    for (const ContactView& c : contacts) {
       if (c.record.withWall || !((c.i == a && c.j == b) || (c.i == b && c.j == a))) continue;
       const Vec3 local = c.frame.matrix() * Vec3(s.omega.col(a));  // eq0013: w' = e . w
       line.clear();

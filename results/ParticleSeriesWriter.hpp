@@ -5,7 +5,7 @@
 //   particles.csv    time,id,x,y,z,vx,vy,vz,wx,wy,wz
 //   local_frame.csv  time,pair,w_xi,w_eta,w_zeta   (rows only while the pair is in collision)
 #include "engine/StateArchive.hpp"
-#include "engine/World.hpp"
+#include "engine/Simulation.hpp"
 #include "results/AtomicFile.hpp"
 
 #include <filesystem>
@@ -18,9 +18,9 @@ namespace fracviz {
 class ParticleSeriesWriter {
  public:
   // With `resume` (what save() wrote at a checkpoint): continue the files from there, no headers.
-  ParticleSeriesWriter(const std::filesystem::path& dir, const World& world, bool particles,
+  ParticleSeriesWriter(const std::filesystem::path& dir, const Simulation& world, bool particles,
                        std::vector<std::pair<int, int>> localFrames, StateReader* resume = nullptr);
-  void writeFrame(const World& world);
+  void writeFrame(const Simulation& world, const std::vector<ContactView>& contacts);
   void commit();
   // For a checkpoint: puts everything written on disk and saves the files' lengths.
   void save(StateWriter& out);

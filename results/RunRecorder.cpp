@@ -2,7 +2,7 @@
 
 namespace fracviz {
 
-RunRecorder::RunRecorder(const std::filesystem::path& dir, const RunSpec& run, const World& world,
+RunRecorder::RunRecorder(const std::filesystem::path& dir, const RunSpec& run, const Simulation& world,
                          const std::string& version)
     : schedule_(run.every, run.everyTime, run.eventFrames) {
   series_.emplace(dir / "timeseries.csv", world, run.trace);
@@ -16,7 +16,7 @@ namespace {
 constexpr std::uint32_t recorderTag = 0x52454344;  // "RECD"
 }  // namespace
 
-RunRecorder::RunRecorder(const std::filesystem::path& dir, const RunSpec& run, const World& world, StateReader& resume)
+RunRecorder::RunRecorder(const std::filesystem::path& dir, const RunSpec& run, const Simulation& world, StateReader& resume)
     : schedule_(run.every, run.everyTime, run.eventFrames) {
   resume.expectTag(recorderTag, "the output files' positions");
   schedule_.restore(resume);
@@ -39,31 +39,32 @@ void RunRecorder::save(StateWriter& out) {
   if (hdf5_) hdf5_->save(out);
 }
 
-void RunRecorder::observe(const World& world, CommitKind kind) {
+void RunRecorder::observe(const Simulation& world, CommitKind kind) {
   if (schedule_.isFrame(world.time(), kind)) writeFrame(world);
 }
 
-void RunRecorder::writeFinalFrame(const World& world) {
+void RunRecorder::writeFinalFrame(const Simulation& world) {
   if (schedule_.finalStateMissing()) writeFrame(world);
 }
 
-void RunRecorder::writeFrame(const World& world) {
-  series_->writeFrame(world);
-  if (particles_) particles_->writeFrame(world);
-  if (vtk_ || hdf5_) loads_.update(world);
-  if (vtk_) vtk_->writeFrame(world, loads_);
+void RunRecorder::writeFrame(const Simulation& world) {
+  const std::vector<ContactView> contacts = world.contacts();
+  series_->writeFrame(world, contacts);
+  if (particles_) particles_->writeFrame(world, contacts);
+  if (vtk_ || hdf5_) loads_.update(world, contacts);
+  if (vtk_) vtk_->writeFrame(world, loads_, contacts);
   if (hdf5_) hdf5_->writeFrame(world, loads_);
   ++frames_;
 }
 
-void RunRecorder::close(const World& world, bool complete) {
+void RunRecorder::close(const Simulation& world, bool complete) {
   series_->commit();
   if (particles_) particles_->commit();
   if (vtk_) vtk_->close();
   if (hdf5_) hdf5_->close(world, complete);
 }
 
-void RunRecorder::abandon(const World& world) noexcept {
+void RunRecorder::abandon(const Simulation& world) noexcept {
   try {
     if (vtk_) vtk_->close();
   } catch (...) {

@@ -7,7 +7,7 @@
 // then after the last step writeFinalFrame(), world.finish(), close(). A run that failed calls
 // abandon() instead: the VTK collections and run.h5 are closed as incomplete, timeseries.csv is
 // dropped (as before), and nothing is left under a .partial name.
-#include "engine/World.hpp"
+#include "engine/Simulation.hpp"
 #include "results/FrameSchedule.hpp"
 #include "results/Hdf5RunWriter.hpp"
 #include "results/ParticleLoads.hpp"
@@ -27,31 +27,31 @@ namespace fracviz {
 class RunRecorder {
  public:
   // `dir` exists. Throws std::runtime_error if a file cannot be created.
-  RunRecorder(const std::filesystem::path& dir, const RunSpec& run, const World& world, const std::string& version);
+  RunRecorder(const std::filesystem::path& dir, const RunSpec& run, const Simulation& world, const std::string& version);
   // Continues the files of a checkpoint (`resume`: what save() wrote, `world` restored from the
   // same checkpoint): each is cut back to where it stood, and the run goes on from the next commit.
-  RunRecorder(const std::filesystem::path& dir, const RunSpec& run, const World& world, StateReader& resume);
+  RunRecorder(const std::filesystem::path& dir, const RunSpec& run, const Simulation& world, StateReader& resume);
 
   // For a checkpoint, after the commit just observed: puts every file's content on disk and saves
   // where each stands and where the frame schedule is.
   void save(StateWriter& out);
 
   // Every commit, in order, starting with CommitKind::Start before the first step.
-  void observe(const World& world, CommitKind kind);
+  void observe(const Simulation& world, CommitKind kind);
 
   // After the last step and before world.finish(): the final state becomes a frame unless it is one.
-  void writeFinalFrame(const World& world);
+  void writeFinalFrame(const Simulation& world);
 
   // After world.finish(): complete every file. `complete` is false when the run was stopped early.
-  void close(const World& world, bool complete);
+  void close(const Simulation& world, bool complete);
 
   // After a failure: close what can be, as incomplete, and swallow further errors.
-  void abandon(const World& world) noexcept;
+  void abandon(const Simulation& world) noexcept;
 
   std::size_t frames() const { return frames_; }
 
  private:
-  void writeFrame(const World& world);
+  void writeFrame(const Simulation& world);
 
   FrameSchedule schedule_;
   ParticleLoads loads_;

@@ -24,7 +24,7 @@ SummaryWriter::SummaryWriter(std::filesystem::path file, const std::string& scen
                {"variants", Json::array()}};
 }
 
-void SummaryWriter::add(const RunSpec& run, const World& world, bool complete) {
+void SummaryWriter::add(const RunSpec& run, const Simulation& world, bool complete) {
   std::vector<CollisionRecord> log = world.log();
   std::sort(log.begin(), log.end(), [](const CollisionRecord& a, const CollisionRecord& b) { return a.id < b.id; });
   Json collisions = Json::array();

@@ -7,7 +7,7 @@
 // collisional_time or restitution (null). `complete` is false for a run stopped early (SIGINT,
 // SIGTERM) and, at the top, once any run was; `time_reached` is the simulated time it got to. A
 // failed run is {"name", "description", "complete": false, "time_reached", "error"}.
-#include "engine/World.hpp"
+#include "engine/Simulation.hpp"
 #include "scene/Scene.hpp"
 
 #include <nlohmann/json.hpp>
@@ -22,7 +22,7 @@ class SummaryWriter {
   SummaryWriter(std::filesystem::path file, const std::string& scene, const std::string& version);
 
   // A run after world.finish(); `complete` is false if it was stopped before its duration.
-  void add(const RunSpec& run, const World& world, bool complete = true);
+  void add(const RunSpec& run, const Simulation& world, bool complete = true);
 
   // A run that failed (a non-finite state, an I/O error): listed with complete = false, the time
   // it reached and the error; the scene is marked incomplete.

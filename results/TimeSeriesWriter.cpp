@@ -7,7 +7,7 @@
 
 namespace fracviz {
 
-TimeSeriesWriter::TimeSeriesWriter(const std::filesystem::path& file, const World& world,
+TimeSeriesWriter::TimeSeriesWriter(const std::filesystem::path& file, const Simulation& world,
                                    const std::vector<std::pair<int, int>>& trace,
                                    StateReader* resume)
     : file_(resume ? AtomicFile(file, resume->getCount()) : AtomicFile(file)) {
@@ -21,19 +21,19 @@ TimeSeriesWriter::TimeSeriesWriter(const std::filesystem::path& file, const Worl
   if (!resume) file_.stream() << "time,pair,overlap,normal_velocity,normal_force,in_collision\n";
 }
 
-void TimeSeriesWriter::writeFrame(const World& world) {
+void TimeSeriesWriter::writeFrame(const Simulation& world, const std::vector<ContactView>& contacts) {
   const double t = world.time();
-  auto sameSpheres = [](const ActiveCollision& c, int i, int j) {
+  auto sameSpheres = [](const ContactView& c, int i, int j) {
     return !c.record.withWall && ((c.i == i && c.j == j) || (c.i == j && c.j == i));
   };
   for (const Traced& p : trace_) {
-    const ActiveCollision* active = nullptr;
-    for (const ActiveCollision& c : world.active())
+    const ContactView* active = nullptr;
+    for (const ContactView& c : contacts)
       if (sameSpheres(c, p.i, p.j)) active = &c;
     writeRow(t, p.label, world.pairGeometry(p.i, p.j).overlap, world.pairNormalVelocity(p.i, p.j),
              active ? active->force : 0.0, active != nullptr);
   }
-  for (const ActiveCollision& c : world.active()) {
+  for (const ContactView& c : contacts) {
     bool traced = false;
     for (const Traced& p : trace_) traced = traced || sameSpheres(c, p.i, p.j);
     if (!traced) writeRow(t, pairLabel(c.record), c.geometry.overlap, c.normalVelocity, c.force, true);

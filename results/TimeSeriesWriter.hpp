@@ -3,7 +3,7 @@
 // A frame (the caller decides which states are frames: RunRecorder, FrameSchedule) has one row per
 // traced pair (in contact or not) and one per collision in progress that is not traced.
 #include "engine/StateArchive.hpp"
-#include "engine/World.hpp"
+#include "engine/Simulation.hpp"
 #include "results/AtomicFile.hpp"
 
 #include <filesystem>
@@ -17,11 +17,11 @@ class TimeSeriesWriter {
  public:
   // `trace`: pairs of sphere ids (validated by the scene loader). Writes the header.
   // With `resume` (what save() wrote at a checkpoint): continue the file from there, no header.
-  TimeSeriesWriter(const std::filesystem::path& file, const World& world,
+  TimeSeriesWriter(const std::filesystem::path& file, const Simulation& world,
                    const std::vector<std::pair<int, int>>& trace, StateReader* resume = nullptr);
 
   // The rows of the world's committed state.
-  void writeFrame(const World& world);
+  void writeFrame(const Simulation& world, const std::vector<ContactView>& contacts);
 
   // Complete the file (rename from .partial).
   void commit() { file_.commit(); }

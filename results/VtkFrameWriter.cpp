@@ -87,7 +87,7 @@ struct VtkFrameWriter::Impl {
     writePvd(dir / "contacts.pvd", "contacts", times);
   }
 
-  void setUp(const std::filesystem::path& framesDir, const World& world) {
+  void setUp(const std::filesystem::path& framesDir, const Simulation& world) {
     dir = framesDir;
     std::error_code ec;
     std::filesystem::create_directories(framesDir, ec);
@@ -106,7 +106,7 @@ struct VtkFrameWriter::Impl {
     setUpContacts();
   }
 
-  void setUpParticles(const World& world) {
+  void setUpParticles(const Simulation& world) {
     const auto n = static_cast<vtkIdType>(world.spheres().size());
     vtkNew<vtkPoints> points;
     points->SetData(named(particleCoords, "position", 3, n));
@@ -151,7 +151,7 @@ struct VtkFrameWriter::Impl {
     contacts->GetFieldData()->AddArray(named(contactTime, "time", 1, 1));
   }
 
-  void writeWalls(const World& world) {
+  void writeWalls(const Simulation& world) {
     const std::vector<Wall>& walls = world.walls();
     const Box box = frameBox(world.state().position, world.spheres(), walls);
     const auto m = static_cast<vtkIdType>(walls.size());
@@ -184,14 +184,14 @@ struct VtkFrameWriter::Impl {
   }
 };
 
-VtkFrameWriter::VtkFrameWriter(const std::filesystem::path& framesDir, const World& world)
+VtkFrameWriter::VtkFrameWriter(const std::filesystem::path& framesDir, const Simulation& world)
     : impl_(std::make_unique<Impl>()) {
   impl_->setUp(framesDir, world);
   impl_->writeWalls(world);
   impl_->writeCollections();
 }
 
-VtkFrameWriter::VtkFrameWriter(const std::filesystem::path& framesDir, const World& world, StateReader& resume)
+VtkFrameWriter::VtkFrameWriter(const std::filesystem::path& framesDir, const Simulation& world, StateReader& resume)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.times = resume.getDoubles();
@@ -221,7 +221,8 @@ VtkFrameWriter::~VtkFrameWriter() = default;
 
 std::size_t VtkFrameWriter::frames() const { return impl_->times.size(); }
 
-void VtkFrameWriter::writeFrame(const World& world, const ParticleLoads& loads) {
+void VtkFrameWriter::writeFrame(const Simulation& world, const ParticleLoads& loads,
+                                const std::vector<ContactView>& active) {
   Impl& m = *impl_;
   const MotionState& s = world.state();
   const std::size_t index = m.times.size();
@@ -238,7 +239,6 @@ void VtkFrameWriter::writeFrame(const World& world, const ParticleLoads& loads) 
   m.particles->Modified();
   m.write(m.particles, m.dir / frameFileName("particles", index));
 
-  const std::vector<ActiveCollision>& active = world.active();
   const auto count = static_cast<vtkIdType>(active.size());
   m.contactCoords->SetNumberOfTuples(2 * count);
   m.normalForce->SetNumberOfTuples(count);
@@ -248,7 +248,7 @@ void VtkFrameWriter::writeFrame(const World& world, const ParticleLoads& loads) 
   m.collisionId->SetNumberOfTuples(count);
   m.lines->Reset();
   for (vtkIdType q = 0; q < count; ++q) {
-    const ActiveCollision& c = active[static_cast<std::size_t>(q)];
+    const ContactView& c = active[static_cast<std::size_t>(q)];
     const Vec3 other = c.record.withWall ? c.geometry.point : Vec3(s.position.col(c.j));
     setTuple(m.contactCoords, 2 * q, s.position.col(c.i));
     setTuple(m.contactCoords, 2 * q + 1, other);

@@ -12,7 +12,7 @@
 // Constructing one raises glibc's heap trim threshold (process-wide; see the constructor: VTK's
 // zlib compression would otherwise cost a page-fault storm per file).
 #include "engine/StateArchive.hpp"
-#include "engine/World.hpp"
+#include "engine/Simulation.hpp"
 #include "results/ParticleLoads.hpp"
 
 #include <cstddef>
@@ -24,16 +24,16 @@ namespace fracviz {
 class VtkFrameWriter {
  public:
   // Creates `framesDir` and writes walls.vtp and empty collections. Throws std::runtime_error.
-  VtkFrameWriter(const std::filesystem::path& framesDir, const World& world);
+  VtkFrameWriter(const std::filesystem::path& framesDir, const Simulation& world);
   // Continues the frames of a checkpoint (`resume`: what save() wrote): walls.vtp stays as it is,
   // frame files past the checkpoint's last frame are removed. Throws std::runtime_error.
-  VtkFrameWriter(const std::filesystem::path& framesDir, const World& world, StateReader& resume);
+  VtkFrameWriter(const std::filesystem::path& framesDir, const Simulation& world, StateReader& resume);
   VtkFrameWriter(const VtkFrameWriter&) = delete;
   VtkFrameWriter& operator=(const VtkFrameWriter&) = delete;
   ~VtkFrameWriter();
 
   // The world's committed state as the next frame; `loads` are that state's (ParticleLoads::update).
-  void writeFrame(const World& world, const ParticleLoads& loads);
+  void writeFrame(const Simulation& world, const ParticleLoads& loads, const std::vector<ContactView>& contacts);
 
   // Rewrites the collections with every frame written (they are also rewritten as the stream
   // grows, each time its length doubles). Throws std::runtime_error.

@@ -14,6 +14,11 @@
 
 namespace fracviz {
 
+// Which engine steps the run ("engine.type"): World, the paper's steps with every collision event
+// located system-wide (Defs. 1-3), or PackingWorld, fixed steps for dense packings with each event
+// located per contact (engine/PackingWorld.hpp; no friction, no checkpoints yet).
+enum class EngineKind { Event, Packing };
+
 struct RunSpec {
   std::string name;         // the variant's name, "base" for a scene without variants
   std::string description;  // the variant's description (the scene's for "base")
@@ -22,6 +27,8 @@ struct RunSpec {
   MotionState initial;      // t = 0
   Interactions laws;        // laws.walls is laws.spheres unless the scene sets "laws.walls"
   WorldSettings settings;
+  EngineKind engine = EngineKind::Event;
+  double skin = 0;          // engine.skin (packing): the neighbour list's skin in m; 0: a tenth of the smallest diameter
   double duration = 0;
   int every = 1;                             // output.every: a frame every N steps
   double everyTime = 0;                      // output.everyTime: a frame every T seconds instead (0: not given)

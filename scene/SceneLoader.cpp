@@ -295,6 +295,20 @@ RunSpec parseRun(const json& document, Header& header) {
     collision->finish();
   }
 
+  std::optional<JsonReader> engineType;  // kept to name it when the packing engine refuses something
+  if (auto engine = root.optional("engine")) {
+    engine->expectObject();
+    engineType = engine->required("type");
+    const json& t = engineType->value();
+    if (!t.is_string() || (t != "event" && t != "packing")) engineType->fail("must be one of event, packing");
+    run.engine = t == "packing" ? EngineKind::Packing : EngineKind::Event;
+    if (const auto skin = engine->optional("skin")) {
+      if (run.engine != EngineKind::Packing) skin->failWith("is a setting of the packing engine (engine.type \"packing\")");
+      run.skin = skin->positive();
+    }
+    engine->finish();
+  }
+
   JsonReader laws = root.required("laws");
   laws.expectObject();
   run.laws.spheres = parseLaw(laws.required("spheres"));
@@ -307,6 +321,8 @@ RunSpec parseRun(const json& document, Header& header) {
     const auto walls = friction->optional("walls");
     run.laws.wallFriction = walls ? parseFriction(*walls) : run.laws.sphereFriction;
     friction->finish();
+    if (run.engine == EngineKind::Packing && (run.laws.sphereFriction.enabled() || run.laws.wallFriction.enabled()))
+      engineType->failWith("\"packing\" has no friction yet, and this scene sets \"friction\" (use \"event\")");
   }
 
   Bodies bodies = parseParticles(root.required("particles"));
@@ -331,7 +347,11 @@ RunSpec parseRun(const json& document, Header& header) {
     }
     if (const auto trace = output->optional("trace")) run.trace = parseTrace(*trace, bodies.spheres);
     if (const auto particles = output->optional("particles")) run.particleSeries = particles->boolean();
-    if (const auto frames = output->optional("localFrame")) run.localFrames = parseTrace(*frames, bodies.spheres);
+    if (const auto frames = output->optional("localFrame")) {
+      if (run.engine == EngineKind::Packing)
+        frames->failWith("needs the contact frame carried along the contact, which the packing engine does not keep");
+      run.localFrames = parseTrace(*frames, bodies.spheres);
+    }
     output->finish();
   }
   root.finish();
@@ -341,7 +361,7 @@ RunSpec parseRun(const json& document, Header& header) {
   run.initial = std::move(bodies.initial);
   run.resolved = document;
   try {
-    buildWorld(run);  // whatever else the engine's constructor checks
+    buildSimulation(run);  // whatever else the engine's constructor checks
   } catch (const std::invalid_argument& e) {
     throw SceneError(std::string("the engine rejects this scene: ") + e.what());
   }

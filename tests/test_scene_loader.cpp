@@ -263,7 +263,7 @@ TEST_CASE("unknown keys are rejected with the list of expected keys", "[scene][e
   s = minimalScene();
   s["Name"] = "x";
   CHECK(errorOf(s) == "inline: Name: unknown key (expected one of: name, description, variants, time, gravity, "
-                      "collision, laws, friction, particles, walls, output)");
+                      "collision, engine, laws, friction, particles, walls, output)");
   // switching the law type in a variant without nulling the old law's keys
   s = minimalScene();
   s["variants"] = json::parse(R"([{ "name": "lin", "set": { "laws": { "spheres": { "type": "linear", "k": 1, "c": 0 } } } }])");
