@@ -52,18 +52,20 @@ struct Options {
   double skin = 0.1;          // LAMMPS neighbour skin as a fraction of d
   std::string out;            // output prefix
   std::string name;           // fracviz scene name; default from the parameters
+  std::string engine;         // fracviz "engine.type" ("event" | "packing"); empty: not written (the event engine)
 };
 
 [[noreturn]] void usage(int code) {
   (code == 0 ? std::cout : std::cerr) <<
       "Usage: fracviz_dense_scene --out PREFIX [--n N] [--law linear|fractional] [--friction on|off]\n"
       "         [--steps S] [--dt DT] [--k K] [--c C] [--fractional-c C] [--a A] [--memory exact|fast]\n"
-      "         [--mu MU] [--gap G] [--jitter V] [--seed S] [--skin F] [--name NAME]\n"
+      "         [--mu MU] [--gap G] [--jitter V] [--seed S] [--skin F] [--name NAME] [--engine event|packing]\n"
       "Writes PREFIX.json (fracviz), PREFIX.data, PREFIX.hooke.lmp, PREFIX.granular.lmp (LAMMPS, linear\n"
       "law only) and PREFIX.params for n^3 spheres (d = 3 mm, 2500 kg/m^3) on a cubic lattice of spacing\n"
       "(1 + G) d in a box of 6 walls under gravity. Defaults: n 20, linear, friction off, 1000 steps of\n"
       "1e-6 s, k 1e5 N/m, c 0.4 N s/m, fractional c sqrt(k m/2), a 0.3197, mu 0.5, G 1e-5, V 5e-3 m/s,\n"
-      "seed 7, skin 0.1 d.\n";
+      "seed 7, skin 0.1 d. --engine packing makes `fracviz PREFIX.json` run the packing engine (the\n"
+      "scene's \"engine\"; fracviz_packing_run always does); without it the scene names no engine.\n";
   std::exit(code);
 }
 
@@ -110,6 +112,7 @@ Options parse(int argc, char** argv) {
     else if (key == "--skin") o.skin = parseDouble(key, value);
     else if (key == "--out") o.out = value;
     else if (key == "--name") o.name = value;
+    else if (key == "--engine") o.engine = value;
     else throw std::runtime_error("unknown option " + std::string(key));
   }
   if (o.out.empty()) throw std::runtime_error("--out PREFIX is required");
@@ -118,6 +121,8 @@ Options parse(int argc, char** argv) {
   if (!o.memory.empty() && o.memory != "exact" && o.memory != "fast")
     throw std::runtime_error("--memory: exact or fast, got " + o.memory);
   if (!o.memory.empty() && o.law != "fractional") throw std::runtime_error("--memory: only for the fractional law");
+  if (!o.engine.empty() && o.engine != "event" && o.engine != "packing")
+    throw std::runtime_error("--engine: event or packing, got " + o.engine);
   if (o.steps < 1) throw std::runtime_error("--steps: must be >= 1");
   if (!(o.dt > 0) || !(o.k > 0) || !(o.c >= 0) || !(o.gap > 0) || !(o.jitter >= 0) || !(o.skin > 0))
     throw std::runtime_error("--dt, --k, --gap, --skin must be > 0, --c and --jitter >= 0");
@@ -217,6 +222,7 @@ void writeFracviz(const Options& o, const Derived& d, const std::vector<Sphere>&
   // steps * dt: the run loop stops within locateTolerance * dt of the duration, so this is `steps` grid steps.
   f << "  \"time\": {\"step\": " << num(o.dt) << ", \"duration\": " << num(static_cast<double>(o.steps) * o.dt) << "},\n";
   f << "  \"gravity\": [0, 0, -9.81],\n";
+  if (!o.engine.empty()) f << "  \"engine\": {\"type\": \"" << o.engine << "\"},\n";
   if (o.law == "linear") {
     f << "  \"laws\": {\"spheres\": {\"type\": \"linear\", \"k\": " << num(o.k) << ", \"c\": " << num(o.c) << "}},\n";
   } else {
@@ -244,7 +250,7 @@ void writeFracviz(const Options& o, const Derived& d, const std::vector<Sphere>&
     << "    {\"point\": [0, 0, 0], \"normal\": [0, 0, 1]},\n"
     << "    {\"point\": [0, 0, " << L << "], \"normal\": [0, 0, -1]}\n  ],\n";
   // Frames at t = 0 and at the end only; collisions.csv is still written (the contacts at the end).
-  f << "  \"output\": {\"every\": " << o.steps << ", \"events\": false, \"vtk\": false, \"hdf5\": false}\n}\n";
+  f << "  \"output\": {\"every\": " << o.steps << ", \"events\": false, \"vtk\": false, \"hdf5\": false, \"summaryCollisions\": false}\n}\n";
   finish(f, o.out + ".json");
 }
 

@@ -25,29 +25,42 @@ SummaryWriter::SummaryWriter(std::filesystem::path file, const std::string& scen
 }
 
 void SummaryWriter::add(const RunSpec& run, const Simulation& world, bool complete) {
-  std::vector<CollisionRecord> log = world.log();
-  std::sort(log.begin(), log.end(), [](const CollisionRecord& a, const CollisionRecord& b) { return a.id < b.id; });
-  Json collisions = Json::array();
-  for (const CollisionRecord& r : log) {
-    const bool finished = r.end != EndCriterion::Unfinished;
-    collisions.push_back({{"id", r.id},
-                          {"pair", pairLabel(r)},
-                          {"t_begin", number(r.beginTime)},
-                          {"t_end", number(r.endTime)},
-                          {"collisional_time", number(r.collisionalTime())},
-                          {"restitution", finished ? number(r.restitution()) : Json(nullptr)},
-                          {"residual_overlap", number(r.residualOverlap)},
-                          {"peak_force", number(r.peakForce)},
-                          {"end_criterion", std::string(toString(r.end))},
-                          {"outcome", std::string(toString(r.outcome))}});
+  Json entry = {{"name", run.name},
+                {"description", run.description},
+                {"complete", complete},
+                {"time_reached", world.time()},
+                {"steps", world.stepCount()},
+                {"events", world.eventCount()}};
+  if (run.summaryCollisions) {
+    std::vector<CollisionRecord> log = world.log();
+    std::sort(log.begin(), log.end(), [](const CollisionRecord& a, const CollisionRecord& b) { return a.id < b.id; });
+    Json collisions = Json::array();
+    for (const CollisionRecord& r : log) {
+      const bool finished = r.end != EndCriterion::Unfinished;
+      collisions.push_back({{"id", r.id},
+                            {"pair", pairLabel(r)},
+                            {"t_begin", number(r.beginTime)},
+                            {"t_end", number(r.endTime)},
+                            {"collisional_time", number(r.collisionalTime())},
+                            {"restitution", finished ? number(r.restitution()) : Json(nullptr)},
+                            {"residual_overlap", number(r.residualOverlap)},
+                            {"peak_force", number(r.peakForce)},
+                            {"end_criterion", std::string(toString(r.end))},
+                            {"outcome", std::string(toString(r.outcome))}});
+    }
+    entry["collisions"] = std::move(collisions);
+  } else {  // a dense packing ends millions: counts here, every one of them in collisions.csv
+    Json ends = Json::object(), outcomes = Json::object();
+    auto count = [](Json& n) { n = n.is_null() ? 1 : n.get<std::size_t>() + 1; };
+    for (const CollisionRecord& r : world.log()) {
+      count(ends[std::string(toString(r.end))]);
+      count(outcomes[std::string(toString(r.outcome))]);
+    }
+    entry["collision_count"] = world.log().size();
+    entry["end_criteria"] = std::move(ends);
+    entry["outcomes"] = std::move(outcomes);
   }
-  document_["variants"].push_back({{"name", run.name},
-                                   {"description", run.description},
-                                   {"complete", complete},
-                                   {"time_reached", world.time()},
-                                   {"steps", world.stepCount()},
-                                   {"events", world.eventCount()},
-                                   {"collisions", std::move(collisions)}});
+  document_["variants"].push_back(std::move(entry));
   if (!complete) markIncomplete();
 }
 

@@ -6,7 +6,9 @@
 // order; NaN is written null. An unfinished collision (still going when the run ended) has no t_end,
 // collisional_time or restitution (null). `complete` is false for a run stopped early (SIGINT,
 // SIGTERM) and, at the top, once any run was; `time_reached` is the simulated time it got to. A
-// failed run is {"name", "description", "complete": false, "time_reached", "error"}.
+// failed run is {"name", "description", "complete": false, "time_reached", "error"}. With
+// output.summaryCollisions false, "collisions" gives way to "collision_count", "end_criteria" and
+// "outcomes" (counts by name); collisions.csv still lists every collision.
 #include "engine/Simulation.hpp"
 #include "scene/Scene.hpp"
 

@@ -38,6 +38,7 @@ struct RunSpec {
   int flushEvery = 100;                      // output.flushEvery: frames between flushes of run.h5
   std::vector<std::pair<int, int>> trace;    // output.trace, as particle ids
   bool particleSeries = false;               // output.particles: particles.csv (every sphere, every frame)
+  bool summaryCollisions = true;             // output.summaryCollisions: false lists counts, not every collision, in summary.json
   std::vector<std::pair<int, int>> localFrames;  // output.localFrame: w of the first in the frame of their contact
   nlohmann::json resolved;  // the scene with this variant's patch applied, without "variants"
 };

@@ -215,6 +215,25 @@ TEST_CASE("packing engine from a scene: the files are the same on 1 and 2 thread
     ++compared;
   }
   CHECK(compared == 2 * (6000 / 100 + 1) + 3);  // particles and contacts per frame, walls.vtp, two .pvd
+
+  // output.summaryCollisions false: summary.json counts the same collisions instead of listing them.
+  Json counted = lattice();
+  counted["output"]["summaryCollisions"] = false;
+  const fs::path three = tmp.path() / "counted";
+  const Outcome c = run(writeScene(tmp.path(), counted, "counted.json"), three, {"--threads", "2"});
+  INFO(c.err);
+  REQUIRE(c.exitCode == 0);
+  const Json short_ = Json::parse(slurp(three / "summary.json"))["variants"][0];
+  CHECK_FALSE(short_.contains("collisions"));
+  CHECK(short_["collision_count"] == summary["collisions"].size());
+  Json ends = Json::object(), outcomes = Json::object();
+  for (const Json& e : summary["collisions"]) {
+    ends[e["end_criterion"].get<std::string>()] = ends.value(e["end_criterion"].get<std::string>(), 0) + 1;
+    outcomes[e["outcome"].get<std::string>()] = outcomes.value(e["outcome"].get<std::string>(), 0) + 1;
+  }
+  CHECK(short_["end_criteria"] == ends);
+  CHECK(short_["outcomes"] == outcomes);
+  CHECK(slurp(three / "base" / "collisions.csv") == slurp(one / "base" / "collisions.csv"));
 }
 
 TEST_CASE("packing engine from a scene: checkpoints and a bad --threads are refused by name", "[packing][cli][bad-input]") {
