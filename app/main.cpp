@@ -73,7 +73,7 @@ Checkpoint and restart (docs/scenes.md):
   fracviz SCENE.json --until 0.05                stop at t = 0.05 s with a checkpoint
   fracviz --restart DIR/checkpoint.h5            continue, from a stop or a crash; the
                              results are bit-identical to an uninterrupted run on the
-                             same build)";
+                             same build; not for scenes on the packing engine))";
 
 int fail(int code, const std::string& message) {
   std::cerr << "fracviz: " << message << '\n';
@@ -86,7 +86,8 @@ int main(int argc, char** argv) {
   CLI::App app{"fracviz " FRACVIZ_VERSION
                ": runs the DEM scene SCENE.json (spheres, walls, a normal interaction law, optional\n"
                "variants) with the fractional-law collision engine and writes time series, collision logs\n"
-               "and a summary for every variant.",
+               "and a summary for every variant. Dense scenes can name the packing engine (\"engine\":\n"
+               "{\"type\": \"packing\"}: fixed steps, each event located per contact; --threads).",
                "fracviz"};
   std::string scenePath;
   std::string outputDir;
