@@ -347,12 +347,12 @@ RunSpec parseRun(const json& document, Header& header) {
     }
     if (const auto trace = output->optional("trace")) run.trace = parseTrace(*trace, bodies.spheres);
     if (const auto particles = output->optional("particles")) run.particleSeries = particles->boolean();
-    if (const auto listed = output->optional("summaryCollisions")) run.summaryCollisions = listed->boolean();
     if (const auto frames = output->optional("localFrame")) {
       if (run.engine == EngineKind::Packing)
         frames->failWith("needs the contact frame carried along the contact, which the packing engine does not keep");
       run.localFrames = parseTrace(*frames, bodies.spheres);
     }
+    if (const auto listed = output->optional("summaryCollisions")) run.summaryCollisions = listed->boolean();
     output->finish();
   }
   root.finish();
