@@ -67,11 +67,6 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
     writeCheckpoint(checkpointFile, c);
   };
 
-  if (checkpointing)
-    for (const RunSpec& run : scene.runs)
-      if (run.engine == EngineKind::Packing)
-        throw std::invalid_argument("variant " + run.name +
-                                    ": the packing engine (engine.type \"packing\") has no checkpoints yet");
   double total = 0;
   for (const RunSpec& run : scene.runs) total += run.duration;
   double done = 0;

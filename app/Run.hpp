@@ -51,8 +51,6 @@ struct RunResult {
 // after its step, every file is closed and committed with complete = false, and no further run starts.
 // A failure (the engine's std::runtime_error, an I/O error) is rethrown as std::runtime_error naming
 // the variant and the simulated time; files of the runs finished before it stay complete.
-// Throws std::invalid_argument before any run starts if checkpointing is asked of a run whose
-// engine cannot checkpoint (the packing engine).
 // With options.resume, the runs before the checkpoint's are skipped (their files are complete), the
 // checkpoint's run continues from its state and files, and the runs after it follow.
 RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostream& report);

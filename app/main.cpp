@@ -73,7 +73,7 @@ Checkpoint and restart (docs/scenes.md):
   fracviz SCENE.json --until 0.05                stop at t = 0.05 s with a checkpoint
   fracviz --restart DIR/checkpoint.h5            continue, from a stop or a crash; the
                              results are bit-identical to an uninterrupted run on the
-                             same build; not for scenes on the packing engine))";
+                             same build))";
 
 int fail(int code, const std::string& message) {
   std::cerr << "fracviz: " << message << '\n';
@@ -214,18 +214,12 @@ int main(int argc, char** argv) {
   if (scene.column && (checkpointOption->count() > 0 || untilOption->count() > 0))
     return fail(exitBadInput, std::string(checkpointOption->count() > 0 ? "--checkpoint-every" : "--until") +
                                   ": a column study is not checkpointed (its runs are short: run it again)");
-  if (checkpointOption->count() > 0 || untilOption->count() > 0)
-    for (const auto& run : scene.runs)
-      if (run.engine == fracviz::EngineKind::Packing)
-        return fail(exitBadInput, std::string(checkpointOption->count() > 0 ? "--checkpoint-every" : "--until") +
-                                      ": variant " + run.name +
-                                      " runs on the packing engine (engine.type \"packing\"), which has no checkpoints yet");
   if (restarting && (checkpoint.variantIndex >= scene.runs.size() || scene.runs[checkpoint.variantIndex].name != checkpoint.variant))
     return fail(exitBadInput, "cannot restart from " + restartFile + ": its variant '" + checkpoint.variant +
                                   "' is not run " + std::to_string(checkpoint.variantIndex + 1) + " of its scene");
   if (restarting && !checkpoint.engine.empty()) {  // before any file is touched: does the state fit its scene?
     try {
-      auto world = fracviz::buildWorld(scene.runs[checkpoint.variantIndex]);
+      auto world = fracviz::buildSimulation(scene.runs[checkpoint.variantIndex], threads);
       fracviz::StateReader state(checkpoint.engine);
       world->restore(state);
       state.expectEnd();

@@ -30,6 +30,7 @@ class NeighbourList {
 
   double skin() const { return skin_; }
   std::size_t builds() const { return builds_; }
+  const Eigen::Matrix3Xd& builtAt() const { return built_; }  // the positions of the last build (a checkpoint's)
   std::size_t spheres() const { return first_.empty() ? 0 : first_.size() - 1; }
 
   // Sphere pairs: entries first(i) .. first(i + 1) - 1 belong to sphere i.

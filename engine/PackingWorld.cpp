@@ -6,6 +6,8 @@
 #include "engine/LinearLaw.hpp"
 #include "engine/MotionTotals.hpp"
 #include "engine/Parallel.hpp"
+#include "engine/RecordArchive.hpp"
+#include "engine/StateArchive.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -534,12 +536,119 @@ std::vector<ContactView> PackingWorld::contacts() const {
   return out;
 }
 
-void PackingWorld::save(StateWriter&) const {
-  throw std::logic_error("PackingWorld: checkpoints are not implemented in the packing engine yet");
+namespace {
+// Tags that mark the parts of a saved packing: a misaligned or foreign state fails where it starts.
+constexpr std::uint32_t packingTag = 0x5041434B;  // "PACK"
+constexpr std::uint32_t slotsTag = 0x534C4F54;    // "SLOT"
+constexpr std::uint32_t endTag = 0x454E4421;      // "END!"
+constexpr std::int64_t packingFormat = 1;
+}  // namespace
+
+// The slots that hold a state (Active or Residual), each with its entry and partner, so that
+// restore() can check that the list it builds is the saved one.
+void PackingWorld::saveSlots(StateWriter& out, bool wall) const {
+  const std::vector<std::uint8_t>& status = wall ? wallStatus_ : pairStatus_;
+  const std::vector<PackingContact>& contacts = wall ? wallContacts_ : pairContacts_;
+  const std::vector<PackingHistory>& histories = wall ? wallHistories_ : pairHistories_;
+  out.putTag(slotsTag);
+  out.putSize(status.size());
+  out.putSize(status.size() - static_cast<std::size_t>(std::count(status.begin(), status.end(), Apart)));
+  for (std::size_t e = 0; e < status.size(); ++e) {
+    if (status[e] == Apart) continue;
+    out.putSize(e);
+    out.putInt(wall ? neighbours_.wall(e) : neighbours_.partner(e));
+    out.putInt(status[e]);
+    const PackingContact& c = contacts[e];
+    for (double v : {c.reference, c.raw, c.peakForce, c.peakOverlap}) out.putDouble(v);
+    const PackingHistory& h = histories[e];
+    for (double v : {h.beginTime, h.normalVelocityBegin, h.minForce}) out.putDouble(v);
+    out.putBool(h.law != nullptr);
+    if (h.law) h.law->save(out);
+  }
 }
 
-void PackingWorld::restore(StateReader&) {
-  throw std::logic_error("PackingWorld: checkpoints are not implemented in the packing engine yet");
+void PackingWorld::restoreSlots(StateReader& in, bool wall) {
+  std::vector<std::uint8_t>& status = wall ? wallStatus_ : pairStatus_;
+  std::vector<PackingContact>& contacts = wall ? wallContacts_ : pairContacts_;
+  std::vector<PackingHistory>& histories = wall ? wallHistories_ : pairHistories_;
+  const PackingLawKernel& law = wall ? *wallLaw_ : *sphereLaw_;
+  const std::size_t entries = wall ? neighbours_.wallPairCount() : neighbours_.pairCount();
+  in.expectTag(slotsTag, wall ? "the sphere-wall contacts" : "the sphere-sphere contacts");
+  if (in.getSize() != entries)
+    throw StateArchiveError("the neighbour list built from the checkpoint's positions differs from the saved one");
+  status.assign(entries, Apart);
+  contacts.assign(entries, PackingContact{});
+  histories.clear();
+  histories.resize(entries);
+  for (std::size_t k = in.getSize(); k-- > 0;) {
+    const std::size_t e = in.getSize();
+    const std::int64_t partner = in.getInt();
+    if (e >= entries || partner != (wall ? neighbours_.wall(e) : neighbours_.partner(e)))
+      throw StateArchiveError("the neighbour list built from the checkpoint's positions differs from the saved one");
+    status[e] = static_cast<std::uint8_t>(in.getInt(Active, Residual, "a contact status"));
+    PackingContact& c = contacts[e];
+    for (double* v : {&c.reference, &c.raw, &c.peakForce, &c.peakOverlap}) *v = in.getDouble();
+    PackingHistory& h = histories[e];
+    for (double* v : {&h.beginTime, &h.normalVelocityBegin, &h.minForce}) *v = in.getDouble();
+    if (in.getBool() != (status[e] == Active && !law.linear))
+      throw StateArchiveError("the engine state's contact histories do not fit the scene's laws");
+    if (status[e] == Active && !law.linear) {  // as beginCollision, then its history
+      h.law = law.law->begin(NormalSample{h.beginTime, 0.0, h.normalVelocityBegin}, CollisionContext{2});
+      h.law->restore(in);
+    }
+  }
+}
+
+void PackingWorld::save(StateWriter& out) const {
+  out.putTag(packingTag);
+  out.putInt(packingFormat);
+  out.putSize(spheres_.size());
+  out.putSize(walls_.size());
+  out.putDouble(state_.t);
+  out.putDouble(startTime_);
+  out.putCount(steps_);
+  out.putCount(ended_);
+  for (const Eigen::Matrix3Xd* m : {&state_.position, &state_.velocity, &state_.omega, &acceleration_, &neighbours_.builtAt()})
+    out.putMatrix(*m);
+  out.putSize(log_.size());
+  for (const CollisionRecord& r : log_) putRecord(out, r);
+  saveSlots(out, false);
+  saveSlots(out, true);
+  out.putTag(endTag);
+}
+
+void PackingWorld::restore(StateReader& in) {
+  in.expectTag(packingTag, "a saved packing");
+  if (in.getInt() != packingFormat) throw StateArchiveError("the engine state was saved in another format");
+  const std::size_t n = in.getSize(), walls = in.getSize();
+  if (n != spheres_.size() || walls != walls_.size())
+    throw StateArchiveError("the engine state holds " + std::to_string(n) + " spheres and " + std::to_string(walls) +
+                            " walls; this scene has " + std::to_string(spheres_.size()) + " and " +
+                            std::to_string(walls_.size()));
+  MotionState state;
+  state.t = in.getDouble();
+  const double startTime = in.getDouble();
+  const std::uintmax_t steps = in.getCount(), ended = in.getCount();
+  Eigen::Matrix3Xd acceleration, built;
+  for (Eigen::Matrix3Xd* m : {&state.position, &state.velocity, &state.omega, &acceleration, &built}) {
+    *m = in.getMatrix();
+    if (m->cols() != static_cast<Eigen::Index>(n))
+      throw StateArchiveError("the engine state's motion has the wrong number of spheres");
+  }
+  std::vector<CollisionRecord> log(in.getSize());
+  for (CollisionRecord& r : log) r = getRecord(in);
+  neighbours_.build(built, radius_, walls_);
+  restoreSlots(in, false);
+  restoreSlots(in, true);
+  in.expectTag(endTag, "the end of the saved packing");
+  state_ = std::move(state);
+  acceleration_ = std::move(acceleration);
+  startTime_ = startTime;
+  steps_ = static_cast<std::size_t>(steps);
+  ended_ = static_cast<std::size_t>(ended);
+  log_ = std::move(log);
+  // Every entry not apart is written at the next step; the apart ones hold zero, as in the run.
+  pairForce_.setZero(3, static_cast<Eigen::Index>(neighbours_.pairCount()));
 }
 
 double PackingWorld::kineticEnergy() const { return fracviz::kineticEnergy(spheres_, state_); }

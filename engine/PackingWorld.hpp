@@ -19,7 +19,7 @@
 //
 // Scope, for now: spheres and plane walls, gravity, every normal law (the linear law inline, the
 // others through NormalLawState), eq24-eq26 ends and the re-contact rule as in World. Not yet:
-// friction (a scene with friction is refused), checkpoints; clusters count as binary (a
+// friction (a scene with friction is refused); clusters count as binary (a
 // conversion degree that depends on the cluster size sees 2). A run reaches it through the
 // scene's "engine": {"type": "packing"} (scene/WorldBuilder.hpp).
 #include "engine/Body.hpp"
@@ -90,8 +90,13 @@ class PackingWorld final : public Simulation {
   Vec3 contactForce(int sphere) const override;  // m (a - g) at the current state
   Vec3 contactTorque(int sphere) const override;  // zero: without friction every force is central
   void observeCommits(CommitObserver observer) override { observer_ = std::move(observer); }  // each step
-  bool canCheckpoint() const override { return false; }
-  void save(StateWriter& out) const override;  // throw std::logic_error (not implemented yet)
+
+  // Checkpoints (engine/StateArchive.hpp): the state and accelerations, the positions the neighbour
+  // list was built at (restore() builds the same list from them), every contact slot that holds a
+  // state with its law's history, the log and the counters. restore() needs a PackingWorld built
+  // from the same scene (any thread count); it then continues bit for bit as the saved one would
+  // have. Throws StateArchiveError if the state does not fit (discard the half-restored world).
+  void save(StateWriter& out) const override;
   void restore(StateReader& in) override;
   double kineticEnergy() const;         // translational + rotational
   Vec3 momentum() const;
@@ -101,6 +106,8 @@ class PackingWorld final : public Simulation {
   // kick: then the second half kick of velocity Verlet. False if a velocity is then not finite.
   bool computeAccelerations(bool kick);
   void rebuildNeighbours();     // the list, with every contact slot carried to its new entry
+  void saveSlots(StateWriter& out, bool wall) const;
+  void restoreSlots(StateReader& in, bool wall);
   void collectEnded();
 
   std::vector<Sphere> spheres_;

@@ -61,9 +61,8 @@ class Simulation {
   using CommitObserver = std::function<void(const Simulation&, CommitKind)>;
   virtual void observeCommits(CommitObserver observer) = 0;
 
-  // Checkpoints (engine/StateArchive.hpp); canCheckpoint() false: save() and restore() throw
-  // std::logic_error, and a run refuses checkpointing before it starts.
-  virtual bool canCheckpoint() const = 0;
+  // Checkpoints (engine/StateArchive.hpp): restore() continues bit for bit from what save() wrote,
+  // in an engine built from the same scene.
   virtual void save(StateWriter& out) const = 0;
   virtual void restore(StateReader& in) = 0;
 };

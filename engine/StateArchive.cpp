@@ -44,6 +44,12 @@ std::int64_t StateReader::getInt() {
   return v;
 }
 
+int StateReader::getInt(std::int64_t low, std::int64_t high, const char* what) {
+  const std::int64_t v = getInt();
+  if (v < low || v > high) throw StateArchiveError(std::string("the engine state holds ") + what + " " + std::to_string(v));
+  return static_cast<int>(v);
+}
+
 bool StateReader::getBool() { return getInt() != 0; }
 
 std::size_t StateReader::getSize() {

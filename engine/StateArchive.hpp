@@ -50,6 +50,8 @@ class StateReader {
 
   double getDouble();
   std::int64_t getInt();
+  // An int in [low, high]: throws StateArchiveError "the engine state holds <what> <value>" otherwise.
+  int getInt(std::int64_t low, std::int64_t high, const char* what);
   bool getBool();
   std::size_t getSize();       // a length of what follows: throws if negative or beyond the bytes left
   std::uintmax_t getCount();   // a counter: throws if negative

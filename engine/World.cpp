@@ -3,6 +3,7 @@
 #include "engine/CollisionOutcome.hpp"
 #include "engine/EventLocator.hpp"
 #include "engine/MotionTotals.hpp"
+#include "engine/RecordArchive.hpp"
 #include "engine/StateArchive.hpp"
 
 #include <algorithm>
@@ -667,46 +668,6 @@ constexpr std::uint32_t collisionTag = 0x434F4C4C;  // "COLL"
 constexpr std::uint32_t endTag = 0x454E4421;        // "END!"
 constexpr std::int64_t worldFormat = 1;
 
-void put(StateWriter& out, const CollisionRecord& r) {
-  out.putInt(r.id);
-  out.putBool(r.withWall);
-  out.putInt(r.first);
-  out.putInt(r.second);
-  for (double v : {r.beginTime, r.endTime}) out.putDouble(v);
-  out.putInt(static_cast<int>(r.end));
-  out.putInt(static_cast<int>(r.outcome));
-  out.putBool(r.deformed);
-  out.putDouble(r.referenceOverlap);
-  out.putInt(r.clusterSize);
-  for (double v : {r.peakForce, r.minForce, r.peakOverlap, r.residualOverlap, r.normalVelocityBegin, r.normalVelocityEnd})
-    out.putDouble(v);
-}
-
-int getInt(StateReader& in, std::int64_t low, std::int64_t high, const char* what) {
-  const std::int64_t v = in.getInt();
-  if (v < low || v > high) throw StateArchiveError(std::string("the engine state holds ") + what + " " + std::to_string(v));
-  return static_cast<int>(v);
-}
-
-CollisionRecord getRecord(StateReader& in) {
-  CollisionRecord r;
-  r.id = getInt(in, 1, INT32_MAX, "a collision id");
-  r.withWall = in.getBool();
-  r.first = static_cast<int>(in.getInt());
-  r.second = static_cast<int>(in.getInt());
-  r.beginTime = in.getDouble();
-  r.endTime = in.getDouble();
-  r.end = static_cast<EndCriterion>(getInt(in, 0, static_cast<int>(EndCriterion::Unfinished), "an end criterion"));
-  r.outcome = static_cast<Outcome>(getInt(in, 0, static_cast<int>(Outcome::Unfinished), "an outcome"));
-  r.deformed = in.getBool();
-  r.referenceOverlap = in.getDouble();
-  r.clusterSize = getInt(in, 2, INT32_MAX, "a cluster size");
-  for (double* v : {&r.peakForce, &r.minForce, &r.peakOverlap, &r.residualOverlap, &r.normalVelocityBegin,
-                    &r.normalVelocityEnd})
-    *v = in.getDouble();
-  return r;
-}
-
 void put(StateWriter& out, const ContactGeometry& g) {
   out.putDouble(g.overlap);
   out.putDouble(g.width);
@@ -749,11 +710,11 @@ void World::save(StateWriter& out) const {
     out.putDouble(overlap);
   }
   out.putSize(log_.size());
-  for (const CollisionRecord& r : log_) put(out, r);
+  for (const CollisionRecord& r : log_) putRecord(out, r);
   out.putSize(active_.size());
   for (const ActiveCollision& c : active_) {
     out.putTag(collisionTag);
-    put(out, c.record);
+    putRecord(out, c.record);
     out.putInt(c.i);
     out.putInt(c.j);
     for (const Vec3* v : {&c.frame.xi, &c.frame.eta, &c.frame.zeta}) out.putVector(*v);
@@ -788,12 +749,12 @@ void World::restore(StateReader& in) {
   integrator_.restore(in);
   const long long gridIndex = in.getInt();
   const double startTime = in.getDouble();
-  const int nextId = getInt(in, 1, INT32_MAX, "a next collision id");
+  const int nextId = in.getInt(1, INT32_MAX, "a next collision id");
   const std::uintmax_t steps = in.getCount(), events = in.getCount();
-  const int stalled = getInt(in, 0, INT32_MAX, "a stall count");
+  const int stalled = in.getInt(0, INT32_MAX, "a stall count");
   const int sphereCount = static_cast<int>(n), wallCount = static_cast<int>(walls);
   auto index = [&](bool wall, bool second) {
-    return getInt(in, 0, (wall && second ? wallCount : sphereCount) - 1, "a body index out of range:");
+    return in.getInt(0, (wall && second ? wallCount : sphereCount) - 1, "a body index out of range:");
   };
   std::map<Key, double> residual;
   for (std::size_t k = in.getSize(); k-- > 0;) {
@@ -814,7 +775,7 @@ void World::restore(StateReader& in) {
     for (Vec3* v : {&c.frame.xi, &c.frame.eta, &c.frame.zeta}) *v = in.getVector();
     c.geometry = getGeometry(in);
     for (double* v : {&c.normalVelocity, &c.rawForce, &c.force, &c.previousRawForce}) *v = in.getDouble();
-    c.friction = static_cast<FrictionState>(getInt(in, 0, static_cast<int>(FrictionState::Sliding), "a friction state"));
+    c.friction = static_cast<FrictionState>(in.getInt(0, static_cast<int>(FrictionState::Sliding), "a friction state"));
     c.tangentialForce = in.getVector();
     c.requiredTangential = in.getDouble();
     c.lawType = c.record.withWall ? laws_.walls.get() : laws_.spheres.get();

@@ -75,7 +75,6 @@ class World final : public Simulation {
   // World built from the same scene (same spheres, walls and laws); it then continues exactly as
   // the saved one would have, bit for bit. Throws StateArchiveError if the state does not fit
   // (the World is then half restored: discard it).
-  bool canCheckpoint() const override { return true; }
   void save(StateWriter& out) const override;
   void restore(StateReader& in) override;
 

@@ -1,6 +1,6 @@
 // The packing engine reached from a scene ("engine": {"type": "packing"}) through the fracviz
-// binary: it agrees with the event engine on a head-on collision, its files hold its state, they
-// do not depend on --threads, and what it cannot do yet is refused by name.
+// binary: it agrees with the event engine on a head-on collision, its files hold its state, and
+// they do not depend on --threads. (Its checkpoints: the restart tests, tests/CMakeLists.txt.)
 #include "RunFracviz.hpp"
 #include "TempDir.hpp"
 #include "VtkReadBack.hpp"
@@ -49,35 +49,9 @@ Json headOn(const std::string& engine) {
   return s;
 }
 
-// 27 spheres on a 3 x 3 x 3 lattice, 0.5 mm apart, in a box on the fractional law: they close in
-// on the middle column, bounce out to the side walls, and the bottom layer lands on the floor
-// (6.4 ms), so the collisions are many and cross the threads' blocks.
-Json lattice() {
-  Json s = {{"name", "lattice"},
-            {"time", {{"step", 2e-6}, {"duration", 0.012}}},
-            {"engine", {{"type", "packing"}, {"skin", 2e-4}}},
-            {"gravity", {0, 0, -9.81}},
-            {"laws", {{"spheres", {{"type", "fractional"}, {"k", 5000}, {"c", 0.1}, {"a", 0.3}}}}},
-            {"particles", Json::array()},
-            {"walls", Json::array()},
-            {"output", {{"every", 100}}}};
-  int id = 0;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k) {
-        const Vec3 x(-0.0065 + 0.0065 * i, -0.0065 + 0.0065 * j, 0.0032 + 0.0065 * k);
-        const Vec3 v(-0.2 * (i - 1), -0.2 * (j - 1), 0);  // towards the middle column: they meet in 2.5 ms
-        s["particles"].push_back(sphere(++id, radius, mass, x, v));
-      }
-  const double L = 0.011;
-  const std::vector<std::pair<Vec3, Vec3>> planes = {{Vec3(0, 0, 0), Vec3(0, 0, 1)},  {Vec3(-L, 0, 0), Vec3(1, 0, 0)},
-                                                     {Vec3(L, 0, 0), Vec3(-1, 0, 0)}, {Vec3(0, -L, 0), Vec3(0, 1, 0)},
-                                                     {Vec3(0, L, 0), Vec3(0, -1, 0)}};
-  int wall = 0;
-  for (const auto& [p, n] : planes)
-    s["walls"].push_back({{"id", ++wall}, {"point", {p.x(), p.y(), p.z()}}, {"normal", {n.x(), n.y(), n.z()}}});
-  return s;
-}
+// tests/scenes/packing_box.json: 27 spheres in a box on the fractional law, with many collisions
+// across the threads' blocks (its description says how).
+Json lattice() { return Json::parse(slurp(fs::path(FRACVIZ_SOURCE_DIR) / "tests" / "scenes" / "packing_box.json")); }
 
 fs::path writeScene(const fs::path& dir, const Json& scene, const std::string& name) {
   const fs::path file = dir / name;
@@ -236,18 +210,13 @@ TEST_CASE("packing engine from a scene: the files are the same on 1 and 2 thread
   CHECK(slurp(three / "base" / "collisions.csv") == slurp(one / "base" / "collisions.csv"));
 }
 
-TEST_CASE("packing engine from a scene: checkpoints and a bad --threads are refused by name", "[packing][cli][bad-input]") {
+TEST_CASE("packing engine from a scene: a bad --threads is refused by name", "[packing][cli][bad-input]") {
   TempDir tmp;
   const fs::path scene = writeScene(tmp.path(), headOn("packing"), "packing.json");
-  const Outcome until = run(scene, tmp.path() / "until", {"--until", "1e-4"});
-  CHECK(until.exitCode == 2);
-  CHECK(until.err == "fracviz: --until: variant base runs on the packing engine (engine.type \"packing\"), which has "
-                     "no checkpoints yet\n");
-  CHECK_FALSE(fs::exists(tmp.path() / "until"));
-  const Outcome every = run(scene, tmp.path() / "every", {"--checkpoint-every", "1e-4"});
-  CHECK(every.exitCode == 2);
-  CHECK(every.err.find("--checkpoint-every: variant base runs on the packing engine") != std::string::npos);
-  const Outcome threads = run(scene, tmp.path() / "threads", {"--threads", "0"});
-  CHECK(threads.exitCode == 2);
-  CHECK(threads.err == "fracviz: --threads: must be an integer from 1 to 1024, got 0\n");
+  for (const char* bad : {"0", "1025", "-2"}) {
+    const Outcome threads = run(scene, tmp.path() / "threads", {"--threads", bad});
+    CHECK(threads.exitCode == 2);
+    CHECK(threads.err == std::string("fracviz: --threads: must be an integer from 1 to 1024, got ") + bad + "\n");
+    CHECK_FALSE(fs::exists(tmp.path() / "threads"));
+  }
 }
