@@ -4,13 +4,26 @@
 #include <gsl/gsl_sf_ellint.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace fracviz {
 namespace {
 constexpr double kPi = std::numbers::pi;
-double K(double k) { return gsl_sf_ellint_Kcomp(k, GSL_PREC_DOUBLE); }
-double E(double k) { return gsl_sf_ellint_Ecomp(k, GSL_PREC_DOUBLE); }
+// A sliding contact asks for S(lambda) and then T(lambda) (engine/Friction.cpp): both need K and E
+// of the same modulus, so the last value of each is kept (per thread) and the second call is free.
+// The values are GSL's either way.
+template <double (*Integral)(double, gsl_mode_t)>
+double remembered(double k) {
+  thread_local double lastModulus = std::numeric_limits<double>::quiet_NaN(), lastValue = 0;
+  if (!(k == lastModulus)) {
+    lastValue = Integral(k, GSL_PREC_DOUBLE);
+    lastModulus = k;
+  }
+  return lastValue;
+}
+double K(double k) { return remembered<gsl_sf_ellint_Kcomp>(k); }
+double E(double k) { return remembered<gsl_sf_ellint_Ecomp>(k); }
 // At lambda = 1 the (lambda^2 - 1) K terms are 0 * log-infinity = 0; both branches meet there.
 constexpr double kAtOne = 1e-13;
 }  // namespace
