@@ -61,6 +61,29 @@ struct PackingEnded {
   CollisionRecord record;
 };
 
+// The friction of a collision in progress (World's ActiveCollision has the same), at the last step.
+struct PackingFriction {
+  FrictionState state = FrictionState::None;  // None: no collision yet (set at its first step)
+  ContactFrame frame;         // eq02 at the begin, then carried along (eq36 per component, the outputs)
+  Vec3 force = Vec3::Zero();  // the tangential force on the first body
+  Vec3 slip = Vec3::Zero();   // the contact point's tangential relative velocity
+  double required = 0;        // rolling, static: the constraint force before the mu_s N bound
+};
+
+struct PackingConstraint {
+  int i = 0, j = 0;  // j: a sphere, or a wall index
+  std::size_t entry = 0;
+  ContactGeometry g;
+  double normalForce = 0;
+};
+
+// The contacts of a chunk of consecutive spheres (frictionChunk), on a cache line of its own: the
+// threads take chunks as they go, and push at every rolling contact.
+constexpr Eigen::Index frictionChunk = 256;
+struct alignas(64) PackingConstraints {
+  std::vector<PackingConstraint> pairs, walls;
+};
+
 namespace {
 
 // A collision begins at t_b (Def. 1), located inside the step. Out of line: the hot loop stays small.
@@ -143,11 +166,42 @@ double advance(std::uint8_t& status, PackingContact& c, PackingHistory& history,
   return applied;
 }
 
+// The tangential loads of a collision with friction at the normal force R > 0, as World::evaluate:
+// torsion-sliding (eq36, eq41, eq42) while it slides; else eq40's torsion and eq44's resistance,
+// and it waits for its constraint force (PackingWorld::holdRollingContacts): returns false. A slip
+// inside eq47's ramp, or one that reversed since the last step, rolls from this step on (World
+// locates that inside the step: its Stick event).
+bool tangentialLoads(PackingFriction& f, const FrictionParameters& p, const ContactGeometry& g, const Vec3& vi,
+                     const Vec3& wi, const Vec3& vj, const Vec3& wj, double R, double effectiveRadius,
+                     TangentialLoad& load) {
+  const TangentialKinematics k = tangentialKinematics(g, relativeVelocity(g, vi, wi, vj, wj), wi, wj);
+  const double slip = k.slip.norm();
+  if (f.state == FrictionState::None) {  // its first step (World::begin)
+    f.frame = ContactFrame::atBegin(g.normal);
+    f.state = slip > p.eps2 ? FrictionState::Sliding : FrictionState::Rolling;
+  } else {
+    f.frame = f.frame.transported(g.normal);
+    if (f.state == FrictionState::Sliding && (slip <= p.eps2 || (f.slip.norm() > p.eps2 && k.slip.dot(f.slip) <= 0)))
+      f.state = FrictionState::Rolling;
+  }
+  f.slip = k.slip;
+  if (f.state == FrictionState::Sliding) {
+    load = torsionSliding(p, g, f.frame, k, R);
+    f.force = load.force;
+    return true;
+  }
+  const Vec3 torque = torsionTorque(p, g, k, R, p.coefficient(0.0)) + rollingResistance(p, g, k, R, effectiveRadius);
+  load = TangentialLoad{Vec3::Zero(), torque, -torque};
+  f.force = Vec3::Zero();  // until its constraint force
+  return false;
+}
+
 // Moves the slots of the old rows that hold a state to the same pair in the new rows (both sorted).
 struct Slots {
   std::vector<std::uint8_t>& status;
   std::vector<PackingContact>& contacts;
   std::vector<PackingHistory>& histories;
+  std::vector<PackingFriction>& frictions;  // empty when that friction is off
 };
 template <class PartnerOld, class PartnerNew>
 void carry(Slots from, std::size_t oldBegin, std::size_t oldEnd, PartnerOld oldPartner, Slots to,
@@ -161,6 +215,7 @@ void carry(Slots from, std::size_t oldBegin, std::size_t oldEnd, PartnerOld oldP
       to.status[k] = from.status[e];
       to.contacts[k] = from.contacts[e];
       to.histories[k] = std::move(from.histories[e]);
+      if (!from.frictions.empty()) to.frictions[k] = from.frictions[e];
     }
     // else: unreachable for a pair that overlaps (it is inside the new list's reach)
   }
@@ -177,8 +232,6 @@ PackingWorld::PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls,
   if (state_.position.cols() != n || state_.velocity.cols() != n || state_.omega.cols() != n)
     throw std::invalid_argument("PackingWorld: the initial state must have one column per sphere");
   if (!laws_.spheres || !laws_.walls) throw std::invalid_argument("PackingWorld: both normal laws must be set");
-  if (laws_.sphereFriction.enabled() || laws_.wallFriction.enabled())
-    throw std::invalid_argument("PackingWorld: friction is not implemented in the packing engine yet; use World");
   if (!(settings_.timeStep > 0) || !std::isfinite(settings_.timeStep))
     throw std::invalid_argument("PackingWorld: the time step must be > 0");
   if (!(settings_.skin >= 0) || !std::isfinite(settings_.skin))
@@ -194,8 +247,12 @@ PackingWorld::PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls,
   sphereLaw_ = std::make_unique<PackingLawKernel>(*laws_.spheres);
   wallLaw_ = std::make_unique<PackingLawKernel>(*laws_.walls);
   endedByThread_.resize(static_cast<std::size_t>(threads_));
+  sphereFriction_ = laws_.sphereFriction.enabled();
+  wallFriction_ = laws_.wallFriction.enabled();
+  if (sphereFriction_ || wallFriction_) constraintsByChunk_.resize(static_cast<std::size_t>((n + frictionChunk - 1) / frictionChunk));
   startTime_ = state_.t;
   acceleration_.setZero(3, n);
+  angularAcceleration_.setZero(3, n);
 
   neighbours_.build(state_.position, radius_, walls_);
   pairContacts_.resize(neighbours_.pairCount());
@@ -204,7 +261,9 @@ PackingWorld::PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls,
   wallHistories_.resize(neighbours_.wallPairCount());
   pairStatus_.assign(neighbours_.pairCount(), Apart);
   wallStatus_.assign(neighbours_.wallPairCount(), Apart);
-  pairForce_.setZero(3, static_cast<Eigen::Index>(neighbours_.pairCount()));
+  if (sphereFriction_) pairFrictions_.assign(neighbours_.pairCount(), PackingFriction{});
+  if (wallFriction_) wallFrictions_.assign(neighbours_.wallPairCount(), PackingFriction{});
+  sizeForces();
   // Bodies touching at t = 0 (as World: within the tolerance times the smaller radius) start from
   // that overlap; deeper overlaps are errors.
   auto admit = [&](std::uint8_t& status, PackingContact& c, double overlap, double smaller, auto&& what) {
@@ -241,18 +300,31 @@ PackingWorld::PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls,
 PackingWorld::~PackingWorld() = default;
 PackingWorld::PackingWorld(PackingWorld&&) noexcept = default;
 
+void PackingWorld::sizeForces() {
+  const auto entries = static_cast<Eigen::Index>(neighbours_.pairCount());
+  pairForce_.setZero(3, entries);  // the collisions' forces follow at the next evaluation
+  if (sphereFriction_) {
+    pairTorqueI_.setZero(3, entries);
+    pairTorqueJ_.setZero(3, entries);
+  }
+}
+
 bool PackingWorld::computeAccelerations(bool kick) {
   const double t = state_.t, h = settings_.timeStep, decay = settings_.decayThreshold;
   const Eigen::Index n = state_.position.cols();
   const Eigen::Matrix3Xd& x = state_.position;
   Eigen::Matrix3Xd& v = state_.velocity;
+  const Eigen::Matrix3Xd& w = state_.omega;
   const PackingLawKernel& sphereLaw = *sphereLaw_;
   const PackingLawKernel& wallLaw = *wallLaw_;
   const bool logging = settings_.collisionLog;
+  const bool friction = sphereFriction_ || wallFriction_;
   bool finite = true;
   FRACVIZ_OMP(omp parallel num_threads(threads_) reduction(&& : finite))
   {
-    std::vector<PackingEnded>& ended = endedByThread_[static_cast<std::size_t>(currentThread())];
+    const auto thread = static_cast<std::size_t>(currentThread());
+    std::vector<PackingEnded>& ended = endedByThread_[thread];
+    PackingConstraints* constraints = nullptr;  // with friction: the lists of the chunk being computed
     std::size_t unlogged = 0;  // ends counted, not recorded (no collision log)
 
     // The pairs of sphere i, each computed once: the force on i goes to pairForce_ (read by both).
@@ -282,29 +354,62 @@ bool PackingWorld::computeAccelerations(bool kick) {
                 ++unlogged;
                 return;
               }
-              const Vec3 wi = state_.omega.col(ii), wj = state_.omega.col(jj);
+              const Vec3 wi = w.col(ii), wj = w.col(jj);
               const ContactGeometry g = sphereSphere(xi, ri, x.col(jj), radius_[j]);
               record.outcome = classifyOutcome(record.end, g, relativeVelocity(g, vi, wi, v.col(jj), wj), wi, wj, ri,
                                                record.normalVelocityBegin);
               ended.push_back(PackingEnded{static_cast<int>(i), jj, false, record});
             });
-        pairForce_.col(static_cast<Eigen::Index>(e)) = -R * normal;  // on i (eq30: -R_zeta); zero unless Active
+        Vec3 force = -R * normal;  // on i (eq30: -R_zeta); zero unless Active
+        if (sphereFriction_) {
+          PackingFriction& f = pairFrictions_[e];
+          TangentialLoad load;
+          if (status != Active) {
+            f = PackingFriction{};  // ended, or no collision: the next one starts afresh
+          } else if (R > 0) {
+            const ContactGeometry g = sphereSphere(xi, ri, x.col(jj), radius_[j]);
+            if (tangentialLoads(f, laws_.sphereFriction, g, vi, w.col(ii), v.col(jj), w.col(jj), R, ri * radius_[j] / reach, load))
+              force += load.force;
+            else
+              constraints->pairs.push_back(PackingConstraint{static_cast<int>(i), jj, e, g, R});
+          } else {
+            f.force = Vec3::Zero();
+          }
+          pairTorqueI_.col(static_cast<Eigen::Index>(e)) = load.torqueI;
+          pairTorqueJ_.col(static_cast<Eigen::Index>(e)) = load.torqueJ;
+        }
+        pairForce_.col(static_cast<Eigen::Index>(e)) = force;
       }
     };
+    // The second half kick of velocity Verlet, and the check that the state is still finite.
+    auto kickOne = [&](Eigen::Index ii) {
+      if (kick) {
+        v.col(ii) += 0.5 * h * acceleration_.col(ii);
+        if (friction) state_.omega.col(ii) += 0.5 * h * angularAcceleration_.col(ii);
+      }
+      finite = finite && v.col(ii).allFinite() && (!friction || w.col(ii).allFinite());
+    };
+
     // Sphere i's total: its own pairs in the list's order, the pairs listed against it, its walls;
-    // then the half kick.
-    auto gather = [&](Eigen::Index ii) {
+    // then, if thenKick, the half kick.
+    auto gather = [&](Eigen::Index ii, bool thenKick) {
       const auto i = static_cast<std::size_t>(ii);
-      Vec3 force = Vec3::Zero();
+      Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
       for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e)
         force += pairForce_.col(static_cast<Eigen::Index>(e));
       for (std::size_t k = neighbours_.firstIncoming(i), last = neighbours_.firstIncoming(i + 1); k < last; ++k)
         force -= pairForce_.col(static_cast<Eigen::Index>(neighbours_.incoming(k)));
+      if (sphereFriction_) {
+        for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e)
+          torque += pairTorqueI_.col(static_cast<Eigen::Index>(e));
+        for (std::size_t k = neighbours_.firstIncoming(i), last = neighbours_.firstIncoming(i + 1); k < last; ++k)
+          torque += pairTorqueJ_.col(static_cast<Eigen::Index>(neighbours_.incoming(k)));
+      }
       const Vec3 xi = x.col(ii), vi = v.col(ii);
       const double ri = radius_[i];
       for (std::size_t e = neighbours_.firstWall(i), last = neighbours_.firstWall(i + 1); e < last; ++e) {
-        const int w = neighbours_.wall(e);
-        const Wall& wall = walls_[static_cast<std::size_t>(w)];
+        const int wi = neighbours_.wall(e);
+        const Wall& wall = walls_[static_cast<std::size_t>(wi)];
         const double overlap = ri - wall.distance(xi);
         std::uint8_t& status = wallStatus_[e];
         if (overlap <= 0 && status != Active) {
@@ -320,38 +425,128 @@ bool PackingWorld::computeAccelerations(bool kick) {
                 ++unlogged;
                 return;
               }
-              const Vec3 wi = state_.omega.col(ii);
+              const Vec3 omega = w.col(ii);
               const ContactGeometry g = sphereWall(xi, ri, wall);
-              record.outcome = classifyOutcome(record.end, g, relativeVelocity(g, vi, wi, Vec3::Zero(), Vec3::Zero()),
-                                               wi, Vec3::Zero(), ri, record.normalVelocityBegin);
+              record.outcome = classifyOutcome(record.end, g, relativeVelocity(g, vi, omega, Vec3::Zero(), Vec3::Zero()),
+                                               omega, Vec3::Zero(), ri, record.normalVelocityBegin);
               record.withWall = true;
-              ended.push_back(PackingEnded{static_cast<int>(i), w, true, record});
+              ended.push_back(PackingEnded{static_cast<int>(i), wi, true, record});
             });
         force += R * wall.normal;  // the wall's normal points into free space
+        if (wallFriction_) {
+          PackingFriction& f = wallFrictions_[e];
+          if (status != Active) {
+            f = PackingFriction{};
+          } else if (R > 0) {
+            const ContactGeometry g = sphereWall(xi, ri, wall);
+            TangentialLoad load;
+            if (tangentialLoads(f, laws_.wallFriction, g, vi, w.col(ii), Vec3::Zero(), Vec3::Zero(), R, ri, load))
+              force += load.force;
+            else
+              constraints->walls.push_back(PackingConstraint{static_cast<int>(i), wi, e, g, R});
+            torque += load.torqueI;
+          } else {
+            f.force = Vec3::Zero();
+          }
+        }
       }
-      const Vec3 a = settings_.gravity + force * inverseMass_[i];
-      acceleration_.col(ii) = a;
-      if (kick) v.col(ii) += 0.5 * h * a;
-      finite = finite && v.col(ii).allFinite();
+      acceleration_.col(ii) = settings_.gravity + force * inverseMass_[i];
+      if (friction) angularAcceleration_.col(ii) = torque / spheres_[i].inertia;
+      if (thenKick) kickOne(ii);
     };
-
-    // One sweep in increasing order over this thread's block of spheres: partners come after their
-    // owner, so when the sweep reaches sphere j every pair of j is done if all its owners are in
-    // the block, and nobody else reads j's velocity: j is gathered (and kicked) at once, while its
-    // data is in cache. Spheres with an owner in an earlier block wait for the barrier. The sums
-    // are the same whichever way a sphere is reached, so the result does not depend on the blocks.
     const auto [from, to] = blockOf(n);
-    for (Eigen::Index i = from; i < to; ++i) {
-      pairs(i);
-      if (neighbours_.lowestOwner(static_cast<std::size_t>(i)) >= from) gather(i);
+    if (!friction) {
+      // One sweep in increasing order over this thread's block of spheres: partners come after
+      // their owner, so when the sweep reaches sphere j every pair of j is done if all its owners
+      // are in the block, and nobody else reads j's velocity: j is gathered (and kicked) at once,
+      // while its data is in cache. Spheres with an owner in an earlier block wait for the barrier.
+      // The sums are the same whichever way a sphere is reached, so the result does not depend on
+      // the blocks.
+      for (Eigen::Index i = from; i < to; ++i) {
+        pairs(i);
+        if (neighbours_.lowestOwner(static_cast<std::size_t>(i)) >= from) gather(i, true);
+      }
+      FRACVIZ_OMP(omp barrier)
+      for (Eigen::Index i = from; i < to; ++i)
+        if (neighbours_.lowestOwner(static_cast<std::size_t>(i)) < from) gather(i, true);
+    } else {
+      // With friction the rolling contacts' forces need every other force on both bodies first
+      // (eq37), and the velocities stay put until they are known. The sliding contacts' cost
+      // (elliptic integrals) is uneven, so the threads take chunks of spheres as they go; each
+      // chunk lists its own rolling contacts, so their order is the spheres' for any schedule.
+      const auto chunks = static_cast<Eigen::Index>(constraintsByChunk_.size());
+      auto spheresOf = [&](Eigen::Index c) { return std::pair{c * frictionChunk, std::min(n, (c + 1) * frictionChunk)}; };
+      FRACVIZ_OMP(omp for schedule(dynamic, 1))
+      for (Eigen::Index c = 0; c < chunks; ++c) {
+        constraints = &constraintsByChunk_[static_cast<std::size_t>(c)];
+        for (auto [i, end] = spheresOf(c); i < end; ++i) pairs(i);
+      }
+      FRACVIZ_OMP(omp for schedule(dynamic, 1))
+      for (Eigen::Index c = 0; c < chunks; ++c) {
+        constraints = &constraintsByChunk_[static_cast<std::size_t>(c)];
+        for (auto [i, end] = spheresOf(c); i < end; ++i) gather(i, false);
+      }
+      FRACVIZ_OMP(omp single)
+      holdRollingContacts();
+      for (Eigen::Index i = from; i < to; ++i) kickOne(i);
     }
-    FRACVIZ_OMP(omp barrier)
-    for (Eigen::Index i = from; i < to; ++i)
-      if (neighbours_.lowestOwner(static_cast<std::size_t>(i)) < from) gather(i);
     FRACVIZ_OMP(omp atomic)
     ended_ += unlogged;
   }
   return finite;
+}
+
+void PackingWorld::holdRollingContacts() {
+  auto hold = [&](const PackingConstraint& k, bool wall) {
+    const FrictionParameters& p = wall ? laws_.wallFriction : laws_.sphereFriction;
+    PackingFriction& f = wall ? wallFrictions_[k.entry] : pairFrictions_[k.entry];
+    const Vec3& n = k.g.normal;
+    const Sphere& si = spheres_[static_cast<std::size_t>(k.i)];
+    Vec3 accel = Vec3(acceleration_.col(k.i)) + Vec3(angularAcceleration_.col(k.i)).cross(k.g.branchI);
+    double mobility = 1 / si.mass + k.g.branchI.squaredNorm() / si.inertia;
+    Vec3 spin = state_.omega.col(k.i);
+    double effective = radius_[static_cast<std::size_t>(k.i)];
+    if (!wall) {
+      const Sphere& sj = spheres_[static_cast<std::size_t>(k.j)];
+      accel -= Vec3(acceleration_.col(k.j)) + Vec3(angularAcceleration_.col(k.j)).cross(k.g.branchJ);
+      mobility += 1 / sj.mass + k.g.branchJ.squaredNorm() / sj.inertia;
+      spin -= state_.omega.col(k.j);
+      effective = effective * radius_[static_cast<std::size_t>(k.j)] / (effective + radius_[static_cast<std::size_t>(k.j)]);
+    }
+    // eq37, eq371: the force that keeps the slip's acceleration zero, and undoes the slip left over
+    // one step; at most mu_s N (beyond it the contact slides from the next step on).
+    const Vec3 wanted = accel + f.slip / settings_.timeStep;
+    Vec3 force = -(wanted - wanted.dot(n) * n) / mobility;
+    const double required = force.norm(), bound = p.staticCoefficient * k.normalForce;
+    if (required > bound) force *= bound / required;
+    acceleration_.col(k.i) += force / si.mass;
+    angularAcceleration_.col(k.i) += k.g.branchI.cross(force) / si.inertia;
+    if (!wall) {
+      const Sphere& sj = spheres_[static_cast<std::size_t>(k.j)];
+      acceleration_.col(k.j) -= force / sj.mass;
+      angularAcceleration_.col(k.j) += k.g.branchJ.cross(-force) / sj.inertia;
+    }
+    f.force = force;
+    f.required = required;
+    // The state for the next step (World::updateFrictionStates): above mu_s N it slides; else it is
+    // static once the relative rolling and spin are inside eq47's ramp, where the resistance fades.
+    if (required > bound) {
+      f.state = FrictionState::Sliding;
+      return;
+    }
+    const double twist = spin.dot(n);
+    const double motion = std::max((spin - twist * n).norm() * effective, 0.5 * k.g.width * std::abs(twist));
+    f.state = motion < p.eps2 ? FrictionState::Static : FrictionState::Rolling;
+  };
+  // Chunk by chunk: by sphere and entry, for any thread count and schedule.
+  for (PackingConstraints& lists : constraintsByChunk_) {
+    for (const PackingConstraint& k : lists.pairs) hold(k, false);
+    lists.pairs.clear();
+  }
+  for (PackingConstraints& lists : constraintsByChunk_) {
+    for (const PackingConstraint& k : lists.walls) hold(k, true);
+    lists.walls.clear();
+  }
 }
 
 void PackingWorld::collectEnded() {
@@ -382,15 +577,17 @@ void PackingWorld::rebuildNeighbours() {
   std::vector<PackingContact> pairs(neighbours_.pairCount()), walls(neighbours_.wallPairCount());
   std::vector<PackingHistory> pairHistories(neighbours_.pairCount()), wallHistories(neighbours_.wallPairCount());
   std::vector<std::uint8_t> pairStatus(neighbours_.pairCount(), Apart), wallStatus(neighbours_.wallPairCount(), Apart);
+  std::vector<PackingFriction> pairFrictions(sphereFriction_ ? neighbours_.pairCount() : 0),
+      wallFrictions(wallFriction_ ? neighbours_.wallPairCount() : 0);
   const auto n = static_cast<Eigen::Index>(spheres_.size());
   FRACVIZ_OMP(omp parallel for schedule(static) num_threads(threads_))
   for (Eigen::Index ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
-    carry(Slots{pairStatus_, pairContacts_, pairHistories_}, before.first(i), before.first(i + 1),
-          [&](std::size_t e) { return before.partner(e); }, Slots{pairStatus, pairs, pairHistories}, neighbours_.first(i),
+    carry(Slots{pairStatus_, pairContacts_, pairHistories_, pairFrictions_}, before.first(i), before.first(i + 1),
+          [&](std::size_t e) { return before.partner(e); }, Slots{pairStatus, pairs, pairHistories, pairFrictions}, neighbours_.first(i),
           neighbours_.first(i + 1), [&](std::size_t e) { return neighbours_.partner(e); });
-    carry(Slots{wallStatus_, wallContacts_, wallHistories_}, before.firstWall(i), before.firstWall(i + 1),
-          [&](std::size_t e) { return before.wall(e); }, Slots{wallStatus, walls, wallHistories}, neighbours_.firstWall(i),
+    carry(Slots{wallStatus_, wallContacts_, wallHistories_, wallFrictions_}, before.firstWall(i), before.firstWall(i + 1),
+          [&](std::size_t e) { return before.wall(e); }, Slots{wallStatus, walls, wallHistories, wallFrictions}, neighbours_.firstWall(i),
           neighbours_.firstWall(i + 1), [&](std::size_t e) { return neighbours_.wall(e); });
   }
   pairContacts_.swap(pairs);
@@ -399,16 +596,20 @@ void PackingWorld::rebuildNeighbours() {
   wallHistories_.swap(wallHistories);
   pairStatus_.swap(pairStatus);
   wallStatus_.swap(wallStatus);
-  pairForce_.setZero(3, static_cast<Eigen::Index>(neighbours_.pairCount()));  // the collisions' forces follow
+  pairFrictions_.swap(pairFrictions);
+  wallFrictions_.swap(wallFrictions);
+  sizeForces();
 }
 
 void PackingWorld::step() {
   const double h = settings_.timeStep;
+  const bool friction = sphereFriction_ || wallFriction_;
   const Eigen::Index n = state_.position.cols();
   bool moved = false;
   FRACVIZ_OMP(omp parallel for schedule(static) num_threads(threads_) reduction(|| : moved))
   for (Eigen::Index i = 0; i < n; ++i) {  // half kick and drift (velocity Verlet), and the list's check
     state_.velocity.col(i) += 0.5 * h * acceleration_.col(i);
+    if (friction) state_.omega.col(i) += 0.5 * h * angularAcceleration_.col(i);
     state_.position.col(i) += h * state_.velocity.col(i);
     if (neighbours_.movedFar(i, state_.position.col(i))) moved = true;
   }
@@ -482,7 +683,9 @@ Vec3 PackingWorld::contactForce(int sphere) const {
   return spheres_[static_cast<std::size_t>(sphere)].mass * (Vec3(acceleration_.col(sphere)) - settings_.gravity);
 }
 
-Vec3 PackingWorld::contactTorque(int) const { return Vec3::Zero(); }
+Vec3 PackingWorld::contactTorque(int sphere) const {
+  return spheres_[static_cast<std::size_t>(sphere)].inertia * Vec3(angularAcceleration_.col(sphere));
+}
 
 ContactGeometry PackingWorld::pairGeometry(int i, int j) const {
   return sphereSphere(state_.position.col(i), radius_[static_cast<std::size_t>(i)], state_.position.col(j),
@@ -496,7 +699,7 @@ double PackingWorld::pairNormalVelocity(int i, int j) const {
 std::vector<ContactView> PackingWorld::contacts() const {
   std::vector<ContactView> out;
   auto view = [&](std::size_t i, int j, bool wall, const PackingContact& c, const PackingHistory& history,
-                  const ContactGeometry& g, double rate, const PackingLawKernel& law) {
+                  const ContactGeometry& g, double rate, const PackingLawKernel& law, const PackingFriction* f) {
     ContactView v;
     v.i = static_cast<int>(i);
     v.j = j;
@@ -513,6 +716,11 @@ std::vector<ContactView> PackingWorld::contacts() const {
     v.normalVelocity = rate;
     v.force = law.tension ? c.raw : std::max(c.raw, 0.0);  // eq31, at the last step
     v.frame = ContactFrame::atBegin(g.normal);
+    if (f) {
+      v.tangentialForce = f->force;
+      v.friction = f->state;
+      if (f->state != FrictionState::None) v.frame = f->frame;
+    }
     out.push_back(v);
   };
   const Eigen::Matrix3Xd& x = state_.position;
@@ -523,14 +731,15 @@ std::vector<ContactView> PackingWorld::contacts() const {
       if (pairStatus_[e] != Active) continue;
       const int j = neighbours_.partner(e);
       const ContactGeometry g = pairGeometry(static_cast<int>(i), j);
-      view(i, j, false, pairContacts_[e], pairHistories_[e], g, (Vec3(v.col(ii)) - Vec3(v.col(j))).dot(g.normal), *sphereLaw_);
+      view(i, j, false, pairContacts_[e], pairHistories_[e], g, (Vec3(v.col(ii)) - Vec3(v.col(j))).dot(g.normal), *sphereLaw_,
+           sphereFriction_ ? &pairFrictions_[e] : nullptr);
     }
     for (std::size_t e = neighbours_.firstWall(i); e < neighbours_.firstWall(i + 1); ++e) {
       if (wallStatus_[e] != Active) continue;
       const int w = neighbours_.wall(e);
       const Wall& wall = walls_[static_cast<std::size_t>(w)];
       view(i, w, true, wallContacts_[e], wallHistories_[e], sphereWall(x.col(ii), radius_[i], wall),
-           -Vec3(v.col(ii)).dot(wall.normal), *wallLaw_);
+           -Vec3(v.col(ii)).dot(wall.normal), *wallLaw_, wallFriction_ ? &wallFrictions_[e] : nullptr);
     }
   }
   return out;
@@ -550,6 +759,7 @@ void PackingWorld::saveSlots(StateWriter& out, bool wall) const {
   const std::vector<std::uint8_t>& status = wall ? wallStatus_ : pairStatus_;
   const std::vector<PackingContact>& contacts = wall ? wallContacts_ : pairContacts_;
   const std::vector<PackingHistory>& histories = wall ? wallHistories_ : pairHistories_;
+  const std::vector<PackingFriction>& frictions = wall ? wallFrictions_ : pairFrictions_;
   out.putTag(slotsTag);
   out.putSize(status.size());
   out.putSize(status.size() - static_cast<std::size_t>(std::count(status.begin(), status.end(), Apart)));
@@ -564,6 +774,11 @@ void PackingWorld::saveSlots(StateWriter& out, bool wall) const {
     for (double v : {h.beginTime, h.normalVelocityBegin, h.minForce}) out.putDouble(v);
     out.putBool(h.law != nullptr);
     if (h.law) h.law->save(out);
+    if (frictions.empty()) continue;
+    const PackingFriction& f = frictions[e];
+    out.putInt(static_cast<int>(f.state));
+    for (const Vec3* x : {&f.frame.xi, &f.frame.eta, &f.frame.zeta, &f.force, &f.slip}) out.putVector(*x);
+    out.putDouble(f.required);
   }
 }
 
@@ -571,6 +786,7 @@ void PackingWorld::restoreSlots(StateReader& in, bool wall) {
   std::vector<std::uint8_t>& status = wall ? wallStatus_ : pairStatus_;
   std::vector<PackingContact>& contacts = wall ? wallContacts_ : pairContacts_;
   std::vector<PackingHistory>& histories = wall ? wallHistories_ : pairHistories_;
+  std::vector<PackingFriction>& frictions = wall ? wallFrictions_ : pairFrictions_;
   const PackingLawKernel& law = wall ? *wallLaw_ : *sphereLaw_;
   const std::size_t entries = wall ? neighbours_.wallPairCount() : neighbours_.pairCount();
   in.expectTag(slotsTag, wall ? "the sphere-wall contacts" : "the sphere-sphere contacts");
@@ -580,6 +796,7 @@ void PackingWorld::restoreSlots(StateReader& in, bool wall) {
   contacts.assign(entries, PackingContact{});
   histories.clear();
   histories.resize(entries);
+  if (wall ? wallFriction_ : sphereFriction_) frictions.assign(entries, PackingFriction{});
   for (std::size_t k = in.getSize(); k-- > 0;) {
     const std::size_t e = in.getSize();
     const std::int64_t partner = in.getInt();
@@ -596,6 +813,11 @@ void PackingWorld::restoreSlots(StateReader& in, bool wall) {
       h.law = law.law->begin(NormalSample{h.beginTime, 0.0, h.normalVelocityBegin}, CollisionContext{2});
       h.law->restore(in);
     }
+    if (frictions.empty()) continue;
+    PackingFriction& f = frictions[e];
+    f.state = static_cast<FrictionState>(in.getInt(0, static_cast<int>(FrictionState::Sliding), "a friction state"));
+    for (Vec3* x : {&f.frame.xi, &f.frame.eta, &f.frame.zeta, &f.force, &f.slip}) *x = in.getVector();
+    f.required = in.getDouble();
   }
 }
 
@@ -608,7 +830,8 @@ void PackingWorld::save(StateWriter& out) const {
   out.putDouble(startTime_);
   out.putCount(steps_);
   out.putCount(ended_);
-  for (const Eigen::Matrix3Xd* m : {&state_.position, &state_.velocity, &state_.omega, &acceleration_, &neighbours_.builtAt()})
+  for (const Eigen::Matrix3Xd* m :
+       {&state_.position, &state_.velocity, &state_.omega, &acceleration_, &angularAcceleration_, &neighbours_.builtAt()})
     out.putMatrix(*m);
   out.putSize(log_.size());
   for (const CollisionRecord& r : log_) putRecord(out, r);
@@ -629,8 +852,8 @@ void PackingWorld::restore(StateReader& in) {
   state.t = in.getDouble();
   const double startTime = in.getDouble();
   const std::uintmax_t steps = in.getCount(), ended = in.getCount();
-  Eigen::Matrix3Xd acceleration, built;
-  for (Eigen::Matrix3Xd* m : {&state.position, &state.velocity, &state.omega, &acceleration, &built}) {
+  Eigen::Matrix3Xd acceleration, angularAcceleration, built;
+  for (Eigen::Matrix3Xd* m : {&state.position, &state.velocity, &state.omega, &acceleration, &angularAcceleration, &built}) {
     *m = in.getMatrix();
     if (m->cols() != static_cast<Eigen::Index>(n))
       throw StateArchiveError("the engine state's motion has the wrong number of spheres");
@@ -643,12 +866,13 @@ void PackingWorld::restore(StateReader& in) {
   in.expectTag(endTag, "the end of the saved packing");
   state_ = std::move(state);
   acceleration_ = std::move(acceleration);
+  angularAcceleration_ = std::move(angularAcceleration);
   startTime_ = startTime;
   steps_ = static_cast<std::size_t>(steps);
   ended_ = static_cast<std::size_t>(ended);
   log_ = std::move(log);
   // Every entry not apart is written at the next step; the apart ones hold zero, as in the run.
-  pairForce_.setZero(3, static_cast<Eigen::Index>(neighbours_.pairCount()));
+  sizeForces();
 }
 
 double PackingWorld::kineticEnergy() const { return fracviz::kineticEnergy(spheres_, state_); }

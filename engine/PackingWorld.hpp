@@ -17,11 +17,12 @@
 // sphere, and each sphere sums its own pairs, then the pairs listed against it, then its walls, in
 // the list's order: the result is the same bit for bit for any thread count.
 //
-// Scope, for now: spheres and plane walls, gravity, every normal law (the linear law inline, the
-// others through NormalLawState), eq24-eq26 ends and the re-contact rule as in World. Not yet:
-// friction (a scene with friction is refused); clusters count as binary (a
-// conversion degree that depends on the cluster size sees 2). A run reaches it through the
-// scene's "engine": {"type": "packing"} (scene/WorldBuilder.hpp).
+// Scope: spheres and plane walls, gravity, every normal law (the linear law inline, the others
+// through NormalLawState), eq24-eq26 ends and the re-contact rule as in World, and World's friction
+// (torsion-sliding, rolling and static with the same switches, checked at the steps; the rolling
+// contacts held one after the other in a fixed order). Clusters count as binary (a conversion
+// degree that depends on the cluster size sees 2). A run reaches it through the scene's
+// "engine": {"type": "packing"} (scene/WorldBuilder.hpp).
 #include "engine/Body.hpp"
 #include "engine/CollisionRecord.hpp"
 #include "engine/NeighbourList.hpp"
@@ -39,6 +40,8 @@ struct PackingContact;    // one neighbour entry's collision state, what every s
 struct PackingHistory;    // the rest of it: what only its begin and end touch, and the law's own state
 struct PackingLawKernel;  // a normal law, with the linear law's coefficients inline
 struct PackingEnded;      // a collision that ended in the current step, before it is logged
+struct PackingFriction;   // a neighbour entry's friction state (when its friction is on)
+struct PackingConstraints; // a chunk's rolling and static contacts waiting for their tangential force (eq37)
 
 struct PackingSettings {
   double timeStep = 1e-6;
@@ -88,7 +91,7 @@ class PackingWorld final : public Simulation {
   int threads() const { return threads_; }
 
   Vec3 contactForce(int sphere) const override;  // m (a - g) at the current state
-  Vec3 contactTorque(int sphere) const override;  // zero: without friction every force is central
+  Vec3 contactTorque(int sphere) const override;  // J alpha at the current state
   void observeCommits(CommitObserver observer) override { observer_ = std::move(observer); }  // each step
 
   // Checkpoints (engine/StateArchive.hpp): the state and accelerations, the positions the neighbour
@@ -105,7 +108,12 @@ class PackingWorld final : public Simulation {
   // The forces at the state (t, x, and v at the half step), with the contacts' begins and ends;
   // kick: then the second half kick of velocity Verlet. False if a velocity is then not finite.
   bool computeAccelerations(bool kick);
+  // Rolling and static contacts (eq37, eq371), one after the other in a fixed order (pairs by
+  // sphere and entry, then walls): each one's tangential force given every force before it, as
+  // World does; then the friction states for the next step.
+  void holdRollingContacts();
   void rebuildNeighbours();     // the list, with every contact slot carried to its new entry
+  void sizeForces();            // the per-entry forces (and torques), zero, for the list's entries
   void saveSlots(StateWriter& out, bool wall) const;
   void restoreSlots(StateReader& in, bool wall);
   void collectEnded();
@@ -117,8 +125,13 @@ class PackingWorld final : public Simulation {
   PackingSettings settings_;
   int threads_ = 1;
   MotionState state_;
-  Eigen::Matrix3Xd acceleration_;
+  Eigen::Matrix3Xd acceleration_, angularAcceleration_;
   Eigen::Matrix3Xd pairForce_;  // per neighbour entry: the force on its first sphere
+  // With friction: per neighbour entry, the torques on its first and second sphere, and the state.
+  bool sphereFriction_ = false, wallFriction_ = false;
+  Eigen::Matrix3Xd pairTorqueI_, pairTorqueJ_;
+  std::vector<PackingFriction> pairFrictions_, wallFrictions_;
+  std::vector<PackingConstraints> constraintsByChunk_;  // per chunk of spheres (friction's dynamic schedule)
   NeighbourList neighbours_;
   std::vector<PackingContact> pairContacts_, wallContacts_;  // per neighbour entry
   std::vector<PackingHistory> pairHistories_, wallHistories_;

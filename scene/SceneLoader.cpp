@@ -295,12 +295,11 @@ RunSpec parseRun(const json& document, Header& header) {
     collision->finish();
   }
 
-  std::optional<JsonReader> engineType;  // kept to name it when the packing engine refuses something
   if (auto engine = root.optional("engine")) {
     engine->expectObject();
-    engineType = engine->required("type");
-    const json& t = engineType->value();
-    if (!t.is_string() || (t != "event" && t != "packing")) engineType->fail("must be one of event, packing");
+    const JsonReader type = engine->required("type");
+    const json& t = type.value();
+    if (!t.is_string() || (t != "event" && t != "packing")) type.fail("must be one of event, packing");
     run.engine = t == "packing" ? EngineKind::Packing : EngineKind::Event;
     if (const auto skin = engine->optional("skin")) {
       if (run.engine != EngineKind::Packing) skin->failWith("is a setting of the packing engine (engine.type \"packing\")");
@@ -321,8 +320,6 @@ RunSpec parseRun(const json& document, Header& header) {
     const auto walls = friction->optional("walls");
     run.laws.wallFriction = walls ? parseFriction(*walls) : run.laws.sphereFriction;
     friction->finish();
-    if (run.engine == EngineKind::Packing && (run.laws.sphereFriction.enabled() || run.laws.wallFriction.enabled()))
-      engineType->failWith("\"packing\" has no friction yet, and this scene sets \"friction\" (use \"event\")");
   }
 
   Bodies bodies = parseParticles(root.required("particles"));

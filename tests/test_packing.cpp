@@ -8,6 +8,7 @@
 #include "engine/LinearLaw.hpp"
 #include "engine/NeighbourList.hpp"
 #include "engine/PackingWorld.hpp"
+#include "engine/StateArchive.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -309,11 +310,6 @@ TEST_CASE("packing: a sphere dropped on a wall and a fractional head-on collisio
 TEST_CASE("packing: what it cannot run is refused, with what and where", "[packing]") {
   const Packing p = lattice(2);
   const auto law = std::make_shared<LinearLaw>(1e5, 0.4, false);
-  Interactions withFriction{law, law};
-  withFriction.sphereFriction.staticCoefficient = 0.5;
-  REQUIRE(withFriction.sphereFriction.enabled());
-  REQUIRE_THROWS_WITH(PackingWorld(p.spheres, p.walls, p.state, withFriction, PackingSettings{}),
-                      "PackingWorld: friction is not implemented in the packing engine yet; use World");
   MotionState overlapping = p.state;
   overlapping.position.col(1) = overlapping.position.col(0) + Vec3(2.9e-3, 0, 0);
   REQUIRE_THROWS_WITH(PackingWorld(p.spheres, p.walls, overlapping, Interactions{law, law}, PackingSettings{}),
@@ -356,3 +352,123 @@ TEST_CASE("packing: a step of the linear law allocates nothing", "[packing]") {
   CHECK(during == 0);
 }
 #endif
+
+namespace {
+
+// A sphere (r = 1.5 mm, 2500 kg/m^3) touching a floor, sliding at v0 along x without spin, under
+// gravity, friction mu = 0.3 without rolling resistance, on an overdamped linear law (the contact
+// never lets go). It slides until v = 5/7 v0 = r w at t* = 2 v0 / (7 mu g), then rolls.
+constexpr double slideRadius = 1.5e-3, slideSpeed = 0.1, slideMu = 0.3, slideStep = 1e-6;
+struct Slide {
+  std::vector<Sphere> spheres{Sphere::solid(1, slideRadius, 4.0 / 3.0 * pi * std::pow(slideRadius, 3) * 2500)};
+  std::vector<Wall> walls{Wall{1, Vec3::Zero(), Vec3::UnitZ()}};
+  MotionState state;
+  Interactions laws;
+  Slide() {
+    state.position = Vec3(0, 0, slideRadius);
+    state.velocity = Vec3(slideSpeed, 0, 0);
+    state.omega.setZero(3, 1);
+    const double m = spheres[0].mass;
+    const auto law = std::make_shared<LinearLaw>(1e5, 1.1 * 2 * std::sqrt(1e5 * m), false);  // 1.1 x critical
+    laws = Interactions{law, law};
+    laws.wallFriction.staticCoefficient = laws.wallFriction.dynamicCoefficient = slideMu;
+    laws.wallFriction.rollingLever = 0;
+  }
+};
+
+PackingWorld frictionPacking(const Packing& p, int threads, double skin) {
+  const auto law = std::make_shared<LinearLaw>(1e5, 0.4, false);
+  Interactions laws{law, law};
+  laws.sphereFriction.staticCoefficient = 0.5;
+  laws.sphereFriction.dynamicCoefficient = 0.4;
+  laws.wallFriction = laws.sphereFriction;
+  PackingSettings s;
+  s.timeStep = 1e-6;
+  s.gravity = Vec3(0, 0, -9.81);
+  s.threads = threads;
+  s.skin = skin;
+  return PackingWorld(p.spheres, p.walls, p.state, laws, s);
+}
+
+}  // namespace
+
+TEST_CASE("packing: a sphere sliding on a floor rolls at 5/7 of its speed when and as the event-located World says",
+          "[packing][friction]") {
+  const Slide slide;
+  const double g = 9.81, rollsAt = 2 * slideSpeed / (7 * slideMu * g);  // 9.7 ms
+  PackingSettings s;
+  s.timeStep = slideStep;
+  s.gravity = Vec3(0, 0, -g);
+  PackingWorld packing(slide.spheres, slide.walls, slide.state, slide.laws, s);
+  WorldSettings ws;
+  ws.timeStep = slideStep;
+  ws.gravity = s.gravity;
+  World world(slide.spheres, slide.walls, slide.state, slide.laws, ws);
+  double rolled = -1;
+  std::size_t sliding = 0;
+  while (packing.time() < 1.5 * rollsAt) {
+    packing.step();
+    const std::vector<ContactView> c = packing.contacts();
+    REQUIRE(c.size() == 1);  // the floor contact never ends
+    if (c[0].friction == FrictionState::Sliding) ++sliding;
+    if (rolled < 0 && c[0].friction == FrictionState::Rolling) rolled = packing.time();
+    if (c[0].friction == FrictionState::Sliding) REQUIRE(c[0].tangentialForce.x() < 0);
+  }
+  world.advanceTo(packing.time());
+  const double v = packing.state().velocity(0, 0), spin = packing.state().omega(1, 0);
+  CAPTURE(rolled, rollsAt, v, spin * slideRadius, world.state().velocity(0, 0));
+  // Measured: the switch within a step of t*, v 8e-7 below 5/7 v0 (the slip fades inside eq47's
+  // ramp, eps2 = 1e-4 m/s, before it rolls), and the same v and w as World to 1e-10.
+  CHECK(std::abs(rolled - rollsAt) <= 2 * slideStep);
+  CHECK(std::abs(static_cast<double>(sliding) * slideStep - rollsAt) <= 2 * slideStep);
+  CHECK(v == Approx(5.0 / 7.0 * slideSpeed).epsilon(5e-6));
+  CHECK(std::abs(v - spin * slideRadius) < 1e-6);  // rolling: the contact point is at rest
+  CHECK(std::abs(packing.state().velocity(1, 0)) < 1e-15);
+  CHECK(v == Approx(world.state().velocity(0, 0)).epsilon(1e-8));
+  CHECK(spin == Approx(world.state().omega(1, 0)).epsilon(1e-8));
+  CHECK(packing.contactTorque(0).y() == Approx(0).margin(1e-12));  // rolling freely: no torque left
+}
+
+TEST_CASE("packing: with friction, two threads, a rebuilt list and a restored checkpoint give the same bits",
+          "[packing][friction]") {
+  const Packing p = lattice(6);  // 216 spheres settling in a box, jittered: they slide, roll and stick
+  PackingWorld one = frictionPacking(p, 1, 3e-4), two = frictionPacking(p, 2, 3e-4), rebuilt = frictionPacking(p, 2, 2e-8);
+  std::vector<unsigned char> saved;
+  for (int s = 0; s < 600; ++s) {
+    one.step();
+    two.step();
+    rebuilt.step();
+    if (s == 299) {
+      StateWriter out;
+      one.save(out);
+      saved = out.bytes();
+    }
+  }
+  std::size_t states[4] = {0, 0, 0, 0};
+  for (const ContactView& c : one.contacts()) ++states[static_cast<int>(c.friction)];
+  INFO("static " << states[1] << ", rolling " << states[2] << ", sliding " << states[3] << "; collisions ended "
+                 << one.log().size() << ", list builds " << rebuilt.neighbours().builds());
+  CHECK(states[0] == 0);
+  CHECK(states[1] + states[2] > 50);
+  CHECK(states[3] > 5);
+  REQUIRE(rebuilt.neighbours().builds() > 50);
+  REQUIRE(one.state().omega.norm() > 0);
+  for (const PackingWorld* other : {&two, &rebuilt}) {
+    REQUIRE(other->state().position == one.state().position);
+    REQUIRE(other->state().velocity == one.state().velocity);
+    REQUIRE(other->state().omega == one.state().omega);
+    requireSameLog(other->log(), one.log());
+  }
+  PackingWorld restored = frictionPacking(p, 2, 3e-4);
+  StateReader in(saved);
+  restored.restore(in);
+  in.expectEnd();
+  while (restored.stepCount() < one.stepCount()) restored.step();
+  REQUIRE(restored.state().position == one.state().position);
+  REQUIRE(restored.state().omega == one.state().omega);
+  requireSameLog(restored.log(), one.log());
+  // Friction removes energy: the packing is slower than without it.
+  PackingWorld frictionless = settle(p, 2, 3e-4);
+  for (int s = 0; s < 600; ++s) frictionless.step();
+  CHECK(one.kineticEnergy() < frictionless.kineticEnergy());
+}
