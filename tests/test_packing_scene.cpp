@@ -210,6 +210,46 @@ TEST_CASE("packing engine from a scene: the files are the same on 1 and 2 thread
   CHECK(slurp(three / "base" / "collisions.csv") == slurp(one / "base" / "collisions.csv"));
 }
 
+TEST_CASE("packing engine from a scene: with friction, the contacts' tangential forces and states are in the frames",
+          "[packing][cli][output]") {
+  TempDir tmp;
+  Json scene = lattice();
+  scene["friction"] = {{"spheres", {{"staticCoefficient", 0.5}, {"dynamicCoefficient", 0.4}}}};
+  // Spin about z in the bottom and top layers (particle ids 1, 4, 7, ... are the bottom one): their
+  // contacts start sliding, the middle layer's (no spin, no tangential motion) roll.
+  for (Json& p : scene["particles"]) {
+    const int layer = (p["id"].get<int>() - 1) % 3;
+    p["omega"] = {0, 0, 100.0 * (layer - 1)};
+  }
+  scene["output"]["every"] = 25;  // a frame every 50 us
+  const fs::path file = writeScene(tmp.path(), scene, "friction.json");
+  const fs::path one = tmp.path() / "one", two = tmp.path() / "two";
+  const Outcome a = run(file, one, {"--threads", "1"});
+  INFO(a.err);
+  REQUIRE(a.exitCode == 0);
+  const Outcome b = run(file, two, {"--threads", "2"});
+  REQUIRE(b.exitCode == 0);
+  CHECK(slurp(one / "base" / "collisions.csv") == slurp(two / "base" / "collisions.csv"));
+  // The spheres meet at 2.5 ms (frame 50) and part by 2.65 ms.
+  std::size_t sliding = 0, held = 0;
+  for (std::size_t frame = 50; frame <= 53; ++frame) {
+    const auto c = readPolyData(one / "base" / "frames" / fracviz::frameFileName("contacts", frame));
+    vtkCellData* cd = c->GetCellData();
+    for (vtkIdType q = 0; q < c->GetNumberOfLines(); ++q) {
+      const int state = static_cast<int>(arrayOf(cd, "friction_state")->GetTuple1(q));
+      const Vec3 tangential = tupleOf(arrayOf(cd, "tangential_force"), q), normal = tupleOf(arrayOf(cd, "normal_force"), q);
+      CHECK(state >= 1);
+      CHECK(std::abs(tangential.dot(normal)) <= 1e-12 * tangential.norm() * normal.norm());
+      CHECK(tangential.norm() <= 0.5 * normal.norm() * (1 + 1e-12));  // |T| <= mu_s N
+      if (state == 3) ++sliding;
+      if (state == 1 || state == 2) ++held;
+    }
+  }
+  INFO("sliding " << sliding << ", rolling or static " << held);
+  CHECK(sliding > 0);
+  CHECK(held > 0);
+}
+
 TEST_CASE("packing engine from a scene: a bad --threads is refused by name", "[packing][cli][bad-input]") {
   TempDir tmp;
   const fs::path scene = writeScene(tmp.path(), headOn("packing"), "packing.json");
