@@ -6,7 +6,7 @@
 # alone as LAMMPS' "Loop time" does. For each n and case, REPEATS rounds that alternate the codes:
 # packing 1 thread, LAMMPS gran/hooke/history, packing 2 threads, LAMMPS pair granular. Cases:
 #   linear-off        packing 1t and 2t, LAMMPS hooke and granular
-#   linear-on         LAMMPS only (the packing engine refuses friction for now; its rows say so)
+#   linear-on         friction on: each code its own friction model (not the same physics; bench/README.md)
 #   fractional-fast   packing 1t and 2t (LAMMPS has no fractional law), FRACTIONAL_STEPS steps
 #   fractional-exact  packing 1t at the --exact-n sizes only, EXACT_STEPS steps (it is O(steps^2))
 # Optionally (--event-n) the event-located engine too, the `fracviz` command line (World), at a few steps.
@@ -407,7 +407,7 @@ largest=${n_list##* }
   echo "$(printf '%.3g' "$(p tc_wall)") s = $(printf '%.0f' "$(p steps_per_collision_wall)") steps on a wall. Both codes: velocity Verlet, one force evaluation per step,"
   echo "a Verlet neighbour list with skin $(p skin) m (0.1 d)."
   echo "LAMMPS: gamma_n = c/m_eff = $(printf '%.6g' "$(p gamma_n_pair)") 1/s (pairs), $(printf '%.6g' "$(p gamma_n_wall)") 1/s (walls); pair granular: hooke, damping velocity, eta_n0 = c;"
-  echo "both with limit_damping (R >= 0 as fracviz's linear law). Friction on (LAMMPS only): mu = $(p mu), kt = 2/7 kn, gamma_t = gamma_n/2."
+  echo "both with limit_damping (R >= 0 as fracviz's linear law). Friction on: LAMMPS mu = $(p mu), kt = 2/7 kn, gamma_t = gamma_n/2 (tangential spring history); fracviz mu_s = $(p mu), its torsion-sliding and rolling friction without rolling resistance (not the same physics)."
   echo "Fractional (fracviz only): k = $(p k), c = $(printf '%.6g' "$(p fractional_c)") N s/m (= sqrt(k m/2): the linear law's time scale), a = $(p a),"
   echo "memory \"fast\" (sum of exponentials) or \"exact\" (the full history sums)."
   echo

@@ -31,7 +31,7 @@ struct ContactView {
   double force = 0;           // the applied normal force R
   Vec3 tangentialForce = Vec3::Zero();  // on i
   FrictionState friction = FrictionState::None;
-  ContactFrame frame;         // the local frame (eq02), carried along the contact
+  ContactFrame frame;         // the local frame (eq02), carried along the contact (PackingWorld without friction: eq02 now)
 };
 
 class Simulation {
