@@ -631,44 +631,56 @@ void PackingWorld::advanceTo(double t) {
   while (state_.t < t - tolerance) step();
 }
 
-void PackingWorld::finish() {
-  auto unfinished = [&](const PackingContact& c, PackingHistory& history, std::size_t i, int partner, bool wall,
-                        double overlap, double rate) {
-    CollisionRecord r;
-    r.id = static_cast<int>(log_.size()) + 1;
-    r.withWall = wall;
-    r.first = spheres_[i].id;
-    r.second = wall ? walls_[static_cast<std::size_t>(partner)].id : spheres_[static_cast<std::size_t>(partner)].id;
-    r.beginTime = history.beginTime;
-    r.referenceOverlap = c.reference;
-    r.peakForce = c.peakForce;
-    r.minForce = history.minForce;
-    r.peakOverlap = c.peakOverlap;
-    r.residualOverlap = overlap;
-    r.normalVelocityBegin = history.normalVelocityBegin;
-    r.normalVelocityEnd = rate;
-    if (settings_.collisionLog) log_.push_back(r);
-    history.law.reset();
-  };
+// Every collision in progress, by sphere, its pairs before its walls: visit(i, e, partner, wall,
+// geometry, d overlap / dt) with e its entry.
+template <class Visit>
+void PackingWorld::forEachCollision(Visit&& visit) const {
   const Eigen::Matrix3Xd& x = state_.position;
   const Eigen::Matrix3Xd& v = state_.velocity;
   for (std::size_t i = 0; i < spheres_.size(); ++i) {
     const auto ii = static_cast<Eigen::Index>(i);
     for (std::size_t e = neighbours_.first(i); e < neighbours_.first(i + 1); ++e) {
       if (pairStatus_[e] != Active) continue;
-      pairStatus_[e] = Apart;
       const int j = neighbours_.partner(e);
-      const ContactGeometry g = sphereSphere(x.col(ii), radius_[i], x.col(j), radius_[static_cast<std::size_t>(j)]);
-      unfinished(pairContacts_[e], pairHistories_[e], i, j, false, g.overlap, (Vec3(v.col(ii)) - Vec3(v.col(j))).dot(g.normal));
+      const ContactGeometry g = pairGeometry(static_cast<int>(i), j);
+      visit(i, e, j, false, g, (Vec3(v.col(ii)) - Vec3(v.col(j))).dot(g.normal));
     }
     for (std::size_t e = neighbours_.firstWall(i); e < neighbours_.firstWall(i + 1); ++e) {
       if (wallStatus_[e] != Active) continue;
-      wallStatus_[e] = Apart;
       const int w = neighbours_.wall(e);
       const Wall& wall = walls_[static_cast<std::size_t>(w)];
-      unfinished(wallContacts_[e], wallHistories_[e], i, w, true, radius_[i] - wall.distance(x.col(ii)), -Vec3(v.col(ii)).dot(wall.normal));
+      visit(i, e, w, true, sphereWall(x.col(ii), radius_[i], wall), -Vec3(v.col(ii)).dot(wall.normal));
     }
   }
+}
+
+// The record of a collision in progress so far (no id, no end).
+CollisionRecord PackingWorld::recordSoFar(std::size_t i, std::size_t e, int partner, bool wall) const {
+  const PackingContact& c = wall ? wallContacts_[e] : pairContacts_[e];
+  const PackingHistory& history = wall ? wallHistories_[e] : pairHistories_[e];
+  CollisionRecord r;
+  r.withWall = wall;
+  r.first = spheres_[i].id;
+  r.second = wall ? walls_[static_cast<std::size_t>(partner)].id : spheres_[static_cast<std::size_t>(partner)].id;
+  r.beginTime = history.beginTime;
+  r.referenceOverlap = c.reference;
+  r.peakForce = c.peakForce;
+  r.minForce = history.minForce;
+  r.peakOverlap = c.peakOverlap;
+  r.normalVelocityBegin = history.normalVelocityBegin;
+  return r;
+}
+
+void PackingWorld::finish() {
+  forEachCollision([&](std::size_t i, std::size_t e, int partner, bool wall, const ContactGeometry& g, double rate) {
+    CollisionRecord r = recordSoFar(i, e, partner, wall);
+    r.id = static_cast<int>(log_.size()) + 1;
+    r.residualOverlap = g.overlap;
+    r.normalVelocityEnd = rate;
+    if (settings_.collisionLog) log_.push_back(r);
+    (wall ? wallHistories_ : pairHistories_)[e].law.reset();
+    (wall ? wallStatus_ : pairStatus_)[e] = Apart;
+  });
 }
 
 std::size_t PackingWorld::contactCount() const {
@@ -698,50 +710,24 @@ double PackingWorld::pairNormalVelocity(int i, int j) const {
 
 std::vector<ContactView> PackingWorld::contacts() const {
   std::vector<ContactView> out;
-  auto view = [&](std::size_t i, int j, bool wall, const PackingContact& c, const PackingHistory& history,
-                  const ContactGeometry& g, double rate, const PackingLawKernel& law, const PackingFriction* f) {
+  forEachCollision([&](std::size_t i, std::size_t e, int partner, bool wall, const ContactGeometry& g, double rate) {
+    const PackingContact& c = wall ? wallContacts_[e] : pairContacts_[e];
     ContactView v;
     v.i = static_cast<int>(i);
-    v.j = j;
-    v.record.withWall = wall;
-    v.record.first = spheres_[i].id;
-    v.record.second = wall ? walls_[static_cast<std::size_t>(j)].id : spheres_[static_cast<std::size_t>(j)].id;
-    v.record.beginTime = history.beginTime;
-    v.record.normalVelocityBegin = history.normalVelocityBegin;
-    v.record.referenceOverlap = c.reference;
-    v.record.peakForce = c.peakForce;
-    v.record.minForce = history.minForce;
-    v.record.peakOverlap = c.peakOverlap;
+    v.j = partner;
+    v.record = recordSoFar(i, e, partner, wall);
     v.geometry = g;
     v.normalVelocity = rate;
-    v.force = law.tension ? c.raw : std::max(c.raw, 0.0);  // eq31, at the last step
+    v.force = (wall ? *wallLaw_ : *sphereLaw_).tension ? c.raw : std::max(c.raw, 0.0);  // eq31, at the last step
     v.frame = ContactFrame::atBegin(g.normal);
-    if (f) {
-      v.tangentialForce = f->force;
-      v.friction = f->state;
-      if (f->state != FrictionState::None) v.frame = f->frame;
+    if (wall ? wallFriction_ : sphereFriction_) {
+      const PackingFriction& f = (wall ? wallFrictions_ : pairFrictions_)[e];
+      v.tangentialForce = f.force;
+      v.friction = f.state;
+      if (f.state != FrictionState::None) v.frame = f.frame;
     }
     out.push_back(v);
-  };
-  const Eigen::Matrix3Xd& x = state_.position;
-  const Eigen::Matrix3Xd& v = state_.velocity;
-  for (std::size_t i = 0; i < spheres_.size(); ++i) {
-    const auto ii = static_cast<Eigen::Index>(i);
-    for (std::size_t e = neighbours_.first(i); e < neighbours_.first(i + 1); ++e) {
-      if (pairStatus_[e] != Active) continue;
-      const int j = neighbours_.partner(e);
-      const ContactGeometry g = pairGeometry(static_cast<int>(i), j);
-      view(i, j, false, pairContacts_[e], pairHistories_[e], g, (Vec3(v.col(ii)) - Vec3(v.col(j))).dot(g.normal), *sphereLaw_,
-           sphereFriction_ ? &pairFrictions_[e] : nullptr);
-    }
-    for (std::size_t e = neighbours_.firstWall(i); e < neighbours_.firstWall(i + 1); ++e) {
-      if (wallStatus_[e] != Active) continue;
-      const int w = neighbours_.wall(e);
-      const Wall& wall = walls_[static_cast<std::size_t>(w)];
-      view(i, w, true, wallContacts_[e], wallHistories_[e], sphereWall(x.col(ii), radius_[i], wall),
-           -Vec3(v.col(ii)).dot(wall.normal), *wallLaw_, wallFriction_ ? &wallFrictions_[e] : nullptr);
-    }
-  }
+  });
   return out;
 }
 

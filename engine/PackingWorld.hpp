@@ -114,6 +114,9 @@ class PackingWorld final : public Simulation {
   void holdRollingContacts();
   void rebuildNeighbours();     // the list, with every contact slot carried to its new entry
   void sizeForces();            // the per-entry forces (and torques), zero, for the list's entries
+  template <class Visit>
+  void forEachCollision(Visit&& visit) const;
+  CollisionRecord recordSoFar(std::size_t i, std::size_t entry, int partner, bool wall) const;
   void saveSlots(StateWriter& out, bool wall) const;
   void restoreSlots(StateReader& in, bool wall);
   void collectEnded();
