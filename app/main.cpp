@@ -73,7 +73,7 @@ Checkpoint and restart (docs/scenes.md):
   fracviz SCENE.json --until 0.05                stop at t = 0.05 s with a checkpoint
   fracviz --restart DIR/checkpoint.h5            continue, from a stop or a crash; the
                              results are bit-identical to an uninterrupted run on the
-                             same build))";
+                             same build)";
 
 int fail(int code, const std::string& message) {
   std::cerr << "fracviz: " << message << '\n';

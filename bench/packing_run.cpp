@@ -9,6 +9,7 @@
 // Usage: fracviz_packing_run SCENE.json [--steps S] [--threads T] [--skin M] [--no-log]
 #include "engine/PackingWorld.hpp"
 #include "scene/SceneLoader.hpp"
+#include "scene/WorldBuilder.hpp"
 
 #include <malloc.h>
 
@@ -27,8 +28,9 @@ namespace {
   std::fputs("Usage: fracviz_packing_run SCENE.json [--steps S] [--threads T] [--skin M] [--no-log]\n"
              "Runs the scene's first variant on the packing engine (velocity Verlet, neighbour list with a skin,\n"
              "per-contact event location) for S steps (default: the scene's duration) on T threads (default:\n"
-             "OpenMP's, OMP_NUM_THREADS) with skin M metres (default: a tenth of the smallest diameter), and\n"
-             "prints the time of the steps alone in ns per particle-step, with the contacts at the end.\n"
+             "OpenMP's, OMP_NUM_THREADS) with skin M metres (default: the scene's engine.skin, else a tenth of\n"
+             "the smallest diameter), and prints the time of the steps alone in ns per particle-step, with the\n"
+             "contacts at the end.\n"
              "--no-log: count the collisions that end without recording them (no collision log; LAMMPS keeps none).\n",
              code == 0 ? stdout : stderr);
   std::exit(code);
@@ -94,13 +96,8 @@ int main(int argc, char** argv) {
     fracviz::RunSpec run = std::move(spec.runs.front());
     spec = {};
     run.resolved = {};  // the scene's JSON document: not the engine's memory
-    fracviz::PackingSettings settings;
-    settings.timeStep = run.settings.timeStep;
-    settings.gravity = run.settings.gravity;
-    settings.decayThreshold = run.settings.decayThreshold;
-    settings.touchTolerance = run.settings.touchTolerance;
-    settings.threads = static_cast<int>(threads);
-    settings.skin = skin;
+    fracviz::PackingSettings settings = fracviz::packingSettings(run, static_cast<int>(threads));  // as fracviz runs it
+    if (skin > 0) settings.skin = skin;
     settings.collisionLog = log;
     fracviz::PackingWorld world(run.spheres, run.walls, run.initial, run.laws, settings);
     if (steps < 0) steps = std::lround(run.duration / run.settings.timeStep);

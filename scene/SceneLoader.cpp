@@ -346,7 +346,7 @@ RunSpec parseRun(const json& document, Header& header) {
     if (const auto particles = output->optional("particles")) run.particleSeries = particles->boolean();
     if (const auto frames = output->optional("localFrame")) {
       if (run.engine == EngineKind::Packing)
-        frames->failWith("needs the contact frame carried along the contact, which the packing engine does not keep");
+        frames->failWith("is not written by the packing engine (engine.type \"packing\")");
       run.localFrames = parseTrace(*frames, bodies.spheres);
     }
     if (const auto listed = output->optional("summaryCollisions")) run.summaryCollisions = listed->boolean();
