@@ -13,9 +13,11 @@
 // The hot loop: a Verlet neighbour list with a skin (engine/NeighbourList.hpp), one contact slot
 // per list entry (its state and law history, carried across rebuilds), no allocation per step for
 // the linear law (the collision log grows unless PackingSettings::collisionLog is off; the other
-// laws allocate their state when a collision begins), and OpenMP over the spheres. Each pair's force is computed once, by the thread that owns its first
-// sphere, and each sphere sums its own pairs, then the pairs listed against it, then its walls, in
-// the list's order: the result is the same bit for bit for any thread count.
+// laws allocate their state when a collision begins), and OpenMP over the spheres. Each pair's
+// force is computed once, by the thread that owns its first sphere, and each sphere sums its own
+// pairs, then the pairs listed against it, then its walls, in the list's order: the result is the
+// same bit for bit for any thread count. (With friction the threads take chunks of spheres, and the
+// rolling contacts are held in one serial pass: docs/numerics.md, "The packing engine".)
 //
 // Scope: spheres and plane walls, gravity, every normal law (the linear law inline, the others
 // through NormalLawState), eq24-eq26 ends and the re-contact rule as in World, and World's friction
@@ -58,8 +60,8 @@ struct PackingSettings {
 
 class PackingWorld final : public Simulation {
  public:
-  // Throws std::invalid_argument for a configuration it cannot run (friction, missing laws, bad
-  // settings, overlaps at t = 0 beyond the touch tolerance), with what and where.
+  // Throws std::invalid_argument for a configuration it cannot run (missing laws, bad settings,
+  // overlaps at t = 0 beyond the touch tolerance), with what and where.
   PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls, MotionState initial, Interactions laws,
                PackingSettings settings);
   ~PackingWorld();
@@ -81,7 +83,7 @@ class PackingWorld final : public Simulation {
   std::size_t stepCount() const override { return steps_; }
   std::size_t eventCount() const override { return 0; }  // no step is split: events are located per contact
   // By sphere, then partner (walls after the spheres). A collision gets its id when it ends, so
-  // record.id is 0 here; the frame is eq02's at the current normal (nothing carries it).
+  // record.id is 0 here. The frame is the carried one with friction, else eq02's at the current normal.
   std::vector<ContactView> contacts() const override;
   ContactGeometry pairGeometry(int i, int j) const override;
   double pairNormalVelocity(int i, int j) const override;
