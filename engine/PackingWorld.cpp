@@ -6,7 +6,7 @@
 #include "engine/LinearLaw.hpp"
 #include "engine/MotionTotals.hpp"
 #include "engine/Parallel.hpp"
-#include "engine/RecordArchive.hpp"
+#include "engine/EngineArchive.hpp"
 #include "engine/StateArchive.hpp"
 
 #include <algorithm>
@@ -808,10 +808,7 @@ void PackingWorld::restoreSlots(StateReader& in, bool wall) {
 }
 
 void PackingWorld::save(StateWriter& out) const {
-  out.putTag(packingTag);
-  out.putInt(packingFormat);
-  out.putSize(spheres_.size());
-  out.putSize(walls_.size());
+  putHeader(out, packingTag, packingFormat, spheres_.size(), walls_.size());
   out.putDouble(state_.t);
   out.putDouble(startTime_);
   out.putCount(steps_);
@@ -827,23 +824,14 @@ void PackingWorld::save(StateWriter& out) const {
 }
 
 void PackingWorld::restore(StateReader& in) {
-  in.expectTag(packingTag, "a saved packing");
-  if (in.getInt() != packingFormat) throw StateArchiveError("the engine state was saved in another format");
-  const std::size_t n = in.getSize(), walls = in.getSize();
-  if (n != spheres_.size() || walls != walls_.size())
-    throw StateArchiveError("the engine state holds " + std::to_string(n) + " spheres and " + std::to_string(walls) +
-                            " walls; this scene has " + std::to_string(spheres_.size()) + " and " +
-                            std::to_string(walls_.size()));
+  expectHeader(in, packingTag, "a saved packing", packingFormat, spheres_.size(), walls_.size());
   MotionState state;
   state.t = in.getDouble();
   const double startTime = in.getDouble();
   const std::uintmax_t steps = in.getCount(), ended = in.getCount();
   Eigen::Matrix3Xd acceleration, angularAcceleration, built;
-  for (Eigen::Matrix3Xd* m : {&state.position, &state.velocity, &state.omega, &acceleration, &angularAcceleration, &built}) {
-    *m = in.getMatrix();
-    if (m->cols() != static_cast<Eigen::Index>(n))
-      throw StateArchiveError("the engine state's motion has the wrong number of spheres");
-  }
+  for (Eigen::Matrix3Xd* m : {&state.position, &state.velocity, &state.omega, &acceleration, &angularAcceleration, &built})
+    *m = getSphereMatrix(in, spheres_.size());
   std::vector<CollisionRecord> log(in.getSize());
   for (CollisionRecord& r : log) r = getRecord(in);
   neighbours_.build(built, radius_, walls_);

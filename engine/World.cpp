@@ -3,7 +3,7 @@
 #include "engine/CollisionOutcome.hpp"
 #include "engine/EventLocator.hpp"
 #include "engine/MotionTotals.hpp"
-#include "engine/RecordArchive.hpp"
+#include "engine/EngineArchive.hpp"
 #include "engine/StateArchive.hpp"
 
 #include <algorithm>
@@ -688,10 +688,7 @@ void putMatrices(StateWriter& out, std::initializer_list<const Eigen::Matrix3Xd*
 }  // namespace
 
 void World::save(StateWriter& out) const {
-  out.putTag(worldTag);
-  out.putInt(worldFormat);
-  out.putSize(spheres_.size());
-  out.putSize(walls_.size());
+  putHeader(out, worldTag, worldFormat, spheres_.size(), walls_.size());
   out.putDouble(state_.t);
   putMatrices(out, {&state_.position, &state_.velocity, &state_.omega});
   putMatrices(out, {&rates_.velocity, &rates_.acceleration, &rates_.angularAcceleration});
@@ -729,23 +726,13 @@ void World::save(StateWriter& out) const {
 }
 
 void World::restore(StateReader& in) {
-  in.expectTag(worldTag, "a saved world");
-  if (in.getInt() != worldFormat) throw StateArchiveError("the engine state was saved in another format");
-  const std::size_t n = in.getSize(), walls = in.getSize();
-  if (n != spheres_.size() || walls != walls_.size())
-    throw StateArchiveError("the engine state holds " + std::to_string(n) + " spheres and " + std::to_string(walls) +
-                            " walls; this scene has " + std::to_string(spheres_.size()) + " and " +
-                            std::to_string(walls_.size()));
-  const auto columns = static_cast<Eigen::Index>(n);
-  auto matrix = [&](Eigen::Matrix3Xd& m) {
-    m = in.getMatrix();
-    if (m.cols() != columns) throw StateArchiveError("the engine state's motion has the wrong number of spheres");
-  };
+  expectHeader(in, worldTag, "a saved world", worldFormat, spheres_.size(), walls_.size());
+  const std::size_t n = spheres_.size(), walls = walls_.size();
   MotionState state;
   state.t = in.getDouble();
-  for (Eigen::Matrix3Xd* m : {&state.position, &state.velocity, &state.omega}) matrix(*m);
+  for (Eigen::Matrix3Xd* m : {&state.position, &state.velocity, &state.omega}) *m = getSphereMatrix(in, n);
   MotionRates rates;
-  for (Eigen::Matrix3Xd* m : {&rates.velocity, &rates.acceleration, &rates.angularAcceleration}) matrix(*m);
+  for (Eigen::Matrix3Xd* m : {&rates.velocity, &rates.acceleration, &rates.angularAcceleration}) *m = getSphereMatrix(in, n);
   integrator_.restore(in);
   const long long gridIndex = in.getInt();
   const double startTime = in.getDouble();

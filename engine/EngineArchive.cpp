@@ -1,8 +1,32 @@
-#include "engine/RecordArchive.hpp"
+#include "engine/EngineArchive.hpp"
 
-#include <cstdint>
+#include <string>
 
 namespace fracviz {
+
+void putHeader(StateWriter& out, std::uint32_t tag, std::int64_t format, std::size_t spheres, std::size_t walls) {
+  out.putTag(tag);
+  out.putInt(format);
+  out.putSize(spheres);
+  out.putSize(walls);
+}
+
+void expectHeader(StateReader& in, std::uint32_t tag, const char* what, std::int64_t format, std::size_t spheres,
+                  std::size_t walls) {
+  in.expectTag(tag, what);
+  if (in.getInt() != format) throw StateArchiveError("the engine state was saved in another format");
+  const std::size_t n = in.getSize(), w = in.getSize();
+  if (n != spheres || w != walls)
+    throw StateArchiveError("the engine state holds " + std::to_string(n) + " spheres and " + std::to_string(w) +
+                            " walls; this scene has " + std::to_string(spheres) + " and " + std::to_string(walls));
+}
+
+Eigen::Matrix3Xd getSphereMatrix(StateReader& in, std::size_t spheres) {
+  Eigen::Matrix3Xd m = in.getMatrix();
+  if (m.cols() != static_cast<Eigen::Index>(spheres))
+    throw StateArchiveError("the engine state's motion has the wrong number of spheres");
+  return m;
+}
 
 void putRecord(StateWriter& out, const CollisionRecord& r) {
   out.putInt(r.id);
