@@ -103,22 +103,29 @@ namespace {
   }
 }
 
+// A collision's record from its slot so far: t_b and the rate there, the reference and the peaks.
+CollisionRecord recordOf(const PackingContact& c, const PackingHistory& history) {
+  CollisionRecord r;
+  r.beginTime = history.beginTime;
+  r.normalVelocityBegin = history.normalVelocityBegin;
+  r.referenceOverlap = c.reference;
+  r.peakForce = c.peakForce;
+  r.minForce = history.minForce;
+  r.peakOverlap = c.peakOverlap;
+  return r;
+}
+
 // A collision ends at endTime by `why`: its record (times, criterion, history; the caller's onEnd adds
 // the bodies and the outcome), and the slot keeps the residual overlap (re-contact rule).
 template <class OnEnd>
 [[gnu::noinline]] void endCollision(std::uint8_t& status, PackingContact& c, PackingHistory& history, EndCriterion why,
                                     double endTime, double overlap, double rate, double raw, OnEnd& onEnd) {
-  CollisionRecord record;
-  record.beginTime = history.beginTime;
+  CollisionRecord record = recordOf(c, history);
   record.endTime = std::max(endTime, history.beginTime);
   record.end = why;
   record.deformed = why == EndCriterion::ForceVanished || why == EndCriterion::ForceDecayed;
-  record.referenceOverlap = c.reference;
-  record.peakForce = c.peakForce;
   record.minForce = std::min(history.minForce, raw);
-  record.peakOverlap = c.peakOverlap;
   record.residualOverlap = overlap;
-  record.normalVelocityBegin = history.normalVelocityBegin;
   record.normalVelocityEnd = rate;
   history.law.reset();
   c.reference = overlap > 0 ? overlap : 0;
@@ -656,18 +663,10 @@ void PackingWorld::forEachCollision(Visit&& visit) const {
 
 // The record of a collision in progress so far (no id, no end).
 CollisionRecord PackingWorld::recordSoFar(std::size_t i, std::size_t e, int partner, bool wall) const {
-  const PackingContact& c = wall ? wallContacts_[e] : pairContacts_[e];
-  const PackingHistory& history = wall ? wallHistories_[e] : pairHistories_[e];
-  CollisionRecord r;
+  CollisionRecord r = recordOf(wall ? wallContacts_[e] : pairContacts_[e], wall ? wallHistories_[e] : pairHistories_[e]);
   r.withWall = wall;
   r.first = spheres_[i].id;
   r.second = wall ? walls_[static_cast<std::size_t>(partner)].id : spheres_[static_cast<std::size_t>(partner)].id;
-  r.beginTime = history.beginTime;
-  r.referenceOverlap = c.reference;
-  r.peakForce = c.peakForce;
-  r.minForce = history.minForce;
-  r.peakOverlap = c.peakOverlap;
-  r.normalVelocityBegin = history.normalVelocityBegin;
   return r;
 }
 
