@@ -24,6 +24,7 @@ constexpr const char* units = "SI: m, s, kg, N, N m, J, rad/s";
 constexpr unsigned deflateLevel = 4;
 constexpr hsize_t chunkBytes = 64 * 1024;        // frames per chunk: about this many bytes
 constexpr hsize_t largeChunkBytes = 1024 * 1024;  // a frame larger than chunkBytes: split the particle axis
+constexpr hsize_t copyBlockBytes = 16 * 1024 * 1024;  // frames copied from a piece at a time
 
 using hdf5::Failure;
 using hdf5::Id;
@@ -44,30 +45,74 @@ void copyText(char* to, std::size_t size, std::string_view text) {
   std::memcpy(to, text.data(), std::min(size - 1, text.size()));
 }
 
+// The piece of `target` whose first frame is `first`: run.h5.<first>.partial beside it.
+std::filesystem::path piecePath(const std::filesystem::path& target, hsize_t first) {
+  return target.string() + "." + std::to_string(first) + ".partial";
+}
+
+// Where close() builds the whole file from the pieces: run.h5.merged.partial.
+std::filesystem::path mergedPath(const std::filesystem::path& target) { return target.string() + ".merged.partial"; }
+
+// The first frames of the pieces beside `target`, ascending.
+std::vector<hsize_t> piecesBeside(const std::filesystem::path& target) {
+  const std::string prefix = target.filename().string() + ".", suffix = ".partial";
+  std::vector<hsize_t> firsts;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(target.parent_path(), ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= prefix.size() + suffix.size() || !name.starts_with(prefix) || !name.ends_with(suffix)) continue;
+    const std::string digits = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+    if (digits.size() > 19 || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      continue;
+    firsts.push_back(std::stoull(digits));
+  }
+  if (ec) throw std::runtime_error("cannot list " + target.parent_path().string() + ": " + ec.message());
+  std::sort(firsts.begin(), firsts.end());
+  return firsts;
+}
+
+void removeFile(const std::filesystem::path& file) {
+  std::error_code ignored;
+  std::filesystem::remove(file, ignored);
+}
+
 }  // namespace
 
 struct Hdf5RunWriter::Impl {
-  // A dataset extended by one frame at a time: dims = (frames, inner...), rank 1 or 3.
+  // A dataset extended by one frame at a time: dims = (frames in this file, inner...), rank 1 or 3.
   struct Series {
+    const char* name = "";
+    const char* unit = "";
     Id dataset;
     int rank = 1;
     std::array<hsize_t, 3> dims{0, 0, 0};
     Id memory;  // the dataspace of one frame in memory
-    hid_t memType = H5I_INVALID_HID;
   };
 
   std::filesystem::path target;
   Failure fail;
-  Id file, frames, particles, walls;
+  Id file, frames, particles, walls;  // of the file being written: the main file or a piece
   Series time, position, velocity, omega, force, torque, energyTranslation, energyRotation;
   std::vector<Series*> all;
-  hsize_t count = 0;
+  hsize_t count = 0;        // frames of the whole record
+  hsize_t spheres = 0;
+  bool writingMain = true;  // false: frames go to the piece that starts at frame pieceFirst
+  hsize_t pieceFirst = 0;
+  std::vector<hsize_t> closedPieces;  // the first frames of the pieces before it, ascending
   int flushEvery = 100;
   bool closed = false;
+
+  std::filesystem::path mainPath() const { return temporaryPath(target); }
+  std::filesystem::path writingPath() const { return writingMain ? mainPath() : piecePath(target, pieceFirst); }
 
   void setText(hid_t object, const char* name, const std::string& value) const { hdf5::setText(fail, object, name, value); }
   void setDouble(hid_t object, const char* name, double value) const { hdf5::setDouble(fail, object, name, value); }
   void setInt(hid_t object, const char* name, int value) const { hdf5::setInt(fail, object, name, value); }
+
+  // A failure that is not HDF5's (it has no reason to add).
+  [[noreturn]] void refuse(const std::string& what) const {
+    throw std::runtime_error(fail.verb + " " + fail.file + ": " + what);
+  }
 
   Id group(const char* name) const {
     return fail.check(H5Gcreate2(file, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, name);
@@ -113,44 +158,123 @@ struct Hdf5RunWriter::Impl {
     return d;
   }
 
-  // A frame dataset: created, or with `resumeAt`, opened and cut back to its first *resumeAt frames.
-  void series(Series& s, const char* name, std::vector<hsize_t> inner, const char* unit,
-              const hsize_t* resumeAt = nullptr) {
-    if (resumeAt) {
-      s.dataset = fail.check(H5Dopen2(frames, name, H5P_DEFAULT), H5Dclose, name);
-      Id space = fail.check(H5Dget_space(s.dataset), H5Sclose, name);
-      std::array<hsize_t, 3> dims{0, 0, 0};
-      const int rank = H5Sget_simple_extent_ndims(space);
-      if (rank != 1 + static_cast<int>(inner.size()) || H5Sget_simple_extent_dims(space, dims.data(), nullptr) < 0 ||
-          !std::equal(inner.begin(), inner.end(), dims.begin() + 1))
-        fail(std::string("/frames/") + name + " does not have the checkpoint's shape");
-      if (dims[0] < *resumeAt)
-        fail(std::string("/frames/") + name + " has " + std::to_string(dims[0]) + " frames, fewer than the " +
-             std::to_string(*resumeAt) + " of the checkpoint");
-      dims[0] = *resumeAt;
-      fail.check(H5Dset_extent(s.dataset, dims.data()), name);
-    } else {
-      s.dataset = extendible(frames, name, inner, H5T_IEEE_F64LE, sizeof(double), unit, 1024);
-    }
-    hsize_t elements = 1;
-    for (hsize_t n : inner) elements *= n;
-    s.memory = fail.check(H5Screate_simple(1, &elements, nullptr), H5Sclose, name);
-    s.memType = H5T_NATIVE_DOUBLE;
-    s.rank = 1 + static_cast<int>(inner.size());
-    std::copy(inner.begin(), inner.end(), s.dims.begin() + 1);
-    all.push_back(&s);
+  std::vector<hsize_t> innerOf(const Series& s) const {
+    return s.rank == 1 ? std::vector<hsize_t>{} : std::vector<hsize_t>{spheres, 3};
   }
 
-  // Frame `count` of `s` (no allocation: a frame is appended at every output frame).
-  void append(Series& s, const void* data) const {
-    s.dims[0] = count + 1;
-    const std::array<hsize_t, 3> start{count, 0, 0};
-    std::array<hsize_t, 3> rows = s.dims;
-    rows[0] = 1;
+  // The frame series, not yet opened: names, units and shapes.
+  void describeSeries() {
+    struct Named {
+      Series* series;
+      const char* name;
+      const char* unit;
+      bool perSphere;
+    };
+    const Named named[] = {{&time, "time", "s", false},
+                           {&position, "position", "m", true},
+                           {&velocity, "velocity", "m/s", true},
+                           {&omega, "omega", "rad/s", true},
+                           {&force, "force", "N", true},
+                           {&torque, "torque", "N m", true},
+                           {&energyTranslation, "kinetic_energy_translational", "J", false},
+                           {&energyRotation, "kinetic_energy_rotational", "J", false}};
+    for (const Named& n : named) {
+      n.series->name = n.name;
+      n.series->unit = n.unit;
+      n.series->rank = n.perSphere ? 3 : 1;
+      n.series->dims = {0, n.perSphere ? spheres : 0, n.perSphere ? hsize_t{3} : 0};
+      all.push_back(n.series);
+    }
+  }
+
+  void frameMemory(Series& s) const {
+    hsize_t elements = 1;
+    for (hsize_t n : innerOf(s)) elements *= n;
+    s.memory = fail.check(H5Screate_simple(1, &elements, nullptr), H5Sclose, s.name);
+  }
+
+  // Every series created empty in `frames` (a new main file or piece).
+  void createSeries() {
+    for (Series* s : all) {
+      s->dataset = extendible(frames, s->name, innerOf(*s), H5T_IEEE_F64LE, sizeof(double), s->unit, 1024);
+      s->dims[0] = 0;
+      frameMemory(*s);
+    }
+  }
+
+  // Opens series `s` in the frames group `group` of the file `in`; it must have the record's shape
+  // and hold at least `needed` frames (`stored`: how many it holds).
+  Id openSeries(hid_t group, const Series& s, const std::filesystem::path& in, hsize_t needed, hsize_t& stored) const {
+    Id d = fail.check(H5Dopen2(group, s.name, H5P_DEFAULT), H5Dclose, s.name);
+    Id space = fail.check(H5Dget_space(d), H5Sclose, s.name);
+    std::array<hsize_t, 3> dims{0, 0, 0};
+    const std::vector<hsize_t> inner = innerOf(s);
+    if (H5Sget_simple_extent_ndims(space) != s.rank || H5Sget_simple_extent_dims(space, dims.data(), nullptr) < 0 ||
+        !std::equal(inner.begin(), inner.end(), dims.begin() + 1))
+      refuse(in.filename().string() + ": /frames/" + s.name + " does not have the checkpoint's shape");
+    if (dims[0] < needed)
+      refuse(in.filename().string() + ": /frames/" + s.name + " has " + std::to_string(dims[0]) + " frames, fewer than the " +
+           std::to_string(needed) + " the checkpoint needs from it");
+    stored = dims[0];
+    return d;
+  }
+
+  // Checks that the closed file `in` (the main file or a piece) holds `needed` frames of every series.
+  void checkFrames(const std::filesystem::path& in, hsize_t needed, bool main) const {
+    Id f = fail.check(H5Fopen(in.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, in.filename().string() + ": open");
+    if (main)
+      for (const char* g : {"particles", "walls"})
+        fail.check(H5Gopen2(f, g, H5P_DEFAULT), H5Gclose, in.filename().string() + ": /" + g);
+    Id g = fail.check(H5Gopen2(f, "frames", H5P_DEFAULT), H5Gclose, in.filename().string() + ": /frames");
+    hsize_t stored = 0;
+    for (const Series* s : all) openSeries(g, *s, in, needed, stored);
+  }
+
+  // Appends `rows` frames of `s` (a frame of it at every output frame: the one-frame case allocates nothing).
+  void append(Series& s, const void* data, hsize_t rows = 1) const {
+    const std::array<hsize_t, 3> start{s.dims[0], 0, 0};
+    std::array<hsize_t, 3> block = s.dims;
+    block[0] = rows;
+    s.dims[0] += rows;
     fail.check(H5Dset_extent(s.dataset, s.dims.data()), "extend a frame dataset");
     Id space = fail.check(H5Dget_space(s.dataset), H5Sclose, "frame dataspace");
-    fail.check(H5Sselect_hyperslab(space, H5S_SELECT_SET, start.data(), nullptr, rows.data(), nullptr), "select a frame");
-    fail.check(H5Dwrite(s.dataset, s.memType, s.memory, space, H5P_DEFAULT, data), "write a frame");
+    fail.check(H5Sselect_hyperslab(space, H5S_SELECT_SET, start.data(), nullptr, block.data(), nullptr), "select a frame");
+    if (rows == 1) {
+      fail.check(H5Dwrite(s.dataset, H5T_NATIVE_DOUBLE, s.memory, space, H5P_DEFAULT, data), "write a frame");
+      return;
+    }
+    hsize_t elements = rows;
+    for (hsize_t n : innerOf(s)) elements *= n;
+    Id memory = fail.check(H5Screate_simple(1, &elements, nullptr), H5Sclose, "frames in memory");
+    fail.check(H5Dwrite(s.dataset, H5T_NATIVE_DOUBLE, memory, space, H5P_DEFAULT, data), "write frames");
+  }
+
+  // Appends the first `rows` frames of every series of the piece `in` to the file being written.
+  void appendPiece(const std::filesystem::path& in, hsize_t rows) const {
+    Id f = fail.check(H5Fopen(in.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, in.filename().string() + ": open");
+    Id g = fail.check(H5Gopen2(f, "frames", H5P_DEFAULT), H5Gclose, in.filename().string() + ": /frames");
+    std::vector<double> buffer;
+    for (Series* s : all) {
+      hsize_t stored = 0;
+      Id d = openSeries(g, *s, in, rows, stored);
+      hsize_t perFrame = 1;
+      for (hsize_t n : innerOf(*s)) perFrame *= n;
+      const hsize_t blockRows = std::max<hsize_t>(1, copyBlockBytes / (perFrame * sizeof(double)));
+      for (hsize_t done = 0; done < rows; done += blockRows) {
+        const hsize_t n = std::min(blockRows, rows - done);
+        buffer.resize(n * perFrame);
+        const std::array<hsize_t, 3> start{done, 0, 0};
+        std::array<hsize_t, 3> block = s->dims;
+        block[0] = n;
+        Id space = fail.check(H5Dget_space(d), H5Sclose, s->name);
+        fail.check(H5Sselect_hyperslab(space, H5S_SELECT_SET, start.data(), nullptr, block.data(), nullptr), s->name);
+        const hsize_t elements = n * perFrame;
+        Id memory = fail.check(H5Screate_simple(1, &elements, nullptr), H5Sclose, s->name);
+        fail.check(H5Dread(d, H5T_NATIVE_DOUBLE, memory, space, H5P_DEFAULT, buffer.data()),
+                   in.filename().string() + ": read /frames/" + s->name);
+        append(*s, buffer.data(), n);
+      }
+    }
   }
 
   void writeCollisions(const std::vector<CollisionRecord>& unsorted) const {
@@ -221,23 +345,7 @@ struct Hdf5RunWriter::Impl {
     fail.check(H5Dwrite(d, memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, rows.data()), "/collisions");
   }
 
-  void allSeries(hsize_t n, const hsize_t* resumeAt) {
-    series(time, "time", {}, "s", resumeAt);
-    series(position, "position", {n, 3}, "m", resumeAt);
-    series(velocity, "velocity", {n, 3}, "m/s", resumeAt);
-    series(omega, "omega", {n, 3}, "rad/s", resumeAt);
-    series(force, "force", {n, 3}, "N", resumeAt);
-    series(torque, "torque", {n, 3}, "N m", resumeAt);
-    series(energyTranslation, "kinetic_energy_translational", {}, "J", resumeAt);
-    series(energyRotation, "kinetic_energy_rotational", {}, "J", resumeAt);
-  }
-
-  void removeTemporary() {
-    std::error_code ignored;
-    std::filesystem::remove(temporaryPath(target), ignored);
-  }
-
-  // Closes every object, then the file. Returns false if HDF5 reports an error.
+  // Closes every object of the file being written, then the file. Returns false if HDF5 reports an error.
   bool closeAll() {
     bool ok = true;
     for (Series* s : all) {
@@ -248,6 +356,44 @@ struct Hdf5RunWriter::Impl {
     ok = particles.reset() && ok;
     ok = walls.reset() && ok;
     return file.reset() && ok;
+  }
+
+  // A checkpoint: the file being written is closed, so that nothing the checkpoint needs is written
+  // again, and the frames after it go to a new piece. (A piece with no frames yet stays open: the
+  // checkpoint needs nothing of it.)
+  void startPiece() {
+    if (!writingMain && pieceFirst == count) {
+      fail.check(H5Fflush(file, H5F_SCOPE_LOCAL), "flush");
+      return;
+    }
+    if (!closeAll()) fail("close");
+    if (!writingMain) closedPieces.push_back(pieceFirst);
+    writingMain = false;
+    pieceFirst = count;
+    createPiece();
+  }
+
+  // The piece that starts at frame pieceFirst, created empty.
+  void createPiece() {
+    fail.file = writingPath().string();
+    file = fail.check(H5Fcreate(fail.file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "create");
+    setText(file, "program", "fracviz");
+    setText(file, "piece_of", target.filename().string());
+    frames = group("frames");
+    createSeries();
+    fail.check(H5Fflush(file, H5F_SCOPE_LOCAL), "flush");
+  }
+
+  // The frames each file contributes: the main file up to the first piece, each piece up to the next.
+  hsize_t framesBefore(std::size_t piece) const {
+    return piece < closedPieces.size() ? closedPieces[piece] : (writingMain ? count : pieceFirst);
+  }
+
+  // Once the whole file is run.h5: the main file and every piece.
+  void removePieces() const {
+    removeFile(mainPath());  // first: without it a restart takes run.h5, which holds every frame
+    for (hsize_t first : closedPieces) removeFile(piecePath(target, first));
+    if (!writingMain) removeFile(piecePath(target, pieceFirst));
   }
 };
 
@@ -306,11 +452,13 @@ Hdf5RunWriter::Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& r
     m.fixed(m.walls, "normal", {w, 3}, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, normals.data(), nullptr);
 
     m.frames = m.group("frames");
-    m.allSeries(n, nullptr);
+    m.spheres = n;
+    m.describeSeries();
+    m.createSeries();
     m.fail.check(H5Fflush(m.file, H5F_SCOPE_LOCAL), "flush");
   } catch (...) {
     m.closeAll();
-    m.removeTemporary();
+    removeFile(temporary);
     throw;
   }
 }
@@ -323,35 +471,44 @@ Hdf5RunWriter::Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& r
   m.fail.verb = "cannot continue";
   m.fail.file = temporaryPath(file).string();
   m.flushEvery = std::max(1, run.flushEvery);
+  m.spheres = static_cast<hsize_t>(run.spheres.size());
+  m.describeSeries();
   hdf5::quietErrors();
-  const std::filesystem::path temporary = reopenTemporary(file);
-  m.file = m.fail.check(H5Fopen(temporary.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "reopen");
-  try {
-    m.particles = m.fail.check(H5Gopen2(m.file, "particles", H5P_DEFAULT), H5Gclose, "/particles");
-    m.walls = m.fail.check(H5Gopen2(m.file, "walls", H5P_DEFAULT), H5Gclose, "/walls");
-    m.frames = m.fail.check(H5Gopen2(m.file, "frames", H5P_DEFAULT), H5Gclose, "/frames");
-    m.allSeries(static_cast<hsize_t>(run.spheres.size()), &m.count);
-    if (H5Lexists(m.file, "collisions", H5P_DEFAULT) > 0)  // a stopped run's log: close() writes it again
-      m.fail.check(H5Ldelete(m.file, "collisions", H5P_DEFAULT), "remove the stopped run's /collisions");
-    m.setInt(m.file, "complete", 0);
-    m.fail.check(H5Fflush(m.file, H5F_SCOPE_LOCAL), "flush");
-    m.fail.verb = "cannot write";
-  } catch (...) {
-    m.closeAll();  // the file stays as it was found, under its .partial name
-    throw;
+  // The main file: run.h5.partial of a killed run, else run.h5 of a stopped one, renamed. The pieces
+  // the checkpoint needs start before its frame count; those after it were written after it.
+  reopenTemporary(file);
+  std::vector<hsize_t> pieces = piecesBeside(file), stale;
+  while (!pieces.empty() && pieces.back() >= m.count) {
+    stale.push_back(pieces.back());
+    pieces.pop_back();
   }
+  m.closedPieces = pieces;
+  m.writingMain = false;
+  m.pieceFirst = m.count;
+  m.fail.file = file.string();
+  for (std::size_t k = 0; k <= pieces.size(); ++k) {
+    const hsize_t first = k == 0 ? 0 : pieces[k - 1];
+    m.checkFrames(k == 0 ? m.mainPath() : piecePath(file, first), m.framesBefore(k) - first, k == 0);
+  }
+  for (hsize_t first : stale) removeFile(piecePath(file, first));
+  removeFile(mergedPath(file));
+  m.fail.verb = "cannot write";
+  m.createPiece();
 }
 
 void Hdf5RunWriter::save(StateWriter& out) {
   Impl& m = *impl_;
-  m.fail.check(H5Fflush(m.file, H5F_SCOPE_LOCAL), "flush");
+  m.startPiece();
   out.putCount(m.count);
 }
 
 Hdf5RunWriter::~Hdf5RunWriter() {
-  if (impl_->closed) return;
-  impl_->closeAll();
-  impl_->removeTemporary();
+  Impl& m = *impl_;
+  if (m.closed) return;
+  m.closeAll();
+  // What a checkpoint may still need stays: the main file once a piece was begun, and the closed pieces.
+  removeFile(m.writingPath());
+  removeFile(mergedPath(m.target));
 }
 
 std::size_t Hdf5RunWriter::frames() const { return static_cast<std::size_t>(impl_->count); }
@@ -383,11 +540,43 @@ void Hdf5RunWriter::writeFrame(const Simulation& world, const ParticleLoads& loa
 void Hdf5RunWriter::close(const Simulation& world, bool complete) {
   Impl& m = *impl_;
   if (m.closed) return;
+  if (!m.writingMain) {  // the record is in pieces: the whole file is built beside them, from a copy of the main file
+    if (!m.closeAll()) m.fail("close");
+    const std::filesystem::path merged = mergedPath(m.target);
+    m.fail.file = merged.string();
+    std::error_code ec;
+    std::filesystem::copy_file(m.mainPath(), merged, std::filesystem::copy_options::overwrite_existing, ec);
+    if (ec) throw std::runtime_error("cannot copy " + m.mainPath().string() + " to " + merged.string() + ": " + ec.message());
+    m.file = m.fail.check(H5Fopen(merged.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "open");
+    m.frames = m.fail.check(H5Gopen2(m.file, "frames", H5P_DEFAULT), H5Gclose, "/frames");
+    for (Impl::Series* s : m.all) {
+      hsize_t stored = 0;
+      s->dataset = m.openSeries(m.frames, *s, merged, m.framesBefore(0), stored);
+      s->dims[0] = m.framesBefore(0);  // the main file's frames after the first piece's start are not the run's
+      m.fail.check(H5Dset_extent(s->dataset, s->dims.data()), s->name);
+      m.frameMemory(*s);
+    }
+    if (H5Lexists(m.file, "collisions", H5P_DEFAULT) > 0)  // a stopped run's log: written again below
+      m.fail.check(H5Ldelete(m.file, "collisions", H5P_DEFAULT), "remove the stopped run's /collisions");
+    std::vector<hsize_t> pieces = m.closedPieces;
+    pieces.push_back(m.pieceFirst);
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      const hsize_t end = k + 1 < pieces.size() ? pieces[k + 1] : m.count;
+      if (end > pieces[k]) m.appendPiece(piecePath(m.target, pieces[k]), end - pieces[k]);
+    }
+  }
   m.writeCollisions(world.log());
   m.setInt(m.file, "complete", complete ? 1 : 0);
   m.setDouble(m.file, "time_reached", world.time());
   if (!m.closeAll()) m.fail("close");
-  commitTemporary(m.target);
+  if (m.writingMain) {
+    commitTemporary(m.target);
+  } else {
+    std::error_code ec;
+    std::filesystem::rename(mergedPath(m.target), m.target, ec);
+    if (ec) throw std::runtime_error("cannot rename " + mergedPath(m.target).string() + " to " + m.target.string() + ": " + ec.message());
+    m.removePieces();
+  }
   m.closed = true;
 }
 

@@ -8,6 +8,14 @@
 // run.h5.partial, flushed every `flushEvery` frames, and renamed by close(). HDF5 stays in the
 // implementation: this header needs no HDF5. HDF5's automatic error printing is turned off; its
 // messages become the exceptions' text.
+//
+// Pieces. HDF5 does not keep a file readable if the process dies while writing it (a chunk index
+// half written, a chunk's space given to another), so no file a checkpoint needs is written after
+// it: save() closes the file being written and the frames after it go to a new piece,
+// run.h5.<first frame>.partial, which holds only /frames. close() then builds run.h5 from a copy
+// of run.h5.partial (its frames up to the first piece) and the pieces' frames (each up to the
+// next), and removes them. A restart takes the pieces that start before the checkpoint's frame
+// count, reads them without writing, removes the later ones and starts a new piece.
 #include "engine/StateArchive.hpp"
 #include "engine/Simulation.hpp"
 #include "results/ParticleLoads.hpp"
@@ -25,13 +33,15 @@ class Hdf5RunWriter {
   // Creates `file`.partial with everything known before the first frame (complete = 0).
   // Throws std::runtime_error naming the file and HDF5's reason.
   Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& run, const Simulation& world, const std::string& version);
-  // Continues the run.h5 of a checkpoint (`resume`: what save() wrote): reopened, its frame
-  // datasets cut back to the checkpoint's frames, /collisions (of a stopped run) removed until
-  // close() writes it again. Throws std::runtime_error naming the file and HDF5's reason.
+  // Continues the run.h5 of a checkpoint (`resume`: what save() wrote): run.h5.partial and the
+  // pieces the checkpoint needs (or the run.h5 of a stopped run, renamed run.h5.partial) must hold
+  // its frames; they are read, never written, and the frames after the checkpoint go to a new
+  // piece. Throws std::runtime_error naming the file and what is missing or HDF5's reason.
   Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& run, StateReader& resume);
   Hdf5RunWriter(const Hdf5RunWriter&) = delete;
   Hdf5RunWriter& operator=(const Hdf5RunWriter&) = delete;
-  // Without close(): the file is closed and the .partial removed.
+  // Without close(): the file being written is closed and removed, unless a checkpoint needs it
+  // (run.h5.partial once a piece was begun, and the pieces before the one being written).
   ~Hdf5RunWriter();
 
   // The world's committed state as the next frame.
@@ -43,7 +53,7 @@ class Hdf5RunWriter {
 
   std::size_t frames() const;
 
-  // For a checkpoint: flushes the file to disk and saves the number of frames.
+  // For a checkpoint: closes the file being written, begins the next piece, saves the number of frames.
   void save(StateWriter& out);
 
  private:

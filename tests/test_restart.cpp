@@ -112,8 +112,8 @@ TEST_CASE("checkpoints change nothing that a run writes") {
                            "frames/contacts_000100.vtp"})
     CHECK(slurp(dir.path() / "plain" / "table1_fractional" / file) ==
           slurp(dir.path() / "checkpointed" / "table1_fractional" / file));
-  // run.h5's bytes differ (each checkpoint flushes it, which places HDF5's metadata elsewhere); its
-  // datasets and attributes do not.
+  // run.h5's bytes differ (with checkpoints it is built from pieces at the end, so HDF5 places its
+  // chunks elsewhere); its datasets and attributes do not.
   CHECK(treeSize(dir.path() / "plain", false) == treeSize(dir.path() / "checkpointed", false));
   if (fs::exists("/usr/bin/h5diff"))
     CHECK(std::system(("/usr/bin/h5diff " + (dir.path() / "plain/table1_fractional/run.h5").string() + " " +
