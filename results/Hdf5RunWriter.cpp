@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <stdexcept>
 #include <string_view>
@@ -249,6 +250,39 @@ struct Hdf5RunWriter::Impl {
     fail.check(H5Dwrite(s.dataset, H5T_NATIVE_DOUBLE, memory, space, H5P_DEFAULT, data), "write frames");
   }
 
+  // The chunk shape of dataset `d`.
+  std::array<hsize_t, 3> chunkOf(hid_t d, const Series& s) const {
+    Id plist = fail.check(H5Dget_create_plist(d), H5Pclose, s.name);
+    std::array<hsize_t, 3> chunk{0, 0, 0};
+    fail.check(H5Pget_chunk(plist, s.rank, chunk.data()) == s.rank ? 0 : -1, s.name);
+    return chunk;
+  }
+
+  // Appends the first `rows` frames of `from` (series `s` of the piece `in`) to `s` chunk by chunk,
+  // still compressed, if both have one frame per chunk (a frame of more than chunkBytes), which is
+  // where recompressing would cost: the data are the same. Returns false for other chunk shapes.
+  bool copyChunks(hid_t from, Series& s, const std::filesystem::path& in, hsize_t rows) const {
+    const std::array<hsize_t, 3> chunk = chunkOf(from, s);
+    if (chunk[0] != 1 || chunkOf(s.dataset, s) != chunk) return false;
+    const hsize_t first = s.dims[0];
+    s.dims[0] += rows;
+    fail.check(H5Dset_extent(s.dataset, s.dims.data()), "extend a frame dataset");
+    std::vector<unsigned char> bytes;
+    for (hsize_t r = 0; r < rows; ++r)
+      for (hsize_t at = 0; at < s.dims[1]; at += chunk[1]) {
+        const std::array<hsize_t, 3> source{r, at, 0}, into{first + r, at, 0};
+        hsize_t size = 0;
+        std::uint32_t filters = 0;
+        fail.check(H5Dget_chunk_storage_size(from, source.data(), &size), in.filename().string() + ": " + s.name);
+        bytes.resize(size);
+        fail.check(H5Dread_chunk(from, H5P_DEFAULT, source.data(), &filters, bytes.data()),
+                   in.filename().string() + ": read a chunk of /frames/" + s.name);
+        fail.check(H5Dwrite_chunk(s.dataset, H5P_DEFAULT, filters, into.data(), size, bytes.data()),
+                   std::string("write a chunk of /frames/") + s.name);
+      }
+    return true;
+  }
+
   // Appends the first `rows` frames of every series of the piece `in` to the file being written.
   void appendPiece(const std::filesystem::path& in, hsize_t rows) const {
     Id f = fail.check(H5Fopen(in.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, in.filename().string() + ": open");
@@ -257,6 +291,7 @@ struct Hdf5RunWriter::Impl {
     for (Series* s : all) {
       hsize_t stored = 0;
       Id d = openSeries(g, *s, in, rows, stored);
+      if (copyChunks(d, *s, in, rows)) continue;
       hsize_t perFrame = 1;
       for (hsize_t n : innerOf(*s)) perFrame *= n;
       const hsize_t blockRows = std::max<hsize_t>(1, copyBlockBytes / (perFrame * sizeof(double)));

@@ -14,7 +14,7 @@
 // it: save() closes the file being written and the frames after it go to a new piece,
 // run.h5.<first frame>.partial, which holds only /frames. close() then builds run.h5 from a copy
 // of run.h5.partial (its frames up to the first piece) and the pieces' frames (each up to the
-// next), and removes them. A restart takes the pieces that start before the checkpoint's frame
+// next; a frame larger than a chunk is copied as its compressed chunks), and removes them. A restart takes the pieces that start before the checkpoint's frame
 // count, reads them without writing, removes the later ones and starts a new piece.
 #include "engine/StateArchive.hpp"
 #include "engine/Simulation.hpp"

@@ -40,6 +40,27 @@ std::unique_ptr<fracviz::Simulation> worldAfter(const fracviz::RunSpec& run, int
   return world;
 }
 
+// box3d's laws and step for n^3 spheres in free flight, no walls: a frame of the per-sphere series
+// (n^3 x 3 doubles) is larger than the 64 KB that make the writer chunk one frame at a time.
+fracviz::RunSpec latticeRun(int n) {
+  fracviz::RunSpec run = boxRun();
+  run.walls.clear();
+  run.trace.clear();
+  run.localFrames.clear();
+  run.spheres.clear();
+  const auto count = static_cast<Eigen::Index>(n * n * n);
+  run.initial.position.setZero(3, count);
+  run.initial.velocity.setZero(3, count);
+  run.initial.omega.setZero(3, count);
+  for (Eigen::Index k = 0; k < count; ++k) {
+    run.spheres.push_back(fracviz::Sphere::solid(static_cast<int>(k) + 1, 1e-3, 1e-5));
+    const auto cell = [](Eigen::Index i) { return static_cast<double>(i); };
+    run.initial.position.col(k) = fracviz::Vec3(cell(k % n), cell((k / n) % n), cell(k / (n * n))) * 3e-3;
+    run.initial.velocity.col(k) = fracviz::Vec3(0.01 * cell(k % 7), -0.02 * cell(k % 5), 0.03);
+  }
+  return run;
+}
+
 // One frame per step for `steps` steps.
 void writeSteps(fracviz::Hdf5RunWriter& writer, fracviz::Simulation& world, int steps) {
   fracviz::ParticleLoads loads;
@@ -267,4 +288,27 @@ TEST_CASE("run.h5: a stopped run's record is whole, and a restart from it, kille
   CHECK(namesIn(killed) == std::vector<std::string>{"run.h5"});
   checkSameFrames(killed / "run.h5", whole / "run.h5", 61);
   CHECK(completeOf(killed / "run.h5") == 1);
+}
+
+TEST_CASE("run.h5: frames larger than a chunk are copied from the pieces still compressed, with the same values") {
+  TempDir tmp;
+  const fracviz::RunSpec run = latticeRun(15);  // 3375 spheres: 81 KB per frame of a per-sphere series
+  const fs::path whole = tmp.path() / "whole", dir = tmp.path() / "run";
+  wholeRecord(whole, run, 12);
+  fs::create_directories(dir);
+  auto world = fracviz::buildSimulation(run);
+  fracviz::Hdf5RunWriter writer(dir / "run.h5", run, *world, "test");
+  writeStart(writer, *world);
+  for (int piece = 0; piece < 3; ++piece) {
+    writeSteps(writer, *world, 4);
+    fracviz::StateWriter checkpoint;
+    writer.save(checkpoint);
+  }
+  world->finish();
+  writer.close(*world, true);
+  CHECK(namesIn(dir) == std::vector<std::string>{"run.h5"});
+  checkSameFrames(dir / "run.h5", whole / "run.h5", 13);
+  const Series position = readSeries(dir / "run.h5", "position");
+  REQUIRE(position.dims == std::vector<hsize_t>{13, 3375, 3});
+  CHECK(position.values[(12 * 3375 + 3374) * 3 + 2] == Approx(14 * 3e-3 + 12 * run.settings.timeStep * 0.03));
 }
