@@ -414,40 +414,31 @@ std::string withSource(const std::string& source, const std::string& message) {
 // Duplicate keys would silently keep the last value: reject them while parsing, naming the path.
 // Nesting is limited too: nlohmann::json copies, compares, merges and prints values recursively, so
 // a document nested a few ten thousand levels deep overflows the stack (found by fuzz/); a scene
-// needs six levels.
+// needs six levels. A SAX pass of its own before the document is built: nlohmann's parser with a
+// callback (json::parse(text, callback)) scans the whole enclosing array at the end of every
+// object, which made reading 216,000 particles quadratic (seconds).
 class DuplicateKeyCheck {
  public:
   static constexpr std::size_t maxDepth = 100;
 
-  bool operator()(int, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-      case json::parse_event_t::array_start:
-        element();
-        if (frames_.size() >= maxDepth) {
-          std::string where = path();
-          if (where.size() > 60) where = where.substr(0, 57) + "...";
-          throw SceneError((where.empty() ? std::string("(document)") : where) + ": nested more than " +
-                           std::to_string(maxDepth) + " levels deep (a scene needs a handful)");
-        }
-        frames_.push_back(Frame{event == json::parse_event_t::array_start, {}, {}, -1});
-        break;
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        if (!frames_.empty()) frames_.pop_back();
-        break;
-      case json::parse_event_t::key: {
-        Frame& top = frames_.back();
-        top.key = parsed.get<std::string>();
-        if (!top.keys.insert(top.key).second) throw SceneError(path() + ": duplicate key (each key may appear once)");
-        break;
-      }
-      case json::parse_event_t::value:
-        element();
-        break;
-    }
+  bool null() { return element(); }
+  bool boolean(bool) { return element(); }
+  bool number_integer(json::number_integer_t) { return element(); }
+  bool number_unsigned(json::number_unsigned_t) { return element(); }
+  bool number_float(json::number_float_t, const std::string&) { return element(); }
+  bool string(std::string&) { return element(); }
+  bool binary(json::binary_t&) { return element(); }
+  bool start_object(std::size_t) { return open(false); }
+  bool start_array(std::size_t) { return open(true); }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+  bool key(std::string& name) {
+    Frame& top = frames_.back();
+    top.key = name;
+    if (!top.keys.insert(top.key).second) throw SceneError(path() + ": duplicate key (each key may appear once)");
     return true;
   }
+  [[noreturn]] bool parse_error(std::size_t, const std::string&, const json::exception& e) { throw e; }
 
  private:
   struct Frame {
@@ -456,8 +447,24 @@ class DuplicateKeyCheck {
     std::string key;
     long index;
   };
-  void element() {
+  bool element() {
     if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+    return true;
+  }
+  bool open(bool array) {
+    element();
+    if (frames_.size() >= maxDepth) {
+      std::string where = path();
+      if (where.size() > 60) where = where.substr(0, 57) + "...";
+      throw SceneError((where.empty() ? std::string("(document)") : where) + ": nested more than " +
+                       std::to_string(maxDepth) + " levels deep (a scene needs a handful)");
+    }
+    frames_.push_back(Frame{array, {}, {}, -1});
+    return true;
+  }
+  bool close() {
+    if (!frames_.empty()) frames_.pop_back();
+    return true;
   }
   std::string path() const {
     std::string p;
@@ -547,7 +554,9 @@ std::string readSceneText(const std::filesystem::path& file) {
 SceneSpec parseSceneText(const std::string& text, std::string sourceName) {
   json document;
   try {
-    document = json::parse(text, DuplicateKeyCheck{});
+    DuplicateKeyCheck check;
+    json::sax_parse(text, &check);
+    document = json::parse(text);
   } catch (const SceneError& e) {
     throw SceneError(withSource(sourceName, e.what()));
   } catch (const json::exception& e) {
