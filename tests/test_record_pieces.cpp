@@ -3,7 +3,8 @@
 // after it go to a new piece. These tests drive the writer by hand on tests/scenes/box3d.json:
 // nothing a checkpoint needs is written after it, a restart from the files a SIGKILL leaves (the
 // piece being written turned to garbage) ends with the same datasets as the uninterrupted record,
-// and so does a restart from a stopped run's run.h5.
+// and so does a restart from a stopped run's run.h5; and on 3375 spheres in free flight, whose
+// frames the merge copies as compressed chunks.
 #include "engine/StateArchive.hpp"
 #include "results/Hdf5RunWriter.hpp"
 #include "results/ParticleLoads.hpp"
@@ -14,6 +15,7 @@
 #include <catch2/catch.hpp>
 #include <hdf5.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <memory>
