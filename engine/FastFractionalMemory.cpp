@@ -82,15 +82,24 @@ const Factors& historyFactors(const SumOfExponentials& k, double age) {
 
 }  // namespace
 
-bool FastFractionalMemory::available(double order) {
-  return order > -1.0 && order < 2.0 && order != 0.0 && order != 1.0;
-}
-
-double FastFractionalMemory::kernelExponent(double order) {
-  if (!available(order)) throw std::invalid_argument("FastFractionalMemory: order must be non-integer in (-1, 2)");
+namespace {
+double exponentOf(double order) {
   if (order < 0) return 1.0 + order;  // (t - tau)^(beta - 1), beta = -a
   if (order < 1) return order;        // (t - tau)^-a on zeta'
   return order - 1.0;                 // (t - tau)^(1-a) on zeta''
+}
+}  // namespace
+
+bool FastFractionalMemory::available(double order) {
+  if (!(order > -1.0 && order < 2.0) || order == 0.0 || order == 1.0) return false;
+  const double alpha = exponentOf(order);  // as computed: 1 + a rounds to 1 for a -> 0-
+  return alpha >= smallestExponent && alpha < 1.0;
+}
+
+double FastFractionalMemory::kernelExponent(double order) {
+  if (!available(order))
+    throw std::invalid_argument("FastFractionalMemory: order must be non-integer in (-1, 2), with a kernel exponent in [1e-7, 1)");
+  return exponentOf(order);
 }
 
 FastFractionalMemory::FastFractionalMemory(double order, FractionalScheme scheme, const NormalSample& atBegin,

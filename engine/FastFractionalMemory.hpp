@@ -34,8 +34,13 @@ class FastFractionalMemory {
 
   // The conversion degrees with a completely monotone kernel t^(-alpha), 0 < alpha < 1:
   // 0 < a < 1 (alpha = a), 1 < a < 2 (alpha = a - 1, on zeta''), -1 < a < 0 (alpha = 1 + a, the
-  // integral of order -a). Elsewhere (-2 < a <= -1) only the exact memory.
+  // integral of order -a), for which the kernel's bound holds: alpha >= smallestExponent (and
+  // alpha < 1 as computed). Elsewhere (-2 < a <= -1, and a within 1e-7 above 0, 1 or -1) only the
+  // exact memory.
   static bool available(double order);
+  // Below it SumOfExponentials::bound fails (measured: 5.3e-10 at alpha = 1e-7, 5.0e-9 at 1e-8,
+  // 2.2e-5 at 1e-12), and once alpha - 1 rounds to -1 GSL cannot build the Gauss-Jacobi rule.
+  static constexpr double smallestExponent = 1e-7;
   static double kernelExponent(double order);  // alpha
 
   // kernel: SumOfExponentials(kernelExponent(order)), shared by the law's collisions.

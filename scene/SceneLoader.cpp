@@ -1,5 +1,7 @@
 #include "scene/SceneLoader.hpp"
 
+#include "engine/FastFractionalMemory.hpp"
+
 #include "engine/FractionalLaw.hpp"
 #include "engine/KuwabaraKonoLaw.hpp"
 #include "engine/LinearLaw.hpp"
@@ -80,6 +82,9 @@ std::shared_ptr<const NormalLaw> parseLaw(JsonReader r) {
       memory = m->oneOf({"exact", "fast"}) == 0 ? FractionalMemoryChoice::Exact : FractionalMemoryChoice::Fast;
       if (memory == FractionalMemoryChoice::Fast && a <= -1.0)
         m->fail("must be exact for a = " + formatNumber(a) + " (the fast memory needs a in (-1, 2))");
+      if (memory == FractionalMemoryChoice::Fast && a > -1.0 && a != 0.0 && a != 1.0 && !FastFractionalMemory::available(a))
+        m->fail("must be exact for a = " + formatNumber(a) +
+                " (the fast memory's kernel is accurate for exponents of at least 1e-7: a may not lie within 1e-7 above -1, 0 or 1)");
     }
     law = std::make_shared<FractionalLaw>(k, c, a, scheme, memory);
   }

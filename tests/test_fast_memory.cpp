@@ -98,7 +98,7 @@ std::vector<double> heldTimes(int steps, bool irregular) {
 }  // namespace
 
 TEST_CASE("sum of exponentials: relative error below its bound on [delta, horizon]") {
-  for (double alpha : {0.02, 0.3, 0.3197, 0.5, 0.7, 0.98}) {
+  for (double alpha : {FastFractionalMemory::smallestExponent, 0.02, 0.3, 0.3197, 0.5, 0.7, 0.98, 1 - 1e-9}) {
     const SumOfExponentials soe(alpha);
     CHECK(soe.size() == 116);  // 8 Gauss-Jacobi + 12 panels x 9 Gauss-Legendre
     double worst = 0;
@@ -233,6 +233,16 @@ TEST_CASE("fast memory: default where available, exact elsewhere, fast refused w
   CHECK_FALSE(FractionalLaw(5000, 0.1, -1.5).usesFastMemory(-1.5));
   CHECK_FALSE(FractionalLaw(5000, 0.1, 0.3, FractionalScheme::L1, FractionalMemoryChoice::Exact).usesFastMemory(0.3));
   CHECK_THROWS_AS(FractionalLaw(5000, 0.1, -1.5, FractionalScheme::L1, FractionalMemoryChoice::Fast), std::invalid_argument);
+  // Exponents below 1e-7, where the kernel's bound fails (and 5e-324, where GSL aborted: fuzz/README.md,
+  // finding 11), and a -> 0-, where 1 + a rounds to 1: the exact memory.
+  CHECK(FastFractionalMemory::available(1e-7));
+  CHECK(FastFractionalMemory::available(1 + 1e-7));
+  for (double a : {5e-324, 1e-8, 1 + 1e-8, -1 + 1e-8, -5e-324}) {
+    INFO("a = " << a);
+    CHECK_FALSE(FastFractionalMemory::available(a));
+    CHECK_FALSE(FractionalLaw(5000, 0.1, a).usesFastMemory(a));
+    CHECK_THROWS_AS(FractionalLaw(5000, 0.1, a, FractionalScheme::L1, FractionalMemoryChoice::Fast), std::invalid_argument);
+  }
   // One kernel per exponent, shared by the collisions.
   const FractionalLaw law(5000, 0.1, 0.3);
   CHECK(law.kernelFor(0.3) == law.kernelFor(0.3));
