@@ -80,14 +80,12 @@ const Factors& historyFactors(const SumOfExponentials& k, double age) {
   });
 }
 
-}  // namespace
-
-namespace {
 double exponentOf(double order) {
   if (order < 0) return 1.0 + order;  // (t - tau)^(beta - 1), beta = -a
   if (order < 1) return order;        // (t - tau)^-a on zeta'
   return order - 1.0;                 // (t - tau)^(1-a) on zeta''
 }
+
 }  // namespace
 
 bool FastFractionalMemory::available(double order) {

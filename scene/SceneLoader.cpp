@@ -1,7 +1,6 @@
 #include "scene/SceneLoader.hpp"
 
 #include "engine/FastFractionalMemory.hpp"
-
 #include "engine/FractionalLaw.hpp"
 #include "engine/KuwabaraKonoLaw.hpp"
 #include "engine/LinearLaw.hpp"
