@@ -38,9 +38,9 @@ std::string reason() {
 
 void quietErrors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
-void Failure::operator()(std::string_view what) const {
-  throw std::runtime_error(verb + " " + file + ": " + std::string(what) + ": " + reason());
-}
+void Failure::operator()(std::string_view what) const { refuse(std::string(what) + ": " + reason()); }
+
+void Failure::refuse(std::string_view what) const { throw std::runtime_error(verb + " " + file + ": " + std::string(what)); }
 
 void setText(const Failure& fail, hid_t object, const char* name, const std::string& value) {
   Id type = textType(fail);

@@ -54,6 +54,8 @@ struct Failure {
   std::string verb = "cannot write";
   std::string file;
   [[noreturn]] void operator()(std::string_view what) const;
+  // "<verb> <file>: <what>", for a failure that is not HDF5's (it has no reason to add).
+  [[noreturn]] void refuse(std::string_view what) const;
   Id check(hid_t id, Id::Closer closer, std::string_view what) const {
     if (id < 0) (*this)(what);
     return Id(id, closer);

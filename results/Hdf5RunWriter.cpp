@@ -110,11 +110,6 @@ struct Hdf5RunWriter::Impl {
   void setDouble(hid_t object, const char* name, double value) const { hdf5::setDouble(fail, object, name, value); }
   void setInt(hid_t object, const char* name, int value) const { hdf5::setInt(fail, object, name, value); }
 
-  // A failure that is not HDF5's (it has no reason to add).
-  [[noreturn]] void refuse(const std::string& what) const {
-    throw std::runtime_error(fail.verb + " " + fail.file + ": " + what);
-  }
-
   Id group(const char* name) const {
     return fail.check(H5Gcreate2(file, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, name);
   }
@@ -204,19 +199,18 @@ struct Hdf5RunWriter::Impl {
   }
 
   // Opens series `s` in the frames group `group` of the file `in`; it must have the record's shape
-  // and hold at least `needed` frames (`stored`: how many it holds).
-  Id openSeries(hid_t group, const Series& s, const std::filesystem::path& in, hsize_t needed, hsize_t& stored) const {
+  // and hold at least `needed` frames.
+  Id openSeries(hid_t group, const Series& s, const std::filesystem::path& in, hsize_t needed) const {
     Id d = fail.check(H5Dopen2(group, s.name, H5P_DEFAULT), H5Dclose, s.name);
     Id space = fail.check(H5Dget_space(d), H5Sclose, s.name);
     std::array<hsize_t, 3> dims{0, 0, 0};
     const std::vector<hsize_t> inner = innerOf(s);
     if (H5Sget_simple_extent_ndims(space) != s.rank || H5Sget_simple_extent_dims(space, dims.data(), nullptr) < 0 ||
         !std::equal(inner.begin(), inner.end(), dims.begin() + 1))
-      refuse(in.filename().string() + ": /frames/" + s.name + " does not have the checkpoint's shape");
+      fail.refuse(in.filename().string() + ": /frames/" + s.name + " does not have the checkpoint's shape");
     if (dims[0] < needed)
-      refuse(in.filename().string() + ": /frames/" + s.name + " has " + std::to_string(dims[0]) + " frames, fewer than the " +
+      fail.refuse(in.filename().string() + ": /frames/" + s.name + " has " + std::to_string(dims[0]) + " frames, fewer than the " +
            std::to_string(needed) + " the checkpoint needs from it");
-    stored = dims[0];
     return d;
   }
 
@@ -227,8 +221,7 @@ struct Hdf5RunWriter::Impl {
       for (const char* g : {"particles", "walls"})
         fail.check(H5Gopen2(f, g, H5P_DEFAULT), H5Gclose, in.filename().string() + ": /" + g);
     Id g = fail.check(H5Gopen2(f, "frames", H5P_DEFAULT), H5Gclose, in.filename().string() + ": /frames");
-    hsize_t stored = 0;
-    for (const Series* s : all) openSeries(g, *s, in, needed, stored);
+    for (const Series* s : all) openSeries(g, *s, in, needed);
   }
 
   // Appends `rows` frames of `s` (a frame of it at every output frame: the one-frame case allocates nothing).
@@ -289,8 +282,7 @@ struct Hdf5RunWriter::Impl {
     Id g = fail.check(H5Gopen2(f, "frames", H5P_DEFAULT), H5Gclose, in.filename().string() + ": /frames");
     std::vector<double> buffer;
     for (Series* s : all) {
-      hsize_t stored = 0;
-      Id d = openSeries(g, *s, in, rows, stored);
+      Id d = openSeries(g, *s, in, rows);
       if (copyChunks(d, *s, in, rows)) continue;
       hsize_t perFrame = 1;
       for (hsize_t n : innerOf(*s)) perFrame *= n;
@@ -585,8 +577,7 @@ void Hdf5RunWriter::close(const Simulation& world, bool complete) {
     m.file = m.fail.check(H5Fopen(merged.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "open");
     m.frames = m.fail.check(H5Gopen2(m.file, "frames", H5P_DEFAULT), H5Gclose, "/frames");
     for (Impl::Series* s : m.all) {
-      hsize_t stored = 0;
-      s->dataset = m.openSeries(m.frames, *s, merged, m.framesBefore(0), stored);
+      s->dataset = m.openSeries(m.frames, *s, merged, m.framesBefore(0));
       s->dims[0] = m.framesBefore(0);  // the main file's frames after the first piece's start are not the run's
       m.fail.check(H5Dset_extent(s->dataset, s->dims.data()), s->name);
       m.frameMemory(*s);
