@@ -66,10 +66,12 @@ FractionalLaw::FractionalLaw(double stiffness, double damping, ConversionDegreeR
   if (!(a > -2.0 && a < 2.0)) throw std::invalid_argument("FractionalLaw: conversion degree must lie in (-2, 2)");
   if (rule_.kind != ConversionDegreeRule::Kind::Constant && !(rule_.ceiling > -2.0 && rule_.ceiling < 2.0))
     throw std::invalid_argument("FractionalLaw: the rule's ceiling must lie in (-2, 2)");
-  if (memory_ == FractionalMemoryChoice::Fast && a != 0.0 && a != 1.0 && !FastFractionalMemory::available(a))
+  if (memory_ == FractionalMemoryChoice::Fast && !fastMemoryAllowed(a))
     throw std::invalid_argument("FractionalLaw: the fast memory needs a in (-1, 2), not within 1e-7 above -1, 0 or 1");
   if (usesFastMemory(a)) kernelFor(a);  // built once here, not at the first collision
 }
+
+bool FractionalLaw::fastMemoryAllowed(double a) { return a == 0.0 || a == 1.0 || FastFractionalMemory::available(a); }
 
 bool FractionalLaw::usesFastMemory(double a) const {
   return memory_ != FractionalMemoryChoice::Exact && FastFractionalMemory::available(a);

@@ -40,6 +40,9 @@ class FractionalLaw final : public NormalLaw {
   FractionalMemoryChoice memory() const { return memory_; }
   // True if a collision with conversion degree a keeps the fast memory.
   bool usesFastMemory(double a) const;
+  // True if memory Fast may be asked for with conversion degree a: where the fast memory is
+  // available, and at a = 0 and 1, which keep no memory.
+  static bool fastMemoryAllowed(double a);
   // The sum of exponentials for a (built once per a, shared by the collisions), or null.
   std::shared_ptr<const SumOfExponentials> kernelFor(double a) const;
 

@@ -1,6 +1,5 @@
 #include "scene/SceneLoader.hpp"
 
-#include "engine/FastFractionalMemory.hpp"
 #include "engine/FractionalLaw.hpp"
 #include "engine/KuwabaraKonoLaw.hpp"
 #include "engine/LinearLaw.hpp"
@@ -79,11 +78,11 @@ std::shared_ptr<const NormalLaw> parseLaw(JsonReader r) {
     FractionalMemoryChoice memory = FractionalMemoryChoice::FastWhereAvailable;
     if (const auto m = r.optional("memory")) {
       memory = m->oneOf({"exact", "fast"}) == 0 ? FractionalMemoryChoice::Exact : FractionalMemoryChoice::Fast;
-      if (memory == FractionalMemoryChoice::Fast && a <= -1.0)
-        m->fail("must be exact for a = " + formatNumber(a) + " (the fast memory needs a in (-1, 2))");
-      if (memory == FractionalMemoryChoice::Fast && a > -1.0 && a != 0.0 && a != 1.0 && !FastFractionalMemory::available(a))
+      if (memory == FractionalMemoryChoice::Fast && !FractionalLaw::fastMemoryAllowed(a))
         m->fail("must be exact for a = " + formatNumber(a) +
-                " (the fast memory's kernel is accurate for exponents of at least 1e-7: a may not lie within 1e-7 above -1, 0 or 1)");
+                (a <= -1.0 ? " (the fast memory needs a in (-1, 2))"
+                           : " (the fast memory's kernel is accurate for exponents of at least 1e-7: a may not lie "
+                             "within 1e-7 above -1, 0 or 1)"));
     }
     law = std::make_shared<FractionalLaw>(k, c, a, scheme, memory);
   }

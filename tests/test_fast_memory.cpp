@@ -235,11 +235,15 @@ TEST_CASE("fast memory: default where available, exact elsewhere, fast refused w
   CHECK_THROWS_AS(FractionalLaw(5000, 0.1, -1.5, FractionalScheme::L1, FractionalMemoryChoice::Fast), std::invalid_argument);
   // Exponents below 1e-7, where the kernel's bound fails (and 5e-324, where GSL aborted: fuzz/README.md,
   // finding 11), and a -> 0-, where 1 + a rounds to 1: the exact memory.
+  CHECK(FractionalLaw::fastMemoryAllowed(0.0));  // elastic and viscous: no memory to keep
+  CHECK(FractionalLaw::fastMemoryAllowed(1.0));
+  CHECK_FALSE(FractionalLaw::fastMemoryAllowed(-1.5));
   CHECK(FastFractionalMemory::available(1e-7));
   CHECK(FastFractionalMemory::available(1 + 1e-7));
   for (double a : {5e-324, 1e-8, 1 + 1e-8, -1 + 1e-8, -5e-324}) {
     INFO("a = " << a);
     CHECK_FALSE(FastFractionalMemory::available(a));
+    CHECK_FALSE(FractionalLaw::fastMemoryAllowed(a));
     CHECK_FALSE(FractionalLaw(5000, 0.1, a).usesFastMemory(a));
     CHECK_THROWS_AS(FractionalLaw(5000, 0.1, a, FractionalScheme::L1, FractionalMemoryChoice::Fast), std::invalid_argument);
   }
