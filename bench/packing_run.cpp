@@ -100,7 +100,12 @@ int main(int argc, char** argv) {
     if (skin > 0) settings.skin = skin;
     settings.collisionLog = log;
     fracviz::PackingWorld world(run.spheres, run.walls, run.initial, run.laws, settings);
-    if (steps < 0) steps = std::lround(run.duration / run.settings.timeStep);
+    const long sceneSteps = std::lround(run.duration / run.settings.timeStep);
+    if (steps < 0) steps = sceneSteps;
+    // The fractional law's fast memory is built for collisions no older than the scene's duration.
+    if (steps > sceneSteps)
+      throw std::runtime_error("--steps " + std::to_string(steps) + " is more than the scene's " +
+                               std::to_string(sceneSteps) + " (time.duration / time.step)");
     run = {};
     malloc_trim(0);  // return the loader's freed memory, so that the RSS after the run is the engine's
     const auto start = Clock::now();

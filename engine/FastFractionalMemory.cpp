@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
+#include <string>
 
 namespace fracviz {
 namespace {
@@ -80,6 +81,25 @@ const Factors& historyFactors(const SumOfExponentials& k, double age) {
   });
 }
 
+// (t - t_l)^p for a window point t_l, at the trial time t. On uniform steps the same few ages come
+// back at every evaluation of every collision, so the last few are kept per thread (the values pow
+// gives, bit for bit). pow(0, p) = 0: the trial point itself.
+double windowPower(double age, double p) {
+  if (age == 0.0) return 0.0;
+  struct Entry {
+    double p = -1, age = -1, value = 0;
+  };
+  thread_local std::array<Entry, 4> cache;
+  std::size_t at = 0;
+  while (at < cache.size() && !(cache[at].age == age && cache[at].p == p)) ++at;
+  if (at == cache.size()) {  // a miss: the least recently used goes
+    at = cache.size() - 1;
+    cache[at] = Entry{p, age, std::pow(age, p)};
+  }
+  std::rotate(cache.begin(), cache.begin() + static_cast<std::ptrdiff_t>(at), cache.begin() + static_cast<std::ptrdiff_t>(at) + 1);
+  return cache.front().value;
+}
+
 double exponentOf(double order) {
   if (order < 0) return 1.0 + order;  // (t - tau)^(beta - 1), beta = -a
   if (order < 1) return order;        // (t - tau)^-a on zeta'
@@ -100,28 +120,40 @@ double FastFractionalMemory::kernelExponent(double order) {
   return exponentOf(order);
 }
 
-FastFractionalMemory::FastFractionalMemory(double order, FractionalScheme scheme, const NormalSample& atBegin,
-                                           std::shared_ptr<const SumOfExponentials> kernel)
-    : a_(order), scheme_(scheme), kernel_(std::move(kernel)), tb_(atBegin.t), rateAtBegin_(atBegin.rate) {
+FastFractionalMemory::Constants::Constants(double order, FractionalScheme scheme_,
+                                           std::shared_ptr<const SumOfExponentials> kernel_)
+    : a(order), scheme(scheme_), kernel(std::move(kernel_)) {
   const double alpha = kernelExponent(order);
-  if (!kernel_ || kernel_->alpha() != alpha)
+  if (!kernel || kernel->alpha() != alpha)
     throw std::invalid_argument("FastFractionalMemory: the kernel's exponent must be kernelExponent(order)");
-  if (a_ < 0) {
-    range_ = Range::Integral;
-    p_ = -a_;
-    invGamma1_ = 1.0 / gsl_sf_gamma(p_ + 1.0);
-    invGamma2_ = 1.0 / gsl_sf_gamma(p_ + 2.0);
+  if (kernel->size() > maxExponentials)
+    throw std::invalid_argument("FastFractionalMemory: the kernel has " + std::to_string(kernel->size()) +
+                                " exponentials, more than the " + std::to_string(maxExponentials) + " it holds");
+  if (a < 0) {
+    range = Range::Integral;
+    p = -a;
+    invGamma1 = 1.0 / gsl_sf_gamma(p + 1.0);
+    invGamma2 = 1.0 / gsl_sf_gamma(p + 2.0);
   } else {
-    range_ = a_ < 1 ? Range::BelowOne : Range::AboveOne;
-    const int n = a_ < 1 ? 1 : 2;
-    p_ = n - a_;
-    invGamma1_ = 1.0 / gsl_sf_gamma(n - a_ + 1.0);
-    invGamma2_ = 1.0 / gsl_sf_gamma(2.0 - a_);
+    range = a < 1 ? Range::BelowOne : Range::AboveOne;
+    const int n = a < 1 ? 1 : 2;
+    p = n - a;
+    invGamma1 = 1.0 / gsl_sf_gamma(n - a + 1.0);
+    invGamma2 = 1.0 / gsl_sf_gamma(2.0 - a);
   }
-  invGammaHistory_ = 1.0 / gsl_sf_gamma(1.0 - alpha);
-  accumulator_.assign(kernel_->size(), 0.0);
+  invGammaHistory = 1.0 / gsl_sf_gamma(1.0 - alpha);
+}
+
+FastFractionalMemory::FastFractionalMemory(std::shared_ptr<const Constants> constants, const NormalSample& atBegin)
+    : constants_(std::move(constants)), tb_(atBegin.t), rateAtBegin_(atBegin.rate) {
+  if (!constants_) throw std::invalid_argument("FastFractionalMemory: no constants");
+  exponentials_ = static_cast<std::uint32_t>(constants_->kernel->size());
   append(atBegin);
 }
+
+FastFractionalMemory::FastFractionalMemory(double order, FractionalScheme scheme, const NormalSample& atBegin,
+                                           std::shared_ptr<const SumOfExponentials> kernel)
+    : FastFractionalMemory(std::make_shared<const Constants>(order, scheme, std::move(kernel)), atBegin) {}
 
 void FastFractionalMemory::append(const NormalSample& s) {
   if (count_ == windowCapacity) {  // more than windowCapacity - 1 commits within delta
@@ -130,7 +162,7 @@ void FastFractionalMemory::append(const NormalSample& s) {
   }
   window_[count_++] = s;
   ++committed_;
-  const double delta = kernel_->delta();
+  const double delta = constants_->kernel->delta();
   while (count_ >= 2 && s.t - window_[1].t >= delta) fold();
 }
 
@@ -139,57 +171,71 @@ void FastFractionalMemory::fold() {
   const double d = to.t - from.t;
   if (d > 0) {
     // g on the interval: constant (A_l of eq45; B_l of eq46, paper) or linear (eq46, L1).
+    const Constants& k = *constants_;
     double constant = 0, ramp = 0;  // g(tau) = constant - ramp (t_l - tau)
-    switch (range_) {
-      case Range::BelowOne: constant = interval::slope(from, to, scheme_); break;
-      case Range::AboveOne: constant = interval::curvature(from, to); break;
-      case Range::Integral:
+    switch (k.range) {
+      case Constants::Range::BelowOne: constant = interval::slope(from, to, k.scheme); break;
+      case Constants::Range::AboveOne: constant = interval::curvature(from, to); break;
+      case Constants::Range::Integral:
         constant = to.overlap;
-        if (scheme_ == FractionalScheme::L1) ramp = (to.overlap - from.overlap) / d;
+        if (k.scheme == FractionalScheme::L1) ramp = (to.overlap - from.overlap) / d;
         break;
     }
-    const Factors& f = foldFactors(*kernel_, d);
-    for (std::size_t i = 0; i < accumulator_.size(); ++i) {
-      double added = constant * f.second[i];
-      if (ramp != 0) added -= ramp * f.third[i];
-      accumulator_[i] = accumulator_[i] * f.first[i] + added;
+    const Factors& f = foldFactors(*k.kernel, d);
+    const double *decay = f.first.data(), *flat = f.second.data(), *sloped = f.third.data();
+    double* h = accumulator_.data();
+    if (ramp == 0) {
+      for (std::size_t i = 0; i < exponentials_; ++i) h[i] = h[i] * decay[i] + constant * flat[i];
+    } else {
+      for (std::size_t i = 0; i < exponentials_; ++i) h[i] = h[i] * decay[i] + (constant * flat[i] - ramp * sloped[i]);
     }
   }
-  std::copy(window_.begin() + 1, window_.begin() + static_cast<std::ptrdiff_t>(count_), window_.begin());
+  for (std::size_t l = 1; l < count_; ++l) window_[l - 1] = window_[l];  // a point or two: no memmove call
   --count_;
 }
 
 double FastFractionalMemory::history(double t) const {
   const double age = t - window_[0].t;
   if (window_[0].t == tb_) return 0.0;  // nothing folded yet
-  const std::vector<double>& weighted = historyFactors(*kernel_, age).first;
-  double sum = 0;
-  for (std::size_t i = 0; i < accumulator_.size(); ++i) sum += weighted[i] * accumulator_[i];
-  return sum;
+  const double* weighted = historyFactors(*constants_->kernel, age).first.data();
+  const double* h = accumulator_.data();
+  // Four partial sums: independent chains the processor overlaps (one chain waits an add's latency per term).
+  double sum[4] = {0, 0, 0, 0};
+  std::size_t i = 0;
+  for (; i + 4 <= exponentials_; i += 4)
+    for (std::size_t k = 0; k < 4; ++k) sum[k] += weighted[i + k] * h[i + k];
+  for (; i < exponentials_; ++i) sum[0] += weighted[i] * h[i];
+  return (sum[0] + sum[1]) + (sum[2] + sum[3]);
 }
 
 double FastFractionalMemory::evaluate(const NormalSample& s, const StepSpan& span) const {
-  double local = 0;  // the window's intervals, the last one ending at the trial point s (exact sums)
-  auto onInterval = [&](const NormalSample& from, const NormalSample& to) {
-    switch (range_) {
-      case Range::BelowOne: local += interval::derivativeTerm(interval::slope(from, to, scheme_), from, to, s.t, p_); break;
-      case Range::AboveOne: local += interval::derivativeTerm(interval::curvature(from, to), from, to, s.t, p_); break;
-      case Range::Integral:
-        local += interval::integralTerm(from, to, s.t, p_, scheme_, invGamma1_, invGamma2_);
+  // The window's intervals, the last one ending at the trial point s (the exact sums' terms). Each
+  // point's (t - t_l)^p once: interval l uses its two ends' (FractionalIntervals.hpp).
+  const Constants& k = *constants_;
+  std::array<double, windowCapacity + 1> power;
+  for (std::size_t l = 0; l < count_; ++l) power[l] = windowPower(s.t - window_[l].t, k.p);
+  power[count_] = 0.0;  // (t - t)^p
+  double local = 0;
+  auto onInterval = [&](const NormalSample& from, const NormalSample& to, double atFrom, double atTo) {
+    switch (k.range) {
+      case Constants::Range::BelowOne: local += interval::derivativeTerm(interval::slope(from, to, k.scheme), atFrom, atTo); break;
+      case Constants::Range::AboveOne: local += interval::derivativeTerm(interval::curvature(from, to), atFrom, atTo); break;
+      case Constants::Range::Integral:
+        local += interval::integralTerm(from, to, s.t, atFrom, atTo, k.p, k.scheme, k.invGamma1, k.invGamma2);
         break;
     }
   };
   for (std::size_t l = 1; l < count_; ++l)
-    if (window_[l].t > window_[l - 1].t) onInterval(window_[l - 1], window_[l]);
-  if (s.t > window_[count_ - 1].t) onInterval(window_[count_ - 1], s);
+    if (window_[l].t > window_[l - 1].t) onInterval(window_[l - 1], window_[l], power[l - 1], power[l]);
+  if (s.t > window_[count_ - 1].t) onInterval(window_[count_ - 1], s, power[count_ - 1], power[count_]);
 
-  const double older = history(s.t) * invGammaHistory_;
-  switch (range_) {
-    case Range::BelowOne: return local * invGamma1_ + older;  // eq45, n = 1
-    case Range::AboveOne:                                      // eq45, n = 2, + eq32's initial term
-      return rateAtBegin_ * interval::initialKernel(tb_, span, s.t, a_, invGamma1_, invGamma2_) +
-             (local * invGamma1_ + older);
-    case Range::Integral: return local + older;  // eq46
+  const double older = history(s.t) * k.invGammaHistory;
+  switch (k.range) {
+    case Constants::Range::BelowOne: return local * k.invGamma1 + older;  // eq45, n = 1
+    case Constants::Range::AboveOne:                                      // eq45, n = 2, + eq32's initial term
+      return rateAtBegin_ * interval::initialKernel(tb_, span, s.t, k.a, k.invGamma1, k.invGamma2) +
+             (local * k.invGamma1 + older);
+    case Constants::Range::Integral: return local + older;  // eq46
   }
   return 0.0;
 }
@@ -199,13 +245,13 @@ void FastFractionalMemory::save(StateWriter& out) const {
   out.putDouble(tb_);
   out.putDouble(rateAtBegin_);
   out.putInt(static_cast<std::int64_t>(count_));
-  out.putInt(static_cast<std::int64_t>(accumulator_.size()));
+  out.putInt(static_cast<std::int64_t>(exponentials_));
   for (const NormalSample& p : window_) {  // all windowCapacity points, the unused ones too
     out.putDouble(p.t);
     out.putDouble(p.overlap);
     out.putDouble(p.rate);
   }
-  for (double h : accumulator_) out.putDouble(h);
+  for (std::size_t i = 0; i < exponentials_; ++i) out.putDouble(accumulator_[i]);
   out.putCount(committed_);
   out.putCount(earlyFolds_);
 }
@@ -214,24 +260,24 @@ void FastFractionalMemory::restore(StateReader& in) {
   const double tb = in.getDouble(), rateAtBegin = in.getDouble();
   const std::int64_t count = in.getInt(), exponentials = in.getInt();
   if (count < 1 || count > static_cast<std::int64_t>(windowCapacity) ||
-      exponentials != static_cast<std::int64_t>(accumulator_.size()))
+      exponentials != static_cast<std::int64_t>(exponentials_))
     throw StateArchiveError("a fast fractional memory holds " + std::to_string(count) + " window points and " +
                             std::to_string(exponentials) + " exponentials (expected 1 to " +
-                            std::to_string(windowCapacity) + " and " + std::to_string(accumulator_.size()) + ")");
+                            std::to_string(windowCapacity) + " and " + std::to_string(exponentials_) + ")");
   std::array<NormalSample, windowCapacity> window{};
   for (NormalSample& p : window) {
     p.t = in.getDouble();
     p.overlap = in.getDouble();
     p.rate = in.getDouble();
   }
-  std::vector<double> accumulator(accumulator_.size());
-  for (double& h : accumulator) h = in.getDouble();
+  std::array<double, maxExponentials> accumulator{};
+  for (std::size_t i = 0; i < exponentials_; ++i) accumulator[i] = in.getDouble();
   const std::uintmax_t committed = in.getCount(), earlyFolds = in.getCount();
   tb_ = tb;
   rateAtBegin_ = rateAtBegin;
-  count_ = static_cast<std::size_t>(count);
+  count_ = static_cast<std::uint32_t>(count);
   window_ = window;
-  accumulator_ = std::move(accumulator);
+  accumulator_ = accumulator;
   committed_ = static_cast<std::size_t>(committed);
   earlyFolds_ = earlyFolds;
 }

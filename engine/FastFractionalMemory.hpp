@@ -10,7 +10,9 @@
 // interval's zeta' (0 < a < 1), zeta'' (1 < a < 2) or zeta (-1 < a < 0), piecewise constant or
 // linear as in the exact sums. Same interface and same results as FractionalMemory to the kernel's
 // relative error (SumOfExponentials::bound) times the sum of the history's absolute terms.
-// Fixed size: N accumulators + windowCapacity points (docs/numerics.md, "Fast memory").
+// Fixed size, held inline (no allocation of its own): the scalars, windowCapacity points, then
+// maxExponentials accumulators of which the kernel's size() are used; hotEnd() is where the part
+// that force and commit read ends (docs/numerics.md, "Fast memory").
 #include "engine/FractionalIntervals.hpp"
 #include "engine/NormalLaw.hpp"
 #include "engine/SumOfExponentials.hpp"
@@ -18,7 +20,6 @@
 #include <array>
 #include <cstdint>
 #include <memory>
-#include <vector>
 
 namespace fracviz {
 
@@ -30,7 +31,9 @@ class FastFractionalMemory {
   // The window's capacity in points. More points within delta of the newest one (more than
   // windowCapacity - 1 commits in 1e-7 s) fold the oldest interval early: the bound then fails for the
   // trial points within delta of that interval's end (counted by earlyFolds()).
-  static constexpr std::size_t windowCapacity = 16;
+  static constexpr std::size_t windowCapacity = 6;
+  // The most exponentials a kernel may have: SumOfExponentials has 67 at its longest range (1e9).
+  static constexpr std::size_t maxExponentials = 72;
 
   // The conversion degrees with a completely monotone kernel t^(-alpha), 0 < alpha < 1:
   // 0 < a < 1 (alpha = a), 1 < a < 2 (alpha = a - 1, on zeta''), -1 < a < 0 (alpha = 1 + a, the
@@ -38,12 +41,28 @@ class FastFractionalMemory {
   // alpha < 1 as computed). Elsewhere (-2 < a <= -1, and a within 1e-7 above 0, 1 or -1) only the
   // exact memory.
   static bool available(double order);
-  // Below it SumOfExponentials::bound fails (measured: 5.3e-10 at alpha = 1e-7, 5.0e-9 at 1e-8,
-  // 2.2e-5 at 1e-12), and once alpha - 1 rounds to -1 GSL cannot build the Gauss-Jacobi rule.
+  // The limit where the kernel was measured and tested (1e-15 there). The trapezoidal kernel holds
+  // below it too (2.4e-15 at 1e-8, 1.3e-15 at 1e-12), but Gamma(alpha) overflows as alpha -> 5e-324
+  // (fuzz/README.md, finding 11), and the rule for scenes stays as it was.
   static constexpr double smallestExponent = 1e-7;
   static double kernelExponent(double order);  // alpha
 
-  // kernel: SumOfExponentials(kernelExponent(order)), shared by the law's collisions.
+  // What every collision of one conversion degree shares: the kernel and the constants of eq45/eq46,
+  // built once (FractionalLaw::kernelFor, constantsFor) so that a collision holds one pointer to them.
+  struct Constants {
+    // kernel: SumOfExponentials(kernelExponent(order)) (any delta and horizon).
+    Constants(double order, FractionalScheme scheme, std::shared_ptr<const SumOfExponentials> kernel);
+    enum class Range { BelowOne, AboveOne, Integral };
+    double a;
+    Range range;
+    FractionalScheme scheme;
+    double p;                       // n - a (derivative) or beta = -a (integral)
+    double invGamma1, invGamma2;    // as FractionalMemory
+    double invGammaHistory;         // 1/Gamma(1 - alpha): turns int g(tau) (t - tau)^-alpha into the operator
+    std::shared_ptr<const SumOfExponentials> kernel;
+  };
+
+  FastFractionalMemory(std::shared_ptr<const Constants> constants, const NormalSample& atBegin);
   FastFractionalMemory(double order, FractionalScheme scheme, const NormalSample& atBegin,
                        std::shared_ptr<const SumOfExponentials> kernel);
 
@@ -54,29 +73,28 @@ class FastFractionalMemory {
   std::size_t size() const { return committed_; }  // committed points, as FractionalMemory::size()
   std::size_t windowSize() const { return count_; }
   std::uintmax_t earlyFolds() const { return earlyFolds_; }
+  // Just past the last accumulator in use: from the object's start to here is what evaluate() and
+  // append() read (the packing engine prefetches it).
+  const void* hotEnd() const { return accumulator_.data() + exponentials_; }
 
   // Checkpoints: the whole fixed-size state (window, accumulators, counters), bit for bit.
   void save(StateWriter& out) const;
   void restore(StateReader& in);
 
  private:
-  enum class Range { BelowOne, AboveOne, Integral };
   void fold();  // the window's oldest interval -> the accumulators
   double history(double t) const;  // sum_i w_i exp(-s_i (t - T)) H_i
 
-  double a_;
-  Range range_;
-  FractionalScheme scheme_;
-  std::shared_ptr<const SumOfExponentials> kernel_;
-  double p_;                  // n - a (derivative) or beta = -a (integral)
-  double invGamma1_, invGamma2_;  // as FractionalMemory
-  double invGammaHistory_;    // 1/Gamma(1 - alpha): turns int g(tau) (t - tau)^-alpha into the operator
-  double tb_, rateAtBegin_;   // the initial term (1 < a < 2)
-  std::array<NormalSample, windowCapacity> window_{};  // window_[0].t = T, the accumulators' time
-  std::size_t count_ = 0;
-  std::vector<double> accumulator_;  // H_i, one per exponential (size fixed by the kernel)
+  // What the hot path reads, in this order; windowCapacity is small so that the accumulators follow
+  // the few points in use closely (hotEnd()).
+  std::shared_ptr<const Constants> constants_;
+  std::uint32_t count_ = 0;
+  std::uint32_t exponentials_ = 0;  // constants_->kernel->size()
   std::size_t committed_ = 0;
   std::uintmax_t earlyFolds_ = 0;
+  double tb_, rateAtBegin_;         // the initial term (1 < a < 2)
+  std::array<NormalSample, windowCapacity> window_{};  // window_[0].t = T, the accumulators' time
+  std::array<double, maxExponentials> accumulator_{};  // H_i, the first exponentials_ in use
 };
 
 }  // namespace fracviz

@@ -29,21 +29,27 @@ inline double curvature(const NormalSample& from, const NormalSample& to) {
 }
 
 // eq45 after summation by parts: A [(t - t_{l-1})^p - (t - t_l)^p], p = n - a; times 1/Gamma(n - a + 1).
+// The powers given: atFrom = (t - t_{l-1})^p, atTo = (t - t_l)^p.
+inline double derivativeTerm(double coefficient, double atFrom, double atTo) { return coefficient * (atFrom - atTo); }
 inline double derivativeTerm(double coefficient, const NormalSample& from, const NormalSample& to, double t, double p) {
-  return coefficient * (std::pow(t - from.t, p) - std::pow(t - to.t, p));
+  return derivativeTerm(coefficient, std::pow(t - from.t, p), std::pow(t - to.t, p));
 }
 
 // eq46 for the Riemann-Liouville integral of order beta = -a. invGamma1 = 1/Gamma(beta+1),
 // invGamma2 = 1/Gamma(beta+2). Paper: B_l = zeta(t_l) held over the interval. L1: zeta linear on the
 // interval, the exact integral of (z0 + slope (tau - t0)) (t - tau)^(b-1) / Gamma(b)
 // = (z0 + slope ua)(ua^b - ub^b) / Gamma(b+1) - slope (ua^(b+1) - ub^(b+1)) b / Gamma(b+2).
-inline double integralTerm(const NormalSample& from, const NormalSample& to, double t, double beta,
+// The powers given: ka = (t - from.t)^beta, kb = (t - to.t)^beta.
+inline double integralTerm(const NormalSample& from, const NormalSample& to, double t, double ka, double kb, double beta,
                            FractionalScheme scheme, double invGamma1, double invGamma2) {
   const double ua = t - from.t, ub = t - to.t;
-  const double ka = std::pow(ua, beta), kb = std::pow(ub, beta);
   if (scheme == FractionalScheme::Paper) return to.overlap * (ka - kb) * invGamma1;  // eq46: B_l = zeta(t_l)
   const double slope = (to.overlap - from.overlap) / (to.t - from.t);
   return (from.overlap + slope * ua) * (ka - kb) * invGamma1 - slope * (ka * ua - kb * ub) * beta * invGamma2;
+}
+inline double integralTerm(const NormalSample& from, const NormalSample& to, double t, double beta,
+                           FractionalScheme scheme, double invGamma1, double invGamma2) {
+  return integralTerm(from, to, t, std::pow(t - from.t, beta), std::pow(t - to.t, beta), beta, scheme, invGamma1, invGamma2);
 }
 
 // 1 < a < 2: the kernel of eq32's initial term zeta'(t_b) (t - t_b)^(1-a) / Gamma(2-a), singular at t_b,

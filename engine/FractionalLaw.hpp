@@ -21,15 +21,23 @@ enum class FractionalMemoryChoice { FastWhereAvailable, Exact, Fast };
 
 class FractionalLaw final : public NormalLaw {
  public:
+  // The longest age the fast memory's kernel is accurate for, and the default: 100 s.
+  static constexpr double longestHorizon = SumOfExponentials::defaultDelta * SumOfExponentials::defaultRange;
+
   // conversionDegree a in (-2, 2). a = 0: R = k zeta; a = 1: R = c zeta' (ordinary derivative).
+  // horizon: no collision will be older than this (a run's duration: the scene loader passes it);
+  // the fast memory's kernel is built for ages up to it (at most longestHorizon), and a shorter
+  // horizon needs fewer exponentials (SumOfExponentials).
   FractionalLaw(double stiffness, double damping, double conversionDegree,
                 FractionalScheme scheme = FractionalScheme::L1,
-                FractionalMemoryChoice memory = FractionalMemoryChoice::FastWhereAvailable);
+                FractionalMemoryChoice memory = FractionalMemoryChoice::FastWhereAvailable,
+                double horizon = longestHorizon);
   // a chosen per collision at its begin from the size of its cluster (Fig. 5); k and c fixed.
   // With a rule, a collision whose a has no fast memory (a <= -1) keeps the exact sums.
   FractionalLaw(double stiffness, double damping, ConversionDegreeRule rule,
                 FractionalScheme scheme = FractionalScheme::L1,
-                FractionalMemoryChoice memory = FractionalMemoryChoice::FastWhereAvailable);
+                FractionalMemoryChoice memory = FractionalMemoryChoice::FastWhereAvailable,
+                double horizon = longestHorizon);
   std::string name() const override { return "fractional"; }
 
   // K = c^a k^(1-a): the only dimensional group of m zeta'' = -K D^a zeta (PAPER_NOTES section 3).
@@ -38,13 +46,17 @@ class FractionalLaw final : public NormalLaw {
   double conversionDegree() const { return rule_.base; }
   const ConversionDegreeRule& rule() const { return rule_; }
   FractionalMemoryChoice memory() const { return memory_; }
+  // The kernel's horizon: the one asked for, within [10 delta, longestHorizon].
+  double horizon() const { return horizon_; }
   // True if a collision with conversion degree a keeps the fast memory.
   bool usesFastMemory(double a) const;
   // True if memory Fast may be asked for with conversion degree a: where the fast memory is
   // available, and at a = 0 and 1, which keep no memory.
   static bool fastMemoryAllowed(double a);
-  // The sum of exponentials for a (built once per a, shared by the collisions), or null.
+  // The sum of exponentials for a (built once per kernel exponent, shared by the collisions), or null.
   std::shared_ptr<const SumOfExponentials> kernelFor(double a) const;
+  // The fast memory's constants for a (built once per a, shared by the collisions), or null.
+  std::shared_ptr<const FastFractionalMemory::Constants> constantsFor(double a) const;
 
  private:
   std::unique_ptr<NormalLawState> start(const NormalSample& atBegin, const CollisionContext& context) const override;
@@ -53,11 +65,14 @@ class FractionalLaw final : public NormalLaw {
   ConversionDegreeRule rule_;
   FractionalScheme scheme_;
   FractionalMemoryChoice memory_;
-  struct KernelCache {  // per a: collisions of a rule-based law may have several
+  double horizon_;
+  struct KernelCache {  // collisions of a rule-based law may have several a
     std::mutex mutex;
-    std::map<double, std::shared_ptr<const SumOfExponentials>> byOrder;
+    std::map<double, std::shared_ptr<const SumOfExponentials>> byExponent;
+    std::map<double, std::shared_ptr<const FastFractionalMemory::Constants>> byDegree;
   };
   std::shared_ptr<KernelCache> kernels_ = std::make_shared<KernelCache>();
+  std::shared_ptr<const FastFractionalMemory::Constants> baseConstants_;  // constantsFor(rule_.base), or null
 };
 
 }  // namespace fracviz

@@ -1,6 +1,7 @@
 #pragma once
 // One interface for the normal (repulsive) force laws. A law holds its parameters; each collision
 // gets its own NormalLawState holding that collision's history.
+#include <cstddef>
 #include <memory>
 #include <string>
 
@@ -41,6 +42,13 @@ class NormalLawState {
   // nothing writes nothing, but says so by overriding both.
   virtual void save(StateWriter& out) const = 0;
   virtual void restore(StateReader& in) = 0;
+
+  // The bytes from this object's start that force() and commit() read, 0 if not known: the packing
+  // engine prefetches them a few spheres ahead, as the states are scattered over the heap.
+  std::size_t hotBytes() const { return hotBytes_; }
+
+ protected:
+  std::size_t hotBytes_ = 0;
 };
 
 // What the world knows about a collision when it begins.

@@ -52,6 +52,7 @@ struct PackingContact {
 struct PackingHistory {
   double beginTime = 0, normalVelocityBegin = 0;
   double minForce = 0;  // written only when the law turns attractive
+  std::size_t lawHotBytes = 0;  // law->hotBytes(), here so that a prefetch need not read the state first
   std::unique_ptr<NormalLawState> law;
 };
 
@@ -100,6 +101,20 @@ namespace {
   } else {
     c.raw = 0;
     history.law = law.law->begin(NormalSample{beginTime, 0.0, rate}, CollisionContext{2});
+    history.lawHotBytes = history.law->hotBytes();
+  }
+}
+
+// The law states of sphere i's collisions (pairs it owns, then walls) towards the cache: they sit
+// wherever the heap put them when each collision began, so without this every one is a miss the
+// sweep waits for. Issued a few spheres ahead of the sweep (prefetchAhead).
+constexpr std::size_t prefetchAhead = 4;
+void prefetchLawStates(const std::vector<PackingHistory>& histories, const std::uint8_t* status, std::size_t first,
+                       std::size_t last) {
+  for (std::size_t e = first; e < last; ++e) {
+    if (status[e] != Active || histories[e].lawHotBytes == 0) continue;
+    const char* state = reinterpret_cast<const char*>(histories[e].law.get());
+    for (std::size_t at = 0; at < histories[e].lawHotBytes; at += 64) __builtin_prefetch(state + at);
   }
 }
 
@@ -337,6 +352,10 @@ bool PackingWorld::computeAccelerations(bool kick) {
     // The pairs of sphere i, each computed once: the force on i goes to pairForce_ (read by both).
     auto pairs = [&](Eigen::Index ii) {
       const auto i = static_cast<std::size_t>(ii);
+      if (const std::size_t ahead = i + prefetchAhead; ahead < static_cast<std::size_t>(n) && !(sphereLaw.linear && wallLaw.linear)) {
+        prefetchLawStates(pairHistories_, pairStatus_.data(), neighbours_.first(ahead), neighbours_.first(ahead + 1));
+        prefetchLawStates(wallHistories_, wallStatus_.data(), neighbours_.firstWall(ahead), neighbours_.firstWall(ahead + 1));
+      }
       const Vec3 xi = x.col(ii), vi = v.col(ii);
       const double ri = radius_[i];
       for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e) {

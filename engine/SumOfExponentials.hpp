@@ -1,11 +1,14 @@
 #pragma once
 // A sum of exponentials for the kernel t^(-alpha), 0 < alpha < 1 (the fast memory's kernel):
-//   t^(-alpha) = 1/Gamma(alpha) int_0^inf exp(-t s) s^(alpha-1) ds ~ sum_i w_i exp(-s_i t),   delta <= t <= horizon,
-// with relative error below `bound` (docs/numerics.md, "Fast memory"). Built as Jiang, Zhang, Zhang,
-// Zhang, Commun. Comput. Phys. 21 (2017) 650: Gauss-Jacobi (weight s^(alpha-1)) on [0, 1/horizon],
-// Gauss-Legendre panels above it, here in u = ln s (panels of width 2, 9 nodes each) up to
-// s = 26/delta, where exp(-t s) < 5e-12 for every t >= delta. Nodes and weights from GSL.
-// Built once per alpha and shared (const) by every collision of a law.
+//   t^(-alpha) = 1/Gamma(alpha) int exp(-t e^u + alpha u) du ~ sum_i w_i exp(-s_i t),   delta <= t <= horizon,
+// with relative error below `bound` (docs/numerics.md, "Fast memory"). The integral over u = ln s
+// by the trapezoidal rule (step 0.4; the integrand is analytic in |Im u| < pi/2, so the error falls
+// as exp(-pi^2/step)) from s = 28/delta down; the nodes below s = 1/horizon, where exp(-t s) is
+// nearly a polynomial in s for every t <= horizon, replaced by the 6-node Gauss rule of their
+// discrete measure (in the spirit of Beylkin and Monzon, Appl. Comput. Harmon. Anal. 28 (2010) 131,
+// and McLean's exponential sums for t^-beta, 2018). The count grows with ln(horizon / delta):
+// 67 exponentials for the default range 1e9, 38 for 1e4, 32 for 1e3.
+// Built once per (alpha, delta, horizon) and shared (const) by every collision of a law.
 #include <cstdint>
 #include <vector>
 
@@ -17,7 +20,7 @@ class SumOfExponentials {
   static constexpr double defaultDelta = 1e-7;
   static constexpr double defaultRange = 1e9;  // horizon / delta
   // The measured maximum relative error on [delta, horizon] is below this for every alpha in
-  // (0, 1) (tests/test_fast_memory.cpp): 9.3e-10 as alpha -> 1, 6e-11 at alpha = 0.3.
+  // [1e-7, 1) and range up to 1e9 (tests/test_fast_memory.cpp): 3.8e-10 as alpha -> 1, 1.9e-11 at 0.3.
   static constexpr double bound = 1e-9;
 
   explicit SumOfExponentials(double alpha, double delta = defaultDelta, double horizon = defaultDelta * defaultRange);

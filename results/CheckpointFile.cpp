@@ -10,7 +10,9 @@
 namespace fracviz {
 
 namespace {
-constexpr int formatVersion = 1;
+// 2: the fast fractional memory holds 6 window points and the trapezoidal kernel (format 1: 16 and
+// 116 exponentials), so a format-1 engine state would not restore.
+constexpr int formatVersion = 2;
 constexpr const char* kind = "checkpoint";
 
 // A 1-D dataset of bytes, chunked so that HDF5 checksums it (Fletcher-32) and finds damage.

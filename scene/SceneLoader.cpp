@@ -42,7 +42,8 @@ void checkNameLength(const JsonReader& reader, const std::string& name) {
 
 // ---- laws ----------------------------------------------------------------------------------------
 
-std::shared_ptr<const NormalLaw> parseLaw(JsonReader r) {
+// duration: the run's; no collision is older, so it is the fractional law's memory horizon.
+std::shared_ptr<const NormalLaw> parseLaw(JsonReader r, double duration) {
   r.expectObject();
   const JsonReader typeReader = r.required("type");
   static const std::vector<std::string> types{"linear", "kuwabara-kono", "walton-braun", "fractional"};
@@ -84,7 +85,7 @@ std::shared_ptr<const NormalLaw> parseLaw(JsonReader r) {
                            : " (the fast memory's kernel is accurate for exponents of at least 1e-7: a may not lie "
                              "within 1e-7 above -1, 0 or 1)"));
     }
-    law = std::make_shared<FractionalLaw>(k, c, a, scheme, memory);
+    law = std::make_shared<FractionalLaw>(k, c, a, scheme, memory, duration);
   }
   r.finish();
   return law;
@@ -313,9 +314,9 @@ RunSpec parseRun(const json& document, Header& header) {
 
   JsonReader laws = root.required("laws");
   laws.expectObject();
-  run.laws.spheres = parseLaw(laws.required("spheres"));
+  run.laws.spheres = parseLaw(laws.required("spheres"), run.duration);
   const auto wallLaw = laws.optional("walls");
-  run.laws.walls = wallLaw ? parseLaw(*wallLaw) : run.laws.spheres;
+  run.laws.walls = wallLaw ? parseLaw(*wallLaw, run.duration) : run.laws.spheres;
   laws.finish();
   if (auto friction = root.optional("friction")) {
     friction->expectObject();

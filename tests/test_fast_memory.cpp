@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <utility>
 #include <cstdint>
 #include <numbers>
 #include <random>
@@ -98,19 +99,28 @@ std::vector<double> heldTimes(int steps, bool irregular) {
 }  // namespace
 
 TEST_CASE("sum of exponentials: relative error below its bound on [delta, horizon]") {
-  for (double alpha : {FastFractionalMemory::smallestExponent, 0.02, 0.3, 0.3197, 0.5, 0.7, 0.98, 1 - 1e-9}) {
-    const SumOfExponentials soe(alpha);
-    CHECK(soe.size() == 116);  // 8 Gauss-Jacobi + 12 panels x 9 Gauss-Legendre
-    double worst = 0;
-    const int points = 20000;
-    const double logRange = std::log(soe.horizon() / soe.delta());
-    for (int k = 0; k <= points; ++k) {
-      const double t = soe.delta() * std::exp(logRange * k / points);
-      worst = std::max(worst, std::abs(soe(t) * std::pow(t, alpha) - 1.0));
+  // The default range (1e9) and the shorter horizons a scene's duration gives (1e3 to 1e6).
+  // Counts: floor(ln(28 R) / 0.4) + 1 trapezoidal nodes from s = 28/delta down to 1/horizon, + 6 Gauss nodes below.
+  const std::vector<std::pair<double, std::size_t>> ranges{{1e9, 67}, {1e6, 49}, {1e4, 38}, {1e3, 32}};
+  for (const auto& [range, count] : ranges)
+    for (double alpha : {FastFractionalMemory::smallestExponent, 0.02, 0.3, 0.3197, 0.5, 0.7, 0.98, 1 - 1e-9}) {
+      const SumOfExponentials soe(alpha, SumOfExponentials::defaultDelta, SumOfExponentials::defaultDelta * range);
+      CHECK(soe.size() == count);
+      // Positive weights and rates: the sum never cancels, so the accumulators' rounding is not amplified.
+      for (std::size_t i = 0; i < soe.size(); ++i) {
+        CHECK(soe.weights()[i] > 0);
+        CHECK(soe.rates()[i] > 0);
+      }
+      double worst = 0;
+      const int points = 20000;
+      const double logRange = std::log(soe.horizon() / soe.delta());
+      for (int k = 0; k <= points; ++k) {
+        const double t = soe.delta() * std::exp(logRange * k / points);
+        worst = std::max(worst, std::abs(soe(t) * std::pow(t, alpha) - 1.0));
+      }
+      INFO("range " << range << ", alpha = " << alpha << ": max relative error " << worst);
+      CHECK(worst < SumOfExponentials::bound);
     }
-    INFO("alpha = " << alpha << ": max relative error " << worst);
-    CHECK(worst < SumOfExponentials::bound);
-  }
 }
 
 TEST_CASE("fast memory: the Table 1 fractional collision, force within 1e-6 of the exact sums at every committed point") {
@@ -253,4 +263,34 @@ TEST_CASE("fast memory: default where available, exact elsewhere, fast refused w
   CHECK(law.kernelFor(0.3)->alpha() == 0.3);
   CHECK(FractionalLaw(5000, 0.1, 1.3).kernelFor(1.3)->alpha() == Approx(0.3));
   CHECK(FractionalLaw(5000, 0.1, -0.7).kernelFor(-0.7)->alpha() == Approx(0.3));
+}
+
+TEST_CASE("fast memory: the kernel is built for the law's horizon, within [10 delta, 100 s]") {
+  using Choice = FractionalMemoryChoice;
+  const FractionalLaw run(5000, 0.1, 0.3, FractionalScheme::L1, Choice::FastWhereAvailable, 2e-4);
+  CHECK(run.horizon() == 2e-4);
+  CHECK(run.kernelFor(0.3)->horizon() == 2e-4);
+  CHECK(run.kernelFor(0.3)->size() == 34);  // 67 at the default 100 s
+  CHECK(FractionalLaw(5000, 0.1, 0.3).kernelFor(0.3)->size() == 67);
+  CHECK(FractionalLaw(5000, 0.1, 0.3, FractionalScheme::L1, Choice::FastWhereAvailable, 1e4).horizon() == FractionalLaw::longestHorizon);
+  CHECK(FractionalLaw(5000, 0.1, 0.3, FractionalScheme::L1, Choice::FastWhereAvailable, 1e-9).horizon() ==
+        10 * SumOfExponentials::defaultDelta);
+  CHECK_THROWS_AS(FractionalLaw(5000, 0.1, 0.3, FractionalScheme::L1, Choice::FastWhereAvailable, 0.0), std::invalid_argument);
+  // One kernel per alpha as computed: a = 0.5, 1.5 and -0.5 share one (alpha = 0.5 exactly); constants per a.
+  const FractionalLaw rule(5000, 0.1, ConversionDegreeRule::constant(0.5));
+  CHECK(rule.constantsFor(0.5) == rule.constantsFor(0.5));
+  CHECK(rule.constantsFor(1.5)->kernel == rule.constantsFor(0.5)->kernel);
+  CHECK(rule.constantsFor(-0.5)->kernel == rule.constantsFor(0.5)->kernel);
+  CHECK(rule.constantsFor(1.5) != rule.constantsFor(0.5));
+  CHECK(rule.constantsFor(-1.5) == nullptr);
+}
+
+TEST_CASE("fast memory: a collision's state says which bytes its force and commit read") {
+  const NormalSample begin{0.0, 0.0, 1.0};
+  const auto fast = FractionalLaw(5000, 0.1, 0.3, FractionalScheme::L1, FractionalMemoryChoice::Fast, 2e-4).begin(begin);
+  // The state's header, the window and the 34 accumulators in use: more than 34 doubles, less than
+  // all 72 the memory could hold.
+  CHECK(fast->hotBytes() > 34 * sizeof(double));
+  CHECK(fast->hotBytes() < FastFractionalMemory::maxExponentials * sizeof(double));
+  CHECK(FractionalLaw(5000, 0.1, 0.3, FractionalScheme::L1, FractionalMemoryChoice::Exact).begin(begin)->hotBytes() == 0);
 }

@@ -72,6 +72,8 @@ TEST_CASE("defaults are applied to a minimal scene", "[scene]") {
   const auto* law = dynamic_cast<const fracviz::FractionalLaw*>(run.laws.spheres.get());
   REQUIRE(law != nullptr);
   CHECK(law->conversionDegree() == 0.3);
+  CHECK(law->horizon() == 1e-4);  // no collision outlives the run: the fast memory's kernel stops there
+  CHECK(law->kernelFor(0.3)->horizon() == 1e-4);
   CHECK(run.resolved == minimalScene());
 }
 
