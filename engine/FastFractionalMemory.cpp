@@ -120,9 +120,9 @@ double FastFractionalMemory::kernelExponent(double order) {
   return exponentOf(order);
 }
 
-FastFractionalMemory::Constants::Constants(double order, FractionalScheme scheme_,
-                                           std::shared_ptr<const SumOfExponentials> kernel_)
-    : a(order), scheme(scheme_), kernel(std::move(kernel_)) {
+FastFractionalMemory::Constants::Constants(double order, FractionalScheme lawScheme,
+                                           std::shared_ptr<const SumOfExponentials> lawKernel)
+    : a(order), scheme(lawScheme), kernel(std::move(lawKernel)) {
   const double alpha = kernelExponent(order);
   if (!kernel || kernel->alpha() != alpha)
     throw std::invalid_argument("FastFractionalMemory: the kernel's exponent must be kernelExponent(order)");

@@ -41,8 +41,8 @@ class FastFractionalMemory {
   // alpha < 1 as computed). Elsewhere (-2 < a <= -1, and a within 1e-7 above 0, 1 or -1) only the
   // exact memory.
   static bool available(double order);
-  // The limit where the kernel was measured and tested (1e-15 there). The trapezoidal kernel holds
-  // below it too (2.4e-15 at 1e-8, 1.3e-15 at 1e-12), but Gamma(alpha) overflows as alpha -> 5e-324
+  // The smallest kernel exponent taken (the kernel's error there: 7e-16). The kernel holds below it
+  // too (2.4e-15 at 1e-8, 1.3e-15 at 1e-12), but Gamma(alpha) overflows as alpha -> 5e-324
   // (fuzz/README.md, finding 11), and the rule for scenes stays as it was.
   static constexpr double smallestExponent = 1e-7;
   static double kernelExponent(double order);  // alpha

@@ -87,6 +87,12 @@ struct alignas(64) PackingConstraints {
 
 namespace {
 
+// The law's state of a collision that began at beginTime with normal rate `rate` (clusters count as binary).
+void startLawState(PackingHistory& history, const PackingLawKernel& law, double beginTime, double rate) {
+  history.law = law.law->begin(NormalSample{beginTime, 0.0, rate}, CollisionContext{2});
+  history.lawHotBytes = history.law->hotBytes();
+}
+
 // A collision begins at t_b (Def. 1), located inside the step. Out of line: the hot loop stays small.
 [[gnu::noinline]] void beginCollision(std::uint8_t& status, PackingContact& c, PackingHistory& history,
                                       const PackingLawKernel& law, double beginTime, double rate) {
@@ -100,8 +106,7 @@ namespace {
     c.raw = law.c * rate;
   } else {
     c.raw = 0;
-    history.law = law.law->begin(NormalSample{beginTime, 0.0, rate}, CollisionContext{2});
-    history.lawHotBytes = history.law->hotBytes();
+    startLawState(history, law, beginTime, rate);
   }
 }
 
@@ -114,7 +119,9 @@ void prefetchLawStates(const std::vector<PackingHistory>& histories, const std::
   for (std::size_t e = first; e < last; ++e) {
     if (status[e] != Active || histories[e].lawHotBytes == 0) continue;
     const char* state = reinterpret_cast<const char*>(histories[e].law.get());
-    for (std::size_t at = 0; at < histories[e].lawHotBytes; at += 64) __builtin_prefetch(state + at);
+    const std::size_t bytes = histories[e].lawHotBytes;
+    for (std::size_t at = 0; at < bytes; at += 64) __builtin_prefetch(state + at);
+    __builtin_prefetch(state + bytes - 1);  // the last line, when the state does not start on a line
   }
 }
 
@@ -814,7 +821,7 @@ void PackingWorld::restoreSlots(StateReader& in, bool wall) {
     if (in.getBool() != (status[e] == Active && !law.linear))
       throw StateArchiveError("the engine state's contact histories do not fit the scene's laws");
     if (status[e] == Active && !law.linear) {  // as beginCollision, then its history
-      h.law = law.law->begin(NormalSample{h.beginTime, 0.0, h.normalVelocityBegin}, CollisionContext{2});
+      startLawState(h, law, h.beginTime, h.normalVelocityBegin);
       h.law->restore(in);
     }
     if (frictions.empty()) continue;
