@@ -30,7 +30,7 @@ double rampIntegral(double s, double d) {
 
 // The per-exponential factors of one interval length d (fold) or one age (history), cached per
 // thread for the last few (kernel, length) pairs: on uniform steps (the packing engine, World between
-// events) every collision asks for the same few, and exp/expm1 of 116 rates per call were the fast
+// events) every collision asks for the same few, and exp/expm1 of every rate per call were the fast
 // memory's cost. The values are the same calls' results, so the sums are unchanged bit for bit.
 // Least recently used first out: the one length of a uniform step stays while the irregular ones
 // (a collision's first interval, from t_b inside a step) come and go.
