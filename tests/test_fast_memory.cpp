@@ -12,10 +12,10 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <utility>
 #include <cstdint>
 #include <numbers>
 #include <random>
+#include <utility>
 #include <vector>
 
 using namespace fracviz;
