@@ -40,24 +40,36 @@ struct Factors {
   std::vector<double> first, second, third;
 };
 
-template <class Fill>
-const Factors& cached(std::array<Factors, 4>& cache, const SumOfExponentials& k, double length, Fill fill) {
+// The per-thread caches below: the entry `matches` accepts, else the least recently used one refilled
+// by `fill`; either way moved to the front (the most recently used first).
+template <class Entry, std::size_t N, class Matches, class Fill>
+const Entry& cached(std::array<Entry, N>& cache, Matches matches, Fill fill) {
   std::size_t at = 0;
-  while (at < cache.size() && !(cache[at].kernel == k.id() && cache[at].length == length)) ++at;
-  if (at == cache.size()) {  // a miss: refill the least recently used
-    at = cache.size() - 1;
-    cache[at].kernel = k.id();
-    cache[at].length = length;
+  while (at < N && !matches(cache[at])) ++at;
+  if (at == N) {  // a miss
+    at = N - 1;
     fill(cache[at]);
   }
   std::rotate(cache.begin(), cache.begin() + static_cast<std::ptrdiff_t>(at), cache.begin() + static_cast<std::ptrdiff_t>(at) + 1);
-  return cache.front();  // the most recently used first
+  return cache.front();
+}
+
+// The factors of kernel k for one length: a cached entry, else `fill` computes them.
+template <class Fill>
+const Factors& cachedFactors(std::array<Factors, 4>& cache, const SumOfExponentials& k, double length, Fill fill) {
+  return cached(
+      cache, [&](const Factors& f) { return f.kernel == k.id() && f.length == length; },
+      [&](Factors& f) {
+        f.kernel = k.id();
+        f.length = length;
+        fill(f);
+      });
 }
 
 // exp(-s_i d), decayIntegral(s_i, d), rampIntegral(s_i, d).
 const Factors& foldFactors(const SumOfExponentials& k, double d) {
   thread_local std::array<Factors, 4> cache;
-  return cached(cache, k, d, [&](Factors& f) {
+  return cachedFactors(cache, k, d, [&](Factors& f) {
     const std::vector<double>& rate = k.rates();
     f.first.resize(rate.size());
     f.second.resize(rate.size());
@@ -73,7 +85,7 @@ const Factors& foldFactors(const SumOfExponentials& k, double d) {
 // w_i exp(-s_i age).
 const Factors& historyFactors(const SumOfExponentials& k, double age) {
   thread_local std::array<Factors, 4> cache;
-  return cached(cache, k, age, [&](Factors& f) {
+  return cachedFactors(cache, k, age, [&](Factors& f) {
     const std::vector<double>& rate = k.rates();
     const std::vector<double>& weight = k.weights();
     f.first.resize(rate.size());
@@ -86,18 +98,14 @@ const Factors& historyFactors(const SumOfExponentials& k, double age) {
 // gives, bit for bit). pow(0, p) = 0: the trial point itself.
 double windowPower(double age, double p) {
   if (age == 0.0) return 0.0;
-  struct Entry {
+  struct Power {
     double p = -1, age = -1, value = 0;
   };
-  thread_local std::array<Entry, 4> cache;
-  std::size_t at = 0;
-  while (at < cache.size() && !(cache[at].age == age && cache[at].p == p)) ++at;
-  if (at == cache.size()) {  // a miss: the least recently used goes
-    at = cache.size() - 1;
-    cache[at] = Entry{p, age, std::pow(age, p)};
-  }
-  std::rotate(cache.begin(), cache.begin() + static_cast<std::ptrdiff_t>(at), cache.begin() + static_cast<std::ptrdiff_t>(at) + 1);
-  return cache.front().value;
+  thread_local std::array<Power, 4> cache;
+  return cached(
+             cache, [&](const Power& e) { return e.age == age && e.p == p; },
+             [&](Power& e) { e = Power{p, age, std::pow(age, p)}; })
+      .value;
 }
 
 double exponentOf(double order) {
