@@ -37,9 +37,8 @@ class FastFractionalMemory {
 
   // The conversion degrees with a completely monotone kernel t^(-alpha), 0 < alpha < 1:
   // 0 < a < 1 (alpha = a), 1 < a < 2 (alpha = a - 1, on zeta''), -1 < a < 0 (alpha = 1 + a, the
-  // integral of order -a), for which the kernel's bound holds: alpha >= smallestExponent (and
-  // alpha < 1 as computed). Elsewhere (-2 < a <= -1, and a within 1e-7 above 0, 1 or -1) only the
-  // exact memory.
+  // integral of order -a), taken where alpha >= smallestExponent (and alpha < 1 as computed).
+  // Elsewhere (-2 < a <= -1, and a within 1e-7 above 0, 1 or -1) only the exact memory.
   static bool available(double order);
   // The smallest kernel exponent taken (the kernel's error there: 7e-16). The kernel holds below it
   // too (2.4e-15 at 1e-8, 1.3e-15 at 1e-12), but Gamma(alpha) overflows as alpha -> 5e-324
