@@ -348,6 +348,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
   const PackingLawKernel& wallLaw = *wallLaw_;
   const bool logging = settings_.collisionLog;
   const bool friction = sphereFriction_ || wallFriction_;
+  const bool prefetch = !(sphereLaw.linear && wallLaw.linear);  // the linear law keeps no state
   bool finite = true;
   FRACVIZ_OMP(omp parallel num_threads(threads_) reduction(&& : finite))
   {
@@ -359,7 +360,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
     // The pairs of sphere i, each computed once: the force on i goes to pairForce_ (read by both).
     auto pairs = [&](Eigen::Index ii) {
       const auto i = static_cast<std::size_t>(ii);
-      if (const std::size_t ahead = i + prefetchAhead; ahead < static_cast<std::size_t>(n) && !(sphereLaw.linear && wallLaw.linear)) {
+      if (const std::size_t ahead = i + prefetchAhead; prefetch && ahead < static_cast<std::size_t>(n)) {
         prefetchLawStates(pairHistories_, pairStatus_.data(), neighbours_.first(ahead), neighbours_.first(ahead + 1));
         prefetchLawStates(wallHistories_, wallStatus_.data(), neighbours_.firstWall(ahead), neighbours_.firstWall(ahead + 1));
       }
