@@ -1,4 +1,5 @@
 #include "engine/FastFractionalMemory.hpp"
+#include "engine/ExponentialIntervals.hpp"
 #include "engine/StateArchive.hpp"
 
 #include <gsl/gsl_sf_gamma.h>
@@ -12,21 +13,6 @@
 
 namespace fracviz {
 namespace {
-
-// int_0^D exp(-s v) dv = (1 - e^(-sD)) / s
-double decayIntegral(double s, double d) { return -std::expm1(-s * d) / s; }
-
-// int_0^D v exp(-s v) dv = D^2 (1 - e^(-x)(1 + x)) / x^2, x = s D; series below x = 1e-2 (cancellation).
-double rampIntegral(double s, double d) {
-  const double x = s * d;
-  double f;
-  if (x < 1e-2)
-    f = 0.5 - x * (1.0 / 3.0 - x * (1.0 / 8.0 - x * (1.0 / 30.0 - x / 144.0)));
-  else
-    f = (-std::expm1(-x) - x * std::exp(-x)) / (x * x);
-  return f * d * d;
-}
-
 
 // The per-exponential factors of one interval length d (fold) or one age (history), cached per
 // thread for the last few (kernel, length) pairs: on uniform steps (the packing engine, World between
@@ -76,8 +62,8 @@ const Factors& foldFactors(const SumOfExponentials& k, double d) {
     f.third.resize(rate.size());
     for (std::size_t i = 0; i < rate.size(); ++i) {
       f.first[i] = std::exp(-rate[i] * d);
-      f.second[i] = decayIntegral(rate[i], d);
-      f.third[i] = rampIntegral(rate[i], d);
+      f.second[i] = exponential::decayIntegral(rate[i], d);
+      f.third[i] = exponential::rampIntegral(rate[i], d);
     }
   });
 }
@@ -178,24 +164,15 @@ void FastFractionalMemory::fold() {
   const NormalSample from = window_[0], to = window_[1];
   const double d = to.t - from.t;
   if (d > 0) {
-    // g on the interval: constant (A_l of eq45; B_l of eq46, paper) or linear (eq46, L1).
     const Constants& k = *constants_;
-    double constant = 0, ramp = 0;  // g(tau) = constant - ramp (t_l - tau)
-    switch (k.range) {
-      case Constants::Range::BelowOne: constant = interval::slope(from, to, k.scheme); break;
-      case Constants::Range::AboveOne: constant = interval::curvature(from, to); break;
-      case Constants::Range::Integral:
-        constant = to.overlap;
-        if (k.scheme == FractionalScheme::L1) ramp = (to.overlap - from.overlap) / d;
-        break;
-    }
+    const Constants::Density g = k.density(from, to);
     const Factors& f = foldFactors(*k.kernel, d);
     const double *decay = f.first.data(), *flat = f.second.data(), *sloped = f.third.data();
     double* h = accumulator_.data();
-    if (ramp == 0) {
-      for (std::size_t i = 0; i < exponentials_; ++i) h[i] = h[i] * decay[i] + constant * flat[i];
+    if (g.ramp == 0) {
+      for (std::size_t i = 0; i < exponentials_; ++i) h[i] = h[i] * decay[i] + g.constant * flat[i];
     } else {
-      for (std::size_t i = 0; i < exponentials_; ++i) h[i] = h[i] * decay[i] + (constant * flat[i] - ramp * sloped[i]);
+      for (std::size_t i = 0; i < exponentials_; ++i) h[i] = h[i] * decay[i] + (g.constant * flat[i] - g.ramp * sloped[i]);
     }
   }
   for (std::size_t l = 1; l < count_; ++l) window_[l - 1] = window_[l];  // a point or two: no memmove call
@@ -224,28 +201,10 @@ double FastFractionalMemory::evaluate(const NormalSample& s, const StepSpan& spa
   for (std::size_t l = 0; l < count_; ++l) power[l] = windowPower(s.t - window_[l].t, k.p);
   power[count_] = 0.0;  // (t - t)^p
   double local = 0;
-  auto onInterval = [&](const NormalSample& from, const NormalSample& to, double atFrom, double atTo) {
-    switch (k.range) {
-      case Constants::Range::BelowOne: local += interval::derivativeTerm(interval::slope(from, to, k.scheme), atFrom, atTo); break;
-      case Constants::Range::AboveOne: local += interval::derivativeTerm(interval::curvature(from, to), atFrom, atTo); break;
-      case Constants::Range::Integral:
-        local += interval::integralTerm(from, to, s.t, atFrom, atTo, k.p, k.scheme, k.invGamma1, k.invGamma2);
-        break;
-    }
-  };
   for (std::size_t l = 1; l < count_; ++l)
-    if (window_[l].t > window_[l - 1].t) onInterval(window_[l - 1], window_[l], power[l - 1], power[l]);
-  if (s.t > window_[count_ - 1].t) onInterval(window_[count_ - 1], s, power[count_ - 1], power[count_]);
-
-  const double older = history(s.t) * k.invGammaHistory;
-  switch (k.range) {
-    case Constants::Range::BelowOne: return local * k.invGamma1 + older;  // eq45, n = 1
-    case Constants::Range::AboveOne:                                      // eq45, n = 2, + eq32's initial term
-      return rateAtBegin_ * interval::initialKernel(tb_, span, s.t, k.a, k.invGamma1, k.invGamma2) +
-             (local * k.invGamma1 + older);
-    case Constants::Range::Integral: return local + older;  // eq46
-  }
-  return 0.0;
+    if (window_[l].t > window_[l - 1].t) local += k.windowTerm(window_[l - 1], window_[l], s.t, power[l - 1], power[l]);
+  if (s.t > window_[count_ - 1].t) local += k.windowTerm(window_[count_ - 1], s, s.t, power[count_ - 1], power[count_]);
+  return k.value(local, history(s.t), tb_, rateAtBegin_, span, s.t);
 }
 
 // Fixed size: no lengths but the two that restore() checks before reading on.

@@ -59,6 +59,19 @@ class FastFractionalMemory {
     double invGamma1, invGamma2;    // as FractionalMemory
     double invGammaHistory;         // 1/Gamma(1 - alpha): turns int g(tau) (t - tau)^-alpha into the operator
     std::shared_ptr<const SumOfExponentials> kernel;
+
+    // The memory's formulas, shared with engine/FixedStepMemory.hpp. g on an interval [from, to]
+    // as it is folded: g(tau) = constant - ramp (to.t - tau), zeta' (0 < a < 1), zeta'' (1 < a < 2)
+    // or zeta (-1 < a < 0), constant (A_l of eq45; B_l of eq46, paper) or linear (eq46, L1).
+    struct Density {
+      double constant = 0, ramp = 0;
+    };
+    Density density(const NormalSample& from, const NormalSample& to) const;
+    // One window interval's exact term at the trial time t (to.t > from.t), given (t - from.t)^p and (t - to.t)^p.
+    double windowTerm(const NormalSample& from, const NormalSample& to, double t, double atFrom, double atTo) const;
+    // The operator (eq45, eq46; eq32's initial term for 1 < a < 2) from the window's terms and the
+    // history sum int g(tau) (t - tau)^-alpha dtau over what was folded.
+    double value(double window, double history, double tb, double rateAtBegin, const StepSpan& span, double t) const;
   };
 
   FastFractionalMemory(std::shared_ptr<const Constants> constants, const NormalSample& atBegin);
@@ -95,5 +108,39 @@ class FastFractionalMemory {
   std::array<NormalSample, windowCapacity> window_{};  // window_[0].t = T, the accumulators' time
   std::array<double, maxExponentials> accumulator_{};  // H_i, the first exponentials_ in use
 };
+
+// Inline: the fixed-step memory calls them a few times per step of every collision.
+inline FastFractionalMemory::Constants::Density FastFractionalMemory::Constants::density(const NormalSample& from,
+                                                                              const NormalSample& to) const {
+  switch (range) {
+    case Range::BelowOne: return {interval::slope(from, to, scheme), 0.0};
+    case Range::AboveOne: return {interval::curvature(from, to), 0.0};
+    case Range::Integral:
+      return {to.overlap, scheme == FractionalScheme::L1 ? (to.overlap - from.overlap) / (to.t - from.t) : 0.0};
+  }
+  return {};
+}
+
+inline double FastFractionalMemory::Constants::windowTerm(const NormalSample& from, const NormalSample& to, double t,
+                                                   double atFrom, double atTo) const {
+  switch (range) {
+    case Range::BelowOne: return interval::derivativeTerm(interval::slope(from, to, scheme), atFrom, atTo);
+    case Range::AboveOne: return interval::derivativeTerm(interval::curvature(from, to), atFrom, atTo);
+    case Range::Integral: return interval::integralTerm(from, to, t, atFrom, atTo, p, scheme, invGamma1, invGamma2);
+  }
+  return 0.0;
+}
+
+inline double FastFractionalMemory::Constants::value(double window, double history, double tb, double rateAtBegin,
+                                              const StepSpan& span, double t) const {
+  const double older = history * invGammaHistory;
+  switch (range) {
+    case Range::BelowOne: return window * invGamma1 + older;  // eq45, n = 1
+    case Range::AboveOne:                                      // eq45, n = 2, + eq32's initial term
+      return rateAtBegin * interval::initialKernel(tb, span, t, a, invGamma1, invGamma2) + (window * invGamma1 + older);
+    case Range::Integral: return window + older;  // eq46
+  }
+  return 0.0;
+}
 
 }  // namespace fracviz
