@@ -3,6 +3,8 @@
 #include "engine/CollisionOutcome.hpp"
 #include "engine/ContactGeometry.hpp"
 #include "engine/DriftCrossing.hpp"
+#include "engine/FixedStepMemory.hpp"
+#include "engine/FractionalLaw.hpp"
 #include "engine/LinearLaw.hpp"
 #include "engine/MotionTotals.hpp"
 #include "engine/Parallel.hpp"
@@ -10,25 +12,47 @@
 #include "engine/StateArchive.hpp"
 
 #include <algorithm>
+#include <cstddef>
 #include <cmath>
 #include <iterator>
+#include <new>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
 
 namespace fracviz {
 
+// The storage of the fixed-step memories' records (engine/FixedStepMemory.hpp): memoryLines per
+// neighbour entry, in the entries' order, so that the sweep streams through the ones in use.
+struct alignas(64) PackingMemoryLine {
+  std::byte bytes[64];
+};
+
 struct PackingLawKernel {
   const NormalLaw* law = nullptr;
   bool linear = false, tension = false;
   double k = 0, c = 0;  // the linear law's, evaluated inline (no virtual call, no state)
-  explicit PackingLawKernel(const NormalLaw& l) : law(&l), tension(l.allowsTension()) {
+  // The fractional law with the fast memory: its collisions' memories on the engine's fixed step,
+  // held in the engine's own records (PackingMemoryLine), times eq31's coefficient.
+  std::shared_ptr<const FixedStepMemory> fixedStep;
+  double coefficient = 0;
+  std::size_t memoryLines = 0;  // a record's cache lines (0: no records)
+  PackingLawKernel(const NormalLaw& l, double step) : law(&l), tension(l.allowsTension()) {
     if (const auto* lin = dynamic_cast<const LinearLaw*>(&l)) {
       linear = true;
       k = lin->stiffness();
       c = lin->damping();
+    } else if (const auto* fractional = dynamic_cast<const FractionalLaw*>(&l)) {
+      const double a = fractional->rule().at(2);  // clusters count as binary
+      if (auto constants = fractional->constantsFor(a); constants && FixedStepMemory::fits(*constants, step)) {
+        fixedStep = std::make_shared<const FixedStepMemory>(*constants, step);
+        coefficient = fractional->coefficientFor(a);
+        memoryLines = fixedStep->recordBytes() / sizeof(PackingMemoryLine);
+      }
     }
   }
+  // True if its collisions keep a NormalLawState (on the heap, prefetched by the sweep).
+  bool keepsStates() const { return !linear && !fixedStep; }
 };
 
 // A neighbour entry's status, kept apart from its state (PackingContact) so that the hot loop reads
@@ -48,7 +72,8 @@ struct PackingContact {
   double peakForce = 0, peakOverlap = 0;
 };
 
-// What only its begin and end read, and the laws other than the linear one.
+// What only its begin and end read, and the laws' states on the heap (not the linear law, nor the
+// fixed-step memory: PackingMemoryLine).
 struct PackingHistory {
   double beginTime = 0, normalVelocityBegin = 0;
   double minForce = 0;  // written only when the law turns attractive
@@ -93,9 +118,22 @@ void startLawState(PackingHistory& history, const PackingLawKernel& law, double 
   history.lawHotBytes = history.law->hotBytes();
 }
 
+// Entry e's record of the fixed-step memory, or null if the law keeps none.
+FixedStepMemory::Record* memoryRecord(std::vector<PackingMemoryLine>& memory, const PackingLawKernel& law, std::size_t e) {
+  if (!law.fixedStep) return nullptr;
+  return std::launder(reinterpret_cast<FixedStepMemory::Record*>(memory[e * law.memoryLines].bytes));
+}
+const FixedStepMemory::Record* memoryRecord(const std::vector<PackingMemoryLine>& memory, const PackingLawKernel& law,
+                                            std::size_t e) {
+  if (!law.fixedStep) return nullptr;
+  return std::launder(reinterpret_cast<const FixedStepMemory::Record*>(memory[e * law.memoryLines].bytes));
+}
+
 // A collision begins at t_b (Def. 1), located inside the step. Out of line: the hot loop stays small.
+// record: its fixed-step memory (law.fixedStep), else null.
 [[gnu::noinline]] void beginCollision(std::uint8_t& status, PackingContact& c, PackingHistory& history,
-                                      const PackingLawKernel& law, double beginTime, double rate) {
+                                      FixedStepMemory::Record* record, const PackingLawKernel& law, double beginTime,
+                                      double rate) {
   // During the drift the relative velocity is constant, so the rate at t is the rate at t_b too.
   status = Active;
   history.beginTime = beginTime;
@@ -106,7 +144,10 @@ void startLawState(PackingHistory& history, const PackingLawKernel& law, double 
     c.raw = law.c * rate;
   } else {
     c.raw = 0;
-    startLawState(history, law, beginTime, rate);
+    if (record)
+      law.fixedStep->begin(*record, NormalSample{beginTime, 0.0, rate});
+    else
+      startLawState(history, law, beginTime, rate);
   }
 }
 
@@ -122,6 +163,17 @@ void prefetchLawStates(const std::vector<PackingHistory>& histories, const std::
     const std::size_t bytes = histories[e].lawHotBytes;
     for (std::size_t at = 0; at < bytes; at += 64) __builtin_prefetch(state + at);
     __builtin_prefetch(state + bytes - 1);  // the last line, when the state does not start on a line
+  }
+}
+
+// The fixed-step memories' records of sphere i's collisions (pairs it owns, or walls), as
+// prefetchLawStates: the ones in use are every other entry or so, too sparse for the processor to
+// stream them on its own.
+void prefetchRecords(const std::vector<PackingMemoryLine>& memory, std::size_t lines, const std::uint8_t* status,
+                     std::size_t first, std::size_t last) {
+  for (std::size_t e = first; e < last; ++e) {
+    if (status[e] != Active) continue;
+    for (std::size_t l = 0; l < lines; ++l) __builtin_prefetch(memory[e * lines + l].bytes);
   }
 }
 
@@ -160,8 +212,9 @@ template <class OnEnd>
 // the overlap crossed the reference inside the drift (engine/DriftCrossing.hpp). Returns the applied
 // normal force (0 once the collision has ended).
 template <class Lead, class OnEnd>
-double advance(std::uint8_t& status, PackingContact& c, PackingHistory& history, const PackingLawKernel& law,
-               double overlap, double rate, double t, double h, double decayThreshold, Lead&& lead, OnEnd&& onEnd) {
+double advance(std::uint8_t& status, PackingContact& c, PackingHistory& history, FixedStepMemory::Record* record,
+               const PackingLawKernel& law, double overlap, double rate, double t, double h, double decayThreshold,
+               Lead&& lead, OnEnd&& onEnd) {
   if (status == Apart) c.reference = 0;
   const double zeta = overlap - c.reference;
   if (status != Active) {
@@ -169,10 +222,13 @@ double advance(std::uint8_t& status, PackingContact& c, PackingHistory& history,
       if (overlap <= 0) status = Apart;  // separated: the residual is forgotten
       return 0;
     }
-    beginCollision(status, c, history, law, t - lead(c.reference), rate);
+    beginCollision(status, c, history, record, law, t - lead(c.reference), rate);
   }
   const NormalSample sample{t, zeta, rate};
-  const double raw = law.linear ? law.k * zeta + law.c * rate : history.law->force(sample, StepSpan{t - h, t});
+  // The fixed-step memory commits the sample as it evaluates: a collision that ends here drops it.
+  const double raw = law.linear ? law.k * zeta + law.c * rate
+                     : record   ? law.coefficient * law.fixedStep->advance(*record, sample, StepSpan{t - h, t})
+                                : history.law->force(sample, StepSpan{t - h, t});
   if (zeta <= 0) [[unlikely]] {  // eq24
     endCollision(status, c, history, EndCriterion::OverlapClosed, t - lead(c.reference), overlap, rate, raw, onEnd);
     return 0;
@@ -186,7 +242,7 @@ double advance(std::uint8_t& status, PackingContact& c, PackingHistory& history,
     endCollision(status, c, history, EndCriterion::ForceDecayed, t, overlap, rate, raw, onEnd);
     return 0;
   }
-  if (!law.linear) history.law->commit(sample);
+  if (law.keepsStates()) history.law->commit(sample);
   const double applied = law.tension ? raw : std::max(raw, 0.0);  // eq31
   c.raw = raw;
   c.peakForce = std::max(c.peakForce, applied);
@@ -231,6 +287,8 @@ struct Slots {
   std::vector<PackingContact>& contacts;
   std::vector<PackingHistory>& histories;
   std::vector<PackingFriction>& frictions;  // empty when that friction is off
+  std::vector<PackingMemoryLine>& memory;   // memoryLines per entry (empty without a fixed-step memory)
+  std::size_t memoryLines;
 };
 template <class PartnerOld, class PartnerNew>
 void carry(Slots from, std::size_t oldBegin, std::size_t oldEnd, PartnerOld oldPartner, Slots to,
@@ -245,6 +303,9 @@ void carry(Slots from, std::size_t oldBegin, std::size_t oldEnd, PartnerOld oldP
       to.contacts[k] = from.contacts[e];
       to.histories[k] = std::move(from.histories[e]);
       if (!from.frictions.empty()) to.frictions[k] = from.frictions[e];
+      if (from.status[e] == Active && from.memoryLines > 0)
+        std::copy_n(from.memory.begin() + static_cast<std::ptrdiff_t>(e * from.memoryLines), from.memoryLines,
+                    to.memory.begin() + static_cast<std::ptrdiff_t>(k * from.memoryLines));
     }
     // else: unreachable for a pair that overlaps (it is inside the new list's reach)
   }
@@ -273,8 +334,8 @@ PackingWorld::PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls,
   }
   if (settings_.skin == 0 && n > 0) settings_.skin = 0.2 * *std::min_element(radius_.begin(), radius_.end());
   neighbours_ = NeighbourList(settings_.skin > 0 ? settings_.skin : 1.0, threads_);
-  sphereLaw_ = std::make_unique<PackingLawKernel>(*laws_.spheres);
-  wallLaw_ = std::make_unique<PackingLawKernel>(*laws_.walls);
+  sphereLaw_ = std::make_unique<PackingLawKernel>(*laws_.spheres, settings_.timeStep);
+  wallLaw_ = std::make_unique<PackingLawKernel>(*laws_.walls, settings_.timeStep);
   endedByThread_.resize(static_cast<std::size_t>(threads_));
   sphereFriction_ = laws_.sphereFriction.enabled();
   wallFriction_ = laws_.wallFriction.enabled();
@@ -288,6 +349,8 @@ PackingWorld::PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls,
   wallContacts_.resize(neighbours_.wallPairCount());
   pairHistories_.resize(neighbours_.pairCount());
   wallHistories_.resize(neighbours_.wallPairCount());
+  pairMemory_.resize(neighbours_.pairCount() * sphereLaw_->memoryLines);
+  wallMemory_.resize(neighbours_.wallPairCount() * wallLaw_->memoryLines);
   pairStatus_.assign(neighbours_.pairCount(), Apart);
   wallStatus_.assign(neighbours_.wallPairCount(), Apart);
   if (sphereFriction_) pairFrictions_.assign(neighbours_.pairCount(), PackingFriction{});
@@ -348,7 +411,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
   const PackingLawKernel& wallLaw = *wallLaw_;
   const bool logging = settings_.collisionLog;
   const bool friction = sphereFriction_ || wallFriction_;
-  const bool prefetch = !(sphereLaw.linear && wallLaw.linear);  // the linear law keeps no state
+  const bool prefetch = sphereLaw.keepsStates() || wallLaw.keepsStates();  // the others keep none on the heap
   bool finite = true;
   FRACVIZ_OMP(omp parallel num_threads(threads_) reduction(&& : finite))
   {
@@ -363,6 +426,8 @@ bool PackingWorld::computeAccelerations(bool kick) {
       if (const std::size_t ahead = i + prefetchAhead; prefetch && ahead < static_cast<std::size_t>(n)) {
         prefetchLawStates(pairHistories_, pairStatus_.data(), neighbours_.first(ahead), neighbours_.first(ahead + 1));
         prefetchLawStates(wallHistories_, wallStatus_.data(), neighbours_.firstWall(ahead), neighbours_.firstWall(ahead + 1));
+      } else if (sphereLaw.fixedStep && ahead < static_cast<std::size_t>(n)) {
+        prefetchRecords(pairMemory_, sphereLaw.memoryLines, pairStatus_.data(), neighbours_.first(ahead), neighbours_.first(ahead + 1));
       }
       const Vec3 xi = x.col(ii), vi = v.col(ii);
       const double ri = radius_[i];
@@ -381,7 +446,8 @@ bool PackingWorld::computeAccelerations(bool kick) {
         const Vec3 u = Vec3(v.col(jj)) - vi;
         const double rate = -u.dot(normal);  // d overlap / dt, > 0 approaching
         const double R = advance(
-            status, pairContacts_[e], pairHistories_[e], sphereLaw, reach - distance, rate, t, h, decay,
+            status, pairContacts_[e], pairHistories_[e], memoryRecord(pairMemory_, sphereLaw, e), sphereLaw,
+            reach - distance, rate, t, h, decay,
             [&](double reference) { return pairCrossing(d, u, reach - reference, h); },
             [&](CollisionRecord& record) {
               if (!logging) {
@@ -428,6 +494,8 @@ bool PackingWorld::computeAccelerations(bool kick) {
     // then, if thenKick, the half kick.
     auto gather = [&](Eigen::Index ii, bool thenKick) {
       const auto i = static_cast<std::size_t>(ii);
+      if (const std::size_t ahead = i + prefetchAhead; wallLaw.fixedStep && ahead < static_cast<std::size_t>(n))
+        prefetchRecords(wallMemory_, wallLaw.memoryLines, wallStatus_.data(), neighbours_.firstWall(ahead), neighbours_.firstWall(ahead + 1));
       Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
       for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e)
         force += pairForce_.col(static_cast<Eigen::Index>(e));
@@ -452,7 +520,8 @@ bool PackingWorld::computeAccelerations(bool kick) {
         }
         const double rate = -vi.dot(wall.normal);
         const double R = advance(
-            status, wallContacts_[e], wallHistories_[e], wallLaw, overlap, rate, t, h, decay,
+            status, wallContacts_[e], wallHistories_[e], memoryRecord(wallMemory_, wallLaw, e), wallLaw, overlap, rate,
+            t, h, decay,
             [&](double reference) { return wallCrossing(overlap - reference, rate, h); },
             [&](CollisionRecord& record) {
               if (!logging) {
@@ -613,21 +682,27 @@ void PackingWorld::rebuildNeighbours() {
   std::vector<std::uint8_t> pairStatus(neighbours_.pairCount(), Apart), wallStatus(neighbours_.wallPairCount(), Apart);
   std::vector<PackingFriction> pairFrictions(sphereFriction_ ? neighbours_.pairCount() : 0),
       wallFrictions(wallFriction_ ? neighbours_.wallPairCount() : 0);
+  const std::size_t pairLines = sphereLaw_->memoryLines, wallLines = wallLaw_->memoryLines;
+  std::vector<PackingMemoryLine> pairMemory(neighbours_.pairCount() * pairLines), wallMemory(neighbours_.wallPairCount() * wallLines);
   const auto n = static_cast<Eigen::Index>(spheres_.size());
   FRACVIZ_OMP(omp parallel for schedule(static) num_threads(threads_))
   for (Eigen::Index ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
-    carry(Slots{pairStatus_, pairContacts_, pairHistories_, pairFrictions_}, before.first(i), before.first(i + 1),
-          [&](std::size_t e) { return before.partner(e); }, Slots{pairStatus, pairs, pairHistories, pairFrictions}, neighbours_.first(i),
+    carry(Slots{pairStatus_, pairContacts_, pairHistories_, pairFrictions_, pairMemory_, pairLines}, before.first(i),
+          before.first(i + 1), [&](std::size_t e) { return before.partner(e); },
+          Slots{pairStatus, pairs, pairHistories, pairFrictions, pairMemory, pairLines}, neighbours_.first(i),
           neighbours_.first(i + 1), [&](std::size_t e) { return neighbours_.partner(e); });
-    carry(Slots{wallStatus_, wallContacts_, wallHistories_, wallFrictions_}, before.firstWall(i), before.firstWall(i + 1),
-          [&](std::size_t e) { return before.wall(e); }, Slots{wallStatus, walls, wallHistories, wallFrictions}, neighbours_.firstWall(i),
+    carry(Slots{wallStatus_, wallContacts_, wallHistories_, wallFrictions_, wallMemory_, wallLines}, before.firstWall(i),
+          before.firstWall(i + 1), [&](std::size_t e) { return before.wall(e); },
+          Slots{wallStatus, walls, wallHistories, wallFrictions, wallMemory, wallLines}, neighbours_.firstWall(i),
           neighbours_.firstWall(i + 1), [&](std::size_t e) { return neighbours_.wall(e); });
   }
   pairContacts_.swap(pairs);
   wallContacts_.swap(walls);
   pairHistories_.swap(pairHistories);
   wallHistories_.swap(wallHistories);
+  pairMemory_.swap(pairMemory);
+  wallMemory_.swap(wallMemory);
   pairStatus_.swap(pairStatus);
   wallStatus_.swap(wallStatus);
   pairFrictions_.swap(pairFrictions);
@@ -709,6 +784,8 @@ void PackingWorld::finish() {
   });
 }
 
+const FixedStepMemory* PackingWorld::fixedStepMemory(bool wall) const { return (wall ? wallLaw_ : sphereLaw_)->fixedStep.get(); }
+
 std::size_t PackingWorld::contactCount() const {
   return static_cast<std::size_t>(std::count(pairStatus_.begin(), pairStatus_.end(), Active));
 }
@@ -762,7 +839,7 @@ namespace {
 constexpr std::uint32_t packingTag = 0x5041434B;  // "PACK"
 constexpr std::uint32_t slotsTag = 0x534C4F54;    // "SLOT"
 constexpr std::uint32_t endTag = 0x454E4421;      // "END!"
-constexpr std::int64_t packingFormat = 1;
+constexpr std::int64_t packingFormat = 2;  // 2: the fixed-step memories
 }  // namespace
 
 // The slots that hold a state (Active or Residual), each with its entry and partner, so that
@@ -772,6 +849,8 @@ void PackingWorld::saveSlots(StateWriter& out, bool wall) const {
   const std::vector<PackingContact>& contacts = wall ? wallContacts_ : pairContacts_;
   const std::vector<PackingHistory>& histories = wall ? wallHistories_ : pairHistories_;
   const std::vector<PackingFriction>& frictions = wall ? wallFrictions_ : pairFrictions_;
+  const PackingLawKernel& law = wall ? *wallLaw_ : *sphereLaw_;
+  const std::vector<PackingMemoryLine>& memory = wall ? wallMemory_ : pairMemory_;
   out.putTag(slotsTag);
   out.putSize(status.size());
   out.putSize(status.size() - static_cast<std::size_t>(std::count(status.begin(), status.end(), Apart)));
@@ -784,7 +863,9 @@ void PackingWorld::saveSlots(StateWriter& out, bool wall) const {
     for (double v : {c.reference, c.raw, c.peakForce, c.peakOverlap}) out.putDouble(v);
     const PackingHistory& h = histories[e];
     for (double v : {h.beginTime, h.normalVelocityBegin, h.minForce}) out.putDouble(v);
-    out.putBool(h.law != nullptr);
+    const FixedStepMemory::Record* record = status[e] == Active ? memoryRecord(memory, law, e) : nullptr;
+    out.putBool(h.law != nullptr || record != nullptr);
+    if (record) law.fixedStep->save(*record, out);
     if (h.law) h.law->save(out);
     if (frictions.empty()) continue;
     const PackingFriction& f = frictions[e];
@@ -799,6 +880,7 @@ void PackingWorld::restoreSlots(StateReader& in, bool wall) {
   std::vector<PackingContact>& contacts = wall ? wallContacts_ : pairContacts_;
   std::vector<PackingHistory>& histories = wall ? wallHistories_ : pairHistories_;
   std::vector<PackingFriction>& frictions = wall ? wallFrictions_ : pairFrictions_;
+  std::vector<PackingMemoryLine>& memory = wall ? wallMemory_ : pairMemory_;
   const PackingLawKernel& law = wall ? *wallLaw_ : *sphereLaw_;
   const std::size_t entries = wall ? neighbours_.wallPairCount() : neighbours_.pairCount();
   in.expectTag(slotsTag, wall ? "the sphere-wall contacts" : "the sphere-sphere contacts");
@@ -809,6 +891,7 @@ void PackingWorld::restoreSlots(StateReader& in, bool wall) {
   histories.clear();
   histories.resize(entries);
   if (wall ? wallFriction_ : sphereFriction_) frictions.assign(entries, PackingFriction{});
+  memory.assign(entries * law.memoryLines, PackingMemoryLine{});
   for (std::size_t k = in.getSize(); k-- > 0;) {
     const std::size_t e = in.getSize();
     const std::int64_t partner = in.getInt();
@@ -821,7 +904,9 @@ void PackingWorld::restoreSlots(StateReader& in, bool wall) {
     for (double* v : {&h.beginTime, &h.normalVelocityBegin, &h.minForce}) *v = in.getDouble();
     if (in.getBool() != (status[e] == Active && !law.linear))
       throw StateArchiveError("the engine state's contact histories do not fit the scene's laws");
-    if (status[e] == Active && !law.linear) {  // as beginCollision, then its history
+    if (FixedStepMemory::Record* record = status[e] == Active ? memoryRecord(memory, law, e) : nullptr) {
+      law.fixedStep->restore(*record, in);
+    } else if (status[e] == Active && !law.linear) {  // as beginCollision, then its history
       startLawState(h, law, h.beginTime, h.normalVelocityBegin);
       h.law->restore(in);
     }

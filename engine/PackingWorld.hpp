@@ -44,6 +44,8 @@ struct PackingLawKernel;  // a normal law, with the linear law's coefficients in
 struct PackingEnded;      // a collision that ended in the current step, before it is logged
 struct PackingFriction;   // a neighbour entry's friction state (when its friction is on)
 struct PackingConstraints; // a chunk's rolling and static contacts waiting for their tangential force (eq37)
+class FixedStepMemory;
+struct PackingMemoryLine;  // storage of the fixed-step fractional memories (engine/FixedStepMemory.hpp)
 
 struct PackingSettings {
   double timeStep = 1e-6;
@@ -90,6 +92,10 @@ class PackingWorld final : public Simulation {
   std::size_t contactCount() const;      // sphere-sphere collisions in progress
   std::size_t wallContactCount() const;  // sphere-wall collisions in progress
   const NeighbourList& neighbours() const { return neighbours_; }
+  // The fast fractional memory on the engine's step that the sphere-sphere (wall: sphere-wall)
+  // collisions keep in the engine's own records, or null: another law, or one whose memory does
+  // not fit the step (FixedStepMemory::fits), keeps its NormalLawState.
+  const FixedStepMemory* fixedStepMemory(bool wall = false) const;
   int threads() const { return threads_; }
 
   Vec3 contactForce(int sphere) const override;  // m (a - g) at the current state
@@ -140,6 +146,7 @@ class PackingWorld final : public Simulation {
   NeighbourList neighbours_;
   std::vector<PackingContact> pairContacts_, wallContacts_;  // per neighbour entry
   std::vector<PackingHistory> pairHistories_, wallHistories_;
+  std::vector<PackingMemoryLine> pairMemory_, wallMemory_;  // per neighbour entry, PackingLawKernel::memoryLines each
   std::vector<std::uint8_t> pairStatus_, wallStatus_;         // PackingStatus, per neighbour entry
   std::unique_ptr<PackingLawKernel> sphereLaw_, wallLaw_;
   std::vector<std::vector<PackingEnded>> endedByThread_;

@@ -18,6 +18,7 @@ add_executable(engine_tests
   test_friction.cpp
   test_checkpoint_state.cpp
   test_fast_memory.cpp
+  test_fixed_step_memory.cpp
   test_packing.cpp
   AllocationCount.cpp)
 target_link_libraries(engine_tests PRIVATE fracviz_engine fracviz_catch_main fracviz_options)

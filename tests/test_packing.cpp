@@ -4,6 +4,7 @@
 #include "TwoBody.hpp"
 
 #include "engine/DriftCrossing.hpp"
+#include "engine/FixedStepMemory.hpp"
 #include "engine/FractionalLaw.hpp"
 #include "engine/LinearLaw.hpp"
 #include "engine/NeighbourList.hpp"
@@ -304,6 +305,27 @@ TEST_CASE("packing: a sphere dropped on a wall and a fractional head-on collisio
     CHECK(fixed.beginTime == Approx(exact.beginTime).epsilon(1e-9));
     CHECK(fixed.collisionalTime() == Approx(exact.collisionalTime()).epsilon(3.4e-4));
     CHECK(fixed.restitution() == Approx(exact.restitution()).epsilon(3.4e-4));
+    CHECK(packing.fixedStepMemory() == nullptr);  // the step is below the kernel's delta (1e-7 s)
+  }
+  SECTION("fractional a = 0.3 on the engine's fixed-step memory, against the exact sums in the same engine") {
+    testing::TwoBody setup;
+    setup.timeStep = 2e-7;
+    auto run = [&](FractionalMemoryChoice memory, bool fixedStep) {
+      const auto law = std::make_shared<FractionalLaw>(1e5, 0.3, 0.3, FractionalScheme::L1, memory, 1e-2);
+      PackingWorld packing = packingOf(*testing::makeTwoBody(setup, law), law, setup.timeStep);
+      REQUIRE((packing.fixedStepMemory() != nullptr) == fixedStep);
+      return testing::firstCollision(packing, 1e-2);
+    };
+    const CollisionRecord exact = run(FractionalMemoryChoice::Exact, false), fast = run(FractionalMemoryChoice::Fast, true);
+    REQUIRE(exact.end == fast.end);
+    INFO("relative differences: t_c " << fast.collisionalTime() / exact.collisionalTime() - 1 << ", e "
+                                       << fast.restitution() / exact.restitution() - 1 << ", peak force "
+                                       << fast.peakForce / exact.peakForce - 1);
+    // The same steps; the forces differ by the kernels' errors (measured: t_c 1.3e-12, e 9.4e-14, peak 1.1e-12).
+    CHECK(fast.beginTime == exact.beginTime);
+    CHECK(fast.collisionalTime() == Approx(exact.collisionalTime()).epsilon(1e-9));
+    CHECK(fast.restitution() == Approx(exact.restitution()).epsilon(1e-9));
+    CHECK(fast.peakForce == Approx(exact.peakForce).epsilon(1e-9));
   }
 }
 
