@@ -12,19 +12,21 @@
 //
 // The hot loop: a Verlet neighbour list with a skin (engine/NeighbourList.hpp), one contact slot
 // per list entry (its state and law history, carried across rebuilds), no allocation per step for
-// the linear law (the collision log grows unless PackingSettings::collisionLog is off; the other
-// laws allocate their state when a collision begins), and OpenMP over the spheres. Each pair's
-// force is computed once, by the thread that owns its first sphere, and each sphere sums its own
-// pairs, then the pairs listed against it, then its walls, in the list's order: the result is the
-// same bit for bit for any thread count. (With friction the threads take chunks of spheres, and the
-// rolling contacts are held in one serial pass: docs/numerics.md, "The packing engine".)
+// the linear law and for the fractional law with the fast memory, whose collisions keep their
+// memory in the engine's own records (engine/FixedStepMemory.hpp); the collision log grows unless
+// PackingSettings::collisionLog is off, and the other laws allocate their state when a collision
+// begins. OpenMP over the spheres: each pair's force is computed once, by the thread that owns its
+// first sphere, and each sphere sums its own pairs, then the pairs listed against it, then its
+// walls, in the list's order: the result is the same bit for bit for any thread count. (With
+// friction the threads take chunks of spheres, and the rolling contacts are held in one serial
+// pass: docs/numerics.md, "The packing engine".)
 //
-// Scope: spheres and plane walls, gravity, every normal law (the linear law inline, the others
-// through NormalLawState), eq24-eq26 ends and the re-contact rule as in World, and World's friction
-// (torsion-sliding, rolling and static with the same switches, checked at the steps; the rolling
-// contacts held one after the other in a fixed order). Clusters count as binary (a conversion
-// degree that depends on the cluster size sees 2). A run reaches it through the scene's
-// "engine": {"type": "packing"} (scene/WorldBuilder.hpp).
+// Scope: spheres and plane walls, gravity, every normal law (the linear law inline, the fractional
+// law's fast memory in the engine's records, the others through NormalLawState), eq24-eq26 ends and
+// the re-contact rule as in World, and World's friction (torsion-sliding, rolling and static with
+// the same switches, checked at the steps; the rolling contacts held one after the other in a fixed
+// order). Clusters count as binary (a conversion degree that depends on the cluster size sees 2). A
+// run reaches it through the scene's "engine": {"type": "packing"} (scene/WorldBuilder.hpp).
 #include "engine/Body.hpp"
 #include "engine/CollisionRecord.hpp"
 #include "engine/NeighbourList.hpp"

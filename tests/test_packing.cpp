@@ -360,18 +360,25 @@ TEST_CASE("packing: what it cannot run is refused, with what and where", "[packi
 }
 
 #if FRACVIZ_COUNTS_ALLOCATIONS  // not under AddressSanitizer (tests/AllocationCount.hpp)
-TEST_CASE("packing: a step of the linear law allocates nothing", "[packing]") {
+TEST_CASE("packing: a step of the linear law, or of the fractional law on the fixed-step memory, allocates nothing",
+          "[packing]") {
   // 512 spheres settling, contacts beginning and ending every step, on two threads; the collision
   // log off (it grows by design). After a warm-up (OpenMP's own set-up), 300 steps: no allocation.
   const Packing p = lattice(8);
-  PackingWorld world = settle(p, 2, 3e-4, nullptr, false);
-  for (int s = 0; s < 20; ++s) world.step();
-  const std::size_t before = testing::allocationCount(), endedBefore = world.endedCount();
-  for (int s = 0; s < 300; ++s) world.step();
-  const std::size_t during = testing::allocationCount() - before;
-  REQUIRE(world.endedCount() - endedBefore > 1000);  // collisions did begin and end meanwhile
-  REQUIRE(world.neighbours().builds() == 1);
-  CHECK(during == 0);
+  const auto fractional = std::make_shared<FractionalLaw>(1e5, 1.3, 0.3, FractionalScheme::L1,
+                                                          FractionalMemoryChoice::Fast, 1e-3);
+  for (const std::shared_ptr<const NormalLaw>& law : {std::shared_ptr<const NormalLaw>(), std::shared_ptr<const NormalLaw>(fractional)}) {
+    PackingWorld world = settle(p, 2, 3e-4, law, false);
+    INFO((law ? "fractional" : "linear") << " law");
+    REQUIRE((world.fixedStepMemory() != nullptr) == (law != nullptr));
+    for (int s = 0; s < 20; ++s) world.step();
+    const std::size_t before = testing::allocationCount(), endedBefore = world.endedCount();
+    for (int s = 0; s < 300; ++s) world.step();
+    const std::size_t during = testing::allocationCount() - before;
+    REQUIRE(world.endedCount() - endedBefore > 1000);  // collisions did begin and end meanwhile
+    REQUIRE(world.neighbours().builds() == 1);
+    CHECK(during == 0);
+  }
 }
 #endif
 
