@@ -151,7 +151,7 @@ const FixedStepMemory::Record* memoryRecord(const std::vector<PackingMemoryLine>
   }
 }
 
-// The law states of sphere i's collisions (pairs it owns, then walls) towards the cache: they sit
+// The law states of sphere i's collisions (the pairs it owns, or its walls) towards the cache: they sit
 // wherever the heap put them when each collision began, so without this every one is a miss the
 // sweep waits for. Issued a few spheres ahead of the sweep (prefetchAhead).
 constexpr std::size_t prefetchAhead = 4;
@@ -411,7 +411,6 @@ bool PackingWorld::computeAccelerations(bool kick) {
   const PackingLawKernel& wallLaw = *wallLaw_;
   const bool logging = settings_.collisionLog;
   const bool friction = sphereFriction_ || wallFriction_;
-  const bool prefetch = sphereLaw.keepsStates() || wallLaw.keepsStates();  // the others keep none on the heap
   bool finite = true;
   FRACVIZ_OMP(omp parallel num_threads(threads_) reduction(&& : finite))
   {
@@ -423,11 +422,12 @@ bool PackingWorld::computeAccelerations(bool kick) {
     // The pairs of sphere i, each computed once: the force on i goes to pairForce_ (read by both).
     auto pairs = [&](Eigen::Index ii) {
       const auto i = static_cast<std::size_t>(ii);
-      if (const std::size_t ahead = i + prefetchAhead; prefetch && ahead < static_cast<std::size_t>(n)) {
-        prefetchLawStates(pairHistories_, pairStatus_.data(), neighbours_.first(ahead), neighbours_.first(ahead + 1));
-        prefetchLawStates(wallHistories_, wallStatus_.data(), neighbours_.firstWall(ahead), neighbours_.firstWall(ahead + 1));
-      } else if (sphereLaw.fixedStep && ahead < static_cast<std::size_t>(n)) {
-        prefetchRecords(pairMemory_, sphereLaw.memoryLines, pairStatus_.data(), neighbours_.first(ahead), neighbours_.first(ahead + 1));
+      if (const std::size_t ahead = i + prefetchAhead; !sphereLaw.linear && ahead < static_cast<std::size_t>(n)) {
+        const std::size_t first = neighbours_.first(ahead), last = neighbours_.first(ahead + 1);
+        if (sphereLaw.keepsStates())
+          prefetchLawStates(pairHistories_, pairStatus_.data(), first, last);
+        else if (sphereLaw.fixedStep)
+          prefetchRecords(pairMemory_, sphereLaw.memoryLines, pairStatus_.data(), first, last);
       }
       const Vec3 xi = x.col(ii), vi = v.col(ii);
       const double ri = radius_[i];
@@ -494,8 +494,13 @@ bool PackingWorld::computeAccelerations(bool kick) {
     // then, if thenKick, the half kick.
     auto gather = [&](Eigen::Index ii, bool thenKick) {
       const auto i = static_cast<std::size_t>(ii);
-      if (const std::size_t ahead = i + prefetchAhead; wallLaw.fixedStep && ahead < static_cast<std::size_t>(n))
-        prefetchRecords(wallMemory_, wallLaw.memoryLines, wallStatus_.data(), neighbours_.firstWall(ahead), neighbours_.firstWall(ahead + 1));
+      if (const std::size_t ahead = i + prefetchAhead; !wallLaw.linear && ahead < static_cast<std::size_t>(n)) {
+        const std::size_t first = neighbours_.firstWall(ahead), last = neighbours_.firstWall(ahead + 1);
+        if (wallLaw.keepsStates())
+          prefetchLawStates(wallHistories_, wallStatus_.data(), first, last);
+        else if (wallLaw.fixedStep)
+          prefetchRecords(wallMemory_, wallLaw.memoryLines, wallStatus_.data(), first, last);
+      }
       Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
       for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e)
         force += pairForce_.col(static_cast<Eigen::Index>(e));
