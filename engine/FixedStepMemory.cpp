@@ -2,7 +2,6 @@
 #include "engine/ExponentialIntervals.hpp"
 #include "engine/StateArchive.hpp"
 
-
 #include <cmath>
 #include <stdexcept>
 #include <string>

@@ -11,8 +11,8 @@
 // A collision's state is a Record of fixed size (recordBytes(): its accumulators follow it) in
 // storage the caller lays out: the packing engine keeps one per neighbour entry, in the order its
 // sweep reads them, so that the sweep streams through them. advance() is the force and the commit
-// in one pass over the accumulators: for engines that commit every point they evaluate, or drop the
-// collision there (it ended).
+// in one call (two passes over the accumulators, which stay in the first-level cache between them):
+// for engines that commit every point they evaluate, or drop the collision there (it ended).
 //
 // The results are FastFractionalMemory's for the same points to rounding: the step's factors are
 // those of the nominal h, where FastFractionalMemory takes each interval's length as the clock's
@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -62,7 +63,7 @@ class FixedStepMemory {
   // A new collision at its begin point (as FastFractionalMemory's constructor): writes the whole record.
   void begin(Record& r, const NormalSample& atBegin) const;
   // The operator at s (as FastFractionalMemory::evaluate), and s committed (append). s must be the
-  // collision's first point after t_b, or a step after the last one: else std::logic_error.
+  // collision's first point after t_b, or a step after the last one (oneStepAfter): else std::logic_error.
   double advance(Record& r, const NormalSample& s, const StepSpan& span) const;
 
   // Checkpoints: the record and its accumulators, bit for bit.
@@ -70,7 +71,10 @@ class FixedStepMemory {
   void restore(Record& r, StateReader& in) const;
 
  private:
-  bool oneStepAfter(const Record& r, const NormalSample& s) const { return std::abs((s.t - r.newer.t) - step_) <= 1e-6 * step_; }
+  // One step after the last point, to 1e-6 of the step plus the clock's rounding at s.t.
+  bool oneStepAfter(const Record& r, const NormalSample& s) const {
+    return std::abs((s.t - r.newer.t) - step_) <= 1e-6 * step_ + 8 * std::numeric_limits<double>::epsilon() * std::abs(s.t);
+  }
   [[noreturn]] void notOneStep(const Record& r, const NormalSample& s) const;
   double advanceFirst(Record& r, const NormalSample& s, const StepSpan& span) const;  // the first two points after t_b
   static double* accumulators(Record& r) { return reinterpret_cast<double*>(&r + 1); }

@@ -177,6 +177,16 @@ void prefetchRecords(const std::vector<PackingMemoryLine>& memory, std::size_t l
   }
 }
 
+// Entries first..last (a sphere's pairs, or its walls) of a law: its heap states or its records.
+void prefetchCollisions(const PackingLawKernel& law, const std::vector<PackingHistory>& histories,
+                        const std::vector<PackingMemoryLine>& memory, const std::uint8_t* status, std::size_t first,
+                        std::size_t last) {
+  if (law.keepsStates())
+    prefetchLawStates(histories, status, first, last);
+  else if (law.fixedStep)
+    prefetchRecords(memory, law.memoryLines, status, first, last);
+}
+
 // A collision's record from its slot so far: t_b and the rate there, the reference and the peaks.
 CollisionRecord recordOf(const PackingContact& c, const PackingHistory& history) {
   CollisionRecord r;
@@ -422,13 +432,9 @@ bool PackingWorld::computeAccelerations(bool kick) {
     // The pairs of sphere i, each computed once: the force on i goes to pairForce_ (read by both).
     auto pairs = [&](Eigen::Index ii) {
       const auto i = static_cast<std::size_t>(ii);
-      if (const std::size_t ahead = i + prefetchAhead; !sphereLaw.linear && ahead < static_cast<std::size_t>(n)) {
-        const std::size_t first = neighbours_.first(ahead), last = neighbours_.first(ahead + 1);
-        if (sphereLaw.keepsStates())
-          prefetchLawStates(pairHistories_, pairStatus_.data(), first, last);
-        else if (sphereLaw.fixedStep)
-          prefetchRecords(pairMemory_, sphereLaw.memoryLines, pairStatus_.data(), first, last);
-      }
+      if (const std::size_t ahead = i + prefetchAhead; !sphereLaw.linear && ahead < static_cast<std::size_t>(n))
+        prefetchCollisions(sphereLaw, pairHistories_, pairMemory_, pairStatus_.data(), neighbours_.first(ahead),
+                           neighbours_.first(ahead + 1));
       const Vec3 xi = x.col(ii), vi = v.col(ii);
       const double ri = radius_[i];
       for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e) {
@@ -494,13 +500,9 @@ bool PackingWorld::computeAccelerations(bool kick) {
     // then, if thenKick, the half kick.
     auto gather = [&](Eigen::Index ii, bool thenKick) {
       const auto i = static_cast<std::size_t>(ii);
-      if (const std::size_t ahead = i + prefetchAhead; !wallLaw.linear && ahead < static_cast<std::size_t>(n)) {
-        const std::size_t first = neighbours_.firstWall(ahead), last = neighbours_.firstWall(ahead + 1);
-        if (wallLaw.keepsStates())
-          prefetchLawStates(wallHistories_, wallStatus_.data(), first, last);
-        else if (wallLaw.fixedStep)
-          prefetchRecords(wallMemory_, wallLaw.memoryLines, wallStatus_.data(), first, last);
-      }
+      if (const std::size_t ahead = i + prefetchAhead; !wallLaw.linear && ahead < static_cast<std::size_t>(n))
+        prefetchCollisions(wallLaw, wallHistories_, wallMemory_, wallStatus_.data(), neighbours_.firstWall(ahead),
+                           neighbours_.firstWall(ahead + 1));
       Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
       for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e)
         force += pairForce_.col(static_cast<Eigen::Index>(e));
