@@ -207,17 +207,23 @@ double FastFractionalMemory::evaluate(const NormalSample& s, const StepSpan& spa
   return k.value(local, history(s.t), tb_, rateAtBegin_, span, s.t);
 }
 
+void FastFractionalMemory::saveSample(StateWriter& out, const NormalSample& p) {
+  out.putDouble(p.t);
+  out.putDouble(p.overlap);
+  out.putDouble(p.rate);
+}
+
+NormalSample FastFractionalMemory::restoreSample(StateReader& in) {
+  return NormalSample{in.getDouble(), in.getDouble(), in.getDouble()};  // braces: read left to right
+}
+
 // Fixed size: no lengths but the two that restore() checks before reading on.
 void FastFractionalMemory::save(StateWriter& out) const {
   out.putDouble(tb_);
   out.putDouble(rateAtBegin_);
   out.putInt(static_cast<std::int64_t>(count_));
   out.putInt(static_cast<std::int64_t>(exponentials_));
-  for (const NormalSample& p : window_) {  // all windowCapacity points, the unused ones too
-    out.putDouble(p.t);
-    out.putDouble(p.overlap);
-    out.putDouble(p.rate);
-  }
+  for (const NormalSample& p : window_) saveSample(out, p);  // all windowCapacity points, the unused ones too
   for (std::size_t i = 0; i < exponentials_; ++i) out.putDouble(accumulator_[i]);
   out.putCount(committed_);
   out.putCount(earlyFolds_);
@@ -232,11 +238,7 @@ void FastFractionalMemory::restore(StateReader& in) {
                             std::to_string(exponentials) + " exponentials (expected 1 to " +
                             std::to_string(windowCapacity) + " and " + std::to_string(exponentials_) + ")");
   std::array<NormalSample, windowCapacity> window{};
-  for (NormalSample& p : window) {
-    p.t = in.getDouble();
-    p.overlap = in.getDouble();
-    p.rate = in.getDouble();
-  }
+  for (NormalSample& p : window) p = restoreSample(in);
   std::array<double, maxExponentials> accumulator{};
   for (std::size_t i = 0; i < exponentials_; ++i) accumulator[i] = in.getDouble();
   const std::uintmax_t committed = in.getCount(), earlyFolds = in.getCount();

@@ -92,6 +92,9 @@ class FastFractionalMemory {
   // Checkpoints: the whole fixed-size state (window, accumulators, counters), bit for bit.
   void save(StateWriter& out) const;
   void restore(StateReader& in);
+  // One window point (t, zeta, zeta') in a checkpoint, as this memory and FixedStepMemory write it.
+  static void saveSample(StateWriter& out, const NormalSample& p);
+  static NormalSample restoreSample(StateReader& in);
 
  private:
   void fold();  // the window's oldest interval -> the accumulators

@@ -85,11 +85,8 @@ double FixedStepMemory::advanceFirst(Record& r, const NormalSample& s, const Ste
 void FixedStepMemory::save(const Record& r, StateWriter& out) const {
   out.putDouble(r.tb);
   out.putDouble(r.rateAtBegin);
-  for (const NormalSample* p : {&r.older, &r.newer}) {
-    out.putDouble(p->t);
-    out.putDouble(p->overlap);
-    out.putDouble(p->rate);
-  }
+  FastFractionalMemory::saveSample(out, r.older);
+  FastFractionalMemory::saveSample(out, r.newer);
   out.putCount(r.committed);
   out.putInt(static_cast<std::int64_t>(decay_.size()));
   const double* h = accumulators(r);
@@ -100,11 +97,8 @@ void FixedStepMemory::restore(Record& r, StateReader& in) const {
   Record read;
   read.tb = in.getDouble();
   read.rateAtBegin = in.getDouble();
-  for (NormalSample* p : {&read.older, &read.newer}) {
-    p->t = in.getDouble();
-    p->overlap = in.getDouble();
-    p->rate = in.getDouble();
-  }
+  read.older = FastFractionalMemory::restoreSample(in);
+  read.newer = FastFractionalMemory::restoreSample(in);
   read.committed = in.getCount();
   const std::int64_t exponentials = in.getInt();
   if (read.committed < 1 || exponentials != static_cast<std::int64_t>(decay_.size()))
