@@ -154,9 +154,11 @@ const FixedStepMemory::Record* memoryRecord(const std::vector<PackingMemoryLine>
 // The law states of sphere i's collisions (the pairs it owns, or its walls) towards the cache: they sit
 // wherever the heap put them when each collision began, so without this every one is a miss the
 // sweep waits for. Issued a few spheres ahead of the sweep (prefetchAhead).
+// The three helpers are always inlined: GCC 12 takes an out-of-line function whose only statements
+// are prefetches for one without side effects and deletes its calls (bench/FRACTIONAL_REPORT.md).
 constexpr std::size_t prefetchAhead = 4;
-void prefetchLawStates(const std::vector<PackingHistory>& histories, const std::uint8_t* status, std::size_t first,
-                       std::size_t last) {
+[[gnu::always_inline]] inline void prefetchLawStates(const std::vector<PackingHistory>& histories,
+                                                     const std::uint8_t* status, std::size_t first, std::size_t last) {
   for (std::size_t e = first; e < last; ++e) {
     if (status[e] != Active || histories[e].lawHotBytes == 0) continue;
     const char* state = reinterpret_cast<const char*>(histories[e].law.get());
@@ -169,8 +171,8 @@ void prefetchLawStates(const std::vector<PackingHistory>& histories, const std::
 // The fixed-step memories' records of sphere i's collisions (pairs it owns, or walls), as
 // prefetchLawStates: the ones in use are every other entry or so, too sparse for the processor to
 // stream them on its own.
-void prefetchRecords(const std::vector<PackingMemoryLine>& memory, std::size_t lines, const std::uint8_t* status,
-                     std::size_t first, std::size_t last) {
+[[gnu::always_inline]] inline void prefetchRecords(const std::vector<PackingMemoryLine>& memory, std::size_t lines,
+                                                   const std::uint8_t* status, std::size_t first, std::size_t last) {
   for (std::size_t e = first; e < last; ++e) {
     if (status[e] != Active) continue;
     for (std::size_t l = 0; l < lines; ++l) __builtin_prefetch(memory[e * lines + l].bytes);
@@ -178,9 +180,10 @@ void prefetchRecords(const std::vector<PackingMemoryLine>& memory, std::size_t l
 }
 
 // Entries first..last (a sphere's pairs, or its walls) of a law: its heap states or its records.
-void prefetchCollisions(const PackingLawKernel& law, const std::vector<PackingHistory>& histories,
-                        const std::vector<PackingMemoryLine>& memory, const std::uint8_t* status, std::size_t first,
-                        std::size_t last) {
+[[gnu::always_inline]] inline void prefetchCollisions(const PackingLawKernel& law,
+                                                      const std::vector<PackingHistory>& histories,
+                                                      const std::vector<PackingMemoryLine>& memory,
+                                                      const std::uint8_t* status, std::size_t first, std::size_t last) {
   if (law.keepsStates())
     prefetchLawStates(histories, status, first, last);
   else if (law.fixedStep)
