@@ -849,7 +849,7 @@ namespace {
 constexpr std::uint32_t packingTag = 0x5041434B;  // "PACK"
 constexpr std::uint32_t slotsTag = 0x534C4F54;    // "SLOT"
 constexpr std::uint32_t endTag = 0x454E4421;      // "END!"
-constexpr std::int64_t packingFormat = 2;  // 2: the fixed-step memories
+constexpr std::int64_t packingFormat = 3;  // 2: the fixed-step memories; 3: their kernels truncated (SumOfExponentials)
 }  // namespace
 
 // The slots that hold a state (Active or Residual), each with its entry and partner, so that

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <gsl/gsl_sf_gamma.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <stdexcept>
@@ -18,7 +19,89 @@ constexpr double lowEdge = 1.0;     // nodes below s = lowEdge / R become one Ga
 constexpr Eigen::Index lowNodes = 6;  // ... of this many nodes (exp(-x s) on s < 1/R, x <= R: degree 11 suffices)
 constexpr double lumpTolerance = 1e-14;  // nodes far below 1/R: one atom at s = 0, error R^(1+alpha) s^(1+alpha)
 
+// The reduction's acceptance: its relative error, measured at this many points per unit of ln x,
+// must stay below this fraction of the bound (room for the maxima between the points).
+constexpr double reducedShare = 0.8;
+constexpr double pointsPerUnit = 48;
+
 std::atomic<std::uint64_t> kernelsBuilt{0};
+
+using Real = long double;  // the reduction's linear algebra: its Gramian spans 1e-20 of its largest eigenvalue
+using RealMatrix = Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic>;
+using RealVector = Eigen::Matrix<Real, Eigen::Dynamic, 1>;
+
+// max |sum_i omega_i exp(-sigma_i x) x^alpha - 1| over x in [1, R], at pointsPerUnit points per unit of ln x.
+double measuredError(const std::vector<double>& sigma, const std::vector<double>& omega, double alpha, double range) {
+  const auto points = static_cast<int>(std::ceil(pointsPerUnit * std::log(range)));
+  double worst = 0;
+  for (int k = 0; k <= points; ++k) {
+    const double x = std::exp(std::log(range) * k / points);
+    double sum = 0;
+    for (std::size_t i = 0; i < sigma.size(); ++i) sum += omega[i] * std::exp(-sigma[i] * x);
+    worst = std::max(worst, std::abs(sum * std::pow(x, alpha) - 1.0));
+  }
+  return worst;
+}
+
+// Fewer exponentials for the same sum on [1, R], by balanced truncation (Moore 1981; for sums of
+// exponentials, Beylkin and Monzon's reduction in spirit). The sum is the impulse response
+// b^T exp(-S (x - 1)) b of the system with S = diag(sigma), b_i = sqrt(omega_i exp(-sigma_i)), on
+// x - 1 in [0, R - 1]. S is symmetric and the input and output vectors are the same, so the two
+// Gramians of that interval are one, G_ij = b_i b_j (1 - exp(-(sigma_i + sigma_j)(R - 1))) /
+// (sigma_i + sigma_j), and its eigenvectors are the balanced coordinates: the N of the largest
+// eigenvalues keep V^T S V and V^T b, whose own eigenvectors give N positive rates and weights
+// again. Returns the smallest such N (by bisection) whose measured error stays below
+// reducedShare * bound; the trapezoidal sum as it is if none is smaller.
+void reduce(std::vector<double>& sigma, std::vector<double>& omega, double alpha, double range) {
+  const auto m = static_cast<Eigen::Index>(sigma.size());
+  RealVector b(m), s(m);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    s(i) = sigma[static_cast<std::size_t>(i)];
+    b(i) = std::sqrt(static_cast<Real>(omega[static_cast<std::size_t>(i)])) * std::exp(-s(i) / 2);
+  }
+  RealMatrix gramian(m, m);
+  const Real span = static_cast<Real>(range) - 1;
+  for (Eigen::Index i = 0; i < m; ++i)
+    for (Eigen::Index j = 0; j < m; ++j) {
+      const Real q = s(i) + s(j);
+      gramian(i, j) = b(i) * b(j) * -std::expm1(-q * span) / q;
+    }
+  const Eigen::SelfAdjointEigenSolver<RealMatrix> balanced(gramian);
+  if (balanced.info() != Eigen::Success) return;
+  // The sum kept by the n largest eigenvalues (empty if a rate came out non-positive).
+  auto truncated = [&](Eigen::Index n, std::vector<double>& rates, std::vector<double>& weights) {
+    const RealMatrix v = balanced.eigenvectors().rightCols(n);  // ascending order: the largest last
+    const Eigen::SelfAdjointEigenSolver<RealMatrix> modes(v.transpose() * s.asDiagonal() * v);
+    const RealVector input = v.transpose() * b;
+    rates.clear();
+    weights.clear();
+    if (modes.info() != Eigen::Success) return false;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const Real rate = modes.eigenvalues()(k), c = modes.eigenvectors().col(k).dot(input);
+      if (!(rate > 0)) return false;
+      rates.push_back(static_cast<double>(rate));
+      weights.push_back(static_cast<double>(c * c * std::exp(rate)));  // b carried exp(-sigma / 2) twice
+    }
+    return true;
+  };
+  const double accepted = reducedShare * SumOfExponentials::bound;
+  std::vector<double> rates, weights, bestRates, bestWeights;
+  Eigen::Index low = 0, high = m;  // high: the smallest n known to pass (m: the trapezoidal sum itself)
+  while (high - low > 1) {
+    const Eigen::Index n = (low + high) / 2;
+    if (truncated(n, rates, weights) && measuredError(rates, weights, alpha, range) < accepted) {
+      high = n;
+      bestRates.swap(rates);
+      bestWeights.swap(weights);
+    } else {
+      low = n;
+    }
+  }
+  if (high < m) {
+    sigma.swap(bestRates);
+    omega.swap(bestWeights);
+  }
+}
 
 }  // namespace
 
@@ -28,10 +111,10 @@ SumOfExponentials::SumOfExponentials(double alpha, double delta, double horizon)
   if (!(delta > 0.0 && horizon > delta)) throw std::invalid_argument("SumOfExponentials: need 0 < delta < horizon");
   const double range = horizon / delta;
   const double invGamma = 1.0 / gsl_sf_gamma(alpha);
-  const double scale = std::pow(delta, -alpha);  // s_i = sigma_i / delta, w_i = omega_i delta^-alpha
+  std::vector<double> sigmas, omegas;  // in x = t / delta: s_i = sigma_i / delta, w_i = omega_i delta^-alpha
   auto add = [&](double sigma, double omega) {
-    rate_.push_back(sigma / delta);
-    weight_.push_back(omega * scale);
+    sigmas.push_back(sigma);
+    omegas.push_back(omega);
   };
   // The trapezoidal rule in u, from the top down. Its nodes below lowEdge / R, and the rest of the
   // line below lumpEdge as one atom at s = 0 (a geometric series), form a discrete measure on
@@ -77,6 +160,13 @@ SumOfExponentials::SumOfExponentials(double alpha, double delta, double horizon)
     const double sigma = gauss.eigenvalues()[k], first = gauss.eigenvectors()(0, k);
     if (!(sigma > 0.0)) throw std::runtime_error("SumOfExponentials: a low node is not positive");
     add(sigma, mass * first * first);
+  }
+
+  reduce(sigmas, omegas, alpha, range);
+  const double scale = std::pow(delta, -alpha);
+  for (std::size_t i = 0; i < sigmas.size(); ++i) {
+    rate_.push_back(sigmas[i] / delta);
+    weight_.push_back(omegas[i] * scale);
   }
 }
 

@@ -6,8 +6,10 @@
 // as exp(-pi^2/step)) from s = 28/delta down; the nodes below s = 1/horizon, where exp(-t s) is
 // nearly a polynomial in s for every t <= horizon, replaced by the 6-node Gauss rule of their
 // discrete measure (in the spirit of Beylkin and Monzon, Appl. Comput. Harmon. Anal. 28 (2010) 131,
-// and McLean's exponential sums for t^-beta, 2018). The count grows with ln(horizon / delta):
-// 67 exponentials for the default range 1e9, 38 for 1e4, 32 for 1e3.
+// and McLean's exponential sums for t^-beta, 2018). That sum is then cut down by balanced truncation
+// to the fewest exponentials whose measured error stays below 0.8 bound (docs/numerics.md, "Fast
+// memory"). The count grows with ln(horizon / delta): 57-59 exponentials for the default range 1e9,
+// 27-29 for 1e4, 20-23 for 1e3 (the trapezoidal sum's: 67, 38, 32).
 // Built once per (alpha, delta, horizon) and shared (const) by every collision of a law.
 #include <cstdint>
 #include <vector>
@@ -20,7 +22,8 @@ class SumOfExponentials {
   static constexpr double defaultDelta = 1e-7;
   static constexpr double defaultRange = 1e9;  // horizon / delta
   // The measured maximum relative error on [delta, horizon] is below this for every alpha in
-  // [1e-7, 1) and range up to 1e9 (tests/test_fast_memory.cpp): 3.8e-10 as alpha -> 1, 1.9e-11 at 0.3.
+  // [1e-7, 1) and range up to 1e9 (tests/test_fast_memory.cpp): at most 7.0e-10 after the truncation
+  // (3.8e-10 for the trapezoidal sum, as alpha -> 1).
   static constexpr double bound = 1e-9;
 
   explicit SumOfExponentials(double alpha, double delta = defaultDelta, double horizon = defaultDelta * defaultRange);

@@ -11,8 +11,9 @@ namespace fracviz {
 
 namespace {
 // 2: the fast fractional memory holds 6 window points and the trapezoidal kernel (format 1: 16 and
-// 116 exponentials), so a format-1 engine state would not restore.
-constexpr int formatVersion = 2;
+// 116 exponentials), so a format-1 engine state would not restore. 3: the kernel is the balanced
+// truncation of the trapezoidal one (fewer exponentials, other rates), so neither would a format 2.
+constexpr int formatVersion = 3;
 constexpr const char* kind = "checkpoint";
 
 // A 1-D dataset of bytes, chunked so that HDF5 checksums it (Fletcher-32) and finds damage.

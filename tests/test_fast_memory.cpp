@@ -100,12 +100,13 @@ std::vector<double> heldTimes(int steps, bool irregular) {
 
 TEST_CASE("sum of exponentials: relative error below its bound on [delta, horizon]") {
   // The default range (1e9) and the shorter horizons a scene's duration gives (1e3 to 1e6).
-  // Counts: floor(ln(28 R) / 0.4) + 1 trapezoidal nodes from s = 28/delta down to 1/horizon, + 6 Gauss nodes below.
+  // The trapezoidal sum's counts: floor(ln(28 R) / 0.4) + 1 nodes from s = 28/delta down to 1/horizon,
+  // + 6 Gauss nodes below. The balanced truncation keeps at least 8 fewer at every range and alpha.
   const std::vector<std::pair<double, std::size_t>> ranges{{1e9, 67}, {1e6, 49}, {1e4, 38}, {1e3, 32}};
   for (const auto& [range, count] : ranges)
     for (double alpha : {FastFractionalMemory::smallestExponent, 0.02, 0.3, 0.3197, 0.5, 0.7, 0.98, 1 - 1e-9}) {
       const SumOfExponentials soe(alpha, SumOfExponentials::defaultDelta, SumOfExponentials::defaultDelta * range);
-      CHECK(soe.size() == count);
+      CHECK(soe.size() + 8 <= count);
       // Positive weights and rates: the sum never cancels, so the accumulators' rounding is not amplified.
       for (std::size_t i = 0; i < soe.size(); ++i) {
         CHECK(soe.weights()[i] > 0);
@@ -270,8 +271,9 @@ TEST_CASE("fast memory: the kernel is built for the law's horizon, within [10 de
   const FractionalLaw run(5000, 0.1, 0.3, FractionalScheme::L1, Choice::FastWhereAvailable, 2e-4);
   CHECK(run.horizon() == 2e-4);
   CHECK(run.kernelFor(0.3)->horizon() == 2e-4);
-  CHECK(run.kernelFor(0.3)->size() == 34);  // 67 at the default 100 s
-  CHECK(FractionalLaw(5000, 0.1, 0.3).kernelFor(0.3)->size() == 67);
+  // The kernel of [1e-7 s, 2e-4 s], shorter than the default's of [1e-7 s, 100 s] (25 and 59 exponentials).
+  CHECK(run.kernelFor(0.3)->size() == SumOfExponentials(0.3, SumOfExponentials::defaultDelta, 2e-4).size());
+  CHECK(run.kernelFor(0.3)->size() + 30 <= FractionalLaw(5000, 0.1, 0.3).kernelFor(0.3)->size());
   CHECK(FractionalLaw(5000, 0.1, 0.3, FractionalScheme::L1, Choice::FastWhereAvailable, 1e4).horizon() == FractionalLaw::longestHorizon);
   CHECK(FractionalLaw(5000, 0.1, 0.3, FractionalScheme::L1, Choice::FastWhereAvailable, 1e-9).horizon() ==
         10 * SumOfExponentials::defaultDelta);

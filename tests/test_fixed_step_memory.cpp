@@ -100,11 +100,12 @@ TEST_CASE("fixed-step memory: a contact begun inside a step and held for 1e5 ste
 TEST_CASE("fixed-step memory: its kernel starts at two steps, so a record is smaller than the law's state") {
   const auto constants = lawConstants(0.3, FractionalScheme::L1, 1e-3);  // a 1000-step scene
   const FixedStepMemory fixed(*constants, step);
-  CHECK(constants->kernel->size() == 38);  // range 1e4
-  CHECK(fixed.exponentials() == 30);       // range 500: floor(ln(28 x 500) / 0.4) + 1 + 6
+  // Ranges 1e4 (the law's) and 500 (the fixed step's): 29 and 21 exponentials.
+  CHECK(fixed.exponentials() == SumOfExponentials(0.3, 2 * step, 1e-3).size());
+  CHECK(fixed.exponentials() + 6 <= constants->kernel->size());
   CHECK(fixed.constants().kernel->delta() == 2 * step);
   CHECK(fixed.constants().kernel->horizon() == 1e-3);
-  CHECK(fixed.recordBytes() == 320);  // 72 bytes and 30 accumulators, in five cache lines
+  CHECK(fixed.recordBytes() == 256);  // 72 bytes and at most 23 accumulators, in four cache lines
   CHECK(fixed.step() == step);
 
   // The kernel's delta must not exceed the step (else FastFractionalMemory keeps more than two
