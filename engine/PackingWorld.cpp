@@ -155,7 +155,8 @@ const FixedStepMemory::Record* memoryRecord(const std::vector<PackingMemoryLine>
 // wherever the heap put them when each collision began, so without this every one is a miss the
 // sweep waits for. Issued a few spheres ahead of the sweep (prefetchAhead).
 // The three helpers are always inlined: GCC 12 takes an out-of-line function whose only statements
-// are prefetches for one without side effects and deletes its calls (bench/FRACTIONAL_REPORT.md).
+// are prefetches for one without side effects and deletes its calls (bench/README.md, "The lost
+// prefetch").
 constexpr std::size_t prefetchAhead = 4;
 [[gnu::always_inline]] inline void prefetchLawStates(const std::vector<PackingHistory>& histories,
                                                      const std::uint8_t* status, std::size_t first, std::size_t last) {

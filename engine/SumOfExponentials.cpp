@@ -50,8 +50,8 @@ double measuredError(const std::vector<double>& sigma, const std::vector<double>
 // Gramians of that interval are one, G_ij = b_i b_j (1 - exp(-(sigma_i + sigma_j)(R - 1))) /
 // (sigma_i + sigma_j), and its eigenvectors are the balanced coordinates: the N of the largest
 // eigenvalues keep V^T S V and V^T b, whose own eigenvectors give N positive rates and weights
-// again. Returns the smallest such N (by bisection) whose measured error stays below
-// reducedShare * bound; the trapezoidal sum as it is if none is smaller.
+// again. Keeps the smallest such N (by bisection) whose measured error stays below
+// reducedShare * bound, or the trapezoidal sum as it is if no smaller N does.
 void reduce(std::vector<double>& sigma, std::vector<double>& omega, double alpha, double range) {
   const auto m = static_cast<Eigen::Index>(sigma.size());
   RealVector b(m), s(m);
@@ -68,7 +68,7 @@ void reduce(std::vector<double>& sigma, std::vector<double>& omega, double alpha
     }
   const Eigen::SelfAdjointEigenSolver<RealMatrix> balanced(gramian);
   if (balanced.info() != Eigen::Success) return;
-  // The sum kept by the n largest eigenvalues (empty if a rate came out non-positive).
+  // The sum kept by the n largest eigenvalues; false if a rate came out non-positive.
   auto truncated = [&](Eigen::Index n, std::vector<double>& rates, std::vector<double>& weights) {
     const RealMatrix v = balanced.eigenvectors().rightCols(n);  // ascending order: the largest last
     const Eigen::SelfAdjointEigenSolver<RealMatrix> modes(v.transpose() * s.asDiagonal() * v);

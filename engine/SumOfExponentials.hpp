@@ -7,7 +7,7 @@
 // nearly a polynomial in s for every t <= horizon, replaced by the 6-node Gauss rule of their
 // discrete measure (in the spirit of Beylkin and Monzon, Appl. Comput. Harmon. Anal. 28 (2010) 131,
 // and McLean's exponential sums for t^-beta, 2018). That sum is then cut down by balanced truncation
-// to the fewest exponentials whose measured error stays below 0.8 bound (docs/numerics.md, "Fast
+// to the fewest exponentials whose measured error stays below 0.8 of the bound (docs/numerics.md, "Fast
 // memory"). The count grows with ln(horizon / delta): 57-59 exponentials for the default range 1e9,
 // 27-29 for 1e4, 20-23 for 1e3 (the trapezoidal sum's: 67, 38, 32).
 // Built once per (alpha, delta, horizon) and shared (const) by every collision of a law.
