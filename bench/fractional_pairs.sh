@@ -39,6 +39,10 @@ rows="$work/pairs.tsv"
 
 # field NAME LINE: the value of NAME=... in a packing run's line
 field() { echo "$2" | tr ' ' '\n' | sed -n "s/^$1=//p"; }
+# spread FORMAT: the median, the least and the greatest of the numbers on stdin, each in FORMAT, tab-separated
+spread() {
+  sort -g | awk -v f="$1" '{ v[NR] = $1 } END { printf f "\t" f "\t" f "\n", (NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2), v[1], v[NR] }'
+}
 
 for n in $sizes; do
   "$generator" --n "$n" --law linear --friction off --steps "$steps" --out "$work/linear-$n" >/dev/null
@@ -70,12 +74,11 @@ elapsed=$(( $(date +%s) - started ))
   echo "| N | linear (ns/particle-step) | fractional | ratio: median | ratio: min - max | pair contacts per sphere (linear / fractional) | fixed-step memory |"
   echo "|---|---|---|---|---|---|---|"
   for n in $sizes; do
-    awk -F'\t' -v n="$n" '$1 == n' "$rows" | sort -t$'\t' -k4,4g | awk -F'\t' '{ v[NR] = $4 } END { print (NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2) }' >"$work/lin"
-    awk -F'\t' -v n="$n" '$1 == n' "$rows" | sort -t$'\t' -k5,5g | awk -F'\t' '{ v[NR] = $5 } END { print (NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2) }' >"$work/frac"
-    awk -F'\t' -v n="$n" '$1 == n { print $5 / $4 }' "$rows" | sort -g | awk '{ v[NR] = $1 } END { printf "%.3g\t%.3g\t%.3g\n", (NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2), v[1], v[NR] }' >"$work/ratio"
-    read -r median low high <"$work/ratio"
+    linear=$(awk -F'\t' -v n="$n" '$1 == n { print $4 }' "$rows" | spread %.6g | cut -f1)
+    fractional=$(awk -F'\t' -v n="$n" '$1 == n { print $5 }' "$rows" | spread %.6g | cut -f1)
+    read -r median low high < <(awk -F'\t' -v n="$n" '$1 == n { print $5 / $4 }' "$rows" | spread %.3g)
     info=$(awk -F'\t' -v n="$n" '$1 == n { c = $6 " / " $7; m = $8 " exponentials, " $9 " B per collision" } END { print c "\t" m }' "$rows")
-    echo "| $((n * n * n)) | $(cat "$work/lin") | $(cat "$work/frac") | $median | $low - $high | ${info%%$'\t'*} | ${info#*$'\t'} |"
+    echo "| $((n * n * n)) | $linear | $fractional | $median | $low - $high | ${info%%$'\t'*} | ${info#*$'\t'} |"
   done
   echo
   echo "The issue's target for the ratio is 1.5 at most."
