@@ -30,15 +30,20 @@ using Real = long double;  // the reduction's linear algebra: its Gramian spans 
 using RealMatrix = Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic>;
 using RealVector = Eigen::Matrix<Real, Eigen::Dynamic, 1>;
 
+// sum_i weight_i exp(-rate_i t): the kernel (operator()), and the reduction's trial sums.
+double exponentialSum(const std::vector<double>& rate, const std::vector<double>& weight, double t) {
+  double sum = 0;
+  for (std::size_t i = 0; i < rate.size(); ++i) sum += weight[i] * std::exp(-rate[i] * t);
+  return sum;
+}
+
 // max |sum_i omega_i exp(-sigma_i x) x^alpha - 1| over x in [1, R], at pointsPerUnit points per unit of ln x.
 double measuredError(const std::vector<double>& sigma, const std::vector<double>& omega, double alpha, double range) {
   const auto points = static_cast<int>(std::ceil(pointsPerUnit * std::log(range)));
   double worst = 0;
   for (int k = 0; k <= points; ++k) {
     const double x = std::exp(std::log(range) * k / points);
-    double sum = 0;
-    for (std::size_t i = 0; i < sigma.size(); ++i) sum += omega[i] * std::exp(-sigma[i] * x);
-    worst = std::max(worst, std::abs(sum * std::pow(x, alpha) - 1.0));
+    worst = std::max(worst, std::abs(exponentialSum(sigma, omega, x) * std::pow(x, alpha) - 1.0));
   }
   return worst;
 }
@@ -170,10 +175,6 @@ SumOfExponentials::SumOfExponentials(double alpha, double delta, double horizon)
   }
 }
 
-double SumOfExponentials::operator()(double t) const {
-  double sum = 0;
-  for (std::size_t i = 0; i < rate_.size(); ++i) sum += weight_[i] * std::exp(-rate_[i] * t);
-  return sum;
-}
+double SumOfExponentials::operator()(double t) const { return exponentialSum(rate_, weight_, t); }
 
 }  // namespace fracviz
