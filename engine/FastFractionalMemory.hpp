@@ -69,8 +69,6 @@ class FastFractionalMemory {
     Density density(const NormalSample& from, const NormalSample& to) const;
     // One window interval's exact term at the trial time t (to.t > from.t), given (t - from.t)^p and (t - to.t)^p.
     double windowTerm(const NormalSample& from, const NormalSample& to, double t, double atFrom, double atTo) const;
-    // The same from the interval's density g, its ends ua > ub before the trial time, ua^p and ub^p.
-    double windowTerm(const Density& g, double ua, double ub, double atFrom, double atTo) const;
     // The operator (eq45, eq46; eq32's initial term for 1 < a < 2) from the window's terms and the
     // history sum int g(tau) (t - tau)^-alpha dtau over what was folded.
     double value(double window, double history, double tb, double rateAtBegin, const StepSpan& span, double t) const;
@@ -134,12 +132,6 @@ inline double FastFractionalMemory::Constants::windowTerm(const NormalSample& fr
     case Range::Integral: return interval::integralTerm(from, to, t, atFrom, atTo, p, scheme, invGamma1, invGamma2);
   }
   return 0.0;
-}
-
-inline double FastFractionalMemory::Constants::windowTerm(const Density& g, double ua, double ub, double atFrom,
-                                                          double atTo) const {
-  if (range == Range::Integral) return interval::integralTerm(g.constant, g.ramp, ua, ub, atFrom, atTo, p, invGamma1, invGamma2);
-  return interval::derivativeTerm(g.constant, atFrom, atTo);
 }
 
 inline double FastFractionalMemory::Constants::value(double window, double history, double tb, double rateAtBegin,

@@ -47,12 +47,6 @@ inline double integralTerm(const NormalSample& from, const NormalSample& to, dou
   const double slope = (to.overlap - from.overlap) / (to.t - from.t);
   return (from.overlap + slope * ua) * (ka - kb) * invGamma1 - slope * (ka * ua - kb * ub) * beta * invGamma2;
 }
-// The same from the interval's density as the fast memory folds it (FastFractionalMemory::Constants::
-// Density): atEnd = zeta(t_l) and the slope (L1; 0 for the paper's scheme), ua = t - t_{l-1}, ub = t - t_l.
-inline double integralTerm(double atEnd, double slope, double ua, double ub, double ka, double kb, double beta,
-                           double invGamma1, double invGamma2) {
-  return (atEnd + slope * ub) * (ka - kb) * invGamma1 - slope * (ka * ua - kb * ub) * beta * invGamma2;
-}
 inline double integralTerm(const NormalSample& from, const NormalSample& to, double t, double beta,
                            FractionalScheme scheme, double invGamma1, double invGamma2) {
   return integralTerm(from, to, t, std::pow(t - from.t, beta), std::pow(t - to.t, beta), beta, scheme, invGamma1, invGamma2);

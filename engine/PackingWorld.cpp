@@ -37,7 +37,6 @@ struct PackingLawKernel {
   std::shared_ptr<const FixedStepMemory> fixedStep;
   double coefficient = 0;
   std::size_t memoryLines = 0;  // a record's cache lines (0: no records)
-  std::size_t hotLines = 0;     // those a step that does not fold reads (FixedStepMemory::hotLines)
   PackingLawKernel(const NormalLaw& l, double step) : law(&l), tension(l.allowsTension()) {
     if (const auto* lin = dynamic_cast<const LinearLaw*>(&l)) {
       linear = true;
@@ -49,7 +48,6 @@ struct PackingLawKernel {
         fixedStep = std::make_shared<const FixedStepMemory>(*constants, step);
         coefficient = fractional->coefficientFor(a);
         memoryLines = fixedStep->recordBytes() / sizeof(PackingMemoryLine);
-        hotLines = fixedStep->hotLines();
       }
     }
   }
@@ -174,27 +172,23 @@ constexpr std::size_t prefetchAhead = 4;
 // The fixed-step memories' records of sphere i's collisions (pairs it owns, or walls), as
 // prefetchLawStates: the ones in use are every other entry or so, too sparse for the processor to
 // stream them on its own.
-// lines: a record's; read: the first of them that the step reads.
 [[gnu::always_inline]] inline void prefetchRecords(const std::vector<PackingMemoryLine>& memory, std::size_t lines,
-                                                   std::size_t read, const std::uint8_t* status, std::size_t first,
-                                                   std::size_t last) {
+                                                   const std::uint8_t* status, std::size_t first, std::size_t last) {
   for (std::size_t e = first; e < last; ++e) {
     if (status[e] != Active) continue;
-    for (std::size_t l = 0; l < read; ++l) __builtin_prefetch(memory[e * lines + l].bytes);
+    for (std::size_t l = 0; l < lines; ++l) __builtin_prefetch(memory[e * lines + l].bytes);
   }
 }
 
-// Entries first..last (a sphere's pairs, or its walls) of a law: its heap states, or what its
-// records' step reads (all of a record when the step folds, FixedStepMemory::folds).
+// Entries first..last (a sphere's pairs, or its walls) of a law: its heap states or its records.
 [[gnu::always_inline]] inline void prefetchCollisions(const PackingLawKernel& law,
                                                       const std::vector<PackingHistory>& histories,
                                                       const std::vector<PackingMemoryLine>& memory,
-                                                      const std::uint8_t* status, std::size_t first, std::size_t last,
-                                                      bool folding) {
+                                                      const std::uint8_t* status, std::size_t first, std::size_t last) {
   if (law.keepsStates())
     prefetchLawStates(histories, status, first, last);
   else if (law.fixedStep)
-    prefetchRecords(memory, law.memoryLines, folding ? law.memoryLines : law.hotLines, status, first, last);
+    prefetchRecords(memory, law.memoryLines, status, first, last);
 }
 
 // A collision's record from its slot so far: t_b and the rate there, the reference and the peaks.
@@ -229,13 +223,12 @@ template <class OnEnd>
 
 // One contact's step at time t (the end of the step [t - h, t]): its begin (Def. 1, past the
 // reference), its force, its end (eq24, eq25, eq26). lead(reference) is the time before t at which
-// the overlap crossed the reference inside the drift (engine/DriftCrossing.hpp). folding: whether
-// the step folds the fixed-step memories (FixedStepMemory::folds). Returns the applied normal force
-// (0 once the collision has ended).
+// the overlap crossed the reference inside the drift (engine/DriftCrossing.hpp). Returns the applied
+// normal force (0 once the collision has ended).
 template <class Lead, class OnEnd>
 double advance(std::uint8_t& status, PackingContact& c, PackingHistory& history, FixedStepMemory::Record* record,
                const PackingLawKernel& law, double overlap, double rate, double t, double h, double decayThreshold,
-               bool folding, Lead&& lead, OnEnd&& onEnd) {
+               Lead&& lead, OnEnd&& onEnd) {
   if (status == Apart) c.reference = 0;
   const double zeta = overlap - c.reference;
   if (status != Active) {
@@ -248,7 +241,7 @@ double advance(std::uint8_t& status, PackingContact& c, PackingHistory& history,
   const NormalSample sample{t, zeta, rate};
   // The fixed-step memory commits the sample as it evaluates: a collision that ends here drops it.
   const double raw = law.linear ? law.k * zeta + law.c * rate
-                     : record   ? law.coefficient * law.fixedStep->advance(*record, sample, StepSpan{t - h, t}, folding)
+                     : record   ? law.coefficient * law.fixedStep->advance(*record, sample, StepSpan{t - h, t})
                                 : history.law->force(sample, StepSpan{t - h, t});
   if (zeta <= 0) [[unlikely]] {  // eq24
     endCollision(status, c, history, EndCriterion::OverlapClosed, t - lead(c.reference), overlap, rate, raw, onEnd);
@@ -432,7 +425,6 @@ bool PackingWorld::computeAccelerations(bool kick) {
   const PackingLawKernel& wallLaw = *wallLaw_;
   const bool logging = settings_.collisionLog;
   const bool friction = sphereFriction_ || wallFriction_;
-  const bool folding = FixedStepMemory::folds(steps_);
   bool finite = true;
   FRACVIZ_OMP(omp parallel num_threads(threads_) reduction(&& : finite))
   {
@@ -446,7 +438,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
       const auto i = static_cast<std::size_t>(ii);
       if (const std::size_t ahead = i + prefetchAhead; !sphereLaw.linear && ahead < static_cast<std::size_t>(n))
         prefetchCollisions(sphereLaw, pairHistories_, pairMemory_, pairStatus_.data(), neighbours_.first(ahead),
-                           neighbours_.first(ahead + 1), folding);
+                           neighbours_.first(ahead + 1));
       const Vec3 xi = x.col(ii), vi = v.col(ii);
       const double ri = radius_[i];
       for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e) {
@@ -465,7 +457,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
         const double rate = -u.dot(normal);  // d overlap / dt, > 0 approaching
         const double R = advance(
             status, pairContacts_[e], pairHistories_[e], memoryRecord(pairMemory_, sphereLaw, e), sphereLaw,
-            reach - distance, rate, t, h, decay, folding,
+            reach - distance, rate, t, h, decay,
             [&](double reference) { return pairCrossing(d, u, reach - reference, h); },
             [&](CollisionRecord& record) {
               if (!logging) {
@@ -514,7 +506,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
       const auto i = static_cast<std::size_t>(ii);
       if (const std::size_t ahead = i + prefetchAhead; !wallLaw.linear && ahead < static_cast<std::size_t>(n))
         prefetchCollisions(wallLaw, wallHistories_, wallMemory_, wallStatus_.data(), neighbours_.firstWall(ahead),
-                           neighbours_.firstWall(ahead + 1), folding);
+                           neighbours_.firstWall(ahead + 1));
       Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
       for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e)
         force += pairForce_.col(static_cast<Eigen::Index>(e));
@@ -540,7 +532,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
         const double rate = -vi.dot(wall.normal);
         const double R = advance(
             status, wallContacts_[e], wallHistories_[e], memoryRecord(wallMemory_, wallLaw, e), wallLaw, overlap, rate,
-            t, h, decay, folding,
+            t, h, decay,
             [&](double reference) { return wallCrossing(overlap - reference, rate, h); },
             [&](CollisionRecord& record) {
               if (!logging) {
@@ -858,7 +850,7 @@ namespace {
 constexpr std::uint32_t packingTag = 0x5041434B;  // "PACK"
 constexpr std::uint32_t slotsTag = 0x534C4F54;    // "SLOT"
 constexpr std::uint32_t endTag = 0x454E4421;      // "END!"
-constexpr std::int64_t packingFormat = 4;  // 2: the fixed-step memories; 3: their kernels truncated (SumOfExponentials); 4: they fold every other step
+constexpr std::int64_t packingFormat = 3;  // 2: the fixed-step memories; 3: their kernels truncated (SumOfExponentials)
 }  // namespace
 
 // The slots that hold a state (Active or Residual), each with its entry and partner, so that

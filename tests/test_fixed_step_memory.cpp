@@ -25,8 +25,8 @@ namespace {
 constexpr double step = 1e-6;
 
 // zeta = z0 (1 - exp(-(t - tb)/tau)) (1 + 0.03 sin(2 pi t / P)): zero at the begin, then held.
-NormalSample held(double t, double tb = 0.37 * step) {
-  const double z0 = 1e-6, tau = 2e-5, period = 1e-3, w = 2 * std::numbers::pi / period;
+NormalSample held(double t) {
+  const double tb = 0.37 * step, z0 = 1e-6, tau = 2e-5, period = 1e-3, w = 2 * std::numbers::pi / period;
   const double ramp = -std::expm1(-(t - tb) / tau), wave = 1 + 0.03 * std::sin(w * t);
   const double rate = z0 * (std::exp(-(t - tb) / tau) / tau * wave + ramp * 0.03 * w * std::cos(w * t));
   return NormalSample{t, z0 * ramp * wave, rate};
@@ -50,11 +50,9 @@ struct Storage {
 
 TEST_CASE("fixed-step memory: a contact begun inside a step and held for 1e5 steps, the fast memory's forces and within 1e-6 of the exact sums") {
   const int steps = 100000;
-  int runs = 0;
   for (double a : {0.3, 0.7, 1.5, -0.5}) {
     for (FractionalScheme scheme : {FractionalScheme::L1, FractionalScheme::Paper}) {
       if (scheme == FractionalScheme::Paper && a != 0.3) continue;
-      const int phase = runs++ % 2;  // the first point on a step that folds (0) or not (1)
       const auto constants = lawConstants(a, scheme, 0.2);
       const FixedStepMemory fixed(*constants, step);
       Storage storage(fixed);
@@ -75,7 +73,7 @@ TEST_CASE("fixed-step memory: a contact begun inside a step and held for 1e5 ste
         const NormalSample s = held(t);
         const StepSpan span{n == 1 ? begin.t : t - step, t};
         const double reference = fast.evaluate(s, span);
-        const double force = fixed.advance(r, s, span, FixedStepMemory::folds(static_cast<std::uint64_t>(n + phase)));
+        const double force = fixed.advance(r, s, span);
         peak = std::max(peak, std::abs(reference));
         worstFast = std::max(worstFast, std::abs(force - reference));
         if (next < checks.size() && n == checks[next]) {
@@ -88,53 +86,13 @@ TEST_CASE("fixed-step memory: a contact begun inside a step and held for 1e5 ste
         exact.append(s);
       }
       REQUIRE(r.committed == static_cast<std::uint64_t>(steps) + 1);
-      INFO("a = " << a << (scheme == FractionalScheme::Paper ? " (paper)" : "") << ", phase " << phase << ", " << fixed.exponentials()
+      INFO("a = " << a << (scheme == FractionalScheme::Paper ? " (paper)" : "") << ", " << fixed.exponentials()
                   << " exponentials: max |F - F_fast| / max |F| " << worstFast / peak << ", max |F - F_exact| / max |F| "
                   << worstExact / peak << ", at the end " << endError);
       // Two kernels, each within 1e-9 of t^-alpha: the forces differ by about that much.
       CHECK(worstFast / peak < 1e-8);
       CHECK(worstExact / peak < 1e-6);
       CHECK(endError < 1e-6);
-    }
-  }
-}
-
-TEST_CASE("fixed-step memory: begun at either parity, inside a step or at its end, the first steps as the fast memory's and the exact sums") {
-  const int steps = 40;
-  for (double a : {0.3, 1.5, -0.5}) {
-    for (FractionalScheme scheme : {FractionalScheme::L1, FractionalScheme::Paper}) {
-      if (scheme == FractionalScheme::Paper && a == 1.5) continue;  // the same curvature in both schemes
-      for (double tb : {0.37 * step, 0.999999 * step, step}) {  // step: the first point is t_b, no first interval
-        for (int phase : {0, 1}) {
-          const auto constants = lawConstants(a, scheme, 1e-3);
-          const FixedStepMemory fixed(*constants, step);
-          Storage storage(fixed);
-          FixedStepMemory::Record& r = storage.record();
-          const NormalSample begin = held(tb, tb);
-          fixed.begin(r, begin);
-          FastFractionalMemory fast(constants, begin);
-          FractionalMemory exact(a, scheme, begin);
-          double peak = 0, worstFast = 0, worstExact = 0;
-          for (int n = 1; n <= steps; ++n) {
-            const double t = n * step;
-            const NormalSample s = held(t, tb);
-            const StepSpan span{n == 1 ? begin.t : t - step, t};
-            const double force = fixed.advance(r, s, span, FixedStepMemory::folds(static_cast<std::uint64_t>(n + phase)));
-            const double reference = fast.evaluate(s, span), truth = exact.evaluate(s, span);
-            peak = std::max(peak, std::abs(truth));
-            worstFast = std::max(worstFast, std::abs(force - reference));
-            worstExact = std::max(worstExact, std::abs(force - truth));
-            fast.append(s);
-            exact.append(s);
-          }
-          INFO("a = " << a << (scheme == FractionalScheme::Paper ? " (paper)" : "") << ", t_b = " << tb / step
-                      << " steps, phase " << phase << ": max |F - F_fast| / max |F| " << worstFast / peak
-                      << ", max |F - F_exact| / max |F| " << worstExact / peak);
-          REQUIRE(peak > 0);
-          CHECK(worstFast / peak < 1e-8);
-          CHECK(worstExact / peak < 1e-8);
-        }
-      }
     }
   }
 }
@@ -147,15 +105,8 @@ TEST_CASE("fixed-step memory: its kernel starts at two steps, so a record is sma
   CHECK(fixed.exponentials() + 6 <= constants->kernel->size());
   CHECK(fixed.constants().kernel->delta() == 2 * step);
   CHECK(fixed.constants().kernel->horizon() == 1e-3);
-  CHECK(fixed.recordBytes() == 256);  // 88 bytes and at most 21 accumulators, in four cache lines
+  CHECK(fixed.recordBytes() == 256);  // 72 bytes and at most 23 accumulators, in four cache lines
   CHECK(fixed.step() == step);
-  // A step that does not fold reads one line, two where the initial term or the ramps are read.
-  CHECK(fixed.hotLines() == 1);
-  CHECK(FixedStepMemory(*lawConstants(-0.5, FractionalScheme::Paper, 1e-3), step).hotLines() == 1);
-  CHECK(FixedStepMemory(*lawConstants(-0.5, FractionalScheme::L1, 1e-3), step).hotLines() == 2);
-  CHECK(FixedStepMemory(*lawConstants(1.5, FractionalScheme::L1, 1e-3), step).hotLines() == 2);
-  CHECK(FixedStepMemory::folds(0));
-  CHECK_FALSE(FixedStepMemory::folds(1));
 
   // The kernel's delta must not exceed the step (else FastFractionalMemory keeps more than two
   // points), and the horizon must be beyond two steps.
@@ -165,20 +116,11 @@ TEST_CASE("fixed-step memory: its kernel starts at two steps, so a record is sma
   CHECK_FALSE(FixedStepMemory::fits(*constants, std::nan("")));
   CHECK_THROWS_AS(FixedStepMemory(*constants, 5e-8), std::invalid_argument);
 
-  // A point that is not a step after the last one is a caller's error, and so is a step that folds
-  // after one that folded (or one that does not after one that did not), from the third point on.
+  // A point that is not a step after the last one is a caller's error.
   Storage storage(fixed);
   fixed.begin(storage.record(), held(0.37 * step));
-  fixed.advance(storage.record(), held(step), StepSpan{0.37 * step, step}, true);
-  CHECK_THROWS_AS(fixed.advance(storage.record(), held(2.5 * step), StepSpan{step, 2.5 * step}, false), std::logic_error);
-  CHECK_THROWS_AS(fixed.advance(storage.record(), held(2 * step), StepSpan{step, 2 * step}, true), std::logic_error);
-  fixed.advance(storage.record(), held(2 * step), StepSpan{step, 2 * step}, false);
-  fixed.advance(storage.record(), held(3 * step), StepSpan{2 * step, 3 * step}, true);
-  fixed.advance(storage.record(), held(4 * step), StepSpan{3 * step, 4 * step}, false);
-  CHECK_THROWS_AS(fixed.advance(storage.record(), held(5 * step), StepSpan{4 * step, 5 * step}, false), std::logic_error);
-  fixed.advance(storage.record(), held(5 * step), StepSpan{4 * step, 5 * step}, true);
-  CHECK_THROWS_AS(fixed.advance(storage.record(), held(6 * step), StepSpan{5 * step, 6 * step}, true), std::logic_error);
-  CHECK(storage.record().committed == 6);
+  fixed.advance(storage.record(), held(step), StepSpan{0.37 * step, step});
+  CHECK_THROWS_AS(fixed.advance(storage.record(), held(2.5 * step), StepSpan{step, 2.5 * step}), std::logic_error);
 }
 
 TEST_CASE("fixed-step memory: save and restore continue bit-identically") {
@@ -187,8 +129,7 @@ TEST_CASE("fixed-step memory: save and restore continue bit-identically") {
     Storage original(fixed), restored(fixed);
     fixed.begin(original.record(), held(0.37 * step));
     int n = 1;
-    for (; n < 2000; ++n)
-      fixed.advance(original.record(), held(n * step), StepSpan{(n - 1) * step, n * step}, FixedStepMemory::folds(n));
+    for (; n < 2000; ++n) fixed.advance(original.record(), held(n * step), StepSpan{(n - 1) * step, n * step});
     StateWriter out;
     fixed.save(original.record(), out);
     fixed.begin(restored.record(), held(0.5));  // begun elsewhere, then restored from the bytes
@@ -201,9 +142,8 @@ TEST_CASE("fixed-step memory: save and restore continue bit-identically") {
     for (; n < 3000; ++n) {
       const NormalSample s = held(n * step);
       const StepSpan span{(n - 1) * step, n * step};
-      const bool folding = FixedStepMemory::folds(static_cast<std::uint64_t>(n));
-      REQUIRE(std::bit_cast<std::uint64_t>(fixed.advance(restored.record(), s, span, folding)) ==
-              std::bit_cast<std::uint64_t>(fixed.advance(original.record(), s, span, folding)));
+      REQUIRE(std::bit_cast<std::uint64_t>(fixed.advance(restored.record(), s, span)) ==
+              std::bit_cast<std::uint64_t>(fixed.advance(original.record(), s, span)));
     }
   }
   // A state of another kernel size is refused.
