@@ -7,3 +7,7 @@ target_link_libraries(fracviz_fractional_memory_bench PRIVATE fracviz_engine fra
 # The packing engine alone on a scene, ns per particle-step (bench/dense.sh's fracviz "packing" rows).
 add_executable(fracviz_packing_run packing_run.cpp)
 target_link_libraries(fracviz_packing_run PRIVATE fracviz_engine fracviz_scene fracviz_options)
+# FixedStepMemory::advance() alone over records laid out with gaps and prefetched or not, ns per call
+# (bench/README.md, "Where the fractional law's time goes").
+add_executable(fracviz_record_layout record_layout.cpp)
+target_link_libraries(fracviz_record_layout PRIVATE fracviz_engine fracviz_options)
