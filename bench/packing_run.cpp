@@ -9,6 +9,7 @@
 // memory_*: the sphere-sphere collisions' fixed-step fractional memory (engine/FixedStepMemory.hpp),
 // its kernel's exponentials and the bytes of one collision's record; 0 without one.
 // Usage: fracviz_packing_run SCENE.json [--steps S] [--threads T] [--skin M] [--no-log]
+#include "bench/WholeNumber.hpp"
 #include "engine/FixedStepMemory.hpp"
 #include "engine/PackingWorld.hpp"
 #include "scene/SceneLoader.hpp"
@@ -47,16 +48,6 @@ double residentMegabytes() {
   return resident * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
-long number(std::string_view key, const char* text) {
-  char* end = nullptr;
-  const long value = std::strtol(text, &end, 10);
-  if (end == text || *end != '\0' || value < 0) {
-    std::fprintf(stderr, "fracviz_packing_run: %s: expected a whole number >= 0, got \"%s\"\n", key.data(), text);
-    std::exit(2);
-  }
-  return value;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -76,8 +67,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "fracviz_packing_run: %s needs a value\n", argv[i]);
       return 2;
     }
-    if (arg == "--steps") steps = number(arg, argv[++i]);
-    else if (arg == "--threads") threads = number(arg, argv[++i]);
+    if (arg == "--steps") steps = fracviz::bench::wholeNumber("fracviz_packing_run", arg, argv[++i]);
+    else if (arg == "--threads") threads = fracviz::bench::wholeNumber("fracviz_packing_run", arg, argv[++i]);
     else if (arg == "--skin") {
       char* end = nullptr;
       skin = std::strtod(argv[++i], &end);

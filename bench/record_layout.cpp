@@ -9,6 +9,7 @@
 // loop_ns: the same loop without advance() (the overlap it feeds it), per record; ns_per_advance
 // includes it. bench/README.md ("Where the fractional law's time goes") reads these.
 // Usage: fracviz_record_layout [--records R] [--spacing S] [--prefetch P] [--steps N]
+#include "bench/WholeNumber.hpp"
 #include "engine/FastFractionalMemory.hpp"
 #include "engine/FixedStepMemory.hpp"
 #include "engine/SumOfExponentials.hpp"
@@ -34,15 +35,9 @@ namespace {
   std::exit(code);
 }
 
-std::size_t positive(std::string_view name, const char* text) {
-  char* end = nullptr;
-  const long long v = std::strtoll(text, &end, 10);
-  if (end == text || *end != '\0' || v < 0) {
-    std::fprintf(stderr, "fracviz_record_layout: %.*s must be a whole number >= 0, not '%s'\n",
-                 static_cast<int>(name.size()), name.data(), text);
-    std::exit(2);
-  }
-  return static_cast<std::size_t>(v);
+// An option's whole-number value.
+std::size_t sizeOption(std::string_view key, const char* text) {
+  return static_cast<std::size_t>(fracviz::bench::wholeNumber("fracviz_record_layout", key, text));
 }
 
 struct alignas(64) Line {
@@ -63,10 +58,10 @@ int main(int argc, char** argv) {
     const std::string_view arg = argv[i];
     if (arg == "-h" || arg == "--help") usage(0);
     if (i + 1 >= argc) usage(2);
-    if (arg == "--records") records = positive(arg, argv[++i]);
-    else if (arg == "--spacing") spacing = positive(arg, argv[++i]);
-    else if (arg == "--prefetch") ahead = positive(arg, argv[++i]);
-    else if (arg == "--steps") steps = positive(arg, argv[++i]);
+    if (arg == "--records") records = sizeOption(arg, argv[++i]);
+    else if (arg == "--spacing") spacing = sizeOption(arg, argv[++i]);
+    else if (arg == "--prefetch") ahead = sizeOption(arg, argv[++i]);
+    else if (arg == "--steps") steps = sizeOption(arg, argv[++i]);
     else usage(2);
   }
   if (records == 0 || spacing == 0 || steps == 0) {
