@@ -3,10 +3,79 @@
 #include "engine/StateArchive.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
 namespace fracviz {
+
+namespace {
+// advance()'s pass over the accumulators (fixedStep::SumAndFold), a Block of lanes at a time (GCC's
+// vector extension): this pass was a third of the fractional sweep's instructions as Eigen
+// expressions, two passes of 2 lanes with their size and alias checks (bench/README.md,
+// "Instructions per particle-step"). Inlined into each processor's version below.
+typedef double TwoLanes __attribute__((vector_size(2 * sizeof(double))));
+typedef double FourLanes __attribute__((vector_size(4 * sizeof(double))));
+typedef double EightLanes __attribute__((vector_size(8 * sizeof(double))));
+template <class Block>
+[[gnu::always_inline]] inline double sumAndFoldBy(double* h, const double* factors, std::size_t blocks,
+                                                  double constant, double ramp) {
+  constexpr std::size_t lanes = sizeof(Block) / sizeof(double);
+  const std::size_t n = 8 * blocks;
+  const double *weight = factors, *decay = factors + n, *flat = factors + 2 * n, *sloped = factors + 3 * n;
+  Block sum = {}, before, w, d, f, r;
+  for (std::size_t i = 0; i < n; i += lanes) {
+    std::memcpy(&before, h + i, sizeof(Block));
+    std::memcpy(&w, weight + i, sizeof(Block));
+    std::memcpy(&d, decay + i, sizeof(Block));
+    std::memcpy(&f, flat + i, sizeof(Block));
+    sum += w * before;
+    Block source = constant * f;
+    if (ramp != 0) {
+      std::memcpy(&r, sloped + i, sizeof(Block));
+      source -= ramp * r;
+    }
+    const Block after = before * d + source;
+    std::memcpy(h + i, &after, sizeof(Block));
+  }
+  double total = 0;
+  for (std::size_t l = 0; l < lanes; ++l) total += sum[l];
+  return total;
+}
+
+double sumAndFoldSse2(double* h, const double* factors, std::size_t blocks, double constant, double ramp) {
+  return sumAndFoldBy<TwoLanes>(h, factors, blocks, constant, ramp);
+}
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// Four lanes in one register, the mul-adds fused.
+[[gnu::target("avx2,fma")]] double sumAndFoldAvx2(double* h, const double* factors, std::size_t blocks, double constant,
+                                                  double ramp) {
+  return sumAndFoldBy<FourLanes>(h, factors, blocks, constant, ramp);
+}
+// Eight lanes: a block in one register.
+[[gnu::target("avx512f")]] double sumAndFoldAvx512(double* h, const double* factors, std::size_t blocks, double constant,
+                                                   double ramp) {
+  return sumAndFoldBy<EightLanes>(h, factors, blocks, constant, ramp);
+}
+#endif
+}  // namespace
+
+fixedStep::SumAndFold* fixedStep::sumAndFoldHere() {
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+  if (__builtin_cpu_supports("avx512f")) return sumAndFoldAvx512;
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return sumAndFoldAvx2;
+#endif
+  return sumAndFoldSse2;
+}
+
+std::vector<fixedStep::SumAndFold*> fixedStep::sumAndFoldVersions() {
+  std::vector<SumAndFold*> versions{sumAndFoldSse2};
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) versions.push_back(sumAndFoldAvx2);
+  if (__builtin_cpu_supports("avx512f")) versions.push_back(sumAndFoldAvx512);
+#endif
+  return versions;
+}
 
 namespace {
 // The law's constants with a kernel for ages from two steps: the youngest folded point is two
@@ -28,31 +97,38 @@ FixedStepMemory::FixedStepMemory(const FastFractionalMemory::Constants& law, dou
   constants_ = onTwoSteps(law, step_);
   const SumOfExponentials& kernel = *constants_->kernel;
   const std::size_t n = kernel.size();
-  recordBytes_ = (sizeof(Record) + n * sizeof(double) + 63) / 64 * 64;
+  exponentials_ = n;
+  sumAndFold_ = fixedStep::sumAndFoldHere();
+  blocks_ = (n + 7) / 8;
+  const std::size_t lanes = 8 * blocks_;
+  factors_.assign(4 * lanes, 0.0);
+  static_assert(sizeof(Record) == 64, "a record's header is one cache line");
+  recordBytes_ = sizeof(Record) + lanes * sizeof(double);  // whole lines
   oneStepPower_ = std::pow(step_, constants_->p);
   twoStepPower_ = std::pow(2 * step_, constants_->p);
   for (std::size_t i = 0; i < n; ++i) {
     const double s = kernel.rates()[i];
-    decay_.push_back(std::exp(-s * step_));
-    flat_.push_back(exponential::decayIntegral(s, step_));
-    sloped_.push_back(exponential::rampIntegral(s, step_));
-    twoStepWeight_.push_back(kernel.weights()[i] * std::exp(-2 * s * step_));
+    factors_[i] = kernel.weights()[i] * std::exp(-2 * s * step_);
+    factors_[lanes + i] = std::exp(-s * step_);
+    factors_[2 * lanes + i] = exponential::decayIntegral(s, step_);
+    factors_[3 * lanes + i] = exponential::rampIntegral(s, step_);
   }
 }
 
 void FixedStepMemory::begin(Record& r, const NormalSample& atBegin) const {
-  r = Record{atBegin.t, atBegin.rate, atBegin, atBegin, 1};
+  r = Record{atBegin.t, atBegin.rate, atBegin, atBegin.overlap, atBegin.rate, 1};
   double* h = accumulators(r);
-  for (std::size_t i = 0; i < decay_.size(); ++i) h[i] = 0.0;
+  for (std::size_t i = 0; i < lanes(); ++i) h[i] = 0.0;
 }
 
 void FixedStepMemory::foldFirst(Record& r) const {
-  const double d = r.newer.t - r.older.t;
+  const NormalSample before = older(r);  // t_b
+  const double d = r.newer.t - before.t;
   if (!(d > 0)) return;  // t_1 = t_b: nothing to fold
   const FastFractionalMemory::Constants& k = *constants_;
-  const FastFractionalMemory::Constants::Density g = k.density(r.older, r.newer);
+  const FastFractionalMemory::Constants::Density g = k.density(before, r.newer);
   const std::vector<double>& rate = k.kernel->rates();
-  double* h = accumulators(r);  // zero so far
+  double* h = accumulators(r);  // zero so far (begin), and the lanes past the kernel's stay so
   for (std::size_t i = 0; i < rate.size(); ++i) {
     h[i] = g.constant * exponential::decayIntegral(rate[i], d);
     if (g.ramp != 0) h[i] -= g.ramp * exponential::rampIntegral(rate[i], d);
@@ -72,11 +148,12 @@ double FixedStepMemory::advanceFirst(Record& r, const NormalSample& s, const Ste
     r.newer = s;
   } else {  // [t_b, t_1] and [t_1, s]; nothing folded yet: the history at s is 0
     if (!oneStepAfter(r, s)) notOneStep(r, s);
-    if (r.newer.t > r.older.t) window += k.windowTerm(r.older, r.newer, s.t, std::pow(s.t - r.older.t, k.p), oneStepPower_);
+    const NormalSample before = older(r);  // t_b
+    if (r.newer.t > before.t) window += k.windowTerm(before, r.newer, s.t, std::pow(s.t - before.t, k.p), oneStepPower_);
     window += k.windowTerm(r.newer, s, s.t, oneStepPower_, 0.0);
     foldFirst(r);
-    r.older = r.newer;
-    r.newer = s;
+    shift(r, s);
+    return k.value(window, 0.0, r.tb, r.rateAtBegin, span, s.t);
   }
   ++r.committed;
   return k.value(window, 0.0, r.tb, r.rateAtBegin, span, s.t);
@@ -85,28 +162,30 @@ double FixedStepMemory::advanceFirst(Record& r, const NormalSample& s, const Ste
 void FixedStepMemory::save(const Record& r, StateWriter& out) const {
   out.putDouble(r.tb);
   out.putDouble(r.rateAtBegin);
-  FastFractionalMemory::saveSample(out, r.older);
+  FastFractionalMemory::saveSample(out, older(r));
   FastFractionalMemory::saveSample(out, r.newer);
   out.putCount(r.committed);
-  out.putInt(static_cast<std::int64_t>(decay_.size()));
+  out.putInt(static_cast<std::int64_t>(exponentials_));
   const double* h = accumulators(r);
-  for (std::size_t i = 0; i < decay_.size(); ++i) out.putDouble(h[i]);
+  for (std::size_t i = 0; i < exponentials_; ++i) out.putDouble(h[i]);
 }
 
 void FixedStepMemory::restore(Record& r, StateReader& in) const {
   Record read;
   read.tb = in.getDouble();
   read.rateAtBegin = in.getDouble();
-  read.older = FastFractionalMemory::restoreSample(in);
+  const NormalSample before = FastFractionalMemory::restoreSample(in);  // its time follows from the others (older())
+  read.olderOverlap = before.overlap;
+  read.olderRate = before.rate;
   read.newer = FastFractionalMemory::restoreSample(in);
   read.committed = in.getCount();
   const std::int64_t exponentials = in.getInt();
-  if (read.committed < 1 || exponentials != static_cast<std::int64_t>(decay_.size()))
+  if (read.committed < 1 || exponentials != static_cast<std::int64_t>(exponentials_))
     throw StateArchiveError("a fixed-step fractional memory holds " + std::to_string(read.committed) + " points and " +
                             std::to_string(exponentials) + " exponentials (expected at least 1 and " +
-                            std::to_string(decay_.size()) + ")");
-  std::vector<double> h;
-  for (std::size_t i = 0; i < decay_.size(); ++i) h.push_back(in.getDouble());
+                            std::to_string(exponentials_) + ")");
+  std::vector<double> h(lanes(), 0.0);  // the lanes past the kernel's are 0
+  for (std::size_t i = 0; i < exponentials_; ++i) h[i] = in.getDouble();
   r = read;
   double* into = accumulators(r);
   for (std::size_t i = 0; i < h.size(); ++i) into[i] = h[i];

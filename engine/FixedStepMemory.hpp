@@ -11,16 +11,15 @@
 // A collision's state is a Record of fixed size (recordBytes(): its accumulators follow it) in
 // storage the caller lays out: the packing engine keeps one per neighbour entry, in the order its
 // sweep reads them, so that the sweep streams through them. advance() is the force and the commit
-// in one call (two passes over the accumulators, which stay in the first-level cache between them):
-// for engines that commit every point they evaluate, or drop the collision there (it ended).
+// in one call (one pass over the accumulators, in vector registers: fixedStep::SumAndFold): for
+// engines that commit every point they evaluate, or drop the collision there (it ended).
 //
 // The results are FastFractionalMemory's for the same points to rounding: the step's factors are
-// those of the nominal h, where FastFractionalMemory takes each interval's length as the clock's
-// difference (the two differ by the rounding of t, 1e-16 relative per step at t = 1e-4 s).
+// those of the nominal h, and so is the window's older interval, where FastFractionalMemory takes
+// each interval's length as the clock's difference (the two differ by the rounding of t, 1e-16
+// relative per step at t = 1e-4 s).
 #include "engine/FastFractionalMemory.hpp"
 #include "engine/NormalLaw.hpp"
-
-#include <Eigen/Core>
 
 #include <cmath>
 #include <cstddef>
@@ -34,12 +33,30 @@ namespace fracviz {
 class StateWriter;
 class StateReader;
 
+namespace fixedStep {
+// advance()'s pass over the accumulators h at T, 8 blocks of them: returns the history sum at s,
+// sum_i weight_i h_i, and folds [older, newer] into h: h_i = h_i decay_i + (constant flat_i -
+// ramp sloped_i), with factors = weight, decay, flat, sloped, 8 blocks of each in a row.
+using SumAndFold = double(double* h, const double* factors, std::size_t blocks, double constant, double ramp);
+// The version for this processor (FixedStepMemory.cpp): four lanes at a time with AVX2 and FMA, two
+// with x86-64's SSE2 (or another processor's). The sums' order follows the lanes, so the versions
+// differ in the last bits: a checkpoint continues bit for bit on a processor that takes the same
+// one. Each gives the same result for any thread count.
+SumAndFold* sumAndFoldHere();
+// Every version this processor can run, the portable one first (tests/test_fixed_step_memory.cpp).
+std::vector<SumAndFold*> sumAndFoldVersions();
+}  // namespace fixedStep
+
 class FixedStepMemory {
  public:
-  // A collision's state, followed in its storage by the kernel's size() accumulators.
+  // A collision's state (one cache line), followed in its storage by the kernel's size() accumulators
+  // and zeros up to a multiple of eight (lanes(): whole vectors, and whole cache lines).
   struct Record {
     double tb = 0, rateAtBegin = 0;  // the begin, and eq32's initial term (1 < a < 2)
-    NormalSample older, newer;       // the window: older.t = T, the accumulators' time; newer, the last committed
+    NormalSample newer;              // the last point committed
+    // The window's older point, at T, the accumulators' time: t_b while committed <= 2, then a step
+    // before newer (each point is, to 1e-6 of the step: oneStepAfter), so its time is not kept (older()).
+    double olderOverlap = 0, olderRate = 0;
     std::uint64_t committed = 0;     // points committed, t_b included
   };
 
@@ -56,7 +73,8 @@ class FixedStepMemory {
   // The law's, with the kernel for [2 step, horizon].
   const FastFractionalMemory::Constants& constants() const { return *constants_; }
   double step() const { return step_; }
-  std::size_t exponentials() const { return decay_.size(); }
+  std::size_t exponentials() const { return exponentials_; }
+  std::size_t lanes() const { return 8 * blocks_; }  // the accumulators a record holds: exponentials(), then zeros
   // A record and its accumulators, rounded up to whole cache lines (64 bytes).
   std::size_t recordBytes() const { return recordBytes_; }
 
@@ -64,7 +82,7 @@ class FixedStepMemory {
   void begin(Record& r, const NormalSample& atBegin) const;
   // The operator at s (as FastFractionalMemory::evaluate), and s committed (append). s must be the
   // collision's first point after t_b, or a step after the last one (oneStepAfter): else std::logic_error.
-  double advance(Record& r, const NormalSample& s, const StepSpan& span) const;
+  [[gnu::always_inline]] double advance(Record& r, const NormalSample& s, const StepSpan& span) const;
 
   // Checkpoints: the record and its accumulators, bit for bit.
   void save(const Record& r, StateWriter& out) const;
@@ -76,6 +94,15 @@ class FixedStepMemory {
     return std::abs((s.t - r.newer.t) - step_) <= 1e-6 * step_ + 8 * std::numeric_limits<double>::epsilon() * std::abs(s.t);
   }
   [[noreturn]] void notOneStep(const Record& r, const NormalSample& s) const;
+  NormalSample older(const Record& r) const {
+    return {r.committed <= 2 ? r.tb : r.newer.t - step_, r.olderOverlap, r.olderRate};
+  }
+  static void shift(Record& r, const NormalSample& s) {  // s committed: newer becomes the older point
+    r.olderOverlap = r.newer.overlap;
+    r.olderRate = r.newer.rate;
+    r.newer = s;
+    ++r.committed;
+  }
   double advanceFirst(Record& r, const NormalSample& s, const StepSpan& span) const;  // the first two points after t_b
   static double* accumulators(Record& r) { return reinterpret_cast<double*>(&r + 1); }
   static const double* accumulators(const Record& r) { return reinterpret_cast<const double*>(&r + 1); }
@@ -85,8 +112,12 @@ class FixedStepMemory {
   double step_;
   std::size_t recordBytes_;
   double oneStepPower_, twoStepPower_;        // h^p, (2h)^p
-  std::vector<double> decay_, flat_, sloped_;  // exp(-s_i h), decayIntegral(s_i, h), rampIntegral(s_i, h)
-  std::vector<double> twoStepWeight_;          // w_i exp(-2 s_i h)
+  fixedStep::SumAndFold* sumAndFold_;
+  std::size_t exponentials_, blocks_;  // lanes() = 8 blocks_ >= exponentials_
+  // fixedStep::sumAndFold's, lanes() of each: w_i exp(-2 s_i h) (the weight for the history at an
+  // age of two steps), then exp(-s_i h), decayIntegral(s_i, h), rampIntegral(s_i, h); zeros in the
+  // lanes past the kernel's, so that their accumulators stay 0.
+  std::vector<double> factors_;
 };
 
 // Inline: the packing engine's sweep calls it for every collision at every step.
@@ -95,23 +126,13 @@ inline double FixedStepMemory::advance(Record& r, const NormalSample& s, const S
   if (!oneStepAfter(r, s)) notOneStep(r, s);
   const FastFractionalMemory::Constants& k = *constants_;
   // The window's two intervals, [older, newer] and [newer, s], a step each.
-  const double window = k.windowTerm(r.older, r.newer, s.t, twoStepPower_, oneStepPower_) +
+  const NormalSample before = older(r);
+  const double window = k.windowTerm(before, r.newer, s.t, twoStepPower_, oneStepPower_) +
                         k.windowTerm(r.newer, s, s.t, oneStepPower_, 0.0);
-  // The history at s (age two steps from T), then the fold of [older, newer]: the accumulators
-  // stay in the first-level cache between the two passes.
-  const FastFractionalMemory::Constants::Density g = k.density(r.older, r.newer);
-  const auto n = static_cast<Eigen::Index>(decay_.size());
-  Eigen::Map<Eigen::ArrayXd> h(accumulators(r), n);
-  const Eigen::Map<const Eigen::ArrayXd> decay(decay_.data(), n), flat(flat_.data(), n), sloped(sloped_.data(), n),
-      weight(twoStepWeight_.data(), n);
-  const double history = (weight * h).sum();
-  if (g.ramp == 0)
-    h = h * decay + g.constant * flat;
-  else
-    h = h * decay + (g.constant * flat - g.ramp * sloped);
-  r.older = r.newer;
-  r.newer = s;
-  ++r.committed;
+  // The history at s (age two steps from T), then the fold of [older, newer], in one pass.
+  const FastFractionalMemory::Constants::Density g = k.density(before, r.newer);
+  const double history = sumAndFold_(accumulators(r), factors_.data(), blocks_, g.constant, g.ramp);
+  shift(r, s);
   return k.value(window, history, r.tb, r.rateAtBegin, span, s.t);
 }
 

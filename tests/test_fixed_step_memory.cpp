@@ -105,7 +105,8 @@ TEST_CASE("fixed-step memory: its kernel starts at two steps, so a record is sma
   CHECK(fixed.exponentials() + 6 <= constants->kernel->size());
   CHECK(fixed.constants().kernel->delta() == 2 * step);
   CHECK(fixed.constants().kernel->horizon() == 1e-3);
-  CHECK(fixed.recordBytes() == 256);  // 72 bytes and at most 23 accumulators, in four cache lines
+  CHECK(fixed.lanes() == 24);         // 21 accumulators and 3 zeros: three blocks of eight
+  CHECK(fixed.recordBytes() == 256);  // a line of 64 bytes, then the lanes: four cache lines
   CHECK(fixed.step() == step);
 
   // The kernel's delta must not exceed the step (else FastFractionalMemory keeps more than two
@@ -121,6 +122,53 @@ TEST_CASE("fixed-step memory: its kernel starts at two steps, so a record is sma
   fixed.begin(storage.record(), held(0.37 * step));
   fixed.advance(storage.record(), held(step), StepSpan{0.37 * step, step});
   CHECK_THROWS_AS(fixed.advance(storage.record(), held(2.5 * step), StepSpan{step, 2.5 * step}), std::logic_error);
+}
+
+TEST_CASE("fixed-step memory: each processor's version of the accumulators' pass agrees with the sums in long double") {
+  // Kernel-like factors: weights and accumulators of both signs over many decades, decays in (0, 1).
+  std::uint64_t seed = 0x9e3779b97f4a7c15u;
+  auto uniform = [&seed] {  // splitmix64, in [0, 1)
+    std::uint64_t z = (seed += 0x9e3779b97f4a7c15u);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  };
+  const auto versions = fixedStep::sumAndFoldVersions();
+  REQUIRE(!versions.empty());
+  CHECK(std::find(versions.begin(), versions.end(), fixedStep::sumAndFoldHere()) != versions.end());
+  for (std::size_t blocks : {1, 2, 3, 9}) {
+    const std::size_t n = 8 * blocks;
+    std::vector<double> factors(4 * n), start(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      factors[i] = (uniform() - 0.3) * std::pow(10.0, 8 * uniform());  // weight
+      factors[n + i] = uniform();                                       // decay
+      factors[2 * n + i] = uniform() * 1e-6;                            // flat
+      factors[3 * n + i] = uniform() * 1e-12;                           // sloped
+      start[i] = (uniform() - 0.5) * std::pow(10.0, -12 * uniform());
+    }
+    for (double ramp : {0.0, 3.7e4}) {
+      const double constant = 2.5e-3;
+      long double sum = 0, magnitude = 0;
+      std::vector<long double> folded(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        sum += static_cast<long double>(factors[i]) * start[i];
+        magnitude += std::abs(static_cast<long double>(factors[i]) * start[i]);
+        folded[i] = static_cast<long double>(start[i]) * factors[n + i] +
+                    (static_cast<long double>(constant) * factors[2 * n + i] - static_cast<long double>(ramp) * factors[3 * n + i]);
+      }
+      for (std::size_t v = 0; v < versions.size(); ++v) {
+        INFO("version " << v << " of " << versions.size() << ", " << blocks << " blocks, ramp " << ramp);
+        std::vector<double> h = start;
+        const double history = versions[v](h.data(), factors.data(), blocks, constant, ramp);
+        CHECK(std::abs(history - static_cast<double>(sum)) <= 4.0 * static_cast<double>(n) * 1.2e-16 * static_cast<double>(magnitude));
+        for (std::size_t i = 0; i < n; ++i) {
+          const long double bound = 4 * 1.2e-16L * (std::abs(static_cast<long double>(start[i]) * factors[n + i]) +
+                                                   constant * factors[2 * n + i] + ramp * factors[3 * n + i]);
+          REQUIRE(std::abs(h[i] - folded[i]) <= bound);
+        }
+      }
+    }
+  }
 }
 
 TEST_CASE("fixed-step memory: save and restore continue bit-identically") {
