@@ -31,7 +31,7 @@ cases="linear-off linear-on fractional-fast fractional-exact"
 threads_list="1 2"        # packing engine thread counts (the exact case runs at the first only)
 skin=""                   # packing skin in m; default the engine's: a tenth of d, as LAMMPS' neighbor 0.0003
 fractional_n=""           # default: n_list
-fractional_steps=200      # fast memory: its cost per step does not grow with the steps (bench/MEMORY_REPORT.md)
+fractional_steps=""        # default: steps, so that fractional-fast / linear-off compares the same settling (its contacts)
 exact_n="20"
 exact_steps=200
 event_n=""                # the event engine (`fracviz` CLI): off by default, ~2e4 times slower than LAMMPS
@@ -47,7 +47,7 @@ invocation="bench/dense.sh $*"
 [ -n "${DENSE_TIMEOUT:-}" ] && invocation="DENSE_TIMEOUT=$DENSE_TIMEOUT $invocation"
 while [ $# -gt 0 ]; do
   case "$1" in
-    --quick) quick=1; n_list="20"; steps=200; repeats=1; fractional_steps=50; exact_steps=50; fracviz_steps=3; shift ;;
+    --quick) quick=1; n_list="20"; steps=200; repeats=1; exact_steps=50; fracviz_steps=3; shift ;;
     --n) n_list=$2; shift 2 ;;
     --steps) steps=$2; shift 2 ;;
     --repeats) repeats=$2; shift 2 ;;
@@ -70,6 +70,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 fractional_n=${fractional_n:-$n_list}
+fractional_steps=${fractional_steps:-$steps}
 fracviz_repeats=${fracviz_repeats:-$repeats}
 timeout_s=${DENSE_TIMEOUT:-0}
 [ -n "$event_n" ] && { [ "$fracviz_steps" -ge 2 ] || { echo "dense.sh: --fracviz-steps must be >= 2 (1 step is the setup run)" >&2; exit 2; }; }
@@ -449,12 +450,12 @@ largest=${n_list##* }
   echo "## The issue's targets"
   echo
   echo "Wall-clock medians. Speedup = packing-1t / packing-2t. fractional / linear: the same n, 1 thread, fractional-fast"
-  echo "at $fractional_steps steps against linear-off at $steps (the fast memory's cost per step does not depend on the step count)."
+  echo "at $fractional_steps steps against linear-off at $steps (a verdict only for the same step count: the contacts grow as the packing settles)."
   echo "N-scaling: ns/particle-step at N divided by that at N = $((smallest ** 3)); the issue's target is for N = 216,000."
   echo
   echo "| quantity | N | value | target | verdict |"
   echo "|---|---|---|---|---|"
-  awk -F'\t' -v nl="$n_list" -v small="$smallest" -v large="$largest" '
+  awk -F'\t' -v nl="$n_list" -v small="$smallest" -v large="$largest" -v fsteps="$fractional_steps" -v lsteps="$steps" '
     { v[$1 "\t" $2 "\t" $3] = $6 }
     function get(n, c, code,   x) { x = n "\t" c "\t" code; return (x in v && v[x] != "nan" && v[x] > 0) ? v[x] : "" }
     function line(what, n, a, b, target, op, lim,   r, verdict) {
@@ -469,7 +470,9 @@ largest=${n_list##* }
       for (j = 1; j <= m; j++) line("2-thread speedup (linear-off)", ns[j], get(ns[j], "linear-off", "packing-1t"), get(ns[j], "linear-off", "packing-2t"), ">= 1.6", ">=", 1.6)
       for (j = 1; j <= m; j++) if (get(ns[j], "fractional-fast", "packing-1t") != "")
         line("2-thread speedup (fractional-fast)", ns[j], get(ns[j], "fractional-fast", "packing-1t"), get(ns[j], "fractional-fast", "packing-2t"), ">= 1.6", ">=", 1.6)
-      for (j = 1; j <= m; j++) line("fractional-fast / linear-off (packing-1t)", ns[j], get(ns[j], "fractional-fast", "packing-1t"), get(ns[j], "linear-off", "packing-1t"), "<= 1.5", "<=", 1.5)
+      for (j = 1; j <= m; j++)
+        if (fsteps == lsteps) line("fractional-fast / linear-off (packing-1t)", ns[j], get(ns[j], "fractional-fast", "packing-1t"), get(ns[j], "linear-off", "packing-1t"), "<= 1.5", "<=", 1.5)
+        else line("fractional-fast / linear-off (packing-1t), " fsteps " against " lsteps " steps", ns[j], get(ns[j], "fractional-fast", "packing-1t"), get(ns[j], "linear-off", "packing-1t"), "", "<=", 1.5)
       for (j = 1; j <= m; j++) if (get(ns[j], "fractional-exact", "packing-1t") != "")
         line("fractional-exact / fractional-fast (packing-1t)", ns[j], get(ns[j], "fractional-exact", "packing-1t"), get(ns[j], "fractional-fast", "packing-1t"), "", "<=", 1)
       for (j = 2; j <= m; j++) line("N-scaling packing-1t (linear-off)", ns[j], get(ns[j], "linear-off", "packing-1t"), get(small, "linear-off", "packing-1t"), "<= 1.25", "<=", 1.25)

@@ -38,10 +38,10 @@ namespace fixedStep {
 // sum_i weight_i h_i, and folds [older, newer] into h: h_i = h_i decay_i + (constant flat_i -
 // ramp sloped_i), with factors = weight, decay, flat, sloped, 8 blocks of each in a row.
 using SumAndFold = double(double* h, const double* factors, std::size_t blocks, double constant, double ramp);
-// The version for this processor (FixedStepMemory.cpp): four lanes at a time with AVX2 and FMA, two
-// with x86-64's SSE2 (or another processor's). The sums' order follows the lanes, so the versions
-// differ in the last bits: a checkpoint continues bit for bit on a processor that takes the same
-// one. Each gives the same result for any thread count.
+// The version for this processor (FixedStepMemory.cpp): eight lanes at a time with AVX-512, four
+// with AVX2 and FMA, two with x86-64's SSE2 (or another processor's vectors). The sums' order
+// follows the lanes, so the versions differ in the last bits: a checkpoint continues bit for bit on
+// a processor that takes the same one. Each gives the same result for any thread count.
 SumAndFold* sumAndFoldHere();
 // Every version this processor can run, the portable one first (tests/test_fixed_step_memory.cpp).
 std::vector<SumAndFold*> sumAndFoldVersions();
@@ -55,7 +55,8 @@ class FixedStepMemory {
     double tb = 0, rateAtBegin = 0;  // the begin, and eq32's initial term (1 < a < 2)
     NormalSample newer;              // the last point committed
     // The window's older point, at T, the accumulators' time: t_b while committed <= 2, then a step
-    // before newer (each point is, to 1e-6 of the step: oneStepAfter), so its time is not kept (older()).
+    // before newer (every point is a step after the last, to 1e-6 of it: oneStepAfter), so its time
+    // is not kept (older()).
     double olderOverlap = 0, olderRate = 0;
     std::uint64_t committed = 0;     // points committed, t_b included
   };
@@ -75,7 +76,7 @@ class FixedStepMemory {
   double step() const { return step_; }
   std::size_t exponentials() const { return exponentials_; }
   std::size_t lanes() const { return 8 * blocks_; }  // the accumulators a record holds: exponentials(), then zeros
-  // A record and its accumulators, rounded up to whole cache lines (64 bytes).
+  // A record and its lanes: 64 + 8 lanes() bytes, whole cache lines.
   std::size_t recordBytes() const { return recordBytes_; }
 
   // A new collision at its begin point (as FastFractionalMemory's constructor): writes the whole record.
@@ -114,7 +115,7 @@ class FixedStepMemory {
   double oneStepPower_, twoStepPower_;        // h^p, (2h)^p
   fixedStep::SumAndFold* sumAndFold_;
   std::size_t exponentials_, blocks_;  // lanes() = 8 blocks_ >= exponentials_
-  // fixedStep::sumAndFold's, lanes() of each: w_i exp(-2 s_i h) (the weight for the history at an
+  // sumAndFold_'s, lanes() of each: w_i exp(-2 s_i h) (the weight for the history at an
   // age of two steps), then exp(-s_i h), decayIntegral(s_i, h), rampIntegral(s_i, h); zeros in the
   // lanes past the kernel's, so that their accumulators stay 0.
   std::vector<double> factors_;
