@@ -145,7 +145,8 @@ double FixedStepMemory::advanceFirst(Record& r, const NormalSample& s, const Ste
   double window = 0;
   if (r.committed == 1) {  // the window: t_b alone
     if (s.t > r.newer.t) window = k.windowTerm(r.newer, s, s.t, std::pow(s.t - r.tb, k.p), 0.0);
-    r.newer = s;
+    r.newer = s;  // the older point stays t_b
+    ++r.committed;
   } else {  // [t_b, t_1] and [t_1, s]; nothing folded yet: the history at s is 0
     if (!oneStepAfter(r, s)) notOneStep(r, s);
     const NormalSample before = older(r);  // t_b
@@ -153,9 +154,7 @@ double FixedStepMemory::advanceFirst(Record& r, const NormalSample& s, const Ste
     window += k.windowTerm(r.newer, s, s.t, oneStepPower_, 0.0);
     foldFirst(r);
     shift(r, s);
-    return k.value(window, 0.0, r.tb, r.rateAtBegin, span, s.t);
   }
-  ++r.committed;
   return k.value(window, 0.0, r.tb, r.rateAtBegin, span, s.t);
 }
 
