@@ -21,7 +21,7 @@ template <class Block>
 [[gnu::always_inline]] inline double sumAndFoldBy(double* h, const double* factors, std::size_t blocks,
                                                   double constant, double ramp) {
   constexpr std::size_t lanes = sizeof(Block) / sizeof(double);
-  const std::size_t n = 8 * blocks;
+  const std::size_t n = fixedStep::blockLanes * blocks;
   const double *weight = factors, *decay = factors + n, *flat = factors + 2 * n, *sloped = factors + 3 * n;
   Block sum = {}, before, w, d, f, r;
   for (std::size_t i = 0; i < n; i += lanes) {
@@ -60,14 +60,6 @@ double sumAndFoldSse2(double* h, const double* factors, std::size_t blocks, doub
 #endif
 }  // namespace
 
-fixedStep::SumAndFold* fixedStep::sumAndFoldHere() {
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-  if (__builtin_cpu_supports("avx512f")) return sumAndFoldAvx512;
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return sumAndFoldAvx2;
-#endif
-  return sumAndFoldSse2;
-}
-
 std::vector<fixedStep::SumAndFold*> fixedStep::sumAndFoldVersions() {
   std::vector<SumAndFold*> versions{sumAndFoldSse2};
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
@@ -76,6 +68,8 @@ std::vector<fixedStep::SumAndFold*> fixedStep::sumAndFoldVersions() {
 #endif
   return versions;
 }
+
+fixedStep::SumAndFold* fixedStep::sumAndFoldHere() { return sumAndFoldVersions().back(); }  // the widest
 
 namespace {
 // The law's constants with a kernel for ages from two steps: the youngest folded point is two
@@ -97,13 +91,12 @@ FixedStepMemory::FixedStepMemory(const FastFractionalMemory::Constants& law, dou
   constants_ = onTwoSteps(law, step_);
   const SumOfExponentials& kernel = *constants_->kernel;
   const std::size_t n = kernel.size();
-  exponentials_ = n;
   sumAndFold_ = fixedStep::sumAndFoldHere();
-  blocks_ = (n + 7) / 8;
-  const std::size_t lanes = 8 * blocks_;
+  blocks_ = (n + fixedStep::blockLanes - 1) / fixedStep::blockLanes;
+  const std::size_t lanes = this->lanes();
   factors_.assign(4 * lanes, 0.0);
-  static_assert(sizeof(Record) == 64, "a record's header is one cache line");
-  recordBytes_ = sizeof(Record) + lanes * sizeof(double);  // whole lines
+  static_assert(sizeof(Record) == 64 && fixedStep::blockLanes * sizeof(double) == 64,
+                "a record's header and each block of its lanes are one cache line");
   oneStepPower_ = std::pow(step_, constants_->p);
   twoStepPower_ = std::pow(2 * step_, constants_->p);
   for (std::size_t i = 0; i < n; ++i) {
@@ -164,9 +157,9 @@ void FixedStepMemory::save(const Record& r, StateWriter& out) const {
   FastFractionalMemory::saveSample(out, older(r));
   FastFractionalMemory::saveSample(out, r.newer);
   out.putCount(r.committed);
-  out.putInt(static_cast<std::int64_t>(exponentials_));
+  out.putInt(static_cast<std::int64_t>(exponentials()));
   const double* h = accumulators(r);
-  for (std::size_t i = 0; i < exponentials_; ++i) out.putDouble(h[i]);
+  for (std::size_t i = 0; i < exponentials(); ++i) out.putDouble(h[i]);
 }
 
 void FixedStepMemory::restore(Record& r, StateReader& in) const {
@@ -178,13 +171,13 @@ void FixedStepMemory::restore(Record& r, StateReader& in) const {
   read.olderRate = before.rate;
   read.newer = FastFractionalMemory::restoreSample(in);
   read.committed = in.getCount();
-  const std::int64_t exponentials = in.getInt();
-  if (read.committed < 1 || exponentials != static_cast<std::int64_t>(exponentials_))
+  const std::int64_t saved = in.getInt();  // its exponentials
+  if (read.committed < 1 || saved != static_cast<std::int64_t>(exponentials()))
     throw StateArchiveError("a fixed-step fractional memory holds " + std::to_string(read.committed) + " points and " +
-                            std::to_string(exponentials) + " exponentials (expected at least 1 and " +
-                            std::to_string(exponentials_) + ")");
+                            std::to_string(saved) + " exponentials (expected at least 1 and " +
+                            std::to_string(exponentials()) + ")");
   std::vector<double> h(lanes(), 0.0);  // the lanes past the kernel's are 0
-  for (std::size_t i = 0; i < exponentials_; ++i) h[i] = in.getDouble();
+  for (std::size_t i = 0; i < exponentials(); ++i) h[i] = in.getDouble();
   r = read;
   double* into = accumulators(r);
   for (std::size_t i = 0; i < h.size(); ++i) into[i] = h[i];

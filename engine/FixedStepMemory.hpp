@@ -34,23 +34,26 @@ class StateWriter;
 class StateReader;
 
 namespace fixedStep {
-// advance()'s pass over the accumulators h at T, 8 blocks of them: returns the history sum at s,
-// sum_i weight_i h_i, and folds [older, newer] into h: h_i = h_i decay_i + (constant flat_i -
-// ramp sloped_i), with factors = weight, decay, flat, sloped, 8 blocks of each in a row.
+// The accumulators come in blocks of this many lanes: a cache line, and whole vectors of every version.
+constexpr std::size_t blockLanes = 8;
+// advance()'s pass over the accumulators h at T, blockLanes blocks of them: returns the history sum
+// at s, sum_i weight_i h_i, and folds [older, newer] into h: h_i = h_i decay_i + (constant flat_i -
+// ramp sloped_i), with factors = weight, decay, flat, sloped, blockLanes blocks of each in a row.
 using SumAndFold = double(double* h, const double* factors, std::size_t blocks, double constant, double ramp);
 // The version for this processor (FixedStepMemory.cpp): eight lanes at a time with AVX-512, four
 // with AVX2 and FMA, two with x86-64's SSE2 (or another processor's vectors). The sums' order
 // follows the lanes, so the versions differ in the last bits: a checkpoint continues bit for bit on
 // a processor that takes the same one. Each gives the same result for any thread count.
 SumAndFold* sumAndFoldHere();
-// Every version this processor can run, the portable one first (tests/test_fixed_step_memory.cpp).
+// Every version this processor can run, the portable one first and the one sumAndFoldHere() takes
+// last (tests/test_fixed_step_memory.cpp).
 std::vector<SumAndFold*> sumAndFoldVersions();
 }  // namespace fixedStep
 
 class FixedStepMemory {
  public:
   // A collision's state (one cache line), followed in its storage by the kernel's size() accumulators
-  // and zeros up to a multiple of eight (lanes(): whole vectors, and whole cache lines).
+  // and zeros up to whole blocks (lanes(): fixedStep::blockLanes each).
   struct Record {
     double tb = 0, rateAtBegin = 0;  // the begin, and eq32's initial term (1 < a < 2)
     NormalSample newer;              // the last point committed
@@ -74,15 +77,17 @@ class FixedStepMemory {
   // The law's, with the kernel for [2 step, horizon].
   const FastFractionalMemory::Constants& constants() const { return *constants_; }
   double step() const { return step_; }
-  std::size_t exponentials() const { return exponentials_; }
-  std::size_t lanes() const { return 8 * blocks_; }  // the accumulators a record holds: exponentials(), then zeros
+  std::size_t exponentials() const { return constants_->kernel->size(); }
+  // The accumulators a record holds: exponentials(), then zeros.
+  std::size_t lanes() const { return fixedStep::blockLanes * blocks_; }
   // A record and its lanes: 64 + 8 lanes() bytes, whole cache lines.
-  std::size_t recordBytes() const { return recordBytes_; }
+  std::size_t recordBytes() const { return sizeof(Record) + lanes() * sizeof(double); }
 
   // A new collision at its begin point (as FastFractionalMemory's constructor): writes the whole record.
   void begin(Record& r, const NormalSample& atBegin) const;
   // The operator at s (as FastFractionalMemory::evaluate), and s committed (append). s must be the
   // collision's first point after t_b, or a step after the last one (oneStepAfter): else std::logic_error.
+  // Always inlined: GCC 12 kept it out of line in the packing engine's sweep.
   [[gnu::always_inline]] double advance(Record& r, const NormalSample& s, const StepSpan& span) const;
 
   // Checkpoints: the record and its accumulators, bit for bit.
@@ -111,10 +116,9 @@ class FixedStepMemory {
 
   std::shared_ptr<const FastFractionalMemory::Constants> constants_;
   double step_;
-  std::size_t recordBytes_;
   double oneStepPower_, twoStepPower_;        // h^p, (2h)^p
   fixedStep::SumAndFold* sumAndFold_;
-  std::size_t exponentials_, blocks_;  // lanes() = 8 blocks_ >= exponentials_
+  std::size_t blocks_;  // of lanes, enough for exponentials()
   // sumAndFold_'s, lanes() of each: w_i exp(-2 s_i h) (the weight for the history at an
   // age of two steps), then exp(-s_i h), decayIntegral(s_i, h), rampIntegral(s_i, h); zeros in the
   // lanes past the kernel's, so that their accumulators stay 0.
