@@ -1,6 +1,6 @@
 # The physics library: Eigen + GSL only. No file formats, no rendering, no JSON.
 add_library(fracviz_engine STATIC
-  ContactGeometry.cpp ContactFrame.cpp
+  ContactGeometry.cpp ContactFrame.cpp LargePageAllocator.cpp
   LinearLaw.cpp KuwabaraKonoLaw.cpp WaltonBraunLaw.cpp FractionalMemory.cpp FastFractionalMemory.cpp FixedStepMemory.cpp
   SumOfExponentials.cpp FractionalLaw.cpp
   CollisionRecord.cpp EventLocator.cpp Integrator.cpp LinkedCells.cpp World.cpp

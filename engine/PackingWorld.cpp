@@ -954,7 +954,7 @@ void PackingWorld::restore(StateReader& in) {
   Eigen::Matrix3Xd acceleration, angularAcceleration, built;
   for (Eigen::Matrix3Xd* m : {&state.position, &state.velocity, &state.omega, &acceleration, &angularAcceleration, &built})
     *m = getSphereMatrix(in, spheres_.size());
-  std::vector<CollisionRecord> log(in.getSize());
+  CollisionLog log(in.getSize());
   for (CollisionRecord& r : log) r = getRecord(in);
   neighbours_.build(built, radius_, walls_);
   restoreSlots(in, false);

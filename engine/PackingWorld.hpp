@@ -28,7 +28,7 @@
 // order). Clusters count as binary (a conversion degree that depends on the cluster size sees 2). A
 // run reaches it through the scene's "engine": {"type": "packing"} (scene/WorldBuilder.hpp).
 #include "engine/Body.hpp"
-#include "engine/CollisionRecord.hpp"
+#include "engine/CollisionLog.hpp"
 #include "engine/NeighbourList.hpp"
 #include "engine/NormalLaw.hpp"
 #include "engine/Simulation.hpp"
@@ -82,7 +82,7 @@ class PackingWorld final : public Simulation {
   const PackingSettings& settings() const { return settings_; }
   // Ended collisions in the order they ended (within a step: by sphere, then partner, walls last);
   // ids number the log in that order.
-  const std::vector<CollisionRecord>& log() const override { return log_; }
+  const CollisionLog& log() const override { return log_; }
   std::size_t endedCount() const { return ended_; }  // collisions ended so far, logged or not
   std::size_t stepCount() const override { return steps_; }
   std::size_t eventCount() const override { return 0; }  // no step is split: events are located per contact
@@ -152,7 +152,7 @@ class PackingWorld final : public Simulation {
   std::vector<std::uint8_t> pairStatus_, wallStatus_;         // PackingStatus, per neighbour entry
   std::unique_ptr<PackingLawKernel> sphereLaw_, wallLaw_;
   std::vector<std::vector<PackingEnded>> endedByThread_;
-  std::vector<CollisionRecord> log_;
+  CollisionLog log_;
   CommitObserver observer_;
   double startTime_ = 0;
   std::size_t steps_ = 0;

@@ -3,7 +3,7 @@
 // every collision event located system-wide, Defs. 1-3) or PackingWorld (fixed steps for dense
 // packings, each event located per contact). The scene's "engine" chooses (docs/scenes.md).
 #include "engine/Body.hpp"
-#include "engine/CollisionRecord.hpp"
+#include "engine/CollisionLog.hpp"
 #include "engine/ContactFrame.hpp"
 #include "engine/ContactGeometry.hpp"
 #include "engine/Friction.hpp"
@@ -45,7 +45,7 @@ class Simulation {
   virtual const MotionState& state() const = 0;
   virtual const std::vector<Sphere>& spheres() const = 0;
   virtual const std::vector<Wall>& walls() const = 0;
-  virtual const std::vector<CollisionRecord>& log() const = 0;
+  virtual const CollisionLog& log() const = 0;
   virtual std::size_t stepCount() const = 0;
   virtual std::size_t eventCount() const = 0;  // steps split at a collision event (0 for PackingWorld)
 

@@ -751,7 +751,7 @@ void World::restore(StateReader& in) {
       throw StateArchiveError("the engine state holds a residual overlap of bodies out of range");
     residual[Key{static_cast<int>(i), static_cast<int>(j), wall}] = in.getDouble();
   }
-  std::vector<CollisionRecord> log(in.getSize());
+  CollisionLog log(in.getSize());
   for (CollisionRecord& r : log) r = getRecord(in);
   std::vector<ActiveCollision> active(in.getSize());
   for (ActiveCollision& c : active) {

@@ -2,7 +2,7 @@
 // The composition: spheres, walls, normal laws, contact search, the integrator and the life of
 // every collision (Defs. 1-3 located inside the step, Defs. 4-6 classified at the end).
 #include "engine/Body.hpp"
-#include "engine/CollisionRecord.hpp"
+#include "engine/CollisionLog.hpp"
 #include "engine/ContactFrame.hpp"
 #include "engine/ContactGeometry.hpp"
 #include "engine/Friction.hpp"
@@ -90,7 +90,7 @@ class World final : public Simulation {
   const WorldSettings& settings() const { return settings_; }
   const std::vector<ActiveCollision>& active() const { return active_; }
   std::vector<ContactView> contacts() const override;  // active(), as the outputs read it
-  const std::vector<CollisionRecord>& log() const override { return log_; }
+  const CollisionLog& log() const override { return log_; }
   std::size_t stepCount() const override { return steps_; }
   std::size_t eventCount() const override { return events_; }
 
@@ -163,7 +163,7 @@ class World final : public Simulation {
   LinkedCells cells_;
   std::vector<ActiveCollision> active_;
   std::map<Key, double> residual_;  // overlap left by a collision that ended with the pair overlapping
-  std::vector<CollisionRecord> log_;
+  CollisionLog log_;
   Observer observer_;
   long long gridIndex_ = 0;
   double startTime_ = 0;

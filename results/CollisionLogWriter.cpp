@@ -1,5 +1,6 @@
 #include "results/CollisionLogWriter.hpp"
 
+#include "engine/CollisionLog.hpp"
 #include "results/AtomicFile.hpp"
 #include "results/CsvNumber.hpp"
 
@@ -8,7 +9,8 @@
 
 namespace fracviz {
 
-void writeCollisionLog(const std::filesystem::path& file, std::vector<CollisionRecord> log) {
+void writeCollisionLog(const std::filesystem::path& file, std::span<const CollisionRecord> records) {
+  CollisionLog log(records.begin(), records.end());
   std::sort(log.begin(), log.end(), [](const CollisionRecord& a, const CollisionRecord& b) { return a.id < b.id; });
   AtomicFile out(file);
   out.stream() << "id,first,second,with_wall,t_begin,t_end,collisional_time,end_criterion,outcome,deformed,"

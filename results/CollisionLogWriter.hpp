@@ -8,10 +8,10 @@
 #include "engine/CollisionRecord.hpp"
 
 #include <filesystem>
-#include <vector>
+#include <span>
 
 namespace fracviz {
 
-void writeCollisionLog(const std::filesystem::path& file, std::vector<CollisionRecord> log);
+void writeCollisionLog(const std::filesystem::path& file, std::span<const CollisionRecord> records);
 
 }  // namespace fracviz

@@ -304,8 +304,8 @@ struct Hdf5RunWriter::Impl {
     }
   }
 
-  void writeCollisions(const std::vector<CollisionRecord>& unsorted) const {
-    std::vector<CollisionRecord> log = unsorted;
+  void writeCollisions(const CollisionLog& unsorted) const {
+    CollisionLog log = unsorted;
     std::sort(log.begin(), log.end(), [](const CollisionRecord& a, const CollisionRecord& b) { return a.id < b.id; });
     std::vector<CollisionRow> rows(log.size());
     for (std::size_t k = 0; k < log.size(); ++k) {

@@ -32,7 +32,7 @@ void SummaryWriter::add(const RunSpec& run, const Simulation& world, bool comple
                 {"steps", world.stepCount()},
                 {"events", world.eventCount()}};
   if (run.summaryCollisions) {
-    std::vector<CollisionRecord> log = world.log();
+    CollisionLog log = world.log();
     std::sort(log.begin(), log.end(), [](const CollisionRecord& a, const CollisionRecord& b) { return a.id < b.id; });
     Json collisions = Json::array();
     for (const CollisionRecord& r : log) {

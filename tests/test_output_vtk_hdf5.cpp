@@ -89,7 +89,7 @@ struct Frame {
 struct Reference {
   fracviz::RunSpec run;
   std::vector<Frame> frames;
-  std::vector<fracviz::CollisionRecord> log;
+  fracviz::CollisionLog log;
 };
 
 Frame snapshot(const fracviz::World& w) {

@@ -77,7 +77,7 @@ PackingWorld settle(const Packing& p, int threads, double skin, std::shared_ptr<
   return PackingWorld(p.spheres, p.walls, p.state, Interactions{law, law}, s);
 }
 
-void requireSameLog(const std::vector<CollisionRecord>& a, const std::vector<CollisionRecord>& b) {
+void requireSameLog(const CollisionLog& a, const CollisionLog& b) {
   REQUIRE(a.size() == b.size());
   for (std::size_t k = 0; k < a.size(); ++k) {
     INFO("collision " << k);

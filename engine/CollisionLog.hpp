@@ -1,0 +1,14 @@
+#pragma once
+// The collision log of a run: every ended collision's record, in the order the engine logged them.
+// It lives in memory until the run writes it, and grows to hundreds of megabytes on a large
+// packing, hence its allocator (engine/LargePageAllocator.hpp).
+#include "engine/CollisionRecord.hpp"
+#include "engine/LargePageAllocator.hpp"
+
+#include <vector>
+
+namespace fracviz {
+
+using CollisionLog = std::vector<CollisionRecord, LargePageAllocator<CollisionRecord>>;
+
+}  // namespace fracviz
