@@ -5,10 +5,15 @@
 #include "engine/CollisionRecord.hpp"
 #include "engine/LargePageAllocator.hpp"
 
+#include <span>
 #include <vector>
 
 namespace fracviz {
 
 using CollisionLog = std::vector<CollisionRecord, LargePageAllocator<CollisionRecord>>;
+
+// A copy of the log in order of id, as the outputs list it: World numbers a collision at its begin
+// and logs it at its end, so its log is not in that order (PackingWorld's is).
+CollisionLog sortedById(std::span<const CollisionRecord> log);
 
 }  // namespace fracviz

@@ -4,14 +4,12 @@
 #include "results/AtomicFile.hpp"
 #include "results/CsvNumber.hpp"
 
-#include <algorithm>
 #include <string>
 
 namespace fracviz {
 
 void writeCollisionLog(const std::filesystem::path& file, std::span<const CollisionRecord> records) {
-  CollisionLog log(records.begin(), records.end());
-  std::sort(log.begin(), log.end(), [](const CollisionRecord& a, const CollisionRecord& b) { return a.id < b.id; });
+  const CollisionLog log = sortedById(records);
   AtomicFile out(file);
   out.stream() << "id,first,second,with_wall,t_begin,t_end,collisional_time,end_criterion,outcome,deformed,"
                   "peak_force,min_force,peak_overlap,residual_overlap,reference_overlap,u_normal_begin,"

@@ -305,8 +305,7 @@ struct Hdf5RunWriter::Impl {
   }
 
   void writeCollisions(const CollisionLog& unsorted) const {
-    CollisionLog log = unsorted;
-    std::sort(log.begin(), log.end(), [](const CollisionRecord& a, const CollisionRecord& b) { return a.id < b.id; });
+    const CollisionLog log = sortedById(unsorted);
     std::vector<CollisionRow> rows(log.size());
     for (std::size_t k = 0; k < log.size(); ++k) {
       const CollisionRecord& r = log[k];

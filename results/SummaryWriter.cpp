@@ -4,7 +4,6 @@
 #include "results/BuildInfo.hpp"
 #include "results/PairLabel.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -32,8 +31,7 @@ void SummaryWriter::add(const RunSpec& run, const Simulation& world, bool comple
                 {"steps", world.stepCount()},
                 {"events", world.eventCount()}};
   if (run.summaryCollisions) {
-    CollisionLog log = world.log();
-    std::sort(log.begin(), log.end(), [](const CollisionRecord& a, const CollisionRecord& b) { return a.id < b.id; });
+    const CollisionLog log = sortedById(world.log());
     Json collisions = Json::array();
     for (const CollisionRecord& r : log) {
       const bool finished = r.end != EndCriterion::Unfinished;
