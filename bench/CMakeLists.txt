@@ -11,3 +11,7 @@ target_link_libraries(fracviz_packing_run PRIVATE fracviz_engine fracviz_scene f
 # (bench/README.md, "Where the fractional law's time goes").
 add_executable(fracviz_record_layout record_layout.cpp)
 target_link_libraries(fracviz_record_layout PRIVATE fracviz_engine fracviz_options)
+# The complete elliptic integrals of the torsion-sliding law, the engine's against GSL's, ns per pair
+# (bench/README.md, "The elliptic integrals").
+add_executable(fracviz_elliptic_integrals elliptic_integrals.cpp)
+target_link_libraries(fracviz_elliptic_integrals PRIVATE fracviz_engine fracviz_options)

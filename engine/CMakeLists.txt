@@ -5,7 +5,7 @@ add_library(fracviz_engine STATIC
   SumOfExponentials.cpp FractionalLaw.cpp
   CollisionRecord.cpp CollisionLog.cpp EventLocator.cpp Integrator.cpp LinkedCells.cpp World.cpp
   HeadOnCollision.cpp Calibration.cpp HardSphereLine.cpp ConversionDegreeRule.cpp
-  ColumnExperiment.cpp TorsionSlidingFunctions.cpp Friction.cpp StateArchive.cpp
+  ColumnExperiment.cpp CompleteEllipticIntegrals.cpp TorsionSlidingFunctions.cpp Friction.cpp StateArchive.cpp
   CollisionOutcome.cpp DriftCrossing.cpp MotionTotals.cpp NeighbourList.cpp PackingWorld.cpp EngineArchive.cpp)
 target_include_directories(fracviz_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fracviz_engine PUBLIC Eigen3::Eigen GSL::gsl PRIVATE fracviz_options)

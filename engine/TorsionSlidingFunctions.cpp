@@ -1,7 +1,6 @@
 #include "engine/TorsionSlidingFunctions.hpp"
 
-#include <gsl/gsl_mode.h>
-#include <gsl/gsl_sf_ellint.h>
+#include "engine/CompleteEllipticIntegrals.hpp"
 
 #include <cmath>
 #include <limits>
@@ -11,19 +10,16 @@ namespace fracviz {
 namespace {
 constexpr double kPi = std::numbers::pi;
 // A sliding contact asks for S(lambda) and then T(lambda) (engine/Friction.cpp): both need K and E
-// of the same modulus, so the last value of each is kept (per thread) and the second call is free.
-// The values are GSL's either way.
-template <double (*Integral)(double, gsl_mode_t)>
-double remembered(double k) {
-  thread_local double lastModulus = std::numeric_limits<double>::quiet_NaN(), lastValue = 0;
+// of the same modulus, so the last pair is kept (per thread) and the second call is free.
+CompleteEllipticIntegrals integrals(double k) {
+  thread_local double lastModulus = std::numeric_limits<double>::quiet_NaN();
+  thread_local CompleteEllipticIntegrals last;
   if (!(k == lastModulus)) {
-    lastValue = Integral(k, GSL_PREC_DOUBLE);
+    last = completeEllipticIntegrals(k);
     lastModulus = k;
   }
-  return lastValue;
+  return last;
 }
-double K(double k) { return remembered<gsl_sf_ellint_Kcomp>(k); }
-double E(double k) { return remembered<gsl_sf_ellint_Ecomp>(k); }
 // At lambda = 1 the (lambda^2 - 1) K terms are 0 * log-infinity = 0; both branches meet there.
 constexpr double kAtOne = 1e-13;
 }  // namespace
@@ -32,19 +28,25 @@ double slidingFraction(double lambda) {
   if (lambda < 1e-3) return lambda * (1 - lambda * lambda / 8);  // + O(lambda^5); the closed form cancels
   if (std::abs(lambda - 1) < kAtOne) return 8.0 / (3.0 * kPi);
   const double l2 = lambda * lambda;
-  if (lambda < 1) return 4.0 / 3.0 * ((l2 + 1) * E(lambda) + (l2 - 1) * K(lambda)) / (kPi * lambda);
+  if (lambda < 1) {
+    const auto [K, E] = integrals(lambda);
+    return 4.0 / 3.0 * ((l2 + 1) * E + (l2 - 1) * K) / (kPi * lambda);
+  }
   if (lambda > 100) return 1.0 - 1.0 / (8.0 * l2) - 1.0 / (64.0 * l2 * l2);  // + O(lambda^-6); the closed form cancels
-  const double k = 1 / lambda;
-  return 4.0 / 3.0 * ((l2 + 1) * E(k) - (l2 - 1) * K(k)) / kPi;
+  const auto [K, E] = integrals(1 / lambda);
+  return 4.0 / 3.0 * ((l2 + 1) * E - (l2 - 1) * K) / kPi;
 }
 
 double torsionFraction(double lambda) {
   if (std::abs(lambda - 1) < kAtOne) return 8.0 / (9.0 * kPi);
   const double l2 = lambda * lambda;
-  if (lambda < 1) return 4.0 / 9.0 * ((4 - 2 * l2) * E(lambda) + (l2 - 1) * K(lambda)) / kPi;
+  if (lambda < 1) {
+    const auto [K, E] = integrals(lambda);
+    return 4.0 / 9.0 * ((4 - 2 * l2) * E + (l2 - 1) * K) / kPi;
+  }
   if (lambda > 100) return (1.0 / 4.0 + 1.0 / (48.0 * l2)) / (l2 * lambda);  // + O(lambda^-7); the closed form cancels
-  const double k = 1 / lambda;
-  return 4.0 / 9.0 * ((4 - 2 * l2) * E(k) + (2 * l2 - 5 + 3 / l2) * K(k)) / (kPi * lambda);
+  const auto [K, E] = integrals(1 / lambda);
+  return 4.0 / 9.0 * ((4 - 2 * l2) * E + (2 * l2 - 5 + 3 / l2) * K) / (kPi * lambda);
 }
 
 double smoothedSign(double x, double eps1, double eps2) {

@@ -3,7 +3,7 @@
 // uniform pressure (eq362, eq43), as functions of lambda = |u_t| / (w/2 |w_n|) (eq363).
 //   F(lambda): the sliding force as a fraction of mu N.  F(0) = 0, F(inf) = 1.
 //   T(lambda): the torsion torque as a fraction of (w/2) mu N.  T(0) = 2/3, T(inf) = 0.
-// Complete elliptic integrals from GSL (gsl_sf_ellint_Kcomp / Ecomp take the modulus).
+// The complete elliptic integrals by the arithmetic-geometric mean (engine/CompleteEllipticIntegrals.hpp).
 namespace fracviz {
 
 double slidingFraction(double lambda);  // F, eq362

@@ -14,6 +14,7 @@ add_executable(engine_tests
   test_calibration.cpp
   test_event_driven.cpp
   test_column.cpp
+  test_complete_elliptic_integrals.cpp
   test_friction_functions.cpp
   test_friction.cpp
   test_checkpoint_state.cpp
