@@ -9,6 +9,7 @@ add_executable(engine_tests
   test_geometry.cpp
   test_laws.cpp
   test_collision_events.cpp
+  test_event_locator.cpp
   test_fractional.cpp
   test_multiparticle.cpp
   test_calibration.cpp
