@@ -99,6 +99,9 @@ FixedStepMemory::FixedStepMemory(const FastFractionalMemory::Constants& law, dou
                 "a record's header and each block of its lanes are one cache line");
   oneStepPower_ = std::pow(step_, constants_->p);
   twoStepPower_ = std::pow(2 * step_, constants_->p);
+  inverseStep_ = 1 / step_;
+  derivativeL1_ = constants_->range == FastFractionalMemory::Constants::Range::BelowOne &&
+                  constants_->scheme == FractionalScheme::L1;
   for (std::size_t i = 0; i < n; ++i) {
     const double s = kernel.rates()[i];
     factors_[i] = kernel.weights()[i] * std::exp(-2 * s * step_);

@@ -15,9 +15,9 @@
 // engines that commit every point they evaluate, or drop the collision there (it ended).
 //
 // The results are FastFractionalMemory's for the same points to rounding: the step's factors are
-// those of the nominal h, and so is the window's older interval, where FastFractionalMemory takes
-// each interval's length as the clock's difference (the two differ by the rounding of t, 1e-16
-// relative per step at t = 1e-4 s).
+// those of the nominal h, and so is the window's older interval (for 0 < a < 1 with the L1 scheme
+// the newer one too), where FastFractionalMemory takes each interval's length as the clock's
+// difference (the two differ by the rounding of t, 1e-16 relative per step at t = 1e-4 s).
 #include "engine/FastFractionalMemory.hpp"
 #include "engine/NormalLaw.hpp"
 
@@ -110,6 +110,8 @@ class FixedStepMemory {
     ++r.committed;
   }
   double advanceFirst(Record& r, const NormalSample& s, const StepSpan& span) const;  // the first two points after t_b
+  // advance() from the third point for 0 < a < 1 with the L1 scheme; always inlined, as advance().
+  [[gnu::always_inline]] double advanceDerivativeL1(Record& r, const NormalSample& s) const;
   static double* accumulators(Record& r) { return reinterpret_cast<double*>(&r + 1); }
   static const double* accumulators(const Record& r) { return reinterpret_cast<const double*>(&r + 1); }
   void foldFirst(Record& r) const;  // the first interval [t_b, t_1], with factors of its own length
@@ -117,6 +119,8 @@ class FixedStepMemory {
   std::shared_ptr<const FastFractionalMemory::Constants> constants_;
   double step_;
   double oneStepPower_, twoStepPower_;        // h^p, (2h)^p
+  double inverseStep_;                        // 1 / h
+  bool derivativeL1_;                         // 0 < a < 1 with the L1 scheme: advanceDerivativeL1
   fixedStep::SumAndFold* sumAndFold_;
   std::size_t blocks_;  // of lanes, enough for exponentials()
   // sumAndFold_'s, lanes() of each: w_i exp(-2 s_i h) (the weight for the history at an
@@ -129,6 +133,7 @@ class FixedStepMemory {
 inline double FixedStepMemory::advance(Record& r, const NormalSample& s, const StepSpan& span) const {
   if (r.committed < 3) return advanceFirst(r, s, span);
   if (!oneStepAfter(r, s)) notOneStep(r, s);
+  if (derivativeL1_) return advanceDerivativeL1(r, s);
   const FastFractionalMemory::Constants& k = *constants_;
   // The window's two intervals, [older, newer] and [newer, s], a step each.
   const NormalSample before = older(r);
@@ -139,6 +144,21 @@ inline double FixedStepMemory::advance(Record& r, const NormalSample& s, const S
   const double history = sumAndFold_(accumulators(r), factors_.data(), blocks_, g.constant, g.ramp);
   shift(r, s);
   return k.value(window, history, r.tb, r.rateAtBegin, span, s.t);
+}
+
+// 0 < a < 1 with the L1 scheme, the default: advance()'s windowTerm, density and value written out
+// for two intervals of one step each, the slopes by the step's reciprocal: no division and no
+// switch on the range, 8 % fewer instructions per particle-step on the dense scene of 8,000 spheres
+// (bench/README.md, "The fixed-step memory without divisions").
+inline double FixedStepMemory::advanceDerivativeL1(Record& r, const NormalSample& s) const {
+  const FastFractionalMemory::Constants& k = *constants_;
+  const double olderSlope = (r.newer.overlap - r.olderOverlap) * inverseStep_;  // A on [older, newer]
+  const double newerSlope = (s.overlap - r.newer.overlap) * inverseStep_;       // A on [newer, s]
+  // eq45 (n = 1) on the window: A [(s.t - t_{l-1})^p - (s.t - t_l)^p] per interval.
+  const double window = olderSlope * (twoStepPower_ - oneStepPower_) + newerSlope * oneStepPower_;
+  const double history = sumAndFold_(accumulators(r), factors_.data(), blocks_, olderSlope, 0.0);
+  shift(r, s);
+  return window * k.invGamma1 + history * k.invGammaHistory;
 }
 
 }  // namespace fracviz
