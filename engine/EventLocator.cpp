@@ -3,7 +3,6 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
 
-#include <cmath>
 #include <memory>
 #include <stdexcept>
 
@@ -17,15 +16,14 @@ double locateCrossing(const std::function<double(double)>& g, double h, double t
   if (g0 >= 0) return 0.0;
   const double gh = g(h);
   if (gh < 0) return -1.0;  // no crossing
-  // Brent needs finite values at both ends: gsl_root_fsolver_set refuses others and leaves the
-  // solver's state unset, which the iterations would then read (found by valgrind: a run that
-  // overflowed took a different path from run to run).
-  if (!std::isfinite(g0) || !std::isfinite(gh)) return -1.0;
 
   gsl_function f{&trampoline, const_cast<std::function<double(double)>*>(&g)};
   std::unique_ptr<gsl_root_fsolver, decltype(&gsl_root_fsolver_free)> solver(
       gsl_root_fsolver_alloc(gsl_root_fsolver_brent), &gsl_root_fsolver_free);
   gsl_error_handler_t* previous = gsl_set_error_handler_off();
+  // Brent needs finite values at both ends: gsl_root_fsolver_set refuses others and leaves the
+  // solver's state unset, which the iterations would then read (found by valgrind: a run that
+  // overflowed took a different path from run to run). Nothing is located then.
   if (gsl_root_fsolver_set(solver.get(), &f, 0.0, h) != GSL_SUCCESS) {
     gsl_set_error_handler(previous);
     return -1.0;
