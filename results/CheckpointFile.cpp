@@ -31,12 +31,12 @@ void writeBytes(const hdf5::Failure& fail, hid_t file, const char* name, const v
 }
 
 std::vector<unsigned char> readBytes(const hdf5::Failure& fail, hid_t file, const char* name) {
-  if (H5Lexists(file, name, H5P_DEFAULT) <= 0) fail(std::string("no dataset ") + name);
+  if (H5Lexists(file, name, H5P_DEFAULT) <= 0) fail.refuse(std::string("no dataset ") + name);
   hdf5::Id d = fail.check(H5Dopen2(file, name, H5P_DEFAULT), H5Dclose, name);
   hdf5::Id space = fail.check(H5Dget_space(d), H5Sclose, name);
   hsize_t n = 0;
   if (H5Sget_simple_extent_ndims(space) != 1 || H5Sget_simple_extent_dims(space, &n, nullptr) < 0)
-    fail(std::string(name) + " is not a list of bytes");
+    fail.refuse(std::string(name) + " is not a list of bytes");
   std::vector<unsigned char> bytes(static_cast<std::size_t>(n));
   if (n > 0) fail.check(H5Dread(d, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()), name);
   return bytes;
@@ -102,7 +102,7 @@ Checkpoint readCheckpoint(const std::filesystem::path& file) {
   c.sceneSource = hdf5::getText(fail, f, "scene_source");
   c.variant = hdf5::getText(fail, f, "variant");
   const int index = hdf5::getInt(fail, f, "variant_index");
-  if (index < 0) fail("variant_index is negative");
+  if (index < 0) fail.refuse("variant_index is negative");
   c.variantIndex = static_cast<std::size_t>(index);
   c.time = hdf5::getDouble(fail, f, "time");
   c.checkpointEvery = hdf5::getDouble(fail, f, "checkpoint_every");
@@ -110,7 +110,7 @@ Checkpoint readCheckpoint(const std::filesystem::path& file) {
   try {
     c.selection = nlohmann::json::parse(readText(fail, f, "selection")).get<std::vector<std::string>>();
   } catch (const nlohmann::json::exception&) {
-    fail("selection is not a list of variant names");
+    fail.refuse("selection is not a list of variant names");
   }
   c.summary = readText(fail, f, "summary");
   c.engine = readBytes(fail, f, "engine");

@@ -24,7 +24,7 @@ Id attribute(const Failure& fail, hid_t object, const char* name, hid_t type) {
 }
 
 Id existing(const Failure& fail, hid_t object, const char* name) {
-  if (H5Aexists(object, name) <= 0) fail(std::string("no attribute ") + name);
+  if (H5Aexists(object, name) <= 0) fail.refuse(std::string("no attribute ") + name);
   return fail.check(H5Aopen(object, name, H5P_DEFAULT), H5Aclose, name);
 }
 }  // namespace
@@ -63,7 +63,7 @@ std::string getText(const Failure& fail, hid_t object, const char* name) {
   Id a = existing(fail, object, name);
   Id type = textType(fail);
   Id stored = fail.check(H5Aget_type(a), H5Tclose, name);
-  if (H5Tget_class(stored) != H5T_STRING || H5Tis_variable_str(stored) <= 0) fail(std::string(name) + " is not text");
+  if (H5Tget_class(stored) != H5T_STRING || H5Tis_variable_str(stored) <= 0) fail.refuse(std::string(name) + " is not text");
   char* text = nullptr;
   fail.check(H5Aread(a, type, &text), name);
   std::string value = text ? text : "";

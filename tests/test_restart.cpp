@@ -7,6 +7,7 @@
 #include "results/CheckpointFile.hpp"
 
 #include <catch2/catch.hpp>
+#include <hdf5.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -155,6 +156,23 @@ TEST_CASE("restarting refuses, with exit 2 and nothing touched, what it cannot c
     c.engine.resize(c.engine.size() / 2);
     fracviz::writeCheckpoint(dir.path() / "cut.h5", c);
     refused({"--restart", "cut.h5"}, "cannot restart from cut.h5: the engine state ends early");
+  }
+  SECTION("a checkpoint with a dataset or an attribute removed: named, with no HDF5 reason") {
+    // What is missing is the whole story: the message must not end in HDF5's ": HDF5 error".
+    auto without = [&](const char* copy, auto&& remove) {
+      fs::copy_file(checkpoint, dir.path() / copy);
+      const hid_t f = H5Fopen((dir.path() / copy).c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+      REQUIRE(f >= 0);
+      REQUIRE(remove(f) >= 0);
+      REQUIRE(H5Fclose(f) >= 0);
+    };
+    without("no_outputs.h5", [](hid_t f) { return H5Ldelete(f, "outputs", H5P_DEFAULT); });
+    without("no_time.h5", [](hid_t f) { return H5Adelete(f, "time"); });
+    for (const auto& [file, message] : {std::pair{"no_outputs.h5", "cannot restart from no_outputs.h5: no dataset outputs\n"},
+                                        std::pair{"no_time.h5", "cannot restart from no_time.h5: no attribute time\n"}}) {
+      refused({"--restart", file}, message);
+      CHECK_THAT(run({"--restart", file}, dir.path()).err, !Catch::Contains("HDF5 error"));
+    }
   }
   SECTION("a damaged file: the checksum finds it") {
     std::string bytes = slurp(checkpoint);
