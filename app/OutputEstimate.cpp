@@ -31,7 +31,7 @@ std::string bytesText(double bytes) {
   return text;
 }
 
-OutputEstimate estimateOutput(const SceneSpec& scene) {
+OutputEstimate estimateOutput(const SceneSpec& scene, bool checkpoints) {
   OutputEstimate total;
   double largest = -1;
   for (const RunSpec& run : scene.runs) {
@@ -45,6 +45,7 @@ OutputEstimate estimateOutput(const SceneSpec& scene) {
     const double bytes = vtk + hdf5 + csv;
     total.bytes += bytes;
     total.frames += frames;
+    if (checkpoints) total.rebuilt = std::max(total.rebuilt, hdf5);
     if (bytes > largest) {
       largest = bytes;
       char count[32];
@@ -54,6 +55,7 @@ OutputEstimate estimateOutput(const SceneSpec& scene) {
                       bytesText(csv);
     }
   }
+  total.bytes += total.rebuilt;
   return total;
 }
 

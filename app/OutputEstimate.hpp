@@ -3,7 +3,10 @@
 // fill the disk is refused up front (docs/scenes.md, "Large outputs"). The estimate counts the
 // regular frames (output.every / everyTime; not the event frames, which depend on the run) and
 // the measured bytes per frame and per sphere of each output; it is right to within a factor of
-// about two, which is what a refusal needs.
+// about two, which is what a refusal needs. With checkpoints, each run.h5 is built at its run's end
+// from run.h5.partial and the pieces written after each checkpoint, which are removed only then
+// (docs/output-format.md): for that moment the disk holds the run's run.h5 twice, so the largest
+// run.h5 counts once more.
 #include "scene/Scene.hpp"
 
 #include <cstdint>
@@ -13,12 +16,13 @@
 namespace fracviz {
 
 struct OutputEstimate {
-  double bytes = 0;     // all runs
+  double bytes = 0;     // the most the disk holds at once: all runs, and with checkpoints `rebuilt`
   double frames = 0;    // all runs
+  double rebuilt = 0;   // with checkpoints: the largest run.h5, held twice while it is built; else 0
   std::string largest;  // the run writing most, and what of it: "base: 2.1e6 frames, VTK 17 GB, run.h5 1.6 GB"
 };
 
-OutputEstimate estimateOutput(const SceneSpec& scene);
+OutputEstimate estimateOutput(const SceneSpec& scene, bool checkpoints);
 
 // The largest estimate written without --large-output: 20 GB, or the free space of the
 // filesystem that will hold `outputDir` if that is less.

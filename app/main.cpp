@@ -281,11 +281,14 @@ int main(int argc, char** argv) {
   if (!restarting)
     for (const std::string& warning : fracviz::timeStepWarnings(scene)) std::cerr << "fracviz: warning: " << warning << '\n';
   if (!restarting && !scene.column && !largeOutput) {  // before anything is written (docs/scenes.md, "Large outputs")
-    const fracviz::OutputEstimate estimate = fracviz::estimateOutput(scene);
+    const fracviz::OutputEstimate estimate = fracviz::estimateOutput(scene, checkpointEvery > 0 || until > 0);
     const double limit = fracviz::outputLimit(options.outputDir);
+    const std::string rebuilt = estimate.rebuilt > 0 ? "; with checkpoints a run.h5 is held twice while it is built: " +
+                                                           fracviz::bytesText(estimate.rebuilt) + " more"
+                                                     : "";
     if (estimate.bytes > limit)
       return fail(exitBadInput, scenePath + ": the outputs would take about " + fracviz::bytesText(estimate.bytes) +
-                                    " (" + estimate.largest + "), more than the " + fracviz::bytesText(limit) +
+                                    " (" + estimate.largest + rebuilt + "), more than the " + fracviz::bytesText(limit) +
                                     " allowed here (20 GB, or the free space if less); raise output.every or "
                                     "output.everyTime, switch off output.vtk / output.hdf5, or pass --large-output");
   }
