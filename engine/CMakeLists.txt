@@ -3,7 +3,7 @@ add_library(fracviz_engine STATIC
   ContactGeometry.cpp ContactFrame.cpp LargePageAllocator.cpp
   LinearLaw.cpp KuwabaraKonoLaw.cpp WaltonBraunLaw.cpp FractionalMemory.cpp FastFractionalMemory.cpp FixedStepMemory.cpp
   SumOfExponentials.cpp FractionalLaw.cpp
-  CollisionRecord.cpp CollisionLog.cpp EventLocator.cpp Integrator.cpp LinkedCells.cpp World.cpp
+  CollisionRecord.cpp EventLocator.cpp Integrator.cpp LinkedCells.cpp World.cpp
   HeadOnCollision.cpp Calibration.cpp HardSphereLine.cpp ConversionDegreeRule.cpp
   ColumnExperiment.cpp CompleteEllipticIntegrals.cpp TorsionSlidingFunctions.cpp Friction.cpp StateArchive.cpp
   CollisionOutcome.cpp DriftCrossing.cpp MotionTotals.cpp NeighbourList.cpp PackingWorld.cpp EngineArchive.cpp)

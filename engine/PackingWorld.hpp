@@ -73,7 +73,7 @@ class PackingWorld final : public Simulation {
 
   void step() override;       // one time step
   void advanceTo(double t);   // steps until time >= t (within 1e-9 of a step)
-  void finish() override;     // contacts still going are logged as unfinished
+  void finish() override;     // contacts still going are logged as unfinished (numbered as they are: in order)
 
   double time() const override { return state_.t; }
   const MotionState& state() const override { return state_; }

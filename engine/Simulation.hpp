@@ -39,7 +39,9 @@ class Simulation {
   virtual ~Simulation() = default;
 
   virtual void step() = 0;    // one step (World: or to the next collision event inside it)
-  virtual void finish() = 0;  // close the run: collisions still going are logged as unfinished
+  // Close the run: collisions still going are logged as unfinished, and the log is then in order of
+  // id, as the outputs list it (they write it as it is, without a copy: it can take gigabytes).
+  virtual void finish() = 0;
 
   virtual double time() const = 0;
   virtual const MotionState& state() const = 0;

@@ -622,6 +622,7 @@ void World::finish() {
     log_.push_back(rec);
   }
   active_.clear();
+  std::sort(log_.begin(), log_.end(), [](const CollisionRecord& a, const CollisionRecord& b) { return a.id < b.id; });
 }
 
 std::vector<ContactView> World::contacts() const {

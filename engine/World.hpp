@@ -66,7 +66,8 @@ class World final : public Simulation {
   void step() override;
   // Step until time >= t.
   void advanceTo(double t);
-  // Close the run: collisions still going are logged as unfinished.
+  // Close the run: collisions still going are logged as unfinished, and the log is sorted by id (a
+  // collision is numbered at its begin and logged at its end).
   void finish() override;
 
   // Checkpoints (engine/StateArchive.hpp): everything that decides the steps to come: the state,

@@ -1,6 +1,5 @@
 #include "results/CollisionLogWriter.hpp"
 
-#include "engine/CollisionLog.hpp"
 #include "results/AtomicFile.hpp"
 #include "results/CsvNumber.hpp"
 
@@ -8,8 +7,7 @@
 
 namespace fracviz {
 
-void writeCollisionLog(const std::filesystem::path& file, std::span<const CollisionRecord> records) {
-  const CollisionLog log = sortedById(records);
+void writeCollisionLog(const std::filesystem::path& file, std::span<const CollisionRecord> log) {
   AtomicFile out(file);
   out.stream() << "id,first,second,with_wall,t_begin,t_end,collisional_time,end_criterion,outcome,deformed,"
                   "peak_force,min_force,peak_overlap,residual_overlap,reference_overlap,u_normal_begin,"

@@ -12,6 +12,7 @@
 
 namespace fracviz {
 
-void writeCollisionLog(const std::filesystem::path& file, std::span<const CollisionRecord> records);
+// `log` in order of id, as Simulation::finish leaves it: the rows are written as they come.
+void writeCollisionLog(const std::filesystem::path& file, std::span<const CollisionRecord> log);
 
 }  // namespace fracviz

@@ -46,6 +46,30 @@ void copyText(char* to, std::size_t size, std::string_view text) {
   std::memcpy(to, text.data(), std::min(size - 1, text.size()));
 }
 
+// A collision's row of /collisions.
+CollisionRow rowOf(const CollisionRecord& r) {
+  CollisionRow row;
+  row.id = r.id;
+  row.first = r.first;
+  row.second = r.second;
+  row.withWall = r.withWall ? 1 : 0;
+  row.beginTime = r.beginTime;
+  row.endTime = r.endTime;
+  row.collisionalTime = r.collisionalTime();
+  copyText(row.endCriterion, sizeof row.endCriterion, toString(r.end));
+  copyText(row.outcome, sizeof row.outcome, toString(r.outcome));
+  row.deformed = r.deformed ? 1 : 0;
+  row.peakForce = r.peakForce;
+  row.minForce = r.minForce;
+  row.peakOverlap = r.peakOverlap;
+  row.residualOverlap = r.residualOverlap;
+  row.referenceOverlap = r.referenceOverlap;
+  row.normalVelocityBegin = r.normalVelocityBegin;
+  row.normalVelocityEnd = r.normalVelocityEnd;
+  row.restitution = r.end == EndCriterion::Unfinished ? CollisionRecord::nan : r.restitution();
+  return row;
+}
+
 // The piece of `target` whose first frame is `first`: run.h5.<first>.partial beside it.
 std::filesystem::path piecePath(const std::filesystem::path& target, hsize_t first) {
   return target.string() + "." + std::to_string(first) + ".partial";
@@ -304,32 +328,9 @@ struct Hdf5RunWriter::Impl {
     }
   }
 
-  void writeCollisions(const CollisionLog& unsorted) const {
-    const CollisionLog log = sortedById(unsorted);
-    std::vector<CollisionRow> rows(log.size());
-    for (std::size_t k = 0; k < log.size(); ++k) {
-      const CollisionRecord& r = log[k];
-      CollisionRow& row = rows[k];
-      row.id = r.id;
-      row.first = r.first;
-      row.second = r.second;
-      row.withWall = r.withWall ? 1 : 0;
-      row.beginTime = r.beginTime;
-      row.endTime = r.endTime;
-      row.collisionalTime = r.collisionalTime();
-      copyText(row.endCriterion, sizeof row.endCriterion, toString(r.end));
-      copyText(row.outcome, sizeof row.outcome, toString(r.outcome));
-      row.deformed = r.deformed ? 1 : 0;
-      row.peakForce = r.peakForce;
-      row.minForce = r.minForce;
-      row.peakOverlap = r.peakOverlap;
-      row.residualOverlap = r.residualOverlap;
-      row.referenceOverlap = r.referenceOverlap;
-      row.normalVelocityBegin = r.normalVelocityBegin;
-      row.normalVelocityEnd = r.normalVelocityEnd;
-      row.restitution = r.end == EndCriterion::Unfinished ? CollisionRecord::nan : r.restitution();
-    }
-
+  // /collisions from the log, in order of id (Simulation::finish), whole chunks at a time: a large
+  // packing logs millions of collisions, and the table is never held twice.
+  void writeCollisions(const CollisionLog& log) const {
     Id memType = fail.check(H5Tcreate(H5T_COMPOUND, sizeof(CollisionRow)), H5Tclose, "collision type");
     Id criterionType = fail.check(H5Tcopy(H5T_C_S1), H5Tclose, "collision type");
     fail.check(H5Tset_size(criterionType, sizeof(CollisionRow::endCriterion)), "collision type");
@@ -365,10 +366,24 @@ struct Hdf5RunWriter::Impl {
     fail.check(H5Tpack(fileType), "collision type");
 
     Id d = extendible(file, "collisions", {}, fileType, sizeof(CollisionRow), nullptr, 1024);
-    if (rows.empty()) return;
-    const hsize_t n = rows.size();
+    if (log.empty()) return;
+    const hsize_t n = log.size();
     fail.check(H5Dset_extent(d, &n), "/collisions");
-    fail.check(H5Dwrite(d, memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, rows.data()), "/collisions");
+    hsize_t chunk = 1;
+    {
+      Id plist = fail.check(H5Dget_create_plist(d), H5Pclose, "/collisions");
+      fail.check(H5Pget_chunk(plist, 1, &chunk), "/collisions");
+    }
+    const hsize_t block = 64 * chunk;  // rows written at a time: 64 chunks, about 4 MB
+    std::vector<CollisionRow> rows(static_cast<std::size_t>(std::min(n, block)));
+    Id space = fail.check(H5Dget_space(d), H5Sclose, "/collisions");
+    for (hsize_t first = 0; first < n; first += block) {
+      const hsize_t length = std::min(block, n - first);
+      for (hsize_t k = 0; k < length; ++k) rows[k] = rowOf(log[static_cast<std::size_t>(first + k)]);
+      fail.check(H5Sselect_hyperslab(space, H5S_SELECT_SET, &first, nullptr, &length, nullptr), "/collisions");
+      Id memory = fail.check(H5Screate_simple(1, &length, nullptr), H5Sclose, "/collisions");
+      fail.check(H5Dwrite(d, memType, memory, space, H5P_DEFAULT, rows.data()), "/collisions");
+    }
   }
 
   // Closes every object of the file being written, then the file. Returns false if HDF5 reports an error.

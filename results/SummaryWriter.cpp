@@ -31,9 +31,8 @@ void SummaryWriter::add(const RunSpec& run, const Simulation& world, bool comple
                 {"steps", world.stepCount()},
                 {"events", world.eventCount()}};
   if (run.summaryCollisions) {
-    const CollisionLog log = sortedById(world.log());
     Json collisions = Json::array();
-    for (const CollisionRecord& r : log) {
+    for (const CollisionRecord& r : world.log()) {
       const bool finished = r.end != EndCriterion::Unfinished;
       collisions.push_back({{"id", r.id},
                             {"pair", pairLabel(r)},

@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -34,29 +35,40 @@ Wall wall(int id, Vec3 point, Vec3 normal) {
 }
 }  // namespace
 
+// Nine spheres of 1 cm with random velocities in a box of 10 cm, elastic contacts (a = 0) of
+// stiffness k, stepped at a fiftieth of a pair's collisional time.
+struct ElasticBox {
+  static constexpr double r = 0.01, rho = 2000, k = 1e4, L = 0.1;
+  static constexpr double m = 4.0 / 3.0 * 3.14159265358979 * r * r * r * rho;
+  World world = build();
+  static World build() {
+    std::mt19937 rng(42);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<Sphere> spheres;
+    std::vector<Vec3> x, v;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        spheres.push_back(Sphere::solid(static_cast<int>(spheres.size()) + 1, r, m));
+        x.emplace_back(0.02 + 0.03 * i, 0.02 + 0.03 * j, 0.05 + 0.02 * u(rng));
+        v.emplace_back(u(rng), u(rng), u(rng));
+      }
+    std::vector<Wall> walls;
+    for (int axis = 0; axis < 3; ++axis) {
+      walls.push_back(wall(2 * axis + 1, Vec3::Zero(), Vec3::Unit(axis)));
+      walls.push_back(wall(2 * axis + 2, L * Vec3::Ones(), -Vec3::Unit(axis)));
+    }
+    auto law = std::make_shared<FractionalLaw>(k, 1.0, 0.0);
+    WorldSettings settings;
+    settings.timeStep = 3.14159265358979 * std::sqrt(0.5 * m / k) / 50;  // t_c(pair) / 50
+    return World(spheres, walls, stateOf(x, v), Interactions{law, law}, settings);
+  }
+};
+
 TEST_CASE("elastic contacts (a = 0) in a 3D box: kinetic + elastic energy conserved to 1e-6 over many collisions") {
   // docs/numerics.md: with dt = t_c/50 the energy error is below 1e-7 per collision.
-  std::mt19937 rng(42);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const double r = 0.01, rho = 2000, k = 1e4, L = 0.1;
-  const double m = 4.0 / 3.0 * 3.14159265358979 * r * r * r * rho;
-  std::vector<Sphere> spheres;
-  std::vector<Vec3> x, v;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {
-      spheres.push_back(Sphere::solid(static_cast<int>(spheres.size()) + 1, r, m));
-      x.emplace_back(0.02 + 0.03 * i, 0.02 + 0.03 * j, 0.05 + 0.02 * u(rng));
-      v.emplace_back(u(rng), u(rng), u(rng));
-    }
-  std::vector<Wall> walls;
-  for (int axis = 0; axis < 3; ++axis) {
-    walls.push_back(wall(2 * axis + 1, Vec3::Zero(), Vec3::Unit(axis)));
-    walls.push_back(wall(2 * axis + 2, L * Vec3::Ones(), -Vec3::Unit(axis)));
-  }
-  auto law = std::make_shared<FractionalLaw>(k, 1.0, 0.0);
-  WorldSettings settings;
-  settings.timeStep = 3.14159265358979 * std::sqrt(0.5 * m / k) / 50;  // t_c(pair) / 50
-  World world(spheres, walls, stateOf(x, v), Interactions{law, law}, settings);
+  ElasticBox box;
+  World& world = box.world;
+  const double k = ElasticBox::k;
   auto energy = [&](const World& w) {
     double e = w.kineticEnergy();
     for (const ActiveCollision& c : w.active()) e += 0.5 * k * c.geometry.overlap * c.geometry.overlap;
@@ -70,6 +82,25 @@ TEST_CASE("elastic contacts (a = 0) in a 3D box: kinetic + elastic energy conser
   WARN("elastic box: " << collisions << " collisions, " << world.stepCount() << " steps, worst energy drift " << worst);
   CHECK(collisions > 40);
   CHECK(worst < 1e-7 * static_cast<double>(collisions));
+}
+
+TEST_CASE("the log is in the order the collisions ended, and in order of id once the run is finished") {
+  // A collision is numbered at its begin and logged at its end: in the box, a wall's (t_c 1.4 times
+  // a pair's) often ends after a pair's that began later.
+  ElasticBox box;
+  box.world.advanceTo(0.5);
+  const std::size_t ended = box.world.log().size();
+  const std::size_t going = box.world.active().size();
+  auto byId = [](const CollisionRecord& a, const CollisionRecord& b) { return a.id < b.id; };
+  REQUIRE(ended > 40);
+  REQUIRE_FALSE(std::is_sorted(box.world.log().begin(), box.world.log().end(), byId));
+  for (std::size_t k = 1; k < ended; ++k) CHECK(box.world.log()[k - 1].endTime <= box.world.log()[k].endTime);
+  box.world.finish();
+  const CollisionLog& log = box.world.log();
+  REQUIRE(log.size() == ended + going);
+  for (std::size_t k = 0; k < log.size(); ++k) CHECK(log[k].id == static_cast<int>(k) + 1);  // each id once, in order
+  CHECK(std::count_if(log.begin(), log.end(), [](const CollisionRecord& r) { return r.end == EndCriterion::Unfinished; }) ==
+        static_cast<std::ptrdiff_t>(going));
 }
 
 TEST_CASE("oblique 3D collision of unequal spheres: momentum and angular momentum conserved") {
