@@ -215,7 +215,8 @@ run_packing() {
           print n, c, code, r, v["threads"], v["steps"], v["ns_per_particle_step"], (ns_cpu == "nan") ? ns_cpu : sprintf("%.6g", ns_cpu), rss,
                 v["setup_seconds"], v["pair_contacts_per_sphere"], v["wall_contacts"], v["neighbour_builds"],
                 v["kinetic_energy"], "ended " v["collisions_ended"] ", engine RSS " v["engine_rss_mb"] " MB" \
-                (v["memory_exponentials"] > 0 ? ", fixed-step memory " v["memory_exponentials"] " exponentials, " v["memory_record_bytes"] " B per collision" : ""), "-" }' >>"$results"
+                (v["memory_exponentials"] > 0 ? ", fixed-step memory " v["memory_exponentials"] " exponentials, " v["memory_record_bytes"] " B per collision" : "") \
+                (v["threads"] > 1 ? ", thread shares " v["thread_shares"] : ""), "-" }' >>"$results"
   printf '    %s: %s ns/particle-step, %s MB\n' "$code" "$(echo "$line" | sed -n 's/.*ns_per_particle_step=\([^ ]*\).*/\1/p')" "$((rss / 1024))"
 }
 

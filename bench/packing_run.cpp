@@ -3,11 +3,13 @@
 // --steps steps on --threads threads and prints one line of key=value pairs (bench/dense.sh reads it):
 //   packing: spheres=N steps=S threads=T skin=M setup_seconds=X seconds=X ns_per_particle_step=X
 //            pair_contacts_per_sphere=X wall_contacts=N neighbour_builds=N collisions_ended=N collision_log=on|off
-//            engine_rss_mb=X kinetic_energy=X memory_exponentials=N memory_record_bytes=B
+//            engine_rss_mb=X kinetic_energy=X memory_exponentials=N memory_record_bytes=B thread_shares=X/X
 // engine_rss_mb: the process's resident memory after the run, with the scene's JSON freed (the
 // engine, its collision log, and what the C++ runtime keeps); the peak during loading is higher.
 // memory_*: the sphere-sphere collisions' fixed-step fractional memory (engine/FixedStepMemory.hpp),
 // its kernel's exponentials and the bytes of one collision's record; 0 without one.
+// thread_shares: each thread's share of the spheres in the frictionless sweep at the end
+// (engine/BalancedBlocks.hpp: they follow the threads' measured speed), "/"-separated.
 // Usage: fracviz_packing_run SCENE.json [--steps S] [--threads T] [--skin M] [--no-log]
 #include "bench/WholeNumber.hpp"
 #include "engine/FixedStepMemory.hpp"
@@ -110,15 +112,21 @@ int main(int argc, char** argv) {
     const double n = static_cast<double>(world.spheres().size());
     const std::size_t ended = world.endedCount();
     const fracviz::FixedStepMemory* memory = world.fixedStepMemory();
+    std::string shares;
+    for (double share : world.blocks().shares()) {
+      char text[16];
+      std::snprintf(text, sizeof text, "%s%.3f", shares.empty() ? "" : "/", share);
+      shares += text;
+    }
     std::printf("packing: spheres=%zu steps=%ld threads=%d skin=%.6g setup_seconds=%.6g seconds=%.6g "
                 "ns_per_particle_step=%.6g pair_contacts_per_sphere=%.6g wall_contacts=%zu neighbour_builds=%zu "
                 "collisions_ended=%zu collision_log=%s engine_rss_mb=%.1f kinetic_energy=%.10g memory_exponentials=%zu "
-                "memory_record_bytes=%zu\n",
+                "memory_record_bytes=%zu thread_shares=%s\n",
                 world.spheres().size(), steps, world.threads(), world.settings().skin, setup, seconds,
                 steps > 0 ? seconds * 1e9 / (n * static_cast<double>(steps)) : 0.0,
                 2.0 * static_cast<double>(world.contactCount()) / n, world.wallContactCount(),
                 world.neighbours().builds(), ended, log ? "on" : "off", residentMegabytes(), world.kineticEnergy(),
-                memory ? memory->exponentials() : 0, memory ? memory->recordBytes() : 0);
+                memory ? memory->exponentials() : 0, memory ? memory->recordBytes() : 0, shares.c_str());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fracviz_packing_run: %s\n", e.what());

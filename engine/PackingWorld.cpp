@@ -12,6 +12,7 @@
 #include "engine/StateArchive.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstddef>
 #include <cmath>
 #include <iterator>
@@ -330,7 +331,7 @@ void carry(Slots from, std::size_t oldBegin, std::size_t oldEnd, PartnerOld oldP
 PackingWorld::PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls, MotionState initial,
                            Interactions laws, PackingSettings settings)
     : spheres_(std::move(spheres)), walls_(std::move(walls)), laws_(std::move(laws)), settings_(settings),
-      threads_(threadsFor(settings.threads)), state_(std::move(initial)),
+      threads_(threadsFor(settings.threads)), blocks_(threads_), state_(std::move(initial)),
       neighbours_(1.0, threads_) {  // replaced below, once the skin is known
   const auto n = static_cast<Eigen::Index>(spheres_.size());
   if (state_.position.cols() != n || state_.velocity.cols() != n || state_.omega.cols() != n)
@@ -568,21 +569,28 @@ bool PackingWorld::computeAccelerations(bool kick) {
       if (friction) angularAcceleration_.col(ii) = torque / spheres_[i].inertia;
       if (thenKick) kickOne(ii);
     };
-    const auto [from, to] = blockOf(n);
     if (!friction) {
       // One sweep in increasing order over this thread's block of spheres: partners come after
       // their owner, so when the sweep reaches sphere j every pair of j is done if all its owners
       // are in the block, and nobody else reads j's velocity: j is gathered (and kicked) at once,
       // while its data is in cache. Spheres with an owner in an earlier block wait for the barrier.
       // The sums are the same whichever way a sphere is reached, so the result does not depend on
-      // the blocks.
+      // the blocks (whose sizes follow the threads' measured speed: blocks_).
+      const int team = teamSize();
+      const auto [from, to] = blocks_.of(static_cast<int>(thread), team, n);
+      const auto start = std::chrono::steady_clock::now();
       for (Eigen::Index i = from; i < to; ++i) {
         pairs(i);
         if (neighbours_.lowestOwner(static_cast<std::size_t>(i)) >= from) gather(i, true);
       }
+      const auto swept = std::chrono::steady_clock::now();
       FRACVIZ_OMP(omp barrier)
+      const auto resumed = std::chrono::steady_clock::now();
       for (Eigen::Index i = from; i < to; ++i)
         if (neighbours_.lowestOwner(static_cast<std::size_t>(i)) < from) gather(i, true);
+      if (team == blocks_.threads())
+        blocks_.record(static_cast<int>(thread),
+                       std::chrono::duration<double>(swept - start + (std::chrono::steady_clock::now() - resumed)).count());
     } else {
       // With friction the rolling contacts' forces need every other force on both bodies first
       // (eq37), and the velocities stay put until they are known. The sliding contacts' cost
@@ -602,11 +610,13 @@ bool PackingWorld::computeAccelerations(bool kick) {
       }
       FRACVIZ_OMP(omp single)
       holdRollingContacts();
+      const auto [from, to] = blockOf(n);
       for (Eigen::Index i = from; i < to; ++i) kickOne(i);
     }
     FRACVIZ_OMP(omp atomic)
     ended_ += unlogged;
   }
+  if (!friction) blocks_.rebalance();
   return finite;
 }
 
@@ -726,12 +736,15 @@ void PackingWorld::step() {
   const bool friction = sphereFriction_ || wallFriction_;
   const Eigen::Index n = state_.position.cols();
   bool moved = false;
-  FRACVIZ_OMP(omp parallel for schedule(static) num_threads(threads_) reduction(|| : moved))
-  for (Eigen::Index i = 0; i < n; ++i) {  // half kick and drift (velocity Verlet), and the list's check
-    state_.velocity.col(i) += 0.5 * h * acceleration_.col(i);
-    if (friction) state_.omega.col(i) += 0.5 * h * angularAcceleration_.col(i);
-    state_.position.col(i) += h * state_.velocity.col(i);
-    if (neighbours_.movedFar(i, state_.position.col(i))) moved = true;
+  FRACVIZ_OMP(omp parallel num_threads(threads_) reduction(|| : moved))
+  {  // half kick and drift (velocity Verlet), and the list's check, in the sweep's blocks
+    const auto [from, to] = blocks_.of(currentThread(), teamSize(), n);
+    for (Eigen::Index i = from; i < to; ++i) {
+      state_.velocity.col(i) += 0.5 * h * acceleration_.col(i);
+      if (friction) state_.omega.col(i) += 0.5 * h * angularAcceleration_.col(i);
+      state_.position.col(i) += h * state_.velocity.col(i);
+      if (neighbours_.movedFar(i, state_.position.col(i))) moved = true;
+    }
   }
   ++steps_;
   state_.t = startTime_ + static_cast<double>(steps_) * h;

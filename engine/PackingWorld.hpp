@@ -27,6 +27,7 @@
 // the same switches, checked at the steps; the rolling contacts held one after the other in a fixed
 // order). Clusters count as binary (a conversion degree that depends on the cluster size sees 2). A
 // run reaches it through the scene's "engine": {"type": "packing"} (scene/WorldBuilder.hpp).
+#include "engine/BalancedBlocks.hpp"
 #include "engine/Body.hpp"
 #include "engine/CollisionLog.hpp"
 #include "engine/NeighbourList.hpp"
@@ -99,6 +100,10 @@ class PackingWorld final : public Simulation {
   // not fit the step (FixedStepMemory::fits), keeps its NormalLawState.
   const FixedStepMemory* fixedStepMemory(bool wall = false) const;
   int threads() const { return threads_; }
+  // The threads' blocks of spheres in the frictionless sweep and the drift (their shares: the
+  // bench; a test feeds them busy times to skew them, which must change no result).
+  const BalancedBlocks& blocks() const { return blocks_; }
+  BalancedBlocks& blocks() { return blocks_; }
 
   Vec3 contactForce(int sphere) const override;  // m (a - g) at the current state
   Vec3 contactTorque(int sphere) const override;  // J alpha at the current state
@@ -137,6 +142,8 @@ class PackingWorld final : public Simulation {
   Interactions laws_;
   PackingSettings settings_;
   int threads_ = 1;
+  // Each thread's spheres in the drift and the frictionless sweep, sized to its measured speed.
+  BalancedBlocks blocks_;
   MotionState state_;
   Eigen::Matrix3Xd acceleration_, angularAcceleration_;
   Eigen::Matrix3Xd pairForce_;  // per neighbour entry: the force on its first sphere

@@ -35,6 +35,15 @@ inline std::pair<long, long> blockOf(long n) {
   return {n * thread / threads, n * (thread + 1) / threads};
 }
 
+// The threads of the current parallel region (1 outside one).
+inline int teamSize() {
+#ifdef _OPENMP
+  return omp_get_num_threads();
+#else
+  return 1;
+#endif
+}
+
 inline int currentThread() {
 #ifdef _OPENMP
   return omp_get_thread_num();

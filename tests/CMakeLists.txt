@@ -22,6 +22,7 @@ add_executable(engine_tests
   test_fast_memory.cpp
   test_fixed_step_memory.cpp
   test_packing.cpp
+  test_balanced_blocks.cpp
   test_large_pages.cpp
   AllocationCount.cpp)
 target_link_libraries(engine_tests PRIVATE fracviz_engine fracviz_catch_main fracviz_options)

@@ -227,14 +227,22 @@ TEST_CASE("packing: two threads give the same packing bit for bit, and so does a
   const Packing p = lattice(8);  // 512 spheres settling in a box: contacts begin and end every step
   // The spheres start 30 nm apart and jam at once: a 20 nm skin rebuilds every few steps.
   PackingWorld one = settle(p, 1, 3e-4), two = settle(p, 2, 3e-4), rebuilt = settle(p, 1, 2e-8),
-               unlogged = settle(p, 2, 3e-4, nullptr, false);
+               unlogged = settle(p, 2, 3e-4, nullptr, false), skewed = settle(p, 2, 3e-4);
   REQUIRE(two.threads() == 2);  // the engine is built with OpenMP
+  // skewed: its threads' blocks driven far from their speed, now one way, now the other, by a busy
+  // second fed to one thread before each step (BalancedBlocks): the shares reach 0.12 / 0.88.
+  double smallest[2] = {1, 1};
   for (int s = 0; s < 400; ++s) {
     one.step();
     two.step();
     rebuilt.step();
     unlogged.step();
+    skewed.blocks().record((s / 80) % 2, 1.0);
+    skewed.step();
+    for (int t = 0; t < 2; ++t) smallest[t] = std::min(smallest[t], skewed.blocks().shares()[static_cast<std::size_t>(t)]);
   }
+  CHECK(smallest[0] < 0.13);
+  CHECK(smallest[1] < 0.13);
   INFO("collisions ended: " << one.log().size() << ", in progress: " << one.contactCount() << " + "
                             << one.wallContactCount() << " with walls, list builds " << rebuilt.neighbours().builds());
   REQUIRE(one.log().size() > 1000);
@@ -244,7 +252,7 @@ TEST_CASE("packing: two threads give the same packing bit for bit, and so does a
   // its residual overlap) to its new entry; the summation order does not depend on the list.
   REQUIRE(rebuilt.neighbours().builds() > 100);
   REQUIRE(one.neighbours().builds() == 1);
-  for (const PackingWorld* other : {&two, &rebuilt}) {
+  for (const PackingWorld* other : {&two, &rebuilt, &skewed}) {
     REQUIRE(other->state().position == one.state().position);
     REQUIRE(other->state().velocity == one.state().velocity);
     REQUIRE(other->contactCount() == one.contactCount());
