@@ -48,7 +48,7 @@ void copyText(char* to, std::size_t size, std::string_view text) {
 
 // A collision's row of /collisions.
 CollisionRow rowOf(const CollisionRecord& r) {
-  CollisionRow row;
+  CollisionRow row{};  // padding zeroed too
   row.id = r.id;
   row.first = r.first;
   row.second = r.second;
