@@ -610,7 +610,8 @@ bool PackingWorld::computeAccelerations(bool kick) {
       }
       FRACVIZ_OMP(omp single)
       holdRollingContacts();
-      const auto [from, to] = blockOf(n);
+      // The drift's blocks (equal ones: with friction they are never rebalanced).
+      const auto [from, to] = blocks_.of(static_cast<int>(thread), teamSize(), n);
       for (Eigen::Index i = from; i < to; ++i) kickOne(i);
     }
     FRACVIZ_OMP(omp atomic)

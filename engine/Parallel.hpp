@@ -10,8 +10,6 @@
 #define FRACVIZ_OMP(directive)
 #endif
 
-#include <utility>
-
 namespace fracviz {
 
 // Threads an engine loop uses for `requested` (0: OpenMP's default, OMP_NUM_THREADS); 1 without OpenMP.
@@ -22,17 +20,6 @@ inline int threadsFor(int requested) {
   (void)requested;
   return 1;
 #endif
-}
-
-// This thread's share [from, to) of n iterations inside a parallel region: contiguous blocks in
-// thread order, as schedule(static).
-inline std::pair<long, long> blockOf(long n) {
-#ifdef _OPENMP
-  const long threads = omp_get_num_threads(), thread = omp_get_thread_num();
-#else
-  const long threads = 1, thread = 0;
-#endif
-  return {n * thread / threads, n * (thread + 1) / threads};
 }
 
 // The threads of the current parallel region (1 outside one).
