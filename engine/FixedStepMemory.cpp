@@ -92,16 +92,17 @@ FixedStepMemory::FixedStepMemory(const FastFractionalMemory::Constants& law, dou
   const SumOfExponentials& kernel = *constants_->kernel;
   const std::size_t n = kernel.size();
   sumAndFold_ = fixedStep::sumAndFoldHere();
-  blocks_ = (n + fixedStep::blockLanes - 1) / fixedStep::blockLanes;
+  derivativeL1_ = constants_->range == FastFractionalMemory::Constants::Range::BelowOne &&
+                  constants_->scheme == FractionalScheme::L1;
+  const std::size_t used = derivativeL1_ ? n + 3 : n;  // the compact record's points and count in its last lanes
+  blocks_ = (used + fixedStep::blockLanes - 1) / fixedStep::blockLanes;
   const std::size_t lanes = this->lanes();
   factors_.assign(4 * lanes, 0.0);
-  static_assert(sizeof(Record) == 64 && fixedStep::blockLanes * sizeof(double) == 64,
+  static_assert(sizeof(Header) == 64 && fixedStep::blockLanes * sizeof(double) == 64,
                 "a record's header and each block of its lanes are one cache line");
   oneStepPower_ = std::pow(step_, constants_->p);
   twoStepPower_ = std::pow(2 * step_, constants_->p);
   inverseStep_ = 1 / step_;
-  derivativeL1_ = constants_->range == FastFractionalMemory::Constants::Range::BelowOne &&
-                  constants_->scheme == FractionalScheme::L1;
   for (std::size_t i = 0; i < n; ++i) {
     const double s = kernel.rates()[i];
     factors_[i] = kernel.weights()[i] * std::exp(-2 * s * step_);
@@ -109,69 +110,106 @@ FixedStepMemory::FixedStepMemory(const FastFractionalMemory::Constants& law, dou
     factors_[2 * lanes + i] = exponential::decayIntegral(s, step_);
     factors_[3 * lanes + i] = exponential::rampIntegral(s, step_);
   }
+  if (derivativeL1_)
+    for (std::size_t i = accumulatorLanes(); i < lanes; ++i) factors_[lanes + i] = 1.0;  // h * 1 + 0: unchanged
+}
+
+std::uint64_t FixedStepMemory::committed(const Record& r) const {
+  return compact() ? static_cast<std::uint64_t>(lanes(r)[countLane()]) : header(r).committed;
+}
+
+FixedStepMemory::Points FixedStepMemory::points(const Record& r) const {
+  if (!compact()) {
+    const Header& head = header(r);
+    return {head.tb, head.rateAtBegin,
+            {head.committed <= 2 ? head.tb : head.newer.t - step_, head.olderOverlap, head.olderRate}, head.newer,
+            head.committed};
+  }
+  const double* x = lanes(r);
+  const double unknown = std::numeric_limits<double>::quiet_NaN();  // not kept
+  const auto count = static_cast<std::uint64_t>(x[countLane()]);
+  const double tb = count < 3 ? x[0] : unknown, newerTime = count < 3 ? x[1] : unknown;
+  return {tb, unknown, {tb, x[olderLane()], unknown}, {newerTime, x[newerLane()], unknown}, count};
+}
+
+void FixedStepMemory::setPoints(Record& r, const Points& p) const {
+  if (!compact()) {
+    header(r) = Header{p.tb, p.rateAtBegin, p.newer, p.older.overlap, p.older.rate, p.committed};
+    return;
+  }
+  double* x = lanes(r);
+  x[newerLane()] = p.newer.overlap;
+  x[olderLane()] = p.older.overlap;
+  x[countLane()] = static_cast<double>(p.committed);
+  if (p.committed < 3) {  // the accumulators are 0 until the first fold: lanes 0 and 1 hold the times
+    x[0] = p.tb;
+    x[1] = p.newer.t;
+  }
 }
 
 void FixedStepMemory::begin(Record& r, const NormalSample& atBegin) const {
-  r = Record{atBegin.t, atBegin.rate, atBegin, atBegin.overlap, atBegin.rate, 1};
-  double* h = accumulators(r);
+  double* h = lanes(r);
   for (std::size_t i = 0; i < lanes(); ++i) h[i] = 0.0;
+  setPoints(r, Points{atBegin.t, atBegin.rate, atBegin, atBegin, 1});
 }
 
-void FixedStepMemory::foldFirst(Record& r) const {
-  const NormalSample before = older(r);  // t_b
-  const double d = r.newer.t - before.t;
+void FixedStepMemory::foldFirst(Record& r, const NormalSample& before, const NormalSample& newer) const {
+  double* h = lanes(r);
+  for (std::size_t i = 0; i < accumulatorLanes(); ++i) h[i] = 0.0;  // the compact record's times too
+  const double d = newer.t - before.t;
   if (!(d > 0)) return;  // t_1 = t_b: nothing to fold
   const FastFractionalMemory::Constants& k = *constants_;
-  const FastFractionalMemory::Constants::Density g = k.density(before, r.newer);
+  const FastFractionalMemory::Constants::Density g = k.density(before, newer);
   const std::vector<double>& rate = k.kernel->rates();
-  double* h = accumulators(r);  // zero so far (begin), and the lanes past the kernel's stay so
   for (std::size_t i = 0; i < rate.size(); ++i) {
     h[i] = g.constant * exponential::decayIntegral(rate[i], d);
     if (g.ramp != 0) h[i] -= g.ramp * exponential::rampIntegral(rate[i], d);
   }
 }
 
-void FixedStepMemory::notOneStep(const Record& r, const NormalSample& s) const {
-  throw std::logic_error("FixedStepMemory: a point " + std::to_string(s.t - r.newer.t) + " s after the last, not one step of " +
+void FixedStepMemory::notOneStep(double last, const NormalSample& s) const {
+  throw std::logic_error("FixedStepMemory: a point " + std::to_string(s.t - last) + " s after the last, not one step of " +
                          std::to_string(step_) + " s");
 }
 
 double FixedStepMemory::advanceFirst(Record& r, const NormalSample& s, const StepSpan& span) const {
   const FastFractionalMemory::Constants& k = *constants_;
+  Points p = points(r);
   double window = 0;
-  if (r.committed == 1) {  // the window: t_b alone
-    if (s.t > r.newer.t) window = k.windowTerm(r.newer, s, s.t, std::pow(s.t - r.tb, k.p), 0.0);
-    r.newer = s;  // the older point stays t_b
-    ++r.committed;
+  if (p.committed == 1) {  // the window: t_b alone
+    if (s.t > p.newer.t) window = k.windowTerm(p.newer, s, s.t, std::pow(s.t - p.tb, k.p), 0.0);
+    p.newer = s;  // the older point stays t_b
   } else {  // [t_b, t_1] and [t_1, s]; nothing folded yet: the history at s is 0
-    if (!oneStepAfter(r, s)) notOneStep(r, s);
-    const NormalSample before = older(r);  // t_b
-    if (r.newer.t > before.t) window += k.windowTerm(before, r.newer, s.t, std::pow(s.t - before.t, k.p), oneStepPower_);
-    window += k.windowTerm(r.newer, s, s.t, oneStepPower_, 0.0);
-    foldFirst(r);
-    shift(r, s);
+    if (!oneStepAfter(p.newer.t, s)) notOneStep(p.newer.t, s);
+    const NormalSample& before = p.older;  // t_b
+    if (p.newer.t > before.t) window += k.windowTerm(before, p.newer, s.t, std::pow(s.t - before.t, k.p), oneStepPower_);
+    window += k.windowTerm(p.newer, s, s.t, oneStepPower_, 0.0);
+    foldFirst(r, before, p.newer);
+    p.older = p.newer;  // s committed: newer becomes the older point
+    p.newer = s;
   }
-  return k.value(window, 0.0, r.tb, r.rateAtBegin, span, s.t);
+  ++p.committed;
+  setPoints(r, p);
+  return k.value(window, 0.0, p.tb, p.rateAtBegin, span, s.t);
 }
 
 void FixedStepMemory::save(const Record& r, StateWriter& out) const {
-  out.putDouble(r.tb);
-  out.putDouble(r.rateAtBegin);
-  FastFractionalMemory::saveSample(out, older(r));
-  FastFractionalMemory::saveSample(out, r.newer);
-  out.putCount(r.committed);
+  const Points p = points(r);
+  out.putDouble(p.tb);
+  out.putDouble(p.rateAtBegin);
+  FastFractionalMemory::saveSample(out, p.older);
+  FastFractionalMemory::saveSample(out, p.newer);
+  out.putCount(p.committed);
   out.putInt(static_cast<std::int64_t>(exponentials()));
-  const double* h = accumulators(r);
-  for (std::size_t i = 0; i < exponentials(); ++i) out.putDouble(h[i]);
+  const double* h = lanes(r);
+  for (std::size_t i = 0; i < exponentials(); ++i) out.putDouble(p.committed < 3 ? 0.0 : h[i]);
 }
 
 void FixedStepMemory::restore(Record& r, StateReader& in) const {
-  Record read;
+  Points read;
   read.tb = in.getDouble();
   read.rateAtBegin = in.getDouble();
-  const NormalSample before = FastFractionalMemory::restoreSample(in);  // its time follows from the others (older())
-  read.olderOverlap = before.overlap;
-  read.olderRate = before.rate;
+  read.older = FastFractionalMemory::restoreSample(in);  // its time follows from the others (points())
   read.newer = FastFractionalMemory::restoreSample(in);
   read.committed = in.getCount();
   const std::int64_t saved = in.getInt();  // its exponentials
@@ -181,9 +219,9 @@ void FixedStepMemory::restore(Record& r, StateReader& in) const {
                             std::to_string(exponentials()) + ")");
   std::vector<double> h(lanes(), 0.0);  // the lanes past the kernel's are 0
   for (std::size_t i = 0; i < exponentials(); ++i) h[i] = in.getDouble();
-  r = read;
-  double* into = accumulators(r);
+  double* into = lanes(r);
   for (std::size_t i = 0; i < h.size(); ++i) into[i] = h[i];
+  setPoints(r, read);
 }
 
 }  // namespace fracviz

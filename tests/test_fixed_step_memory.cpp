@@ -16,6 +16,7 @@
 #include <memory>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 using namespace fracviz;
@@ -85,7 +86,7 @@ TEST_CASE("fixed-step memory: a contact begun inside a step and held for 1e5 ste
         fast.append(s);
         exact.append(s);
       }
-      REQUIRE(r.committed == static_cast<std::uint64_t>(steps) + 1);
+      REQUIRE(fixed.committed(r) == static_cast<std::uint64_t>(steps) + 1);
       INFO("a = " << a << (scheme == FractionalScheme::Paper ? " (paper)" : "") << ", " << fixed.exponentials()
                   << " exponentials: max |F - F_fast| / max |F| " << worstFast / peak << ", max |F - F_exact| / max |F| "
                   << worstExact / peak << ", at the end " << endError);
@@ -105,8 +106,19 @@ TEST_CASE("fixed-step memory: its kernel starts at two steps, so a record is sma
   CHECK(fixed.exponentials() + 6 <= constants->kernel->size());
   CHECK(fixed.constants().kernel->delta() == 2 * step);
   CHECK(fixed.constants().kernel->horizon() == 1e-3);
-  CHECK(fixed.lanes() == 24);         // 21 accumulators and 3 zeros: three blocks of eight
-  CHECK(fixed.recordBytes() == 256);  // a line of 64 bytes, then the lanes: four cache lines
+  // 0 < a < 1 with the L1 scheme: the compact record, 21 accumulators and the points' three lanes,
+  // three cache lines.
+  CHECK(fixed.compact());
+  CHECK(fixed.lanes() == 24);
+  CHECK(fixed.recordBytes() == 192);
+  // Another range or scheme: a header line, then the accumulators and zeros to whole blocks.
+  for (const auto& [a, scheme] : {std::pair{0.3, FractionalScheme::Paper}, std::pair{1.5, FractionalScheme::L1},
+                                  std::pair{-0.5, FractionalScheme::L1}}) {
+    const FixedStepMemory general(*lawConstants(a, scheme, 1e-3), step);
+    CHECK_FALSE(general.compact());
+    CHECK(general.lanes() == 8 * ((general.exponentials() + 7) / 8));
+    CHECK(general.recordBytes() == 64 + 8 * general.lanes());
+  }
   CHECK(fixed.step() == step);
 
   // The kernel's delta must not exceed the step (else FastFractionalMemory keeps more than two
@@ -172,12 +184,16 @@ TEST_CASE("fixed-step memory: each processor's version of the accumulators' pass
 }
 
 TEST_CASE("fixed-step memory: save and restore continue bit-identically") {
-  for (double a : {0.3, 1.4, -0.5}) {
+  // Saved at its begin, after its first point and later: the compact record (0.3) keeps its times
+  // only for the first two.
+  for (const auto& [a, saveAt] : {std::pair{0.3, 1}, std::pair{0.3, 2}, std::pair{0.3, 2000}, std::pair{1.4, 2000},
+                                  std::pair{-0.5, 2000}}) {
     const FixedStepMemory fixed(*lawConstants(a, FractionalScheme::L1, 1e-2), step);
     Storage original(fixed), restored(fixed);
     fixed.begin(original.record(), held(0.37 * step));
     int n = 1;
-    for (; n < 2000; ++n) fixed.advance(original.record(), held(n * step), StepSpan{(n - 1) * step, n * step});
+    for (; n < saveAt; ++n)
+      fixed.advance(original.record(), held(n * step), StepSpan{(n - 1) * step, n * step});
     StateWriter out;
     fixed.save(original.record(), out);
     fixed.begin(restored.record(), held(0.5));  // begun elsewhere, then restored from the bytes
@@ -187,6 +203,8 @@ TEST_CASE("fixed-step memory: save and restore continue bit-identically") {
     StateWriter again;
     fixed.save(restored.record(), again);
     CHECK(again.bytes() == out.bytes());
+    INFO("a = " << a << ", saved after " << saveAt - 1 << " points");
+    CHECK(fixed.committed(restored.record()) == static_cast<std::uint64_t>(saveAt));
     for (; n < 3000; ++n) {
       const NormalSample s = held(n * step);
       const StepSpan span{(n - 1) * step, n * step};
