@@ -155,7 +155,7 @@ const FixedStepMemory::Record* memoryRecord(const std::vector<PackingMemoryLine>
 // The law states of sphere i's collisions (the pairs it owns, or its walls) towards the cache: they sit
 // wherever the heap put them when each collision began, so without this every one is a miss the
 // sweep waits for. Issued a few spheres ahead of the sweep (prefetchAhead).
-// The three helpers are always inlined: GCC 12 takes an out-of-line function whose only statements
+// Both prefetch helpers are always inlined: GCC 12 takes an out-of-line function whose only statements
 // are prefetches for one without side effects and deletes its calls (bench/README.md, "The lost
 // prefetch").
 constexpr std::size_t prefetchAhead = 4;
@@ -170,26 +170,22 @@ constexpr std::size_t prefetchAhead = 4;
   }
 }
 
-// The fixed-step memories' records of sphere i's collisions (pairs it owns, or walls), as
-// prefetchLawStates: the ones in use are every other entry or so, too sparse for the processor to
-// stream them on its own.
-[[gnu::always_inline]] inline void prefetchRecords(const std::vector<PackingMemoryLine>& memory, std::size_t lines,
-                                                   const std::uint8_t* status, std::size_t first, std::size_t last) {
-  for (std::size_t e = first; e < last; ++e) {
-    if (status[e] != Active) continue;
-    for (std::size_t l = 0; l < lines; ++l) __builtin_prefetch(memory[e * lines + l].bytes);
-  }
-}
-
-// Entries first..last (a sphere's pairs, or its walls) of a law: its heap states or its records.
-[[gnu::always_inline]] inline void prefetchCollisions(const PackingLawKernel& law,
-                                                      const std::vector<PackingHistory>& histories,
-                                                      const std::vector<PackingMemoryLine>& memory,
-                                                      const std::uint8_t* status, std::size_t first, std::size_t last) {
-  if (law.keepsStates())
-    prefetchLawStates(histories, status, first, last);
-  else if (law.fixedStep)
-    prefetchRecords(memory, law.memoryLines, status, first, last);
+// The fixed-step memories' records are prefetched by entry, recordAhead entries ahead of the one
+// the sweep is at (about four spheres' worth, as prefetchAhead), with no branch on the entry's
+// status: the entries in use follow no pattern a branch predictor learns, and a loop over a
+// sphere's entries that skips the ones not in use took about two mispredicted branches per
+// particle-step on the dense scene (callgrind's branch simulation, bench/README.md, "The record
+// prefetch without branches"). An entry not in use prefetches one line that stays in L1 instead.
+constexpr std::size_t recordAhead = 12;
+alignas(64) constinit const PackingMemoryLine idleRecordLine{};
+[[gnu::always_inline]] inline void prefetchRecord(const std::vector<PackingMemoryLine>& memory, std::size_t lines,
+                                                  const std::uint8_t* status, std::size_t e) {
+  // The choice by a mask, not a conditional: GCC 12 compiles `active ? a : b` here to a branch.
+  const std::uintptr_t keep = -static_cast<std::uintptr_t>(status[e] == Active);  // all ones if in use
+  const auto at = (reinterpret_cast<std::uintptr_t>(memory[e * lines].bytes) & keep) |
+                  (reinterpret_cast<std::uintptr_t>(idleRecordLine.bytes) & ~keep);
+  const std::uintptr_t stride = sizeof(PackingMemoryLine) & keep;
+  for (std::size_t l = 0; l < lines; ++l) __builtin_prefetch(reinterpret_cast<const void*>(at + l * stride));
 }
 
 // A collision's record from its slot so far: t_b and the rate there, the reference and the peaks.
@@ -426,6 +422,8 @@ bool PackingWorld::computeAccelerations(bool kick) {
   const PackingLawKernel& wallLaw = *wallLaw_;
   const bool logging = settings_.collisionLog;
   const bool friction = sphereFriction_ || wallFriction_;
+  const std::size_t pairLines = sphereLaw.memoryLines, wallLines = wallLaw.memoryLines;  // 0: no records
+  const std::size_t pairEntries = neighbours_.pairCount(), wallEntries = neighbours_.wallPairCount();
   bool finite = true;
   FRACVIZ_OMP(omp parallel num_threads(threads_) reduction(&& : finite))
   {
@@ -437,12 +435,12 @@ bool PackingWorld::computeAccelerations(bool kick) {
     // The pairs of sphere i, each computed once: the force on i goes to pairForce_ (read by both).
     auto pairs = [&](Eigen::Index ii) {
       const auto i = static_cast<std::size_t>(ii);
-      if (const std::size_t ahead = i + prefetchAhead; !sphereLaw.linear && ahead < static_cast<std::size_t>(n))
-        prefetchCollisions(sphereLaw, pairHistories_, pairMemory_, pairStatus_.data(), neighbours_.first(ahead),
-                           neighbours_.first(ahead + 1));
+      if (const std::size_t ahead = i + prefetchAhead; sphereLaw.keepsStates() && ahead < static_cast<std::size_t>(n))
+        prefetchLawStates(pairHistories_, pairStatus_.data(), neighbours_.first(ahead), neighbours_.first(ahead + 1));
       const Vec3 xi = x.col(ii), vi = v.col(ii);
       const double ri = radius_[i];
       for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e) {
+        if (pairLines > 0) prefetchRecord(pairMemory_, pairLines, pairStatus_.data(), std::min(e + recordAhead, pairEntries - 1));
         const int jj = neighbours_.partner(e);
         const auto j = static_cast<std::size_t>(jj);
         const Vec3 d = Vec3(x.col(jj)) - xi;
@@ -505,9 +503,8 @@ bool PackingWorld::computeAccelerations(bool kick) {
     // then, if thenKick, the half kick.
     auto gather = [&](Eigen::Index ii, bool thenKick) {
       const auto i = static_cast<std::size_t>(ii);
-      if (const std::size_t ahead = i + prefetchAhead; !wallLaw.linear && ahead < static_cast<std::size_t>(n))
-        prefetchCollisions(wallLaw, wallHistories_, wallMemory_, wallStatus_.data(), neighbours_.firstWall(ahead),
-                           neighbours_.firstWall(ahead + 1));
+      if (const std::size_t ahead = i + prefetchAhead; wallLaw.keepsStates() && ahead < static_cast<std::size_t>(n))
+        prefetchLawStates(wallHistories_, wallStatus_.data(), neighbours_.firstWall(ahead), neighbours_.firstWall(ahead + 1));
       Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
       for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e)
         force += pairForce_.col(static_cast<Eigen::Index>(e));
@@ -522,6 +519,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
       const Vec3 xi = x.col(ii), vi = v.col(ii);
       const double ri = radius_[i];
       for (std::size_t e = neighbours_.firstWall(i), last = neighbours_.firstWall(i + 1); e < last; ++e) {
+        if (wallLines > 0) prefetchRecord(wallMemory_, wallLines, wallStatus_.data(), std::min(e + recordAhead, wallEntries - 1));
         const int wi = neighbours_.wall(e);
         const Wall& wall = walls_[static_cast<std::size_t>(wi)];
         const double overlap = ri - wall.distance(xi);
