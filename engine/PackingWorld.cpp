@@ -422,7 +422,6 @@ bool PackingWorld::computeAccelerations(bool kick) {
   const PackingLawKernel& wallLaw = *wallLaw_;
   const bool logging = settings_.collisionLog;
   const bool friction = sphereFriction_ || wallFriction_;
-  const std::size_t pairLines = sphereLaw.memoryLines, wallLines = wallLaw.memoryLines;  // 0: no records
   const std::size_t pairEntries = neighbours_.pairCount(), wallEntries = neighbours_.wallPairCount();
   bool finite = true;
   FRACVIZ_OMP(omp parallel num_threads(threads_) reduction(&& : finite))
@@ -437,6 +436,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
       const auto i = static_cast<std::size_t>(ii);
       if (const std::size_t ahead = i + prefetchAhead; sphereLaw.keepsStates() && ahead < static_cast<std::size_t>(n))
         prefetchLawStates(pairHistories_, pairStatus_.data(), neighbours_.first(ahead), neighbours_.first(ahead + 1));
+      const std::size_t pairLines = sphereLaw.memoryLines;  // 0: no records (a local: it stays in a register)
       const Vec3 xi = x.col(ii), vi = v.col(ii);
       const double ri = radius_[i];
       for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e) {
@@ -516,6 +516,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
         for (std::size_t k = neighbours_.firstIncoming(i), last = neighbours_.firstIncoming(i + 1); k < last; ++k)
           torque += pairTorqueJ_.col(static_cast<Eigen::Index>(neighbours_.incoming(k)));
       }
+      const std::size_t wallLines = wallLaw.memoryLines;
       const Vec3 xi = x.col(ii), vi = v.col(ii);
       const double ri = radius_[i];
       for (std::size_t e = neighbours_.firstWall(i), last = neighbours_.firstWall(i + 1); e < last; ++e) {
