@@ -82,8 +82,8 @@ std::shared_ptr<const NormalLaw> parseLaw(JsonReader r, double duration) {
       if (memory == FractionalMemoryChoice::Fast && !FractionalLaw::fastMemoryAllowed(a))
         m->fail("must be exact for a = " + formatNumber(a) +
                 (a <= -1.0 ? " (the fast memory needs a in (-1, 2))"
-                           : " (the fast memory's kernel is accurate for exponents of at least 1e-7: a may not lie "
-                             "within 1e-7 above -1, 0 or 1)"));
+                           : " (the fast memory takes kernel exponents from 1e-7 on, so a may not lie within 1e-7 "
+                             "above -1, 0 or 1: docs/numerics.md, \"Fast memory\")"));
     }
     law = std::make_shared<FractionalLaw>(k, c, a, scheme, memory, duration);
   }
