@@ -178,8 +178,12 @@ constexpr std::size_t prefetchAhead = 4;
 // prefetch without branches"). An entry not in use prefetches one line that stays in L1 instead.
 constexpr std::size_t recordAhead = 12;
 alignas(64) constinit const PackingMemoryLine idleRecordLine{};
+// The sweep at `entry` of its `entries`, with records of `lines` > 0 (the caller tests it: inside,
+// the test cost the linear law 1.5 % more instructions: bench/README.md, "The record prefetch
+// without branches").
 [[gnu::always_inline]] inline void prefetchRecord(const std::vector<PackingMemoryLine>& memory, std::size_t lines,
-                                                  const std::uint8_t* status, std::size_t e) {
+                                                  const std::uint8_t* status, std::size_t entry, std::size_t entries) {
+  const std::size_t e = std::min(entry + recordAhead, entries - 1);
   // The choice by a mask, not a conditional: GCC 12 compiles `active ? a : b` here to a branch.
   const std::uintptr_t keep = -static_cast<std::uintptr_t>(status[e] == Active);  // all ones if in use
   const auto at = (reinterpret_cast<std::uintptr_t>(memory[e * lines].bytes) & keep) |
@@ -440,7 +444,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
       const Vec3 xi = x.col(ii), vi = v.col(ii);
       const double ri = radius_[i];
       for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e) {
-        if (pairLines > 0) prefetchRecord(pairMemory_, pairLines, pairStatus_.data(), std::min(e + recordAhead, pairEntries - 1));
+        if (pairLines > 0) prefetchRecord(pairMemory_, pairLines, pairStatus_.data(), e, pairEntries);
         const int jj = neighbours_.partner(e);
         const auto j = static_cast<std::size_t>(jj);
         const Vec3 d = Vec3(x.col(jj)) - xi;
@@ -520,7 +524,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
       const Vec3 xi = x.col(ii), vi = v.col(ii);
       const double ri = radius_[i];
       for (std::size_t e = neighbours_.firstWall(i), last = neighbours_.firstWall(i + 1); e < last; ++e) {
-        if (wallLines > 0) prefetchRecord(wallMemory_, wallLines, wallStatus_.data(), std::min(e + recordAhead, wallEntries - 1));
+        if (wallLines > 0) prefetchRecord(wallMemory_, wallLines, wallStatus_.data(), e, wallEntries);
         const int wi = neighbours_.wall(e);
         const Wall& wall = walls_[static_cast<std::size_t>(wi)];
         const double overlap = ri - wall.distance(xi);
