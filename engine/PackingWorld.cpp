@@ -171,25 +171,20 @@ constexpr std::size_t prefetchAhead = 4;
 }
 
 // The fixed-step memories' records are prefetched by entry, recordAhead entries ahead of the one
-// the sweep is at (about four spheres' worth, as prefetchAhead), with no branch on the entry's
-// status: the entries in use follow no pattern a branch predictor learns, and a loop over a
-// sphere's entries that skips the ones not in use took about two mispredicted branches per
-// particle-step on the dense scene (callgrind's branch simulation, bench/README.md, "The record
-// prefetch without branches"). An entry not in use prefetches one line that stays in L1 instead.
+// the sweep is at (about four spheres' worth), whether that entry is in use or not: the records are
+// then read as one stream, in the entries' order. Choosing the entries in use costs more than the
+// lines it saves: a loop over a sphere's entries that skipped the others took about two
+// mispredicted branches per particle-step (the entries in use follow no pattern a predictor
+// learns), and a choice without a branch (a mask) 36 instructions per entry; both were slower than
+// this at every size of the dense scene (bench/README.md, "The record stream").
 constexpr std::size_t recordAhead = 12;
-alignas(64) constinit const PackingMemoryLine idleRecordLine{};
 // The sweep at `entry` of its `entries`, with records of `lines` > 0 (the caller tests it: inside,
 // the test cost the linear law 1.5 % more instructions: bench/README.md, "The record prefetch
 // without branches").
 [[gnu::always_inline]] inline void prefetchRecord(const std::vector<PackingMemoryLine>& memory, std::size_t lines,
-                                                  const std::uint8_t* status, std::size_t entry, std::size_t entries) {
-  const std::size_t e = std::min(entry + recordAhead, entries - 1);
-  // The choice by a mask, not a conditional: GCC 12 compiles `active ? a : b` here to a branch.
-  const std::uintptr_t keep = -static_cast<std::uintptr_t>(status[e] == Active);  // all ones if in use
-  const auto at = (reinterpret_cast<std::uintptr_t>(memory[e * lines].bytes) & keep) |
-                  (reinterpret_cast<std::uintptr_t>(idleRecordLine.bytes) & ~keep);
-  const std::uintptr_t stride = sizeof(PackingMemoryLine) & keep;
-  for (std::size_t l = 0; l < lines; ++l) __builtin_prefetch(reinterpret_cast<const void*>(at + l * stride));
+                                                  std::size_t entry, std::size_t entries) {
+  const PackingMemoryLine* record = &memory[std::min(entry + recordAhead, entries - 1) * lines];
+  for (std::size_t l = 0; l < lines; ++l) __builtin_prefetch(record + l);
 }
 
 // A collision's record from its slot so far: t_b and the rate there, the reference and the peaks.
@@ -444,7 +439,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
       const Vec3 xi = x.col(ii), vi = v.col(ii);
       const double ri = radius_[i];
       for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e) {
-        if (pairLines > 0) prefetchRecord(pairMemory_, pairLines, pairStatus_.data(), e, pairEntries);
+        if (pairLines > 0) prefetchRecord(pairMemory_, pairLines, e, pairEntries);
         const int jj = neighbours_.partner(e);
         const auto j = static_cast<std::size_t>(jj);
         const Vec3 d = Vec3(x.col(jj)) - xi;
@@ -524,7 +519,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
       const Vec3 xi = x.col(ii), vi = v.col(ii);
       const double ri = radius_[i];
       for (std::size_t e = neighbours_.firstWall(i), last = neighbours_.firstWall(i + 1); e < last; ++e) {
-        if (wallLines > 0) prefetchRecord(wallMemory_, wallLines, wallStatus_.data(), e, wallEntries);
+        if (wallLines > 0) prefetchRecord(wallMemory_, wallLines, e, wallEntries);
         const int wi = neighbours_.wall(e);
         const Wall& wall = walls_[static_cast<std::size_t>(wi)];
         const double overlap = ri - wall.distance(xi);
