@@ -175,8 +175,9 @@ constexpr std::size_t prefetchAhead = 4;
 // then read as one stream, in the entries' order. Choosing the entries in use costs more than the
 // lines it saves: a loop over a sphere's entries that skipped the others took about two
 // mispredicted branches per particle-step (the entries in use follow no pattern a predictor
-// learns), and a choice without a branch (a mask) 36 instructions per entry; both were slower than
-// this at every size of the dense scene (bench/README.md, "The record stream").
+// learns), and a choice without a branch (a mask) 36 instructions per entry, as fast at 8,000
+// spheres of the dense scene and 4-8 % slower at 64,000 and 216,000 (bench/README.md, "The record
+// stream").
 constexpr std::size_t recordAhead = 12;
 // The sweep at `entry` of its `entries`, with records of `lines` > 0 (the caller tests it: inside,
 // the test cost the linear law 1.5 % more instructions: bench/README.md, "The record prefetch
