@@ -13,11 +13,12 @@ namespace {
 // advance()'s pass over the accumulators (fixedStep::SumAndFold), a Block of lanes at a time (GCC's
 // vector extension): this pass was a third of the fractional sweep's instructions as Eigen
 // expressions, two passes of 2 lanes with their size and alias checks (bench/README.md,
-// "Instructions per particle-step"). Inlined into each processor's version below.
+// "Instructions per particle-step"). Inlined into each processor's version below, twice: for any
+// density, and (ramped = false) for a flat one, ramp 0, that skips the ramp's factors.
 typedef double TwoLanes __attribute__((vector_size(2 * sizeof(double))));
 typedef double FourLanes __attribute__((vector_size(4 * sizeof(double))));
 typedef double EightLanes __attribute__((vector_size(8 * sizeof(double))));
-template <class Block>
+template <class Block, bool ramped>
 [[gnu::always_inline]] inline double sumAndFoldBy(double* h, const double* factors, std::size_t blocks,
                                                   double constant, double ramp) {
   constexpr std::size_t lanes = sizeof(Block) / sizeof(double);
@@ -31,7 +32,7 @@ template <class Block>
     std::memcpy(&f, flat + i, sizeof(Block));
     sum += w * before;
     Block source = constant * f;
-    if (ramp != 0) {
+    if (ramped && ramp != 0) {
       std::memcpy(&r, sloped + i, sizeof(Block));
       source -= ramp * r;
     }
@@ -43,33 +44,37 @@ template <class Block>
   return total;
 }
 
+template <bool ramped>
 double sumAndFoldSse2(double* h, const double* factors, std::size_t blocks, double constant, double ramp) {
-  return sumAndFoldBy<TwoLanes>(h, factors, blocks, constant, ramp);
+  return sumAndFoldBy<TwoLanes, ramped>(h, factors, blocks, constant, ramp);
 }
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 // Four lanes in one register, the mul-adds fused.
+template <bool ramped>
 [[gnu::target("avx2,fma")]] double sumAndFoldAvx2(double* h, const double* factors, std::size_t blocks, double constant,
                                                   double ramp) {
-  return sumAndFoldBy<FourLanes>(h, factors, blocks, constant, ramp);
+  return sumAndFoldBy<FourLanes, ramped>(h, factors, blocks, constant, ramp);
 }
 // Eight lanes: a block in one register.
+template <bool ramped>
 [[gnu::target("avx512f")]] double sumAndFoldAvx512(double* h, const double* factors, std::size_t blocks, double constant,
                                                    double ramp) {
-  return sumAndFoldBy<EightLanes>(h, factors, blocks, constant, ramp);
+  return sumAndFoldBy<EightLanes, ramped>(h, factors, blocks, constant, ramp);
 }
 #endif
 }  // namespace
 
-std::vector<fixedStep::SumAndFold*> fixedStep::sumAndFoldVersions() {
-  std::vector<SumAndFold*> versions{sumAndFoldSse2};
+std::vector<fixedStep::SumAndFold*> fixedStep::sumAndFoldVersions(bool flat) {
+  std::vector<SumAndFold*> versions{flat ? sumAndFoldSse2<false> : sumAndFoldSse2<true>};
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) versions.push_back(sumAndFoldAvx2);
-  if (__builtin_cpu_supports("avx512f")) versions.push_back(sumAndFoldAvx512);
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
+    versions.push_back(flat ? sumAndFoldAvx2<false> : sumAndFoldAvx2<true>);
+  if (__builtin_cpu_supports("avx512f")) versions.push_back(flat ? sumAndFoldAvx512<false> : sumAndFoldAvx512<true>);
 #endif
   return versions;
 }
 
-fixedStep::SumAndFold* fixedStep::sumAndFoldHere() { return sumAndFoldVersions().back(); }  // the widest
+fixedStep::SumAndFold* fixedStep::sumAndFoldHere(bool flat) { return sumAndFoldVersions(flat).back(); }  // the widest
 
 namespace {
 // The law's constants with a kernel for ages from two steps: the youngest folded point is two
@@ -91,9 +96,9 @@ FixedStepMemory::FixedStepMemory(const FastFractionalMemory::Constants& law, dou
   constants_ = onTwoSteps(law, step_);
   const SumOfExponentials& kernel = *constants_->kernel;
   const std::size_t n = kernel.size();
-  sumAndFold_ = fixedStep::sumAndFoldHere();
   derivativeL1_ = constants_->range == FastFractionalMemory::Constants::Range::BelowOne &&
                   constants_->scheme == FractionalScheme::L1;
+  sumAndFold_ = fixedStep::sumAndFoldHere(derivativeL1_);  // the L1 scheme's density is flat
   const std::size_t used = derivativeL1_ ? n + 3 : n;  // the compact record's points and count in its last lanes
   blocks_ = (used + fixedStep::blockLanes - 1) / fixedStep::blockLanes;
   const std::size_t lanes = this->lanes();

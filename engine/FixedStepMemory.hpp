@@ -45,10 +45,13 @@ using SumAndFold = double(double* h, const double* factors, std::size_t blocks, 
 // with AVX2 and FMA, two with x86-64's SSE2 (or another processor's vectors). The sums' order
 // follows the lanes, so the versions differ in the last bits: a checkpoint continues bit for bit on
 // a processor that takes the same one. Each gives the same result for any thread count.
-SumAndFold* sumAndFoldHere();
+// flat: the version for ramp = 0 only (it ignores ramp), with the same bits as the other one there:
+// the compact record's, whose density is flat (bench/README.md, "The flat pass": 1.5 % fewer
+// instructions on the dense scene).
+SumAndFold* sumAndFoldHere(bool flat = false);
 // Every version this processor can run, the portable one first and the one sumAndFoldHere() takes
 // last (tests/test_fixed_step_memory.cpp).
-std::vector<SumAndFold*> sumAndFoldVersions();
+std::vector<SumAndFold*> sumAndFoldVersions(bool flat = false);
 }  // namespace fixedStep
 
 class FixedStepMemory {
@@ -158,7 +161,7 @@ class FixedStepMemory {
   double oneStepPower_, twoStepPower_;        // h^p, (2h)^p
   double inverseStep_;                        // 1 / h
   bool derivativeL1_;                         // 0 < a < 1 with the L1 scheme: the compact record, advanceDerivativeL1
-  fixedStep::SumAndFold* sumAndFold_;
+  fixedStep::SumAndFold* sumAndFold_;  // the flat one for the compact record (advanceDerivativeL1 passes ramp 0)
   std::size_t blocks_;  // of lanes, enough for exponentials() (and the compact record's three)
   // sumAndFold_'s, lanes() of each: w_i exp(-2 s_i h) (the weight for the history at an
   // age of two steps), then exp(-s_i h), decayIntegral(s_i, h), rampIntegral(s_i, h); zeros in the

@@ -145,38 +145,48 @@ TEST_CASE("fixed-step memory: each processor's version of the accumulators' pass
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
     return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
   };
-  const auto versions = fixedStep::sumAndFoldVersions();
-  REQUIRE(!versions.empty());
-  CHECK(std::find(versions.begin(), versions.end(), fixedStep::sumAndFoldHere()) != versions.end());
-  for (std::size_t blocks : {1, 2, 3, 9}) {
-    const std::size_t n = 8 * blocks;
-    std::vector<double> factors(4 * n), start(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      factors[i] = (uniform() - 0.3) * std::pow(10.0, 8 * uniform());  // weight
-      factors[n + i] = uniform();                                       // decay
-      factors[2 * n + i] = uniform() * 1e-6;                            // flat
-      factors[3 * n + i] = uniform() * 1e-12;                           // sloped
-      start[i] = (uniform() - 0.5) * std::pow(10.0, -12 * uniform());
-    }
-    for (double ramp : {0.0, 3.7e4}) {
-      const double constant = 2.5e-3;
-      long double sum = 0, magnitude = 0;
-      std::vector<long double> folded(n);
+  for (const bool flat : {false, true}) {  // flat: the versions for ramp 0 only
+    const auto versions = fixedStep::sumAndFoldVersions(flat);
+    REQUIRE(!versions.empty());
+    CHECK(versions.back() == fixedStep::sumAndFoldHere(flat));
+    for (std::size_t blocks : {1, 2, 3, 9}) {
+      const std::size_t n = 8 * blocks;
+      std::vector<double> factors(4 * n), start(n);
       for (std::size_t i = 0; i < n; ++i) {
-        sum += static_cast<long double>(factors[i]) * start[i];
-        magnitude += std::abs(static_cast<long double>(factors[i]) * start[i]);
-        folded[i] = static_cast<long double>(start[i]) * factors[n + i] +
-                    (static_cast<long double>(constant) * factors[2 * n + i] - static_cast<long double>(ramp) * factors[3 * n + i]);
+        factors[i] = (uniform() - 0.3) * std::pow(10.0, 8 * uniform());  // weight
+        factors[n + i] = uniform();                                       // decay
+        factors[2 * n + i] = uniform() * 1e-6;                            // flat
+        factors[3 * n + i] = uniform() * 1e-12;                           // sloped
+        start[i] = (uniform() - 0.5) * std::pow(10.0, -12 * uniform());
       }
-      for (std::size_t v = 0; v < versions.size(); ++v) {
-        INFO("version " << v << " of " << versions.size() << ", " << blocks << " blocks, ramp " << ramp);
-        std::vector<double> h = start;
-        const double history = versions[v](h.data(), factors.data(), blocks, constant, ramp);
-        CHECK(std::abs(history - static_cast<double>(sum)) <= 4.0 * static_cast<double>(n) * 1.2e-16 * static_cast<double>(magnitude));
+      for (double ramp : flat ? std::vector{0.0} : std::vector{0.0, 3.7e4}) {
+        const double constant = 2.5e-3;
+        long double sum = 0, magnitude = 0;
+        std::vector<long double> folded(n);
         for (std::size_t i = 0; i < n; ++i) {
-          const long double bound = 4 * 1.2e-16L * (std::abs(static_cast<long double>(start[i]) * factors[n + i]) +
-                                                   constant * factors[2 * n + i] + ramp * factors[3 * n + i]);
-          REQUIRE(std::abs(h[i] - folded[i]) <= bound);
+          sum += static_cast<long double>(factors[i]) * start[i];
+          magnitude += std::abs(static_cast<long double>(factors[i]) * start[i]);
+          folded[i] = static_cast<long double>(start[i]) * factors[n + i] +
+                      (static_cast<long double>(constant) * factors[2 * n + i] - static_cast<long double>(ramp) * factors[3 * n + i]);
+        }
+        for (std::size_t v = 0; v < versions.size(); ++v) {
+          INFO((flat ? "flat " : "") << "version " << v << " of " << versions.size() << ", " << blocks << " blocks, ramp "
+                                     << ramp);
+          std::vector<double> h = start;
+          const double history = versions[v](h.data(), factors.data(), blocks, constant, ramp);
+          CHECK(std::abs(history - static_cast<double>(sum)) <= 4.0 * static_cast<double>(n) * 1.2e-16 * static_cast<double>(magnitude));
+          for (std::size_t i = 0; i < n; ++i) {
+            const long double bound = 4 * 1.2e-16L * (std::abs(static_cast<long double>(start[i]) * factors[n + i]) +
+                                                     constant * factors[2 * n + i] + ramp * factors[3 * n + i]);
+            REQUIRE(std::abs(h[i] - folded[i]) <= bound);
+          }
+          if (ramp == 0) {  // the flat version and the other give the same bits there
+            std::vector<double> other = start;
+            const double otherHistory =
+                fixedStep::sumAndFoldVersions(!flat)[v](other.data(), factors.data(), blocks, constant, 0.0);
+            CHECK(otherHistory == history);
+            CHECK(other == h);
+          }
         }
       }
     }
