@@ -147,7 +147,9 @@ TEST_CASE("fixed-step memory: each processor's version of the accumulators' pass
   };
   for (const bool flat : {false, true}) {  // flat: the versions for ramp 0 only
     const auto versions = fixedStep::sumAndFoldVersions(flat);
+    const auto general = fixedStep::sumAndFoldVersions(false);  // the flat ones' twins, lane for lane
     REQUIRE(!versions.empty());
+    REQUIRE(general.size() == versions.size());
     CHECK(versions.back() == fixedStep::sumAndFoldHere(flat));
     for (std::size_t blocks : {1, 2, 3, 9}) {
       const std::size_t n = 8 * blocks;
@@ -180,11 +182,9 @@ TEST_CASE("fixed-step memory: each processor's version of the accumulators' pass
                                                      constant * factors[2 * n + i] + ramp * factors[3 * n + i]);
             REQUIRE(std::abs(h[i] - folded[i]) <= bound);
           }
-          if (ramp == 0) {  // the flat version and the other give the same bits there
+          if (flat) {  // the same bits as the general version on ramp 0
             std::vector<double> other = start;
-            const double otherHistory =
-                fixedStep::sumAndFoldVersions(!flat)[v](other.data(), factors.data(), blocks, constant, 0.0);
-            CHECK(otherHistory == history);
+            CHECK(general[v](other.data(), factors.data(), blocks, constant, 0.0) == history);
             CHECK(other == h);
           }
         }
