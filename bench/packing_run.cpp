@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
     }
     std::printf("packing: spheres=%zu steps=%ld threads=%d skin=%.6g setup_seconds=%.6g seconds=%.6g "
                 "ns_per_particle_step=%.6g pair_contacts_per_sphere=%.6g wall_contacts=%zu neighbour_builds=%zu "
-                "collisions_ended=%zu collision_log=%s engine_rss_mb=%.1f kinetic_energy=%.10g memory_exponentials=%zu "
+                "collisions_ended=%zu collision_log=%s engine_rss_mb=%.1f kinetic_energy=%.17g memory_exponentials=%zu "
                 "memory_record_bytes=%zu thread_shares=%s\n",
                 world.spheres().size(), steps, world.threads(), world.settings().skin, setup, seconds,
                 steps > 0 ? seconds * 1e9 / (n * static_cast<double>(steps)) : 0.0,

@@ -10,6 +10,10 @@ add_library(fracviz_engine STATIC
 target_include_directories(fracviz_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fracviz_engine PUBLIC Eigen3::Eigen GSL::gsl PRIVATE fracviz_options)
 target_compile_features(fracviz_engine PUBLIC cxx_std_20)
+# No a * b + c contracted into one rounding (FMA): the fixed-step memory's pass, compiled for several
+# instruction sets, gives the same bits on each (engine/FixedStepMemory.cpp), and a build for a newer
+# -march computes what the x86-64 baseline (which has no FMA) computes.
+target_compile_options(fracviz_engine PRIVATE -ffp-contract=off)
 # The packing engine's loops (engine/Parallel.hpp); without OpenMP (clang without libomp) they run on one thread.
 find_package(OpenMP COMPONENTS CXX)
 if(OpenMP_CXX_FOUND)

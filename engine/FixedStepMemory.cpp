@@ -10,38 +10,66 @@
 namespace fracviz {
 
 namespace {
-// advance()'s pass over the accumulators (fixedStep::SumAndFold), a Block of lanes at a time (GCC's
-// vector extension): this pass was a third of the fractional sweep's instructions as Eigen
-// expressions, two passes of 2 lanes with their size and alias checks (bench/README.md,
-// "Instructions per particle-step"). Inlined into each processor's version below, twice: for any
+// advance()'s pass over the accumulators (fixedStep::SumAndFold), a block of eight lanes at a time
+// in GCC's vector extension: as Eigen expressions it was a third of the fractional sweep's
+// instructions, two passes of 2 lanes with their size and alias checks (bench/README.md,
+// "Instructions per particle-step"). One source for every instruction set: compiled for AVX-512 a
+// block is one Vector of eight lanes, for AVX2 two of four, for SSE2 four of two, and each lane's
+// arithmetic is the same, since the engine never contracts a * b + c into one rounding
+// (engine/CMakeLists.txt); the eight lanes' sums are then added in one order for every width. So
+// every version gives the same bits. Inlined into each processor's version below, twice: for any
 // density, and (ramped = false) for a flat one, ramp 0, that skips the ramp's factors.
 typedef double TwoLanes __attribute__((vector_size(2 * sizeof(double))));
 typedef double FourLanes __attribute__((vector_size(4 * sizeof(double))));
 typedef double EightLanes __attribute__((vector_size(8 * sizeof(double))));
-template <class Block, bool ramped>
-[[gnu::always_inline]] inline double sumAndFoldBy(double* h, const double* factors, std::size_t blocks,
-                                                  double constant, double ramp) {
-  constexpr std::size_t lanes = sizeof(Block) / sizeof(double);
+static_assert(fixedStep::blockLanes == 8, "a block is eight lanes");
+
+// sum[p] holds lanes p * width .. p * width + width - 1 of the eight: their total as
+// ((l0 + l4) + (l2 + l6)) + ((l1 + l5) + (l3 + l7)), for every width.
+template <class Vector>
+[[gnu::always_inline]] inline double laneTotal(const Vector* sum) {
+  if constexpr (sizeof(Vector) == sizeof(EightLanes)) {
+    const FourLanes q = __builtin_shufflevector(sum[0], sum[0], 0, 1, 2, 3) + __builtin_shufflevector(sum[0], sum[0], 4, 5, 6, 7);
+    const TwoLanes r = __builtin_shufflevector(q, q, 0, 1) + __builtin_shufflevector(q, q, 2, 3);
+    return r[0] + r[1];
+  } else if constexpr (sizeof(Vector) == sizeof(FourLanes)) {
+    const FourLanes q = sum[0] + sum[1];
+    const TwoLanes r = __builtin_shufflevector(q, q, 0, 1) + __builtin_shufflevector(q, q, 2, 3);
+    return r[0] + r[1];
+  } else {
+    static_assert(sizeof(Vector) == sizeof(TwoLanes));
+    const TwoLanes r = (sum[0] + sum[2]) + (sum[1] + sum[3]);
+    return r[0] + r[1];
+  }
+}
+
+template <class Vector, bool ramped>
+[[gnu::always_inline]] inline double sumAndFoldBy(double* h, const double* factors, std::size_t blocks, double constant,
+                                                  double ramp) {
+  constexpr std::size_t width = sizeof(Vector) / sizeof(double), parts = fixedStep::blockLanes / width;
   const std::size_t n = fixedStep::blockLanes * blocks;
   const double *weight = factors, *decay = factors + n, *flat = factors + 2 * n, *sloped = factors + 3 * n;
-  Block sum = {}, before, w, d, f, r;
-  for (std::size_t i = 0; i < n; i += lanes) {
-    std::memcpy(&before, h + i, sizeof(Block));
-    std::memcpy(&w, weight + i, sizeof(Block));
-    std::memcpy(&d, decay + i, sizeof(Block));
-    std::memcpy(&f, flat + i, sizeof(Block));
-    sum += w * before;
-    Block source = constant * f;
-    if (ramped && ramp != 0) {
-      std::memcpy(&r, sloped + i, sizeof(Block));
-      source -= ramp * r;
+  Vector sum[parts] = {};
+  for (std::size_t block = 0; block < n; block += fixedStep::blockLanes) {
+    for (std::size_t p = 0; p < parts; ++p) {
+      const std::size_t i = block + p * width;
+      Vector before, w, d, f;
+      std::memcpy(&before, h + i, sizeof(Vector));
+      std::memcpy(&w, weight + i, sizeof(Vector));
+      std::memcpy(&d, decay + i, sizeof(Vector));
+      std::memcpy(&f, flat + i, sizeof(Vector));
+      sum[p] += w * before;
+      Vector source = constant * f;
+      if (ramped && ramp != 0) {
+        Vector r;
+        std::memcpy(&r, sloped + i, sizeof(Vector));
+        source -= ramp * r;
+      }
+      const Vector after = before * d + source;
+      std::memcpy(h + i, &after, sizeof(Vector));
     }
-    const Block after = before * d + source;
-    std::memcpy(h + i, &after, sizeof(Block));
   }
-  double total = 0;
-  for (std::size_t l = 0; l < lanes; ++l) total += sum[l];
-  return total;
+  return laneTotal(sum);
 }
 
 template <bool ramped>
@@ -49,13 +77,11 @@ double sumAndFoldSse2(double* h, const double* factors, std::size_t blocks, doub
   return sumAndFoldBy<TwoLanes, ramped>(h, factors, blocks, constant, ramp);
 }
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-// Four lanes in one register, the mul-adds fused.
 template <bool ramped>
-[[gnu::target("avx2,fma")]] double sumAndFoldAvx2(double* h, const double* factors, std::size_t blocks, double constant,
-                                                  double ramp) {
+[[gnu::target("avx2")]] double sumAndFoldAvx2(double* h, const double* factors, std::size_t blocks, double constant,
+                                              double ramp) {
   return sumAndFoldBy<FourLanes, ramped>(h, factors, blocks, constant, ramp);
 }
-// Eight lanes: a block in one register.
 template <bool ramped>
 [[gnu::target("avx512f")]] double sumAndFoldAvx512(double* h, const double* factors, std::size_t blocks, double constant,
                                                    double ramp) {
@@ -67,8 +93,7 @@ template <bool ramped>
 std::vector<fixedStep::SumAndFold*> fixedStep::sumAndFoldVersions(bool flat) {
   std::vector<SumAndFold*> versions{flat ? sumAndFoldSse2<false> : sumAndFoldSse2<true>};
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
-    versions.push_back(flat ? sumAndFoldAvx2<false> : sumAndFoldAvx2<true>);
+  if (__builtin_cpu_supports("avx2")) versions.push_back(flat ? sumAndFoldAvx2<false> : sumAndFoldAvx2<true>);
   if (__builtin_cpu_supports("avx512f")) versions.push_back(flat ? sumAndFoldAvx512<false> : sumAndFoldAvx512<true>);
 #endif
   return versions;

@@ -42,9 +42,9 @@ constexpr std::size_t blockLanes = 8;
 // ramp sloped_i), with factors = weight, decay, flat, sloped, blockLanes blocks of each in a row.
 using SumAndFold = double(double* h, const double* factors, std::size_t blocks, double constant, double ramp);
 // The version for this processor (FixedStepMemory.cpp): eight lanes at a time with AVX-512, four
-// with AVX2 and FMA, two with x86-64's SSE2 (or another processor's vectors). The sums' order
-// follows the lanes, so the versions differ in the last bits: a checkpoint continues bit for bit on
-// a processor that takes the same one. Each gives the same result for any thread count.
+// with AVX2, two with x86-64's SSE2 (or another processor's vectors). Every version gives the same
+// bits (the same arithmetic lane by lane, the lanes' sums added in one order): the pass does not make
+// a result depend on the processor.
 // flat: the version for ramp = 0 only (it ignores ramp), with the same bits as the other one there:
 // the compact record's, whose density is flat (bench/README.md, "The flat pass": 1.5 % fewer
 // instructions on the dense scene).

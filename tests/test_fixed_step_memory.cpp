@@ -136,7 +136,7 @@ TEST_CASE("fixed-step memory: its kernel starts at two steps, so a record is sma
   CHECK_THROWS_AS(fixed.advance(storage.record(), held(2.5 * step), StepSpan{step, 2.5 * step}), std::logic_error);
 }
 
-TEST_CASE("fixed-step memory: each processor's version of the accumulators' pass agrees with the sums in long double") {
+TEST_CASE("fixed-step memory: each processor's version of the accumulators' pass agrees with the sums in long double, and all give the same bits") {
   // Kernel-like factors: weights and accumulators of both signs over many decades, decays in (0, 1).
   std::uint64_t seed = 0x9e3779b97f4a7c15u;
   auto uniform = [&seed] {  // splitmix64, in [0, 1)
@@ -186,6 +186,11 @@ TEST_CASE("fixed-step memory: each processor's version of the accumulators' pass
             std::vector<double> other = start;
             CHECK(general[v](other.data(), factors.data(), blocks, constant, 0.0) == history);
             CHECK(other == h);
+          }
+          if (v > 0) {  // the same bits as the portable version (SSE2 on x86-64)
+            std::vector<double> portable = start;
+            CHECK(versions[0](portable.data(), factors.data(), blocks, constant, ramp) == history);
+            CHECK(portable == h);
           }
         }
       }
