@@ -48,10 +48,10 @@ using SumAndFold = double(double* h, const double* factors, std::size_t blocks, 
 // flat: the version for ramp = 0 only (it ignores ramp), with the same bits as the other one there:
 // the compact record's, whose density is flat (bench/README.md, "The flat pass": 1.5 % fewer
 // instructions on the dense scene).
-SumAndFold* sumAndFoldHere(bool flat = false);
+SumAndFold* sumAndFoldHere(bool flat);
 // Every version this processor can run, the portable one first and the one sumAndFoldHere() takes
 // last (tests/test_fixed_step_memory.cpp).
-std::vector<SumAndFold*> sumAndFoldVersions(bool flat = false);
+std::vector<SumAndFold*> sumAndFoldVersions(bool flat);
 }  // namespace fixedStep
 
 class FixedStepMemory {
