@@ -20,6 +20,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
+#include <type_traits>
 
 namespace fracviz {
 
@@ -28,6 +29,16 @@ namespace fracviz {
 struct alignas(64) PackingMemoryLine {
   std::byte bytes[64];
 };
+
+// The fixed-step memories' records are prefetched by entry, recordAhead entries ahead of the one
+// the sweep is at (about four spheres' worth), whether that entry is in use or not: the records are
+// then read as one stream, in the entries' order. Choosing the entries in use costs more than the
+// lines it saves: a loop over a sphere's entries that skipped the others took about two
+// mispredicted branches per particle-step (the entries in use follow no pattern a predictor
+// learns), and a choice without a branch (a mask) 36 instructions per entry, as fast at 8,000
+// spheres of the dense scene and 4-8 % slower at 64,000 and 216,000 (bench/README.md, "The record
+// stream").
+constexpr std::size_t recordAhead = 12;
 
 struct PackingLawKernel {
   const NormalLaw* law = nullptr;
@@ -38,6 +49,12 @@ struct PackingLawKernel {
   std::shared_ptr<const FixedStepMemory> fixedStep;
   double coefficient = 0;
   std::size_t memoryLines = 0;  // a record's cache lines (0: no records)
+  // The lines of the records' array for `entries` neighbour entries: theirs, then room for the
+  // sweep's prefetch to run recordAhead records past the last one (and prefetchRecord's 2 lines
+  // past a record shorter than 3 lines), so that it needs no bound (never in use).
+  std::size_t memoryLinesFor(std::size_t entries) const {
+    return memoryLines == 0 ? 0 : (entries + recordAhead) * memoryLines + 2;
+  }
   PackingLawKernel(const NormalLaw& l, double step) : law(&l), tension(l.allowsTension()) {
     if (const auto* lin = dynamic_cast<const LinearLaw*>(&l)) {
       linear = true;
@@ -170,22 +187,18 @@ constexpr std::size_t prefetchAhead = 4;
   }
 }
 
-// The fixed-step memories' records are prefetched by entry, recordAhead entries ahead of the one
-// the sweep is at (about four spheres' worth), whether that entry is in use or not: the records are
-// then read as one stream, in the entries' order. Choosing the entries in use costs more than the
-// lines it saves: a loop over a sphere's entries that skipped the others took about two
-// mispredicted branches per particle-step (the entries in use follow no pattern a predictor
-// learns), and a choice without a branch (a mask) 36 instructions per entry, as fast at 8,000
-// spheres of the dense scene and 4-8 % slower at 64,000 and 216,000 (bench/README.md, "The record
-// stream").
-constexpr std::size_t recordAhead = 12;
-// The sweep at `entry` of its `entries`, with records of `lines` > 0 (the caller tests it: inside,
-// the test cost the linear law 1.5 % more instructions: bench/README.md, "The record prefetch
-// without branches").
+// The sweep at `entry` prefetches the record recordAhead entries on, of `lines` > 0 (the caller
+// tests it, or has a version without records: pairsOf). Its first three lines without a loop (the
+// dense scene's law has 3-line records), and no bound: the array runs on past the last entry
+// (PackingLawKernel::memoryLinesFor). A loop over the lines, with the bound, took 26 instructions per
+// entry (bench/README.md, "The record prefetch unrolled").
 [[gnu::always_inline]] inline void prefetchRecord(const std::vector<PackingMemoryLine>& memory, std::size_t lines,
-                                                  std::size_t entry, std::size_t entries) {
-  const PackingMemoryLine* record = &memory[std::min(entry + recordAhead, entries - 1) * lines];
-  for (std::size_t l = 0; l < lines; ++l) __builtin_prefetch(record + l);
+                                                  std::size_t entry) {
+  const PackingMemoryLine* record = memory.data() + (entry + recordAhead) * lines;
+  __builtin_prefetch(record);
+  __builtin_prefetch(record + 1);
+  __builtin_prefetch(record + 2);
+  for (std::size_t l = 3; l < lines; ++l) __builtin_prefetch(record + l);
 }
 
 // A collision's record from its slot so far: t_b and the rate there, the reference and the peaks.
@@ -360,8 +373,8 @@ PackingWorld::PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls,
   wallContacts_.resize(neighbours_.wallPairCount());
   pairHistories_.resize(neighbours_.pairCount());
   wallHistories_.resize(neighbours_.wallPairCount());
-  pairMemory_.resize(neighbours_.pairCount() * sphereLaw_->memoryLines);
-  wallMemory_.resize(neighbours_.wallPairCount() * wallLaw_->memoryLines);
+  pairMemory_.resize(sphereLaw_->memoryLinesFor(neighbours_.pairCount()));
+  wallMemory_.resize(wallLaw_->memoryLinesFor(neighbours_.wallPairCount()));
   pairStatus_.assign(neighbours_.pairCount(), Apart);
   wallStatus_.assign(neighbours_.wallPairCount(), Apart);
   if (sphereFriction_) pairFrictions_.assign(neighbours_.pairCount(), PackingFriction{});
@@ -422,7 +435,6 @@ bool PackingWorld::computeAccelerations(bool kick) {
   const PackingLawKernel& wallLaw = *wallLaw_;
   const bool logging = settings_.collisionLog;
   const bool friction = sphereFriction_ || wallFriction_;
-  const std::size_t pairEntries = neighbours_.pairCount(), wallEntries = neighbours_.wallPairCount();
   bool finite = true;
   FRACVIZ_OMP(omp parallel num_threads(threads_) reduction(&& : finite))
   {
@@ -432,15 +444,16 @@ bool PackingWorld::computeAccelerations(bool kick) {
     std::size_t unlogged = 0;  // ends counted, not recorded (no collision log)
 
     // The pairs of sphere i, each computed once: the force on i goes to pairForce_ (read by both).
-    auto pairs = [&](Eigen::Index ii) {
+    // Two versions, with the law's records (prefetched) and without: a test inside, per entry, cost
+    // the linear law 2 % more instructions (bench/README.md, "The record prefetch unrolled").
+    auto pairsOf = [&](Eigen::Index ii, auto withRecords) {
       const auto i = static_cast<std::size_t>(ii);
       if (const std::size_t ahead = i + prefetchAhead; sphereLaw.keepsStates() && ahead < static_cast<std::size_t>(n))
         prefetchLawStates(pairHistories_, pairStatus_.data(), neighbours_.first(ahead), neighbours_.first(ahead + 1));
-      const std::size_t pairLines = sphereLaw.memoryLines;  // 0: no records (a local: it stays in a register)
       const Vec3 xi = x.col(ii), vi = v.col(ii);
       const double ri = radius_[i];
       for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e) {
-        if (pairLines > 0) prefetchRecord(pairMemory_, pairLines, e, pairEntries);
+        if constexpr (withRecords) prefetchRecord(pairMemory_, sphereLaw.memoryLines, e);
         const int jj = neighbours_.partner(e);
         const auto j = static_cast<std::size_t>(jj);
         const Vec3 d = Vec3(x.col(jj)) - xi;
@@ -490,6 +503,12 @@ bool PackingWorld::computeAccelerations(bool kick) {
         pairForce_.col(static_cast<Eigen::Index>(e)) = force;
       }
     };
+    auto pairs = [&](Eigen::Index ii) {
+      if (sphereLaw.memoryLines > 0)
+        pairsOf(ii, std::true_type{});
+      else
+        pairsOf(ii, std::false_type{});
+    };
     // The second half kick of velocity Verlet, and the check that the state is still finite.
     auto kickOne = [&](Eigen::Index ii) {
       if (kick) {
@@ -520,7 +539,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
       const Vec3 xi = x.col(ii), vi = v.col(ii);
       const double ri = radius_[i];
       for (std::size_t e = neighbours_.firstWall(i), last = neighbours_.firstWall(i + 1); e < last; ++e) {
-        if (wallLines > 0) prefetchRecord(wallMemory_, wallLines, e, wallEntries);
+        if (wallLines > 0) prefetchRecord(wallMemory_, wallLines, e);
         const int wi = neighbours_.wall(e);
         const Wall& wall = walls_[static_cast<std::size_t>(wi)];
         const double overlap = ri - wall.distance(xi);
@@ -704,7 +723,8 @@ void PackingWorld::rebuildNeighbours() {
   std::vector<PackingFriction> pairFrictions(sphereFriction_ ? neighbours_.pairCount() : 0),
       wallFrictions(wallFriction_ ? neighbours_.wallPairCount() : 0);
   const std::size_t pairLines = sphereLaw_->memoryLines, wallLines = wallLaw_->memoryLines;
-  std::vector<PackingMemoryLine> pairMemory(neighbours_.pairCount() * pairLines), wallMemory(neighbours_.wallPairCount() * wallLines);
+  std::vector<PackingMemoryLine> pairMemory(sphereLaw_->memoryLinesFor(neighbours_.pairCount())),
+      wallMemory(wallLaw_->memoryLinesFor(neighbours_.wallPairCount()));
   const auto n = static_cast<Eigen::Index>(spheres_.size());
   FRACVIZ_OMP(omp parallel for schedule(static) num_threads(threads_))
   for (Eigen::Index ii = 0; ii < n; ++ii) {
@@ -915,7 +935,7 @@ void PackingWorld::restoreSlots(StateReader& in, bool wall) {
   histories.clear();
   histories.resize(entries);
   if (wall ? wallFriction_ : sphereFriction_) frictions.assign(entries, PackingFriction{});
-  memory.assign(entries * law.memoryLines, PackingMemoryLine{});
+  memory.assign(law.memoryLinesFor(entries), PackingMemoryLine{});
   for (std::size_t k = in.getSize(); k-- > 0;) {
     const std::size_t e = in.getSize();
     const std::int64_t partner = in.getInt();
