@@ -24,18 +24,20 @@ typedef double FourLanes __attribute__((vector_size(4 * sizeof(double))));
 typedef double EightLanes __attribute__((vector_size(8 * sizeof(double))));
 static_assert(fixedStep::blockLanes == 8, "a block is eight lanes");
 
+// The total of q = (l0 + l4, l1 + l5, l2 + l6, l3 + l7) as ((l0 + l4) + (l2 + l6)) + ((l1 + l5) + (l3 + l7)).
+[[gnu::always_inline]] inline double pairedTotal(FourLanes q) {
+  const TwoLanes r = __builtin_shufflevector(q, q, 0, 1) + __builtin_shufflevector(q, q, 2, 3);
+  return r[0] + r[1];
+}
+
 // sum[p] holds lanes p * width .. p * width + width - 1 of the eight: their total as
 // ((l0 + l4) + (l2 + l6)) + ((l1 + l5) + (l3 + l7)), for every width.
 template <class Vector>
 [[gnu::always_inline]] inline double laneTotal(const Vector* sum) {
   if constexpr (sizeof(Vector) == sizeof(EightLanes)) {
-    const FourLanes q = __builtin_shufflevector(sum[0], sum[0], 0, 1, 2, 3) + __builtin_shufflevector(sum[0], sum[0], 4, 5, 6, 7);
-    const TwoLanes r = __builtin_shufflevector(q, q, 0, 1) + __builtin_shufflevector(q, q, 2, 3);
-    return r[0] + r[1];
+    return pairedTotal(__builtin_shufflevector(sum[0], sum[0], 0, 1, 2, 3) + __builtin_shufflevector(sum[0], sum[0], 4, 5, 6, 7));
   } else if constexpr (sizeof(Vector) == sizeof(FourLanes)) {
-    const FourLanes q = sum[0] + sum[1];
-    const TwoLanes r = __builtin_shufflevector(q, q, 0, 1) + __builtin_shufflevector(q, q, 2, 3);
-    return r[0] + r[1];
+    return pairedTotal(sum[0] + sum[1]);
   } else {
     static_assert(sizeof(Vector) == sizeof(TwoLanes));
     const TwoLanes r = (sum[0] + sum[2]) + (sum[1] + sum[3]);
