@@ -1,6 +1,6 @@
 #include "app/CalibrateCommand.hpp"
 
-#include "engine/Calibration.hpp"
+#include "engine/studies/Calibration.hpp"
 #include "results/AtomicFile.hpp"
 #include "results/CsvNumber.hpp"
 

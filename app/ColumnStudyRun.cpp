@@ -1,8 +1,8 @@
 #include "app/ColumnStudyRun.hpp"
 
 #include "app/ProgressBar.hpp"
-#include "engine/Calibration.hpp"
-#include "engine/FractionalLaw.hpp"
+#include "engine/studies/Calibration.hpp"
+#include "engine/laws/fractional/FractionalLaw.hpp"
 #include "results/AtomicFile.hpp"
 #include "results/BuildInfo.hpp"
 #include "results/CsvNumber.hpp"

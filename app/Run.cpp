@@ -1,7 +1,7 @@
 #include "app/Run.hpp"
 
 #include "app/ProgressBar.hpp"
-#include "engine/StateArchive.hpp"
+#include "engine/core/StateArchive.hpp"
 #include "results/AtomicFile.hpp"
 #include "results/BuildInfo.hpp"
 #include "results/CollisionLogWriter.hpp"

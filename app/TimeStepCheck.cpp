@@ -1,6 +1,6 @@
 #include "app/TimeStepCheck.hpp"
 
-#include "engine/HeadOnCollision.hpp"
+#include "engine/studies/HeadOnCollision.hpp"
 
 #include <algorithm>
 #include <cmath>

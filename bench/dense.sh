@@ -2,7 +2,7 @@
 # Dense-packing benchmark (issue 7): fracviz against Debian's LAMMPS on the same scene.
 # n^3 spheres on a cubic lattice settling under gravity in a box of 6 walls (bench/dense_scene.cpp
 # writes both codes' inputs). fracviz is measured with its fixed-step packing engine
-# (engine/PackingWorld.hpp, driver bench/packing_run.cpp: fracviz_packing_run), which times the steps
+# (engine/packing/PackingWorld.hpp, driver bench/packing_run.cpp: fracviz_packing_run), which times the steps
 # alone as LAMMPS' "Loop time" does. For each n and case, REPEATS rounds that alternate the codes:
 # packing 1 thread, LAMMPS gran/hooke/history, packing 2 threads, LAMMPS pair granular. Cases:
 #   linear-off        packing 1t and 2t, LAMMPS hooke and granular

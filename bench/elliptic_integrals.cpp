@@ -1,6 +1,6 @@
 // Times the complete elliptic integrals K(k) and E(k) as the torsion-sliding law asks for them (a pair
-// per sliding contact and step: engine/TorsionSlidingFunctions.cpp), the engine's arithmetic-
-// geometric mean (engine/CompleteEllipticIntegrals.hpp) against GSL's gsl_sf_ellint_Kcomp and
+// per sliding contact and step: engine/friction/TorsionSlidingFunctions.cpp), the engine's arithmetic-
+// geometric mean (engine/friction/CompleteEllipticIntegrals.hpp) against GSL's gsl_sf_ellint_Kcomp and
 // gsl_sf_ellint_Ecomp (GSL_PREC_DOUBLE), which the engine used before. M moduli, half of them
 // uniform on [0, 1), half within 1e-6 of 1 (lambda near 1: a slip about as fast as the torsion), each
 // pass over them R times. Prints one line of key=value pairs:
@@ -9,7 +9,7 @@
 // largest |agm / gsl - 1| over the moduli (bench/README.md, "The elliptic integrals").
 // Usage: fracviz_elliptic_integrals [--moduli M] [--repeats R]
 #include "bench/WholeNumber.hpp"
-#include "engine/CompleteEllipticIntegrals.hpp"
+#include "engine/friction/CompleteEllipticIntegrals.hpp"
 
 #include <gsl/gsl_mode.h>
 #include <gsl/gsl_sf_ellint.h>

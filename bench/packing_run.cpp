@@ -1,4 +1,4 @@
-// Times the packing engine (engine/PackingWorld.hpp) on a scene: the steps alone, as LAMMPS' "Loop
+// Times the packing engine (engine/packing/PackingWorld.hpp) on a scene: the steps alone, as LAMMPS' "Loop
 // time" times its run alone. Loads SCENE.json with the scene loader (its first variant), runs
 // --steps steps on --threads threads and prints one line of key=value pairs (bench/dense.sh reads it):
 //   packing: spheres=N steps=S threads=T skin=M setup_seconds=X seconds=X ns_per_particle_step=X
@@ -6,14 +6,14 @@
 //            engine_rss_mb=X kinetic_energy=X memory_exponentials=N memory_record_bytes=B thread_shares=X/X
 // engine_rss_mb: the process's resident memory after the run, with the scene's JSON freed (the
 // engine, its collision log, and what the C++ runtime keeps); the peak during loading is higher.
-// memory_*: the sphere-sphere collisions' fixed-step fractional memory (engine/FixedStepMemory.hpp),
+// memory_*: the sphere-sphere collisions' fixed-step fractional memory (engine/laws/fractional/FixedStepMemory.hpp),
 // its kernel's exponentials and the bytes of one collision's record; 0 without one.
 // thread_shares: each thread's share of the spheres in the frictionless sweep at the end
-// (engine/BalancedBlocks.hpp: they follow the threads' measured speed), "/"-separated.
+// (engine/packing/BalancedBlocks.hpp: they follow the threads' measured speed), "/"-separated.
 // Usage: fracviz_packing_run SCENE.json [--steps S] [--threads T] [--skin M] [--no-log]
 #include "bench/WholeNumber.hpp"
-#include "engine/FixedStepMemory.hpp"
-#include "engine/PackingWorld.hpp"
+#include "engine/laws/fractional/FixedStepMemory.hpp"
+#include "engine/packing/PackingWorld.hpp"
 #include "scene/SceneLoader.hpp"
 #include "scene/WorldBuilder.hpp"
 

@@ -1,4 +1,4 @@
-// Times the fixed-step fractional memory (engine/FixedStepMemory.hpp) alone, advance() over R
+// Times the fixed-step fractional memory (engine/laws/fractional/FixedStepMemory.hpp) alone, advance() over R
 // collisions' records per step, with the records laid out as the packing engine lays them out or
 // closer: one record in use in every S slots (the engine keeps one slot per neighbour entry, and
 // about half of its entries are in contact on the dense scene), optionally prefetched P records
@@ -10,9 +10,9 @@
 // includes it. bench/README.md ("Where the fractional law's time goes") reads these.
 // Usage: fracviz_record_layout [--records R] [--spacing S] [--prefetch P] [--steps N]
 #include "bench/WholeNumber.hpp"
-#include "engine/FastFractionalMemory.hpp"
-#include "engine/FixedStepMemory.hpp"
-#include "engine/SumOfExponentials.hpp"
+#include "engine/laws/fractional/FastFractionalMemory.hpp"
+#include "engine/laws/fractional/FixedStepMemory.hpp"
+#include "engine/laws/fractional/SumOfExponentials.hpp"
 
 #include <chrono>
 #include <cmath>

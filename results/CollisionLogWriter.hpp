@@ -5,7 +5,7 @@
 // restitution. Booleans are 0/1; NaN is written `nan`. An unfinished collision (still going when the
 // run ended) has t_end, collisional_time and restitution nan; its residual_overlap and u_normal_end
 // are the values at the end of the run.
-#include "engine/CollisionRecord.hpp"
+#include "engine/contact/CollisionRecord.hpp"
 
 #include <filesystem>
 #include <span>

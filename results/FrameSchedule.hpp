@@ -4,8 +4,8 @@
 // if `events`, every commit at a collision event (begin or end; also the Walton-Braun
 // loading/unloading switch, where the engine stops the step too). Every output that writes frames
 // (timeseries.csv, the VTK frames, run.h5) follows the same schedule, so frame k is the same state in all.
-#include "engine/StateArchive.hpp"
-#include "engine/Simulation.hpp"
+#include "engine/core/StateArchive.hpp"
+#include "engine/simulation/Simulation.hpp"
 
 namespace fracviz {
 

@@ -16,8 +16,8 @@
 // of run.h5.partial (its frames up to the first piece) and the pieces' frames (each up to the
 // next; a frame larger than a chunk is copied as its compressed chunks), and removes them. A restart takes the pieces that start before the checkpoint's frame
 // count, reads them without writing, removes the later ones and starts a new piece.
-#include "engine/StateArchive.hpp"
-#include "engine/Simulation.hpp"
+#include "engine/core/StateArchive.hpp"
+#include "engine/simulation/Simulation.hpp"
 #include "results/ParticleLoads.hpp"
 #include "scene/Scene.hpp"
 

@@ -1,6 +1,6 @@
 #pragma once
 // How a contact pair is named in the outputs: `1-2` for spheres 1 and 2, `1-w1` for sphere 1 and wall 1.
-#include "engine/CollisionRecord.hpp"
+#include "engine/contact/CollisionRecord.hpp"
 
 #include <string>
 

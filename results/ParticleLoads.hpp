@@ -2,7 +2,7 @@
 // Per-sphere loads at a committed state, for the frame writers: the contact force and torque
 // (Simulation::contactForce / contactTorque) and the number of collisions each sphere is in.
 // Sized once per run; update() reuses the storage.
-#include "engine/Simulation.hpp"
+#include "engine/simulation/Simulation.hpp"
 
 #include <Eigen/Core>
 #include <vector>

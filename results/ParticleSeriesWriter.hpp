@@ -4,8 +4,8 @@
 // in its contact with particle 5 (Fig. 7):
 //   particles.csv    time,id,x,y,z,vx,vy,vz,wx,wy,wz
 //   local_frame.csv  time,pair,w_xi,w_eta,w_zeta   (rows only while the pair is in collision)
-#include "engine/StateArchive.hpp"
-#include "engine/Simulation.hpp"
+#include "engine/core/StateArchive.hpp"
+#include "engine/simulation/Simulation.hpp"
 #include "results/AtomicFile.hpp"
 
 #include <filesystem>

@@ -7,7 +7,7 @@
 // then after the last step writeFinalFrame(), world.finish(), close(). A run that failed calls
 // abandon() instead: the VTK collections and run.h5 are closed as incomplete, timeseries.csv is
 // dropped (as before), and nothing is left under a .partial name.
-#include "engine/Simulation.hpp"
+#include "engine/simulation/Simulation.hpp"
 #include "results/FrameSchedule.hpp"
 #include "results/Hdf5RunWriter.hpp"
 #include "results/ParticleLoads.hpp"

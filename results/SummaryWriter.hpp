@@ -9,7 +9,7 @@
 // failed run is {"name", "description", "complete": false, "time_reached", "error"}. With
 // output.summaryCollisions false, "collisions" gives way to "collision_count", "end_criteria" and
 // "outcomes" (counts by name); collisions.csv still lists every collision.
-#include "engine/Simulation.hpp"
+#include "engine/simulation/Simulation.hpp"
 #include "scene/Scene.hpp"
 
 #include <nlohmann/json.hpp>

@@ -2,8 +2,8 @@
 // timeseries.csv (docs/scenes.md): `time,pair,overlap,normal_velocity,normal_force,in_collision`.
 // A frame (the caller decides which states are frames: RunRecorder, FrameSchedule) has one row per
 // traced pair (in contact or not) and one per collision in progress that is not traced.
-#include "engine/StateArchive.hpp"
-#include "engine/Simulation.hpp"
+#include "engine/core/StateArchive.hpp"
+#include "engine/simulation/Simulation.hpp"
 #include "results/AtomicFile.hpp"
 
 #include <filesystem>

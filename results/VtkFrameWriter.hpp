@@ -11,8 +11,8 @@
 // when complete. The VTK objects live in the implementation: this header needs no VTK.
 // Constructing one raises glibc's heap trim threshold (process-wide; see the constructor: VTK's
 // zlib compression would otherwise cost a page-fault storm per file).
-#include "engine/StateArchive.hpp"
-#include "engine/Simulation.hpp"
+#include "engine/core/StateArchive.hpp"
+#include "engine/simulation/Simulation.hpp"
 #include "results/ParticleLoads.hpp"
 
 #include <cstddef>

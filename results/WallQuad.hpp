@@ -1,7 +1,7 @@
 #pragma once
 // A finite quad to draw an infinite plane wall: the rectangle in the wall's plane that covers the
 // projection of the box the scene occupies, so every wall frames the scene.
-#include "engine/Body.hpp"
+#include "engine/core/Body.hpp"
 
 #include <array>
 #include <vector>

@@ -3,8 +3,8 @@
 // calibrated from one target collisional time and restitution, then thrown as columns of
 // np = from..to touching spheres onto a plate; the energy lost (eq48) is the result.
 // Format: docs/scenes.md, "Column studies".
-#include "engine/ColumnExperiment.hpp"
-#include "engine/ConversionDegreeRule.hpp"
+#include "engine/studies/ColumnExperiment.hpp"
+#include "engine/laws/fractional/ConversionDegreeRule.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -2,7 +2,7 @@
 // A path-tracking reader over nlohmann::json for validating scene files. Every error names the JSON
 // path, what was expected and what was found: `particles[1].radius: must be > 0, got -0.003`.
 // Reading an object's member marks the key as known; finish() then rejects every other key.
-#include "engine/Body.hpp"
+#include "engine/core/Body.hpp"
 
 #include <nlohmann/json.hpp>
 

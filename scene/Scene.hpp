@@ -1,7 +1,7 @@
 #pragma once
 // A validated scene as plain data: one RunSpec per variant (or a single run named "base").
-#include "engine/Body.hpp"
-#include "engine/World.hpp"
+#include "engine/core/Body.hpp"
+#include "engine/world/World.hpp"
 #include "scene/ColumnStudy.hpp"
 #include "scene/FigureSpec.hpp"
 
@@ -16,7 +16,7 @@ namespace fracviz {
 
 // Which engine steps the run ("engine.type"): World, the paper's steps with every collision event
 // located system-wide (Defs. 1-3), or PackingWorld, fixed steps for dense packings with each event
-// located per contact (engine/PackingWorld.hpp; no friction, no checkpoints yet).
+// located per contact (engine/packing/PackingWorld.hpp; no friction, no checkpoints yet).
 enum class EngineKind { Event, Packing };
 
 struct RunSpec {

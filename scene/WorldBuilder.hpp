@@ -1,7 +1,7 @@
 #pragma once
 // A RunSpec turned into the engine it names (RunSpec::engine), ready for observeCommits / step / finish.
-#include "engine/PackingWorld.hpp"
-#include "engine/World.hpp"
+#include "engine/packing/PackingWorld.hpp"
+#include "engine/world/World.hpp"
 #include "scene/Scene.hpp"
 
 #include <memory>

@@ -1,6 +1,6 @@
 #pragma once
 // The paper's 1D two-particle problem for the tests: the engine's head-on experiment.
-#include "engine/HeadOnCollision.hpp"
+#include "engine/studies/HeadOnCollision.hpp"
 
 namespace fracviz::testing {
 

@@ -1,7 +1,7 @@
 #pragma once
 // Reading the VTK frames back in a test: a polydata file, its points, tuples and named arrays,
 // each a failed REQUIRE when it is not there.
-#include "engine/Body.hpp"
+#include "engine/core/Body.hpp"
 
 #include <catch2/catch.hpp>
 #include <vtkDataArray.h>

@@ -1,5 +1,5 @@
-// engine/BalancedBlocks.hpp: contiguous blocks that follow the threads' measured speed.
-#include "engine/BalancedBlocks.hpp"
+// engine/packing/BalancedBlocks.hpp: contiguous blocks that follow the threads' measured speed.
+#include "engine/packing/BalancedBlocks.hpp"
 
 #include <catch2/catch.hpp>
 

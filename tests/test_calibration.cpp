@@ -1,6 +1,6 @@
 // Calibration from a target collisional time and restitution: the paper's Table 1.
-#include "engine/Calibration.hpp"
-#include "engine/HeadOnCollision.hpp"
+#include "engine/studies/Calibration.hpp"
+#include "engine/studies/HeadOnCollision.hpp"
 
 #include <catch2/catch.hpp>
 

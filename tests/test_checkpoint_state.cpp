@@ -1,12 +1,12 @@
 // Checkpoints of the engine (issue 8): a World saved mid-run and restored into a World built afresh
 // from the same bodies and laws continues bit for bit as the uninterrupted one, for every normal
 // law (and each range of the fractional law's a), with friction; a state that does not fit is refused.
-#include "engine/FractionalLaw.hpp"
-#include "engine/KuwabaraKonoLaw.hpp"
-#include "engine/LinearLaw.hpp"
-#include "engine/StateArchive.hpp"
-#include "engine/WaltonBraunLaw.hpp"
-#include "engine/World.hpp"
+#include "engine/laws/fractional/FractionalLaw.hpp"
+#include "engine/laws/KuwabaraKonoLaw.hpp"
+#include "engine/laws/LinearLaw.hpp"
+#include "engine/core/StateArchive.hpp"
+#include "engine/laws/WaltonBraunLaw.hpp"
+#include "engine/world/World.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -1,10 +1,10 @@
 // The life of a collision: begin and end located inside the step (Defs. 1-2), closed forms of the
 // linear and hysteretic laws, the paper's Table 1, the integrator's order, the re-contact rule.
 #include "TwoBody.hpp"
-#include "engine/FractionalLaw.hpp"
-#include "engine/KuwabaraKonoLaw.hpp"
-#include "engine/LinearLaw.hpp"
-#include "engine/WaltonBraunLaw.hpp"
+#include "engine/laws/fractional/FractionalLaw.hpp"
+#include "engine/laws/KuwabaraKonoLaw.hpp"
+#include "engine/laws/LinearLaw.hpp"
+#include "engine/laws/WaltonBraunLaw.hpp"
 
 #include <catch2/catch.hpp>
 

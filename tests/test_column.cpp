@@ -1,8 +1,8 @@
 // The column of Fig. 5: energy lost (eq48) by np touching spheres thrown onto a plate, for the
 // calibrated laws, the fractional law with a constant and a cluster-dependent a, and event-driven.
-#include "engine/Calibration.hpp"
-#include "engine/ColumnExperiment.hpp"
-#include "engine/FractionalLaw.hpp"
+#include "engine/studies/Calibration.hpp"
+#include "engine/studies/ColumnExperiment.hpp"
+#include "engine/laws/fractional/FractionalLaw.hpp"
 
 #include <catch2/catch.hpp>
 

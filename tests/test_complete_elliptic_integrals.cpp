@@ -1,5 +1,5 @@
-// The complete elliptic integrals by the arithmetic-geometric mean (engine/CompleteEllipticIntegrals.hpp).
-#include "engine/CompleteEllipticIntegrals.hpp"
+// The complete elliptic integrals by the arithmetic-geometric mean (engine/friction/CompleteEllipticIntegrals.hpp).
+#include "engine/friction/CompleteEllipticIntegrals.hpp"
 
 #include <catch2/catch.hpp>
 #include <gsl/gsl_mode.h>

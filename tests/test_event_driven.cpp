@@ -1,6 +1,6 @@
 // The event-driven hard-sphere line (Fig. 5's comparison): exact binary restitution, a sphere on
 // the plate, and a dense column surviving its inelastic collapse.
-#include "engine/HardSphereLine.hpp"
+#include "engine/studies/HardSphereLine.hpp"
 
 #include <catch2/catch.hpp>
 

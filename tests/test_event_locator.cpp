@@ -1,5 +1,5 @@
-// The crossing locator of the event engine (engine/EventLocator.hpp): GSL's Brent on a step.
-#include "engine/EventLocator.hpp"
+// The crossing locator of the event engine (engine/events/EventLocator.hpp): GSL's Brent on a step.
+#include "engine/events/EventLocator.hpp"
 
 #include <catch2/catch.hpp>
 

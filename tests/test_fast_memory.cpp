@@ -1,11 +1,11 @@
-// The fast fractional memory (engine/FastFractionalMemory, docs/numerics.md "Fast memory") against
-// the exact sums (engine/FractionalMemory) and the kernel's sum of exponentials against t^(-alpha).
+// The fast fractional memory (engine/laws/fractional/FastFractionalMemory, docs/numerics.md "Fast memory") against
+// the exact sums (engine/laws/fractional/FractionalMemory) and the kernel's sum of exponentials against t^(-alpha).
 #include "TwoBody.hpp"
-#include "engine/FastFractionalMemory.hpp"
-#include "engine/FractionalLaw.hpp"
-#include "engine/FractionalMemory.hpp"
-#include "engine/StateArchive.hpp"
-#include "engine/SumOfExponentials.hpp"
+#include "engine/laws/fractional/FastFractionalMemory.hpp"
+#include "engine/laws/fractional/FractionalLaw.hpp"
+#include "engine/laws/fractional/FractionalMemory.hpp"
+#include "engine/core/StateArchive.hpp"
+#include "engine/laws/fractional/SumOfExponentials.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -1,11 +1,11 @@
-// The fast memory on a fixed time step (engine/FixedStepMemory), as the packing engine keeps it,
-// against the fast memory it specialises (engine/FastFractionalMemory) and the exact sums
-// (engine/FractionalMemory), fed the same points: a contact begun inside a step and held on.
-#include "engine/FastFractionalMemory.hpp"
-#include "engine/FixedStepMemory.hpp"
-#include "engine/FractionalMemory.hpp"
-#include "engine/StateArchive.hpp"
-#include "engine/SumOfExponentials.hpp"
+// The fast memory on a fixed time step (engine/laws/fractional/FixedStepMemory), as the packing engine keeps it,
+// against the fast memory it specialises (engine/laws/fractional/FastFractionalMemory) and the exact sums
+// (engine/laws/fractional/FractionalMemory), fed the same points: a contact begun inside a step and held on.
+#include "engine/laws/fractional/FastFractionalMemory.hpp"
+#include "engine/laws/fractional/FixedStepMemory.hpp"
+#include "engine/laws/fractional/FractionalMemory.hpp"
+#include "engine/core/StateArchive.hpp"
+#include "engine/laws/fractional/SumOfExponentials.hpp"
 
 #include <catch2/catch.hpp>
 

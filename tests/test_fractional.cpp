@@ -1,7 +1,7 @@
 // The fractional interaction law in the two-particle problem: the claims of Fig. 2, the
 // dimensional analysis of the restitution, and the convergence of the discrete operator.
 #include "TwoBody.hpp"
-#include "engine/FractionalLaw.hpp"
+#include "engine/laws/fractional/FractionalLaw.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -1,8 +1,8 @@
 // Friction on walls and between spheres (issue 4 physics): the sliding-to-rolling transition,
 // torsion on a resting sphere, the bound of the two direction forms, momentum bookkeeping.
-#include "engine/FractionalLaw.hpp"
-#include "engine/LinearLaw.hpp"
-#include "engine/World.hpp"
+#include "engine/laws/fractional/FractionalLaw.hpp"
+#include "engine/laws/LinearLaw.hpp"
+#include "engine/world/World.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -1,5 +1,5 @@
 // The torsion-sliding coupling functions F and T (eq362, eq43) and the smoothed sign (eq47).
-#include "engine/TorsionSlidingFunctions.hpp"
+#include "engine/friction/TorsionSlidingFunctions.hpp"
 
 #include <catch2/catch.hpp>
 

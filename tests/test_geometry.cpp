@@ -1,8 +1,8 @@
 // Contact geometry (PAPER_NOTES section 1): lens geometry, the contact point, the local frame,
 // the relative velocity at the contact point, and the linked-cell search.
-#include "engine/ContactFrame.hpp"
-#include "engine/ContactGeometry.hpp"
-#include "engine/LinkedCells.hpp"
+#include "engine/core/ContactFrame.hpp"
+#include "engine/core/ContactGeometry.hpp"
+#include "engine/world/LinkedCells.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -1,8 +1,8 @@
-// The collision log's allocator (engine/LargePageAllocator): blocks of 2 MiB and more aligned to
+// The collision log's allocator (engine/contact/LargePageAllocator): blocks of 2 MiB and more aligned to
 // 2 MiB and advised for huge pages, smaller ones as std::allocator's; a log grown across the
 // threshold keeps its records.
-#include "engine/CollisionLog.hpp"
-#include "engine/LargePageAllocator.hpp"
+#include "engine/contact/CollisionLog.hpp"
+#include "engine/contact/LargePageAllocator.hpp"
 
 #include <catch2/catch.hpp>
 

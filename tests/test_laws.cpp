@@ -1,10 +1,10 @@
 // The normal laws at the level of one evaluation, and the discrete fractional operators (eq45,
 // eq46) against closed forms of Caputo derivatives and Riemann-Liouville integrals.
-#include "engine/FractionalLaw.hpp"
-#include "engine/FractionalMemory.hpp"
-#include "engine/KuwabaraKonoLaw.hpp"
-#include "engine/LinearLaw.hpp"
-#include "engine/WaltonBraunLaw.hpp"
+#include "engine/laws/fractional/FractionalLaw.hpp"
+#include "engine/laws/fractional/FractionalMemory.hpp"
+#include "engine/laws/KuwabaraKonoLaw.hpp"
+#include "engine/laws/LinearLaw.hpp"
+#include "engine/laws/WaltonBraunLaw.hpp"
 
 #include <catch2/catch.hpp>
 #include <gsl/gsl_sf_gamma.h>

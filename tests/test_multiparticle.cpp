@@ -1,8 +1,8 @@
 // 3D runs with several bodies: energy bookkeeping with elastic contacts, momentum in oblique and
 // simultaneous (multiparticle) collisions.
-#include "engine/FractionalLaw.hpp"
-#include "engine/KuwabaraKonoLaw.hpp"
-#include "engine/World.hpp"
+#include "engine/laws/fractional/FractionalLaw.hpp"
+#include "engine/laws/KuwabaraKonoLaw.hpp"
+#include "engine/world/World.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -1,15 +1,15 @@
-// The packing engine (engine/PackingWorld.hpp): its neighbour list, its per-contact event location,
+// The packing engine (engine/packing/PackingWorld.hpp): its neighbour list, its per-contact event location,
 // its collisions against closed forms and against the event-located World, and its threads.
 #include "AllocationCount.hpp"
 #include "TwoBody.hpp"
 
-#include "engine/DriftCrossing.hpp"
-#include "engine/FixedStepMemory.hpp"
-#include "engine/FractionalLaw.hpp"
-#include "engine/LinearLaw.hpp"
-#include "engine/NeighbourList.hpp"
-#include "engine/PackingWorld.hpp"
-#include "engine/StateArchive.hpp"
+#include "engine/events/DriftCrossing.hpp"
+#include "engine/laws/fractional/FixedStepMemory.hpp"
+#include "engine/laws/fractional/FractionalLaw.hpp"
+#include "engine/laws/LinearLaw.hpp"
+#include "engine/packing/NeighbourList.hpp"
+#include "engine/packing/PackingWorld.hpp"
+#include "engine/core/StateArchive.hpp"
 
 #include <catch2/catch.hpp>
 

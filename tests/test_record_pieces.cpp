@@ -5,7 +5,7 @@
 // piece being written turned to garbage) ends with the same datasets as the uninterrupted record,
 // and so does a restart from a stopped run's run.h5; and on 3375 spheres in free flight, whose
 // frames the merge copies as compressed chunks.
-#include "engine/StateArchive.hpp"
+#include "engine/core/StateArchive.hpp"
 #include "results/Hdf5RunWriter.hpp"
 #include "results/ParticleLoads.hpp"
 #include "scene/SceneLoader.hpp"

@@ -1,6 +1,6 @@
 // parseScene on inline JSON: defaults, derived quantities, variants and the exact error messages.
-#include "engine/FractionalLaw.hpp"
-#include "engine/LinearLaw.hpp"
+#include "engine/laws/fractional/FractionalLaw.hpp"
+#include "engine/laws/LinearLaw.hpp"
 #include "scene/JsonReader.hpp"
 #include "scene/SceneLoader.hpp"
 #include "scene/SelectVariants.hpp"

@@ -1,0 +1,64 @@
+#pragma once
+// Tangential contact mechanics (PAPER_NOTES section 4): the friction state of a contact
+// (eq28, eq38), coupled torsion-sliding (eq36, eq361-eq363, eq41-eq43, after Farkas et al.), and the
+// rolling-resistance torque (eq44). The rolling state's tangential force is a constraint that needs
+// the other forces on both bodies; World computes it (eq37, eq371).
+#include "engine/core/ContactFrame.hpp"
+#include "engine/core/ContactGeometry.hpp"
+
+#include <string_view>
+
+namespace fracviz {
+
+// The numbering is the one written to the contact outputs (docs/output-format.md).
+enum class FrictionState { None = 0, Static = 1, Rolling = 2, Sliding = 3 };  // Sliding: torsion-sliding
+std::string_view toString(FrictionState s);
+
+enum class FrictionDirection {
+  Vector,        // T = -mu F N sgn~(|u_t|) u_t/|u_t|: |T| <= mu N in any frame (default)
+  PerComponent,  // eq36 as written: sgn~ of each tangent component; up to sqrt(2) mu N, frame-dependent
+};
+
+struct FrictionParameters {
+  double staticCoefficient = 0;   // mu_s; 0: frictionless
+  double dynamicCoefficient = 0;  // mu_d
+  double velocityDecay = 0;       // eq361's a [s/m]: mu = mu_d + (mu_s - mu_d) exp(-a |u_t|)
+  double eps1 = 1e-6;             // eq47 dead zone [m/s]
+  double eps2 = 1e-4;             // eq47 end of the ramp [m/s]
+  FrictionDirection direction = FrictionDirection::Vector;
+  double rollingLever = 1.0;      // eq44: the pressure offset as a fraction of the width (1: the paper's |eta|)
+  bool enabled() const { return staticCoefficient > 0; }
+  double coefficient(double slipSpeed) const;  // eq361
+};
+
+// The relative motion at the contact point in the contact's terms.
+struct TangentialKinematics {
+  Vec3 slip = Vec3::Zero();     // tangential part of the contact-point relative velocity (eq28's u_lin - u_rot)
+  double spin = 0;              // (w_i - w_j) . n: relative rotation about the normal (torsion)
+  Vec3 rolling = Vec3::Zero();  // tangential part of w_i - w_j: relative rolling
+  double lambda = 0;            // eq363: |slip| / (w/2 |spin|) (infinite without spin or width)
+};
+TangentialKinematics tangentialKinematics(const ContactGeometry& g, const RelativeVelocity& u, const Vec3& wi,
+                                          const Vec3& wj);
+
+// Loads on body i (j takes the opposite force; torques are given for both).
+struct TangentialLoad {
+  Vec3 force = Vec3::Zero();    // on i, tangential
+  Vec3 torqueI = Vec3::Zero();  // s_i x force + torsion + rolling resistance
+  Vec3 torqueJ = Vec3::Zero();  // s_j x (-force) - torsion - rolling resistance
+};
+
+// Torsion-sliding (eq36 force, eq41 torque, eq42 torsion torque) for the normal force N >= 0.
+TangentialLoad torsionSliding(const FrictionParameters& p, const ContactGeometry& g, const ContactFrame& frame,
+                              const TangentialKinematics& k, double normalForce);
+
+// The torsion torque alone (eq42), on i, for a contact that does not slide (rolling, eq40).
+Vec3 torsionTorque(const FrictionParameters& p, const ContactGeometry& g, const TangentialKinematics& k,
+                   double normalForce, double coefficient);
+
+// Rolling resistance (eq44's ss x N) on i: opposite to the relative rolling, lever * width * N,
+// ramped by eq47 on the rolling speed |rolling| * r_eff so it never flips a rotation's sign.
+Vec3 rollingResistance(const FrictionParameters& p, const ContactGeometry& g, const TangentialKinematics& k,
+                       double normalForce, double effectiveRadius);
+
+}  // namespace fracviz

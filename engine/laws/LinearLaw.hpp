@@ -1,0 +1,23 @@
+#pragma once
+// Linear spring-dashpot (Cundall-Strack): R = k zeta + c zeta'.
+#include "engine/laws/NormalLaw.hpp"
+
+namespace fracviz {
+
+class LinearLaw final : public NormalLaw {
+ public:
+  // allowTension = true: the force may become attractive and the collision ends when the overlap
+  // closes (Table 1 "linear1"); false: R = max(0, ...), ending when R reaches zero ("linear2").
+  LinearLaw(double stiffness, double damping, bool allowTension);
+  bool allowsTension() const override { return allowTension_; }
+  std::string name() const override { return "linear"; }
+  double stiffness() const { return k_; }
+  double damping() const { return c_; }
+
+ private:
+  std::unique_ptr<NormalLawState> start(const NormalSample& atBegin, const CollisionContext& context) const override;
+  double k_, c_;
+  bool allowTension_;
+};
+
+}  // namespace fracviz

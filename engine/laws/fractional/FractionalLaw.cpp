@@ -1,0 +1,111 @@
+#include "engine/laws/fractional/FractionalLaw.hpp"
+#include "engine/core/StateArchive.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
+
+namespace fracviz {
+namespace {
+class ElasticState final : public NormalLawState {  // a = 0
+ public:
+  explicit ElasticState(double k) : k_(k) {}
+  double force(const NormalSample& s, const StepSpan&) const override { return k_ * s.overlap; }
+  void commit(const NormalSample&) override {}
+  void save(StateWriter&) const override {}  // no history
+  void restore(StateReader&) override {}
+
+ private:
+  double k_;
+};
+
+class ViscousState final : public NormalLawState {  // a = 1 (eq33, integer order)
+ public:
+  explicit ViscousState(double c) : c_(c) {}
+  double force(const NormalSample& s, const StepSpan&) const override { return c_ * s.rate; }
+  void commit(const NormalSample&) override {}
+  void save(StateWriter&) const override {}  // no history
+  void restore(StateReader&) override {}
+
+ private:
+  double c_;
+};
+
+// The collision's memory: the exact sums (FractionalMemory) or the fast approximation
+// (FastFractionalMemory), same interface.
+template <class Memory>
+class FractionalState final : public NormalLawState {
+ public:
+  template <class... Args>
+  FractionalState(double coefficient, Args&&... args) : coefficient_(coefficient), memory_(std::forward<Args>(args)...) {
+    if constexpr (std::is_same_v<Memory, FastFractionalMemory>)
+      hotBytes_ = static_cast<std::size_t>(static_cast<const char*>(memory_.hotEnd()) - reinterpret_cast<const char*>(this));
+  }
+  double force(const NormalSample& s, const StepSpan& span) const override { return coefficient_ * memory_.evaluate(s, span); }  // eq31
+  void commit(const NormalSample& s) override { memory_.append(s); }
+  void save(StateWriter& out) const override { memory_.save(out); }
+  void restore(StateReader& in) override { memory_.restore(in); }
+
+ private:
+  double coefficient_;
+  Memory memory_;
+};
+}  // namespace
+
+FractionalLaw::FractionalLaw(double stiffness, double damping, double conversionDegree, FractionalScheme scheme,
+                             FractionalMemoryChoice memory, double horizon)
+    : FractionalLaw(stiffness, damping, ConversionDegreeRule::constant(conversionDegree), scheme, memory, horizon) {}
+
+FractionalLaw::FractionalLaw(double stiffness, double damping, ConversionDegreeRule rule, FractionalScheme scheme,
+                             FractionalMemoryChoice memory, double horizon)
+    : k_(stiffness), c_(damping), rule_(rule), scheme_(scheme), memory_(memory),
+      horizon_(std::clamp(horizon, 10 * SumOfExponentials::defaultDelta, longestHorizon)) {
+  if (!(horizon > 0)) throw std::invalid_argument("FractionalLaw: the horizon must be positive");
+  const double a = rule_.base;
+  if (!(a > -2.0 && a < 2.0)) throw std::invalid_argument("FractionalLaw: conversion degree must lie in (-2, 2)");
+  if (rule_.kind != ConversionDegreeRule::Kind::Constant && !(rule_.ceiling > -2.0 && rule_.ceiling < 2.0))
+    throw std::invalid_argument("FractionalLaw: the rule's ceiling must lie in (-2, 2)");
+  if (memory_ == FractionalMemoryChoice::Fast && !fastMemoryAllowed(a))
+    throw std::invalid_argument("FractionalLaw: the fast memory needs a in (-1, 2), not within 1e-7 above -1, 0 or 1");
+  baseConstants_ = constantsFor(a);  // built here, not at the first collision
+}
+
+bool FractionalLaw::fastMemoryAllowed(double a) { return a == 0.0 || a == 1.0 || FastFractionalMemory::available(a); }
+
+bool FractionalLaw::usesFastMemory(double a) const {
+  return memory_ != FractionalMemoryChoice::Exact && FastFractionalMemory::available(a);
+}
+
+std::shared_ptr<const SumOfExponentials> FractionalLaw::kernelFor(double a) const {
+  const auto constants = constantsFor(a);
+  return constants ? constants->kernel : nullptr;
+}
+
+std::shared_ptr<const FastFractionalMemory::Constants> FractionalLaw::constantsFor(double a) const {
+  if (!usesFastMemory(a)) return nullptr;
+  if (a == rule_.base && baseConstants_) return baseConstants_;  // no lock: the common case
+  const double alpha = FastFractionalMemory::kernelExponent(a);
+  const std::lock_guard<std::mutex> lock(kernels_->mutex);
+  auto& constants = kernels_->byDegree[a];
+  if (!constants) {
+    auto& kernel = kernels_->byExponent[alpha];  // shared by the a with the same alpha as computed
+    if (!kernel) kernel = std::make_shared<const SumOfExponentials>(alpha, SumOfExponentials::defaultDelta, horizon_);
+    constants = std::make_shared<const FastFractionalMemory::Constants>(a, scheme_, kernel);
+  }
+  return constants;
+}
+
+double FractionalLaw::coefficientFor(double a) const { return std::pow(c_, a) * std::pow(k_, 1.0 - a); }
+
+std::unique_ptr<NormalLawState> FractionalLaw::start(const NormalSample& atBegin, const CollisionContext& context) const {
+  const double a = rule_.at(context.clusterSize);
+  if (a == 0.0) return std::make_unique<ElasticState>(k_);
+  if (a == 1.0) return std::make_unique<ViscousState>(c_);
+  if (usesFastMemory(a))
+    return std::make_unique<FractionalState<FastFractionalMemory>>(coefficientFor(a), constantsFor(a), atBegin);
+  return std::make_unique<FractionalState<FractionalMemory>>(coefficientFor(a), a, scheme_, atBegin);
+}
+
+}  // namespace fracviz

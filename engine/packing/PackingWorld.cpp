@@ -1,0 +1,1011 @@
+#include "engine/packing/PackingWorld.hpp"
+
+#include "engine/contact/CollisionOutcome.hpp"
+#include "engine/core/ContactGeometry.hpp"
+#include "engine/events/DriftCrossing.hpp"
+#include "engine/laws/fractional/FixedStepMemory.hpp"
+#include "engine/laws/fractional/FractionalLaw.hpp"
+#include "engine/laws/LinearLaw.hpp"
+#include "engine/core/MotionTotals.hpp"
+#include "engine/packing/Parallel.hpp"
+#include "engine/contact/EngineArchive.hpp"
+#include "engine/core/StateArchive.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstddef>
+#include <cmath>
+#include <iterator>
+#include <new>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+#include <type_traits>
+
+namespace fracviz {
+
+// The storage of the fixed-step memories' records (engine/laws/fractional/FixedStepMemory.hpp): memoryLines per
+// neighbour entry, in the entries' order, so that the sweep streams through the ones in use.
+struct alignas(64) PackingMemoryLine {
+  std::byte bytes[64];
+};
+
+// The fixed-step memories' records are prefetched by entry, recordAhead entries ahead of the one
+// the sweep is at (about four spheres' worth), whether that entry is in use or not: the records are
+// then read as one stream, in the entries' order. Choosing the entries in use costs more than the
+// lines it saves: a loop over a sphere's entries that skipped the others took about two
+// mispredicted branches per particle-step (the entries in use follow no pattern a predictor
+// learns), and a choice without a branch (a mask) 36 instructions per entry, as fast at 8,000
+// spheres of the dense scene and 4-8 % slower at 64,000 and 216,000 (bench/README.md, "The record
+// stream").
+constexpr std::size_t recordAhead = 12;
+
+struct PackingLawKernel {
+  const NormalLaw* law = nullptr;
+  bool linear = false, tension = false;
+  double k = 0, c = 0;  // the linear law's, evaluated inline (no virtual call, no state)
+  // The fractional law with the fast memory: its collisions' memories on the engine's fixed step,
+  // held in the engine's own records (PackingMemoryLine), times eq31's coefficient.
+  std::shared_ptr<const FixedStepMemory> fixedStep;
+  double coefficient = 0;
+  std::size_t memoryLines = 0;  // a record's cache lines (0: no records)
+  // The lines of the records' array for `entries` neighbour entries: theirs, then room for the
+  // sweep's prefetch to run recordAhead records past the last one (and prefetchRecord's 2 lines
+  // past a record shorter than 3 lines), so that it needs no bound (never in use).
+  std::size_t memoryLinesFor(std::size_t entries) const {
+    return memoryLines == 0 ? 0 : (entries + recordAhead) * memoryLines + 2;
+  }
+  PackingLawKernel(const NormalLaw& l, double step) : law(&l), tension(l.allowsTension()) {
+    if (const auto* lin = dynamic_cast<const LinearLaw*>(&l)) {
+      linear = true;
+      k = lin->stiffness();
+      c = lin->damping();
+    } else if (const auto* fractional = dynamic_cast<const FractionalLaw*>(&l)) {
+      const double a = fractional->rule().at(2);  // clusters count as binary
+      if (auto constants = fractional->constantsFor(a); constants && FixedStepMemory::fits(*constants, step)) {
+        fixedStep = std::make_shared<const FixedStepMemory>(*constants, step);
+        coefficient = fractional->coefficientFor(a);
+        memoryLines = fixedStep->recordBytes() / sizeof(PackingMemoryLine);
+      }
+    }
+  }
+  // True if its collisions keep a NormalLawState (on the heap, prefetched by the sweep).
+  bool keepsStates() const { return !linear && !fixedStep; }
+};
+
+// A neighbour entry's status, kept apart from its state (PackingContact) so that the hot loop reads
+// one byte for the common case, a pair that is apart.
+enum PackingStatus : std::uint8_t {
+  Apart = 0,     // no collision and no residual overlap: the slot's state is unused
+  Active = 1,    // a collision in progress
+  Residual = 2,  // no collision, but the last one left the pair overlapping (the re-contact rule)
+};
+
+// What every step of a collision reads and writes (32 bytes: two slots per cache line).
+struct PackingContact {
+  // Active: the overlap this collision started from (re-contact rule, docs/physics.md). Residual:
+  // the overlap the last collision of the pair left.
+  double reference = 0;
+  double raw = 0;  // the law's value at the last step (eq25's interpolation, eq26's trend)
+  double peakForce = 0, peakOverlap = 0;
+};
+
+// What only its begin and end read, and the laws' states on the heap (not the linear law, nor the
+// fixed-step memory: PackingMemoryLine).
+struct PackingHistory {
+  double beginTime = 0, normalVelocityBegin = 0;
+  double minForce = 0;  // written only when the law turns attractive
+  std::size_t lawHotBytes = 0;  // law->hotBytes(), here so that a prefetch need not read the state first
+  std::unique_ptr<NormalLawState> law;
+};
+
+struct PackingEnded {
+  int i = 0, j = 0;
+  bool wall = false;
+  CollisionRecord record;
+};
+
+// The friction of a collision in progress (World's ActiveCollision has the same), at the last step.
+struct PackingFriction {
+  FrictionState state = FrictionState::None;  // None: no collision yet (set at its first step)
+  ContactFrame frame;         // eq02 at the begin, then carried along (eq36 per component, the outputs)
+  Vec3 force = Vec3::Zero();  // the tangential force on the first body
+  Vec3 slip = Vec3::Zero();   // the contact point's tangential relative velocity
+  double required = 0;        // rolling, static: the constraint force before the mu_s N bound
+};
+
+struct PackingConstraint {
+  int i = 0, j = 0;  // j: a sphere, or a wall index
+  std::size_t entry = 0;
+  ContactGeometry g;
+  double normalForce = 0;
+};
+
+// The contacts of a chunk of consecutive spheres (frictionChunk), on a cache line of its own: the
+// threads take chunks as they go, and push at every rolling contact.
+constexpr Eigen::Index frictionChunk = 256;
+struct alignas(64) PackingConstraints {
+  std::vector<PackingConstraint> pairs, walls;
+};
+
+namespace {
+
+// The law's state of a collision that began at beginTime with normal rate `rate` (clusters count as binary).
+void startLawState(PackingHistory& history, const PackingLawKernel& law, double beginTime, double rate) {
+  history.law = law.law->begin(NormalSample{beginTime, 0.0, rate}, CollisionContext{2});
+  history.lawHotBytes = history.law->hotBytes();
+}
+
+// Entry e's record of the fixed-step memory, or null if the law keeps none.
+FixedStepMemory::Record* memoryRecord(std::vector<PackingMemoryLine>& memory, const PackingLawKernel& law, std::size_t e) {
+  if (!law.fixedStep) return nullptr;
+  return std::launder(reinterpret_cast<FixedStepMemory::Record*>(memory[e * law.memoryLines].bytes));
+}
+const FixedStepMemory::Record* memoryRecord(const std::vector<PackingMemoryLine>& memory, const PackingLawKernel& law,
+                                            std::size_t e) {
+  if (!law.fixedStep) return nullptr;
+  return std::launder(reinterpret_cast<const FixedStepMemory::Record*>(memory[e * law.memoryLines].bytes));
+}
+
+// A collision begins at t_b (Def. 1), located inside the step. Out of line: the hot loop stays small.
+// record: its fixed-step memory (law.fixedStep), else null.
+[[gnu::noinline]] void beginCollision(std::uint8_t& status, PackingContact& c, PackingHistory& history,
+                                      FixedStepMemory::Record* record, const PackingLawKernel& law, double beginTime,
+                                      double rate) {
+  // During the drift the relative velocity is constant, so the rate at t is the rate at t_b too.
+  status = Active;
+  history.beginTime = beginTime;
+  history.normalVelocityBegin = rate;
+  history.minForce = 0;
+  c.peakForce = c.peakOverlap = 0;
+  if (law.linear) {
+    c.raw = law.c * rate;
+  } else {
+    c.raw = 0;
+    if (record)
+      law.fixedStep->begin(*record, NormalSample{beginTime, 0.0, rate});
+    else
+      startLawState(history, law, beginTime, rate);
+  }
+}
+
+// The law states of sphere i's collisions (the pairs it owns, or its walls) towards the cache: they sit
+// wherever the heap put them when each collision began, so without this every one is a miss the
+// sweep waits for. Issued a few spheres ahead of the sweep (prefetchAhead).
+// Both prefetch helpers are always inlined: GCC 12 takes an out-of-line function whose only statements
+// are prefetches for one without side effects and deletes its calls (bench/README.md, "The lost
+// prefetch").
+constexpr std::size_t prefetchAhead = 4;
+[[gnu::always_inline]] inline void prefetchLawStates(const std::vector<PackingHistory>& histories,
+                                                     const std::uint8_t* status, std::size_t first, std::size_t last) {
+  for (std::size_t e = first; e < last; ++e) {
+    if (status[e] != Active || histories[e].lawHotBytes == 0) continue;
+    const char* state = reinterpret_cast<const char*>(histories[e].law.get());
+    const std::size_t bytes = histories[e].lawHotBytes;
+    for (std::size_t at = 0; at < bytes; at += 64) __builtin_prefetch(state + at);
+    __builtin_prefetch(state + bytes - 1);  // the last line, when the state does not start on a line
+  }
+}
+
+// The sweep at `entry` prefetches the record recordAhead entries on, of `lines` > 0 (the caller
+// tests it, or has a version without records: pairsOf). Its first three lines without a loop (the
+// dense scene's law has 3-line records), and no bound: the array runs on past the last entry
+// (PackingLawKernel::memoryLinesFor). A loop over the lines, with the bound, took 26 instructions per
+// entry (bench/README.md, "The record prefetch unrolled").
+[[gnu::always_inline]] inline void prefetchRecord(const std::vector<PackingMemoryLine>& memory, std::size_t lines,
+                                                  std::size_t entry) {
+  const PackingMemoryLine* record = memory.data() + (entry + recordAhead) * lines;
+  __builtin_prefetch(record);
+  __builtin_prefetch(record + 1);
+  __builtin_prefetch(record + 2);
+  for (std::size_t l = 3; l < lines; ++l) __builtin_prefetch(record + l);
+}
+
+// A collision's record from its slot so far: t_b and the rate there, the reference and the peaks.
+CollisionRecord recordOf(const PackingContact& c, const PackingHistory& history) {
+  CollisionRecord r;
+  r.beginTime = history.beginTime;
+  r.normalVelocityBegin = history.normalVelocityBegin;
+  r.referenceOverlap = c.reference;
+  r.peakForce = c.peakForce;
+  r.minForce = history.minForce;
+  r.peakOverlap = c.peakOverlap;
+  return r;
+}
+
+// A collision ends at endTime by `why`: its record (times, criterion, history; the caller's onEnd adds
+// the bodies and the outcome), and the slot keeps the residual overlap (re-contact rule).
+template <class OnEnd>
+[[gnu::noinline]] void endCollision(std::uint8_t& status, PackingContact& c, PackingHistory& history, EndCriterion why,
+                                    double endTime, double overlap, double rate, double raw, OnEnd& onEnd) {
+  CollisionRecord record = recordOf(c, history);
+  record.endTime = std::max(endTime, history.beginTime);
+  record.end = why;
+  record.deformed = why == EndCriterion::ForceVanished || why == EndCriterion::ForceDecayed;
+  record.minForce = std::min(history.minForce, raw);
+  record.residualOverlap = overlap;
+  record.normalVelocityEnd = rate;
+  history.law.reset();
+  c.reference = overlap > 0 ? overlap : 0;
+  status = overlap > 0 ? Residual : Apart;
+  onEnd(record);
+}
+
+// One contact's step at time t (the end of the step [t - h, t]): its begin (Def. 1, past the
+// reference), its force, its end (eq24, eq25, eq26). lead(reference) is the time before t at which
+// the overlap crossed the reference inside the drift (engine/events/DriftCrossing.hpp). Returns the applied
+// normal force (0 once the collision has ended).
+template <class Lead, class OnEnd>
+double advance(std::uint8_t& status, PackingContact& c, PackingHistory& history, FixedStepMemory::Record* record,
+               const PackingLawKernel& law, double overlap, double rate, double t, double h, double decayThreshold,
+               Lead&& lead, OnEnd&& onEnd) {
+  if (status == Apart) c.reference = 0;
+  const double zeta = overlap - c.reference;
+  if (status != Active) {
+    if (zeta <= 0) {
+      if (overlap <= 0) status = Apart;  // separated: the residual is forgotten
+      return 0;
+    }
+    beginCollision(status, c, history, record, law, t - lead(c.reference), rate);
+  }
+  const NormalSample sample{t, zeta, rate};
+  // The fixed-step memory commits the sample as it evaluates: a collision that ends here drops it.
+  const double raw = law.linear ? law.k * zeta + law.c * rate
+                     : record   ? law.coefficient * law.fixedStep->advance(*record, sample, StepSpan{t - h, t})
+                                : history.law->force(sample, StepSpan{t - h, t});
+  if (zeta <= 0) [[unlikely]] {  // eq24
+    endCollision(status, c, history, EndCriterion::OverlapClosed, t - lead(c.reference), overlap, rate, raw, onEnd);
+    return 0;
+  }
+  if (!law.tension && raw <= 0) [[unlikely]] {  // eq25
+    endCollision(status, c, history, EndCriterion::ForceVanished, t - interpolatedCrossing(c.raw, raw, h), overlap,
+                 rate, raw, onEnd);
+    return 0;
+  }
+  if (raw > 0 && raw < decayThreshold * c.peakForce && 2 * raw - c.raw > 0) [[unlikely]] {  // eq26
+    endCollision(status, c, history, EndCriterion::ForceDecayed, t, overlap, rate, raw, onEnd);
+    return 0;
+  }
+  if (law.keepsStates()) history.law->commit(sample);
+  const double applied = law.tension ? raw : std::max(raw, 0.0);  // eq31
+  c.raw = raw;
+  c.peakForce = std::max(c.peakForce, applied);
+  if (raw < 0 && raw < history.minForce) history.minForce = raw;  // the linear law reads no history otherwise
+  c.peakOverlap = std::max(c.peakOverlap, overlap);
+  return applied;
+}
+
+// The tangential loads of a collision with friction at the normal force R > 0, as World::evaluate:
+// torsion-sliding (eq36, eq41, eq42) while it slides; else eq40's torsion and eq44's resistance,
+// and it waits for its constraint force (PackingWorld::holdRollingContacts): returns false. A slip
+// inside eq47's ramp, or one that reversed since the last step, rolls from this step on (World
+// locates that inside the step: its Stick event).
+bool tangentialLoads(PackingFriction& f, const FrictionParameters& p, const ContactGeometry& g, const Vec3& vi,
+                     const Vec3& wi, const Vec3& vj, const Vec3& wj, double R, double effectiveRadius,
+                     TangentialLoad& load) {
+  const TangentialKinematics k = tangentialKinematics(g, relativeVelocity(g, vi, wi, vj, wj), wi, wj);
+  const double slip = k.slip.norm();
+  if (f.state == FrictionState::None) {  // its first step (World::begin)
+    f.frame = ContactFrame::atBegin(g.normal);
+    f.state = slip > p.eps2 ? FrictionState::Sliding : FrictionState::Rolling;
+  } else {
+    f.frame = f.frame.transported(g.normal);
+    if (f.state == FrictionState::Sliding && (slip <= p.eps2 || (f.slip.norm() > p.eps2 && k.slip.dot(f.slip) <= 0)))
+      f.state = FrictionState::Rolling;
+  }
+  f.slip = k.slip;
+  if (f.state == FrictionState::Sliding) {
+    load = torsionSliding(p, g, f.frame, k, R);
+    f.force = load.force;
+    return true;
+  }
+  const Vec3 torque = torsionTorque(p, g, k, R, p.coefficient(0.0)) + rollingResistance(p, g, k, R, effectiveRadius);
+  load = TangentialLoad{Vec3::Zero(), torque, -torque};
+  f.force = Vec3::Zero();  // until its constraint force
+  return false;
+}
+
+// Moves the slots of the old rows that hold a state to the same pair in the new rows (both sorted).
+struct Slots {
+  std::vector<std::uint8_t>& status;
+  std::vector<PackingContact>& contacts;
+  std::vector<PackingHistory>& histories;
+  std::vector<PackingFriction>& frictions;  // empty when that friction is off
+  std::vector<PackingMemoryLine>& memory;   // memoryLines per entry (empty without a fixed-step memory)
+  std::size_t memoryLines;
+};
+template <class PartnerOld, class PartnerNew>
+void carry(Slots from, std::size_t oldBegin, std::size_t oldEnd, PartnerOld oldPartner, Slots to,
+           std::size_t newBegin, std::size_t newEnd, PartnerNew newPartner) {
+  std::size_t k = newBegin;
+  for (std::size_t e = oldBegin; e < oldEnd; ++e) {
+    if (from.status[e] == Apart) continue;
+    const int partner = oldPartner(e);
+    while (k < newEnd && newPartner(k) < partner) ++k;
+    if (k < newEnd && newPartner(k) == partner) {
+      to.status[k] = from.status[e];
+      to.contacts[k] = from.contacts[e];
+      to.histories[k] = std::move(from.histories[e]);
+      if (!from.frictions.empty()) to.frictions[k] = from.frictions[e];
+      if (from.status[e] == Active && from.memoryLines > 0)
+        std::copy_n(from.memory.begin() + static_cast<std::ptrdiff_t>(e * from.memoryLines), from.memoryLines,
+                    to.memory.begin() + static_cast<std::ptrdiff_t>(k * from.memoryLines));
+    }
+    // else: unreachable for a pair that overlaps (it is inside the new list's reach)
+  }
+}
+
+}  // namespace
+
+PackingWorld::PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls, MotionState initial,
+                           Interactions laws, PackingSettings settings)
+    : spheres_(std::move(spheres)), walls_(std::move(walls)), laws_(std::move(laws)), settings_(settings),
+      threads_(threadsFor(settings.threads)), blocks_(threads_), state_(std::move(initial)),
+      neighbours_(1.0, threads_) {  // replaced below, once the skin is known
+  const auto n = static_cast<Eigen::Index>(spheres_.size());
+  if (state_.position.cols() != n || state_.velocity.cols() != n || state_.omega.cols() != n)
+    throw std::invalid_argument("PackingWorld: the initial state must have one column per sphere");
+  if (!laws_.spheres || !laws_.walls) throw std::invalid_argument("PackingWorld: both normal laws must be set");
+  if (!(settings_.timeStep > 0) || !std::isfinite(settings_.timeStep))
+    throw std::invalid_argument("PackingWorld: the time step must be > 0");
+  if (!(settings_.skin >= 0) || !std::isfinite(settings_.skin))
+    throw std::invalid_argument("PackingWorld: the skin must be >= 0 (0: a tenth of the smallest diameter)");
+  if (settings_.threads < 0) throw std::invalid_argument("PackingWorld: threads must be >= 0 (0: OpenMP's default)");
+  for (const Sphere& s : spheres_) {
+    if (!(s.radius > 0) || !(s.mass > 0)) throw std::invalid_argument("PackingWorld: every sphere needs radius > 0 and mass > 0");
+    radius_.push_back(s.radius);
+    inverseMass_.push_back(1 / s.mass);
+  }
+  if (settings_.skin == 0 && n > 0) settings_.skin = 0.2 * *std::min_element(radius_.begin(), radius_.end());
+  neighbours_ = NeighbourList(settings_.skin > 0 ? settings_.skin : 1.0, threads_);
+  sphereLaw_ = std::make_unique<PackingLawKernel>(*laws_.spheres, settings_.timeStep);
+  wallLaw_ = std::make_unique<PackingLawKernel>(*laws_.walls, settings_.timeStep);
+  endedByThread_.resize(static_cast<std::size_t>(threads_));
+  sphereFriction_ = laws_.sphereFriction.enabled();
+  wallFriction_ = laws_.wallFriction.enabled();
+  if (sphereFriction_ || wallFriction_) constraintsByChunk_.resize(static_cast<std::size_t>((n + frictionChunk - 1) / frictionChunk));
+  startTime_ = state_.t;
+  acceleration_.setZero(3, n);
+  angularAcceleration_.setZero(3, n);
+
+  neighbours_.build(state_.position, radius_, walls_);
+  pairContacts_.resize(neighbours_.pairCount());
+  wallContacts_.resize(neighbours_.wallPairCount());
+  pairHistories_.resize(neighbours_.pairCount());
+  wallHistories_.resize(neighbours_.wallPairCount());
+  pairMemory_.resize(sphereLaw_->memoryLinesFor(neighbours_.pairCount()));
+  wallMemory_.resize(wallLaw_->memoryLinesFor(neighbours_.wallPairCount()));
+  pairStatus_.assign(neighbours_.pairCount(), Apart);
+  wallStatus_.assign(neighbours_.wallPairCount(), Apart);
+  if (sphereFriction_) pairFrictions_.assign(neighbours_.pairCount(), PackingFriction{});
+  if (wallFriction_) wallFrictions_.assign(neighbours_.wallPairCount(), PackingFriction{});
+  sizeForces();
+  // Bodies touching at t = 0 (as World: within the tolerance times the smaller radius) start from
+  // that overlap; deeper overlaps are errors.
+  auto admit = [&](std::uint8_t& status, PackingContact& c, double overlap, double smaller, auto&& what) {
+    if (overlap <= 0) return;
+    const double touch = settings_.touchTolerance * smaller;
+    if (overlap > touch) {
+      std::ostringstream msg;
+      msg << what() << " overlap by " << overlap << " m at t = " << state_.t << " (touching allows " << touch << " m)";
+      throw std::invalid_argument(msg.str());
+    }
+    c.reference = overlap;
+    status = Residual;
+  };
+  for (std::size_t i = 0; i < spheres_.size(); ++i) {
+    const Vec3 xi = state_.position.col(static_cast<Eigen::Index>(i));
+    for (std::size_t e = neighbours_.first(i); e < neighbours_.first(i + 1); ++e) {
+      const auto j = static_cast<std::size_t>(neighbours_.partner(e));
+      const double overlap = sphereSphere(xi, radius_[i], state_.position.col(static_cast<Eigen::Index>(j)), radius_[j]).overlap;
+      admit(pairStatus_[e], pairContacts_[e], overlap, std::min(radius_[i], radius_[j]), [&] {
+        return "spheres " + std::to_string(spheres_[i].id) + " and " + std::to_string(spheres_[j].id);
+      });
+    }
+    for (std::size_t e = neighbours_.firstWall(i); e < neighbours_.firstWall(i + 1); ++e) {
+      const Wall& w = walls_[static_cast<std::size_t>(neighbours_.wall(e))];
+      admit(wallStatus_[e], wallContacts_[e], radius_[i] - w.distance(xi), radius_[i], [&] {
+        return "sphere " + std::to_string(spheres_[i].id) + " and wall " + std::to_string(w.id);
+      });
+    }
+  }
+  computeAccelerations(false);
+  collectEnded();
+}
+
+PackingWorld::~PackingWorld() = default;
+PackingWorld::PackingWorld(PackingWorld&&) noexcept = default;
+
+void PackingWorld::sizeForces() {
+  const auto entries = static_cast<Eigen::Index>(neighbours_.pairCount());
+  pairForce_.setZero(3, entries);  // the collisions' forces follow at the next evaluation
+  if (sphereFriction_) {
+    pairTorqueI_.setZero(3, entries);
+    pairTorqueJ_.setZero(3, entries);
+  }
+}
+
+bool PackingWorld::computeAccelerations(bool kick) {
+  const double t = state_.t, h = settings_.timeStep, decay = settings_.decayThreshold;
+  const Eigen::Index n = state_.position.cols();
+  const Eigen::Matrix3Xd& x = state_.position;
+  Eigen::Matrix3Xd& v = state_.velocity;
+  const Eigen::Matrix3Xd& w = state_.omega;
+  const PackingLawKernel& sphereLaw = *sphereLaw_;
+  const PackingLawKernel& wallLaw = *wallLaw_;
+  const bool logging = settings_.collisionLog;
+  const bool friction = sphereFriction_ || wallFriction_;
+  bool finite = true;
+  FRACVIZ_OMP(omp parallel num_threads(threads_) reduction(&& : finite))
+  {
+    const auto thread = static_cast<std::size_t>(currentThread());
+    std::vector<PackingEnded>& ended = endedByThread_[thread];
+    PackingConstraints* constraints = nullptr;  // with friction: the lists of the chunk being computed
+    std::size_t unlogged = 0;  // ends counted, not recorded (no collision log)
+
+    // The pairs of sphere i, each computed once: the force on i goes to pairForce_ (read by both).
+    // Two versions, with the law's records (prefetched) and without: a test inside, per entry, cost
+    // the linear law 2 % more instructions (bench/README.md, "The record prefetch unrolled").
+    auto pairsOf = [&](Eigen::Index ii, auto withRecords) {
+      const auto i = static_cast<std::size_t>(ii);
+      if (const std::size_t ahead = i + prefetchAhead; sphereLaw.keepsStates() && ahead < static_cast<std::size_t>(n))
+        prefetchLawStates(pairHistories_, pairStatus_.data(), neighbours_.first(ahead), neighbours_.first(ahead + 1));
+      const Vec3 xi = x.col(ii), vi = v.col(ii);
+      const double ri = radius_[i];
+      for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e) {
+        if constexpr (withRecords) prefetchRecord(pairMemory_, sphereLaw.memoryLines, e);
+        const int jj = neighbours_.partner(e);
+        const auto j = static_cast<std::size_t>(jj);
+        const Vec3 d = Vec3(x.col(jj)) - xi;
+        const double reach = ri + radius_[j], distance2 = d.squaredNorm();
+        std::uint8_t& status = pairStatus_[e];
+        if (distance2 >= reach * reach && status != Active) {  // apart: the common case, read only
+          if (status == Residual) status = Apart;
+          continue;
+        }
+        const double distance = std::sqrt(distance2);
+        const Vec3 normal = d * (1 / distance);  // from i towards j
+        const Vec3 u = Vec3(v.col(jj)) - vi;
+        const double rate = -u.dot(normal);  // d overlap / dt, > 0 approaching
+        const double R = advance(
+            status, pairContacts_[e], pairHistories_[e], memoryRecord(pairMemory_, sphereLaw, e), sphereLaw,
+            reach - distance, rate, t, h, decay,
+            [&](double reference) { return pairCrossing(d, u, reach - reference, h); },
+            [&](CollisionRecord& record) {
+              if (!logging) {
+                ++unlogged;
+                return;
+              }
+              const Vec3 wi = w.col(ii), wj = w.col(jj);
+              const ContactGeometry g = sphereSphere(xi, ri, x.col(jj), radius_[j]);
+              record.outcome = classifyOutcome(record.end, g, relativeVelocity(g, vi, wi, v.col(jj), wj), wi, wj, ri,
+                                               record.normalVelocityBegin);
+              ended.push_back(PackingEnded{static_cast<int>(i), jj, false, record});
+            });
+        Vec3 force = -R * normal;  // on i (eq30: -R_zeta); zero unless Active
+        if (sphereFriction_) {
+          PackingFriction& f = pairFrictions_[e];
+          TangentialLoad load;
+          if (status != Active) {
+            f = PackingFriction{};  // ended, or no collision: the next one starts afresh
+          } else if (R > 0) {
+            const ContactGeometry g = sphereSphere(xi, ri, x.col(jj), radius_[j]);
+            if (tangentialLoads(f, laws_.sphereFriction, g, vi, w.col(ii), v.col(jj), w.col(jj), R, ri * radius_[j] / reach, load))
+              force += load.force;
+            else
+              constraints->pairs.push_back(PackingConstraint{static_cast<int>(i), jj, e, g, R});
+          } else {
+            f.force = Vec3::Zero();
+          }
+          pairTorqueI_.col(static_cast<Eigen::Index>(e)) = load.torqueI;
+          pairTorqueJ_.col(static_cast<Eigen::Index>(e)) = load.torqueJ;
+        }
+        pairForce_.col(static_cast<Eigen::Index>(e)) = force;
+      }
+    };
+    auto pairs = [&](Eigen::Index ii) {
+      if (sphereLaw.memoryLines > 0)
+        pairsOf(ii, std::true_type{});
+      else
+        pairsOf(ii, std::false_type{});
+    };
+    // The second half kick of velocity Verlet, and the check that the state is still finite.
+    auto kickOne = [&](Eigen::Index ii) {
+      if (kick) {
+        v.col(ii) += 0.5 * h * acceleration_.col(ii);
+        if (friction) state_.omega.col(ii) += 0.5 * h * angularAcceleration_.col(ii);
+      }
+      finite = finite && v.col(ii).allFinite() && (!friction || w.col(ii).allFinite());
+    };
+
+    // Sphere i's total: its own pairs in the list's order, the pairs listed against it, its walls;
+    // then, if thenKick, the half kick.
+    auto gather = [&](Eigen::Index ii, bool thenKick) {
+      const auto i = static_cast<std::size_t>(ii);
+      if (const std::size_t ahead = i + prefetchAhead; wallLaw.keepsStates() && ahead < static_cast<std::size_t>(n))
+        prefetchLawStates(wallHistories_, wallStatus_.data(), neighbours_.firstWall(ahead), neighbours_.firstWall(ahead + 1));
+      Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+      for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e)
+        force += pairForce_.col(static_cast<Eigen::Index>(e));
+      for (std::size_t k = neighbours_.firstIncoming(i), last = neighbours_.firstIncoming(i + 1); k < last; ++k)
+        force -= pairForce_.col(static_cast<Eigen::Index>(neighbours_.incoming(k)));
+      if (sphereFriction_) {
+        for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e)
+          torque += pairTorqueI_.col(static_cast<Eigen::Index>(e));
+        for (std::size_t k = neighbours_.firstIncoming(i), last = neighbours_.firstIncoming(i + 1); k < last; ++k)
+          torque += pairTorqueJ_.col(static_cast<Eigen::Index>(neighbours_.incoming(k)));
+      }
+      const std::size_t wallLines = wallLaw.memoryLines;
+      const Vec3 xi = x.col(ii), vi = v.col(ii);
+      const double ri = radius_[i];
+      for (std::size_t e = neighbours_.firstWall(i), last = neighbours_.firstWall(i + 1); e < last; ++e) {
+        if (wallLines > 0) prefetchRecord(wallMemory_, wallLines, e);
+        const int wi = neighbours_.wall(e);
+        const Wall& wall = walls_[static_cast<std::size_t>(wi)];
+        const double overlap = ri - wall.distance(xi);
+        std::uint8_t& status = wallStatus_[e];
+        if (overlap <= 0 && status != Active) {
+          if (status == Residual) status = Apart;
+          continue;
+        }
+        const double rate = -vi.dot(wall.normal);
+        const double R = advance(
+            status, wallContacts_[e], wallHistories_[e], memoryRecord(wallMemory_, wallLaw, e), wallLaw, overlap, rate,
+            t, h, decay,
+            [&](double reference) { return wallCrossing(overlap - reference, rate, h); },
+            [&](CollisionRecord& record) {
+              if (!logging) {
+                ++unlogged;
+                return;
+              }
+              const Vec3 omega = w.col(ii);
+              const ContactGeometry g = sphereWall(xi, ri, wall);
+              record.outcome = classifyOutcome(record.end, g, relativeVelocity(g, vi, omega, Vec3::Zero(), Vec3::Zero()),
+                                               omega, Vec3::Zero(), ri, record.normalVelocityBegin);
+              record.withWall = true;
+              ended.push_back(PackingEnded{static_cast<int>(i), wi, true, record});
+            });
+        force += R * wall.normal;  // the wall's normal points into free space
+        if (wallFriction_) {
+          PackingFriction& f = wallFrictions_[e];
+          if (status != Active) {
+            f = PackingFriction{};
+          } else if (R > 0) {
+            const ContactGeometry g = sphereWall(xi, ri, wall);
+            TangentialLoad load;
+            if (tangentialLoads(f, laws_.wallFriction, g, vi, w.col(ii), Vec3::Zero(), Vec3::Zero(), R, ri, load))
+              force += load.force;
+            else
+              constraints->walls.push_back(PackingConstraint{static_cast<int>(i), wi, e, g, R});
+            torque += load.torqueI;
+          } else {
+            f.force = Vec3::Zero();
+          }
+        }
+      }
+      acceleration_.col(ii) = settings_.gravity + force * inverseMass_[i];
+      if (friction) angularAcceleration_.col(ii) = torque / spheres_[i].inertia;
+      if (thenKick) kickOne(ii);
+    };
+    if (!friction) {
+      // One sweep in increasing order over this thread's block of spheres: partners come after
+      // their owner, so when the sweep reaches sphere j every pair of j is done if all its owners
+      // are in the block, and nobody else reads j's velocity: j is gathered (and kicked) at once,
+      // while its data is in cache. Spheres with an owner in an earlier block wait for the barrier.
+      // The sums are the same whichever way a sphere is reached, so the result does not depend on
+      // the blocks (whose sizes follow the threads' measured speed: blocks_).
+      const int team = teamSize();
+      const auto [from, to] = blocks_.of(static_cast<int>(thread), team, n);
+      const auto start = std::chrono::steady_clock::now();
+      for (Eigen::Index i = from; i < to; ++i) {
+        pairs(i);
+        if (neighbours_.lowestOwner(static_cast<std::size_t>(i)) >= from) gather(i, true);
+      }
+      const auto swept = std::chrono::steady_clock::now();
+      FRACVIZ_OMP(omp barrier)
+      const auto resumed = std::chrono::steady_clock::now();
+      for (Eigen::Index i = from; i < to; ++i)
+        if (neighbours_.lowestOwner(static_cast<std::size_t>(i)) < from) gather(i, true);
+      if (team == blocks_.threads())
+        blocks_.record(static_cast<int>(thread),
+                       std::chrono::duration<double>(swept - start + (std::chrono::steady_clock::now() - resumed)).count());
+    } else {
+      // With friction the rolling contacts' forces need every other force on both bodies first
+      // (eq37), and the velocities stay put until they are known. The sliding contacts' cost
+      // (elliptic integrals) is uneven, so the threads take chunks of spheres as they go; each
+      // chunk lists its own rolling contacts, so their order is the spheres' for any schedule.
+      const auto chunks = static_cast<Eigen::Index>(constraintsByChunk_.size());
+      auto spheresOf = [&](Eigen::Index c) { return std::pair{c * frictionChunk, std::min(n, (c + 1) * frictionChunk)}; };
+      FRACVIZ_OMP(omp for schedule(dynamic, 1))
+      for (Eigen::Index c = 0; c < chunks; ++c) {
+        constraints = &constraintsByChunk_[static_cast<std::size_t>(c)];
+        for (auto [i, end] = spheresOf(c); i < end; ++i) pairs(i);
+      }
+      FRACVIZ_OMP(omp for schedule(dynamic, 1))
+      for (Eigen::Index c = 0; c < chunks; ++c) {
+        constraints = &constraintsByChunk_[static_cast<std::size_t>(c)];
+        for (auto [i, end] = spheresOf(c); i < end; ++i) gather(i, false);
+      }
+      FRACVIZ_OMP(omp single)
+      holdRollingContacts();
+      // The drift's blocks (equal ones: with friction they are never rebalanced).
+      const auto [from, to] = blocks_.of(static_cast<int>(thread), teamSize(), n);
+      for (Eigen::Index i = from; i < to; ++i) kickOne(i);
+    }
+    FRACVIZ_OMP(omp atomic)
+    ended_ += unlogged;
+  }
+  if (!friction) blocks_.rebalance();
+  return finite;
+}
+
+void PackingWorld::holdRollingContacts() {
+  auto hold = [&](const PackingConstraint& k, bool wall) {
+    const FrictionParameters& p = wall ? laws_.wallFriction : laws_.sphereFriction;
+    PackingFriction& f = wall ? wallFrictions_[k.entry] : pairFrictions_[k.entry];
+    const Vec3& n = k.g.normal;
+    const Sphere& si = spheres_[static_cast<std::size_t>(k.i)];
+    Vec3 accel = Vec3(acceleration_.col(k.i)) + Vec3(angularAcceleration_.col(k.i)).cross(k.g.branchI);
+    double mobility = 1 / si.mass + k.g.branchI.squaredNorm() / si.inertia;
+    Vec3 spin = state_.omega.col(k.i);
+    double effective = radius_[static_cast<std::size_t>(k.i)];
+    if (!wall) {
+      const Sphere& sj = spheres_[static_cast<std::size_t>(k.j)];
+      accel -= Vec3(acceleration_.col(k.j)) + Vec3(angularAcceleration_.col(k.j)).cross(k.g.branchJ);
+      mobility += 1 / sj.mass + k.g.branchJ.squaredNorm() / sj.inertia;
+      spin -= state_.omega.col(k.j);
+      effective = effective * radius_[static_cast<std::size_t>(k.j)] / (effective + radius_[static_cast<std::size_t>(k.j)]);
+    }
+    // eq37, eq371: the force that keeps the slip's acceleration zero, and undoes the slip left over
+    // one step; at most mu_s N (beyond it the contact slides from the next step on).
+    const Vec3 wanted = accel + f.slip / settings_.timeStep;
+    Vec3 force = -(wanted - wanted.dot(n) * n) / mobility;
+    const double required = force.norm(), bound = p.staticCoefficient * k.normalForce;
+    if (required > bound) force *= bound / required;
+    acceleration_.col(k.i) += force / si.mass;
+    angularAcceleration_.col(k.i) += k.g.branchI.cross(force) / si.inertia;
+    if (!wall) {
+      const Sphere& sj = spheres_[static_cast<std::size_t>(k.j)];
+      acceleration_.col(k.j) -= force / sj.mass;
+      angularAcceleration_.col(k.j) += k.g.branchJ.cross(-force) / sj.inertia;
+    }
+    f.force = force;
+    f.required = required;
+    // The state for the next step (World::updateFrictionStates): above mu_s N it slides; else it is
+    // static once the relative rolling and spin are inside eq47's ramp, where the resistance fades.
+    if (required > bound) {
+      f.state = FrictionState::Sliding;
+      return;
+    }
+    const double twist = spin.dot(n);
+    const double motion = std::max((spin - twist * n).norm() * effective, 0.5 * k.g.width * std::abs(twist));
+    f.state = motion < p.eps2 ? FrictionState::Static : FrictionState::Rolling;
+  };
+  // Chunk by chunk: by sphere and entry, for any thread count and schedule.
+  for (PackingConstraints& lists : constraintsByChunk_) {
+    for (const PackingConstraint& k : lists.pairs) hold(k, false);
+    lists.pairs.clear();
+  }
+  for (PackingConstraints& lists : constraintsByChunk_) {
+    for (const PackingConstraint& k : lists.walls) hold(k, true);
+    lists.walls.clear();
+  }
+}
+
+void PackingWorld::collectEnded() {
+  std::vector<PackingEnded>& all = endedByThread_.front();
+  for (std::size_t k = 1; k < endedByThread_.size(); ++k) {
+    std::move(endedByThread_[k].begin(), endedByThread_[k].end(), std::back_inserter(all));
+    endedByThread_[k].clear();
+  }
+  if (all.empty()) return;
+  ended_ += all.size();
+  // The thread count must not change the log: order by sphere, then pairs before walls, then partner.
+  std::sort(all.begin(), all.end(), [](const PackingEnded& a, const PackingEnded& b) {
+    return std::tie(a.i, a.wall, a.j) < std::tie(b.i, b.wall, b.j);
+  });
+  for (PackingEnded& e : all) {
+    CollisionRecord& r = e.record;
+    r.id = static_cast<int>(log_.size()) + 1;
+    r.first = spheres_[static_cast<std::size_t>(e.i)].id;
+    r.second = e.wall ? walls_[static_cast<std::size_t>(e.j)].id : spheres_[static_cast<std::size_t>(e.j)].id;
+    log_.push_back(r);
+  }
+  all.clear();
+}
+
+void PackingWorld::rebuildNeighbours() {
+  NeighbourList before = neighbours_;
+  neighbours_.build(state_.position, radius_, walls_);
+  std::vector<PackingContact> pairs(neighbours_.pairCount()), walls(neighbours_.wallPairCount());
+  std::vector<PackingHistory> pairHistories(neighbours_.pairCount()), wallHistories(neighbours_.wallPairCount());
+  std::vector<std::uint8_t> pairStatus(neighbours_.pairCount(), Apart), wallStatus(neighbours_.wallPairCount(), Apart);
+  std::vector<PackingFriction> pairFrictions(sphereFriction_ ? neighbours_.pairCount() : 0),
+      wallFrictions(wallFriction_ ? neighbours_.wallPairCount() : 0);
+  const std::size_t pairLines = sphereLaw_->memoryLines, wallLines = wallLaw_->memoryLines;
+  std::vector<PackingMemoryLine> pairMemory(sphereLaw_->memoryLinesFor(neighbours_.pairCount())),
+      wallMemory(wallLaw_->memoryLinesFor(neighbours_.wallPairCount()));
+  const auto n = static_cast<Eigen::Index>(spheres_.size());
+  FRACVIZ_OMP(omp parallel for schedule(static) num_threads(threads_))
+  for (Eigen::Index ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    carry(Slots{pairStatus_, pairContacts_, pairHistories_, pairFrictions_, pairMemory_, pairLines}, before.first(i),
+          before.first(i + 1), [&](std::size_t e) { return before.partner(e); },
+          Slots{pairStatus, pairs, pairHistories, pairFrictions, pairMemory, pairLines}, neighbours_.first(i),
+          neighbours_.first(i + 1), [&](std::size_t e) { return neighbours_.partner(e); });
+    carry(Slots{wallStatus_, wallContacts_, wallHistories_, wallFrictions_, wallMemory_, wallLines}, before.firstWall(i),
+          before.firstWall(i + 1), [&](std::size_t e) { return before.wall(e); },
+          Slots{wallStatus, walls, wallHistories, wallFrictions, wallMemory, wallLines}, neighbours_.firstWall(i),
+          neighbours_.firstWall(i + 1), [&](std::size_t e) { return neighbours_.wall(e); });
+  }
+  pairContacts_.swap(pairs);
+  wallContacts_.swap(walls);
+  pairHistories_.swap(pairHistories);
+  wallHistories_.swap(wallHistories);
+  pairMemory_.swap(pairMemory);
+  wallMemory_.swap(wallMemory);
+  pairStatus_.swap(pairStatus);
+  wallStatus_.swap(wallStatus);
+  pairFrictions_.swap(pairFrictions);
+  wallFrictions_.swap(wallFrictions);
+  sizeForces();
+}
+
+void PackingWorld::step() {
+  const double h = settings_.timeStep;
+  const bool friction = sphereFriction_ || wallFriction_;
+  const Eigen::Index n = state_.position.cols();
+  bool moved = false;
+  FRACVIZ_OMP(omp parallel num_threads(threads_) reduction(|| : moved))
+  {  // half kick and drift (velocity Verlet), and the list's check, in the sweep's blocks
+    const auto [from, to] = blocks_.of(currentThread(), teamSize(), n);
+    for (Eigen::Index i = from; i < to; ++i) {
+      state_.velocity.col(i) += 0.5 * h * acceleration_.col(i);
+      if (friction) state_.omega.col(i) += 0.5 * h * angularAcceleration_.col(i);
+      state_.position.col(i) += h * state_.velocity.col(i);
+      if (neighbours_.movedFar(i, state_.position.col(i))) moved = true;
+    }
+  }
+  ++steps_;
+  state_.t = startTime_ + static_cast<double>(steps_) * h;
+  if (moved) rebuildNeighbours();
+  const bool finite = computeAccelerations(true);
+  collectEnded();
+  if (!finite) {
+    std::ostringstream msg;
+    msg << "the velocities became non-finite at t = " << state_.t << " s";
+    throw std::runtime_error(msg.str());
+  }
+  if (observer_) observer_(*this, CommitKind::Step);
+}
+
+void PackingWorld::advanceTo(double t) {
+  const double tolerance = 1e-9 * settings_.timeStep;
+  while (state_.t < t - tolerance) step();
+}
+
+// Every collision in progress, by sphere, its pairs before its walls: visit(i, e, partner, wall,
+// geometry, d overlap / dt) with e its entry.
+template <class Visit>
+void PackingWorld::forEachCollision(Visit&& visit) const {
+  const Eigen::Matrix3Xd& x = state_.position;
+  const Eigen::Matrix3Xd& v = state_.velocity;
+  for (std::size_t i = 0; i < spheres_.size(); ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    for (std::size_t e = neighbours_.first(i); e < neighbours_.first(i + 1); ++e) {
+      if (pairStatus_[e] != Active) continue;
+      const int j = neighbours_.partner(e);
+      const ContactGeometry g = pairGeometry(static_cast<int>(i), j);
+      visit(i, e, j, false, g, (Vec3(v.col(ii)) - Vec3(v.col(j))).dot(g.normal));
+    }
+    for (std::size_t e = neighbours_.firstWall(i); e < neighbours_.firstWall(i + 1); ++e) {
+      if (wallStatus_[e] != Active) continue;
+      const int w = neighbours_.wall(e);
+      const Wall& wall = walls_[static_cast<std::size_t>(w)];
+      visit(i, e, w, true, sphereWall(x.col(ii), radius_[i], wall), -Vec3(v.col(ii)).dot(wall.normal));
+    }
+  }
+}
+
+// The record of a collision in progress so far (no id, no end).
+CollisionRecord PackingWorld::recordSoFar(std::size_t i, std::size_t e, int partner, bool wall) const {
+  CollisionRecord r = recordOf(wall ? wallContacts_[e] : pairContacts_[e], wall ? wallHistories_[e] : pairHistories_[e]);
+  r.withWall = wall;
+  r.first = spheres_[i].id;
+  r.second = wall ? walls_[static_cast<std::size_t>(partner)].id : spheres_[static_cast<std::size_t>(partner)].id;
+  return r;
+}
+
+void PackingWorld::finish() {
+  forEachCollision([&](std::size_t i, std::size_t e, int partner, bool wall, const ContactGeometry& g, double rate) {
+    CollisionRecord r = recordSoFar(i, e, partner, wall);
+    r.id = static_cast<int>(log_.size()) + 1;
+    r.residualOverlap = g.overlap;
+    r.normalVelocityEnd = rate;
+    if (settings_.collisionLog) log_.push_back(r);
+    (wall ? wallHistories_ : pairHistories_)[e].law.reset();
+    (wall ? wallStatus_ : pairStatus_)[e] = Apart;
+  });
+}
+
+const FixedStepMemory* PackingWorld::fixedStepMemory(bool wall) const { return (wall ? wallLaw_ : sphereLaw_)->fixedStep.get(); }
+
+std::size_t PackingWorld::contactCount() const {
+  return static_cast<std::size_t>(std::count(pairStatus_.begin(), pairStatus_.end(), Active));
+}
+
+std::size_t PackingWorld::wallContactCount() const {
+  return static_cast<std::size_t>(std::count(wallStatus_.begin(), wallStatus_.end(), Active));
+}
+
+Vec3 PackingWorld::contactForce(int sphere) const {
+  return spheres_[static_cast<std::size_t>(sphere)].mass * (Vec3(acceleration_.col(sphere)) - settings_.gravity);
+}
+
+Vec3 PackingWorld::contactTorque(int sphere) const {
+  return spheres_[static_cast<std::size_t>(sphere)].inertia * Vec3(angularAcceleration_.col(sphere));
+}
+
+ContactGeometry PackingWorld::pairGeometry(int i, int j) const {
+  return sphereSphere(state_.position.col(i), radius_[static_cast<std::size_t>(i)], state_.position.col(j),
+                      radius_[static_cast<std::size_t>(j)]);
+}
+
+double PackingWorld::pairNormalVelocity(int i, int j) const {
+  return (Vec3(state_.velocity.col(i)) - Vec3(state_.velocity.col(j))).dot(pairGeometry(i, j).normal);
+}
+
+std::vector<ContactView> PackingWorld::contacts() const {
+  std::vector<ContactView> out;
+  forEachCollision([&](std::size_t i, std::size_t e, int partner, bool wall, const ContactGeometry& g, double rate) {
+    const PackingContact& c = wall ? wallContacts_[e] : pairContacts_[e];
+    ContactView v;
+    v.i = static_cast<int>(i);
+    v.j = partner;
+    v.record = recordSoFar(i, e, partner, wall);
+    v.geometry = g;
+    v.normalVelocity = rate;
+    v.force = (wall ? *wallLaw_ : *sphereLaw_).tension ? c.raw : std::max(c.raw, 0.0);  // eq31, at the last step
+    v.frame = ContactFrame::atBegin(g.normal);
+    if (wall ? wallFriction_ : sphereFriction_) {
+      const PackingFriction& f = (wall ? wallFrictions_ : pairFrictions_)[e];
+      v.tangentialForce = f.force;
+      v.friction = f.state;
+      if (f.state != FrictionState::None) v.frame = f.frame;
+    }
+    out.push_back(v);
+  });
+  return out;
+}
+
+namespace {
+// Tags that mark the parts of a saved packing: a misaligned or foreign state fails where it starts.
+constexpr std::uint32_t packingTag = 0x5041434B;  // "PACK"
+constexpr std::uint32_t slotsTag = 0x534C4F54;    // "SLOT"
+constexpr std::uint32_t endTag = 0x454E4421;      // "END!"
+constexpr std::int64_t packingFormat = 3;  // 2: the fixed-step memories; 3: their kernels truncated (SumOfExponentials)
+}  // namespace
+
+// The slots that hold a state (Active or Residual), each with its entry and partner, so that
+// restore() can check that the list it builds is the saved one.
+void PackingWorld::saveSlots(StateWriter& out, bool wall) const {
+  const std::vector<std::uint8_t>& status = wall ? wallStatus_ : pairStatus_;
+  const std::vector<PackingContact>& contacts = wall ? wallContacts_ : pairContacts_;
+  const std::vector<PackingHistory>& histories = wall ? wallHistories_ : pairHistories_;
+  const std::vector<PackingFriction>& frictions = wall ? wallFrictions_ : pairFrictions_;
+  const PackingLawKernel& law = wall ? *wallLaw_ : *sphereLaw_;
+  const std::vector<PackingMemoryLine>& memory = wall ? wallMemory_ : pairMemory_;
+  out.putTag(slotsTag);
+  out.putSize(status.size());
+  out.putSize(status.size() - static_cast<std::size_t>(std::count(status.begin(), status.end(), Apart)));
+  for (std::size_t e = 0; e < status.size(); ++e) {
+    if (status[e] == Apart) continue;
+    out.putSize(e);
+    out.putInt(wall ? neighbours_.wall(e) : neighbours_.partner(e));
+    out.putInt(status[e]);
+    const PackingContact& c = contacts[e];
+    for (double v : {c.reference, c.raw, c.peakForce, c.peakOverlap}) out.putDouble(v);
+    const PackingHistory& h = histories[e];
+    for (double v : {h.beginTime, h.normalVelocityBegin, h.minForce}) out.putDouble(v);
+    const FixedStepMemory::Record* record = status[e] == Active ? memoryRecord(memory, law, e) : nullptr;
+    out.putBool(h.law != nullptr || record != nullptr);
+    if (record) law.fixedStep->save(*record, out);
+    if (h.law) h.law->save(out);
+    if (frictions.empty()) continue;
+    const PackingFriction& f = frictions[e];
+    out.putInt(static_cast<int>(f.state));
+    for (const Vec3* x : {&f.frame.xi, &f.frame.eta, &f.frame.zeta, &f.force, &f.slip}) out.putVector(*x);
+    out.putDouble(f.required);
+  }
+}
+
+void PackingWorld::restoreSlots(StateReader& in, bool wall) {
+  std::vector<std::uint8_t>& status = wall ? wallStatus_ : pairStatus_;
+  std::vector<PackingContact>& contacts = wall ? wallContacts_ : pairContacts_;
+  std::vector<PackingHistory>& histories = wall ? wallHistories_ : pairHistories_;
+  std::vector<PackingFriction>& frictions = wall ? wallFrictions_ : pairFrictions_;
+  std::vector<PackingMemoryLine>& memory = wall ? wallMemory_ : pairMemory_;
+  const PackingLawKernel& law = wall ? *wallLaw_ : *sphereLaw_;
+  const std::size_t entries = wall ? neighbours_.wallPairCount() : neighbours_.pairCount();
+  in.expectTag(slotsTag, wall ? "the sphere-wall contacts" : "the sphere-sphere contacts");
+  if (in.getSize() != entries)
+    throw StateArchiveError("the neighbour list built from the checkpoint's positions differs from the saved one");
+  status.assign(entries, Apart);
+  contacts.assign(entries, PackingContact{});
+  histories.clear();
+  histories.resize(entries);
+  if (wall ? wallFriction_ : sphereFriction_) frictions.assign(entries, PackingFriction{});
+  memory.assign(law.memoryLinesFor(entries), PackingMemoryLine{});
+  for (std::size_t k = in.getSize(); k-- > 0;) {
+    const std::size_t e = in.getSize();
+    const std::int64_t partner = in.getInt();
+    if (e >= entries || partner != (wall ? neighbours_.wall(e) : neighbours_.partner(e)))
+      throw StateArchiveError("the neighbour list built from the checkpoint's positions differs from the saved one");
+    status[e] = static_cast<std::uint8_t>(in.getInt(Active, Residual, "a contact status"));
+    PackingContact& c = contacts[e];
+    for (double* v : {&c.reference, &c.raw, &c.peakForce, &c.peakOverlap}) *v = in.getDouble();
+    PackingHistory& h = histories[e];
+    for (double* v : {&h.beginTime, &h.normalVelocityBegin, &h.minForce}) *v = in.getDouble();
+    if (in.getBool() != (status[e] == Active && !law.linear))
+      throw StateArchiveError("the engine state's contact histories do not fit the scene's laws");
+    if (FixedStepMemory::Record* record = status[e] == Active ? memoryRecord(memory, law, e) : nullptr) {
+      law.fixedStep->restore(*record, in);
+    } else if (status[e] == Active && !law.linear) {  // as beginCollision, then its history
+      startLawState(h, law, h.beginTime, h.normalVelocityBegin);
+      h.law->restore(in);
+    }
+    if (frictions.empty()) continue;
+    PackingFriction& f = frictions[e];
+    f.state = static_cast<FrictionState>(in.getInt(0, static_cast<int>(FrictionState::Sliding), "a friction state"));
+    for (Vec3* x : {&f.frame.xi, &f.frame.eta, &f.frame.zeta, &f.force, &f.slip}) *x = in.getVector();
+    f.required = in.getDouble();
+  }
+}
+
+void PackingWorld::save(StateWriter& out) const {
+  putHeader(out, packingTag, packingFormat, spheres_.size(), walls_.size());
+  out.putDouble(state_.t);
+  out.putDouble(startTime_);
+  out.putCount(steps_);
+  out.putCount(ended_);
+  for (const Eigen::Matrix3Xd* m :
+       {&state_.position, &state_.velocity, &state_.omega, &acceleration_, &angularAcceleration_, &neighbours_.builtAt()})
+    out.putMatrix(*m);
+  out.putSize(log_.size());
+  for (const CollisionRecord& r : log_) putRecord(out, r);
+  saveSlots(out, false);
+  saveSlots(out, true);
+  out.putTag(endTag);
+}
+
+void PackingWorld::restore(StateReader& in) {
+  expectHeader(in, packingTag, "a saved packing", packingFormat, spheres_.size(), walls_.size());
+  MotionState state;
+  state.t = in.getDouble();
+  const double startTime = in.getDouble();
+  const std::uintmax_t steps = in.getCount(), ended = in.getCount();
+  Eigen::Matrix3Xd acceleration, angularAcceleration, built;
+  for (Eigen::Matrix3Xd* m : {&state.position, &state.velocity, &state.omega, &acceleration, &angularAcceleration, &built})
+    *m = getSphereMatrix(in, spheres_.size());
+  CollisionLog log(in.getSize());
+  for (CollisionRecord& r : log) r = getRecord(in);
+  neighbours_.build(built, radius_, walls_);
+  restoreSlots(in, false);
+  restoreSlots(in, true);
+  in.expectTag(endTag, "the end of the saved packing");
+  state_ = std::move(state);
+  acceleration_ = std::move(acceleration);
+  angularAcceleration_ = std::move(angularAcceleration);
+  startTime_ = startTime;
+  steps_ = static_cast<std::size_t>(steps);
+  ended_ = static_cast<std::size_t>(ended);
+  log_ = std::move(log);
+  // Every entry not apart is written at the next step; the apart ones hold zero, as in the run.
+  sizeForces();
+}
+
+double PackingWorld::kineticEnergy() const { return fracviz::kineticEnergy(spheres_, state_); }
+
+Vec3 PackingWorld::momentum() const { return fracviz::momentum(spheres_, state_); }
+
+}  // namespace fracviz

@@ -1,0 +1,790 @@
+#include "engine/world/World.hpp"
+
+#include "engine/contact/CollisionOutcome.hpp"
+#include "engine/events/EventLocator.hpp"
+#include "engine/core/MotionTotals.hpp"
+#include "engine/contact/EngineArchive.hpp"
+#include "engine/core/StateArchive.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace fracviz {
+
+struct World::Candidate {
+  // The order breaks ties: eq24 before eq25; a law's branch switch (kink) before a begin.
+  // Stick: a sliding contact's slip falls into eq47's ramp or reverses; it rolls from there (eq28).
+  // Slide: a rolling or static contact's constraint needs more than mu_s N; it slides from there.
+  enum Kind { EndOverlap = 0, EndForce = 1, Kink = 2, Stick = 3, Slide = 4, Begin = 5 };
+  Kind kind = Begin;
+  int collisionId = 0;  // for ends
+  int i = 0, j = 0;     // for begins
+  bool wall = false;
+  double reference = 0;
+  Vec3 direction = Vec3::Zero();  // Stick: the slip direction at the step's start
+  double tau = 0;
+};
+
+World::World(std::vector<Sphere> spheres, std::vector<Wall> walls, MotionState initial, Interactions laws,
+             WorldSettings settings)
+    : spheres_(std::move(spheres)), walls_(std::move(walls)), laws_(std::move(laws)), settings_(settings),
+      state_(std::move(initial)),
+      integrator_([this](const MotionState& s, const StepSpan& span, MotionRates& out) { evaluate(s, span, out); }) {
+  const auto n = static_cast<Eigen::Index>(spheres_.size());
+  if (state_.position.cols() != n || state_.velocity.cols() != n || state_.omega.cols() != n)
+    throw std::invalid_argument("World: the initial state must have one column per sphere");
+  if (!laws_.spheres || !laws_.walls) throw std::invalid_argument("World: both normal laws must be set");
+  if (!(settings_.timeStep > 0)) throw std::invalid_argument("World: the time step must be > 0");
+  for (const Sphere& s : spheres_) radius_.push_back(s.radius);
+  startTime_ = state_.t;
+
+  // Bodies touching at t = 0 (overlap within the tolerance times the smaller radius of the two)
+  // start from that overlap; deeper overlaps are errors.
+  auto admit = [&](const Key& key, double overlap, const std::string& what) {
+    if (overlap <= 0) return;
+    const double touch =
+        settings_.touchTolerance * (key.wall ? radius_[key.i] : std::min(radius_[key.i], radius_[key.j]));
+    if (overlap > touch) {
+      std::ostringstream msg;
+      msg << what << " overlap by " << overlap << " m at t = " << state_.t << " (touching allows " << touch << " m)";
+      throw std::invalid_argument(msg.str());
+    }
+    residual_[key] = overlap;
+  };
+  cells_.findPairs(state_.position, radius_, 0.0, pairs_);
+  for (auto [i, j] : pairs_)
+    admit(Key{i, j, false}, geometryOf(state_, i, j, false).overlap,
+          "spheres " + std::to_string(spheres_[i].id) + " and " + std::to_string(spheres_[j].id));
+  for (int i = 0; i < static_cast<int>(n); ++i)
+    for (int w = 0; w < static_cast<int>(walls_.size()); ++w)
+      admit(Key{i, w, true}, geometryOf(state_, i, w, true).overlap,
+            "sphere " + std::to_string(spheres_[i].id) + " and wall " + std::to_string(walls_[w].id));
+
+  refreshCommitted(StepSpan{state_.t, state_.t});
+  integrator_.accept(state_, rates_);
+}
+
+ContactGeometry World::geometryOf(const MotionState& s, int i, int j, bool wall) const {
+  return wall ? sphereWall(s.position.col(i), radius_[i], walls_[j])
+              : sphereSphere(s.position.col(i), radius_[i], s.position.col(j), radius_[j]);
+}
+
+double World::normalVelocityOf(const MotionState& s, const ContactGeometry& g, int i, int j, bool wall) const {
+  const Vec3 vj = wall ? Vec3::Zero() : Vec3(s.velocity.col(j));
+  return (Vec3(s.velocity.col(i)) - vj).dot(g.normal);  // u_zeta^lin = d overlap / dt
+}
+
+NormalSample World::sampleOf(const MotionState& s, const ActiveCollision& c, ContactGeometry& g) const {
+  g = geometryOf(s, c.i, c.j, c.record.withWall);
+  return NormalSample{s.t, g.overlap - c.record.referenceOverlap, normalVelocityOf(s, g, c.i, c.j, c.record.withWall)};
+}
+
+namespace {
+// eq31: no force for a negative overlap; clipped to max(0, R) unless the law allows tension.
+double applied(const NormalLaw& law, const NormalSample& sample, double raw) {
+  if (sample.overlap < 0) return 0;
+  return law.allowsTension() ? raw : std::max(raw, 0.0);
+}
+}  // namespace
+
+void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& out,
+                     std::vector<ContactLoad>* loads) const {
+  const auto count = s.position.cols();
+  out.velocity = s.velocity;
+  out.acceleration = settings_.gravity.replicate(1, count);
+  out.angularAcceleration.setZero(3, count);
+  if (loads) loads->assign(active_.size(), ContactLoad{});
+  auto apply = [&](const ActiveCollision& c, const Vec3& force, const Vec3& torqueI, const Vec3& torqueJ) {
+    out.acceleration.col(c.i) += force / spheres_[c.i].mass;
+    out.angularAcceleration.col(c.i) += torqueI / spheres_[c.i].inertia;
+    if (!c.record.withWall) {
+      out.acceleration.col(c.j) -= force / spheres_[c.j].mass;
+      out.angularAcceleration.col(c.j) += torqueJ / spheres_[c.j].inertia;
+    }
+  };
+  struct Constraint {
+    std::size_t index;
+    ContactGeometry g;
+    Vec3 slip;
+    double normalForce;
+  };
+  std::vector<Constraint> constraints;
+  for (std::size_t k = 0; k < active_.size(); ++k) {
+    const ActiveCollision& c = active_[k];
+    ContactGeometry g;
+    const NormalSample sample = sampleOf(s, c, g);
+    const double raw = c.law->force(sample, span);
+    const double R = applied(*c.lawType, sample, raw);
+    const Vec3 force = -R * g.normal;  // on i; the normal points from i to j (eq30: -R_zeta)
+    apply(c, force, g.branchI.cross(force), g.branchJ.cross(-force));
+    if (loads) {
+      ContactLoad& load = (*loads)[k];
+      load.geometry = g;
+      load.rate = sample.rate;
+      load.raw = raw;
+      load.normal = R;
+    }
+    if (c.friction == FrictionState::None || R <= 0) continue;
+
+    const bool wall = c.record.withWall;
+    const Vec3 wi = s.omega.col(c.i), wj = wall ? Vec3::Zero() : Vec3(s.omega.col(c.j));
+    const Vec3 vj = wall ? Vec3::Zero() : Vec3(s.velocity.col(c.j));
+    const TangentialKinematics kin = tangentialKinematics(g, relativeVelocity(g, s.velocity.col(c.i), wi, vj, wj), wi, wj);
+    const FrictionParameters& p = *c.frictionLaw;
+    if (c.friction == FrictionState::Sliding) {
+      const TangentialLoad load = torsionSliding(p, g, c.frame.transported(g.normal), kin, R);
+      apply(c, load.force, load.torqueI, load.torqueJ);
+      if (loads) (*loads)[k].force = load.force;
+      continue;
+    }
+    {  // rolling and static: eq40's torsion and eq44's resistance, both faded by eq47 near rest
+      const Vec3 torque = torsionTorque(p, g, kin, R, p.coefficient(0.0)) +
+                          rollingResistance(p, g, kin, R, effectiveRadius(c));
+      apply(c, Vec3::Zero(), torque, -torque);
+    }
+    constraints.push_back(Constraint{k, g, kin.slip, R});
+  }
+  // Rolling and static contacts (eq37, eq371): the tangential force that keeps the slip
+  // acceleration zero given every other force and torque, plus a relaxation of the residual slip
+  // over one time step; bounded by mu_s N (beyond it the contact slides: updateFrictionStates).
+  for (const Constraint& k : constraints) {
+    const ActiveCollision& c = active_[k.index];
+    const bool wall = c.record.withWall;
+    const Vec3& n = k.g.normal;
+    Vec3 accel = Vec3(out.acceleration.col(c.i)) + Vec3(out.angularAcceleration.col(c.i)).cross(k.g.branchI);
+    double mobility = 1 / spheres_[c.i].mass + k.g.branchI.squaredNorm() / spheres_[c.i].inertia;
+    if (!wall) {
+      accel -= Vec3(out.acceleration.col(c.j)) + Vec3(out.angularAcceleration.col(c.j)).cross(k.g.branchJ);
+      mobility += 1 / spheres_[c.j].mass + k.g.branchJ.squaredNorm() / spheres_[c.j].inertia;
+    }
+    const Vec3 wanted = accel + k.slip / settings_.timeStep;
+    Vec3 force = -(wanted - wanted.dot(n) * n) / mobility;
+    const double required = force.norm(), bound = c.frictionLaw->staticCoefficient * k.normalForce;
+    if (required > bound) force *= bound / required;
+    apply(c, force, k.g.branchI.cross(force), k.g.branchJ.cross(-force));
+    if (loads) {
+      (*loads)[k.index].force = force;
+      (*loads)[k.index].required = required;
+    }
+  }
+}
+
+double World::effectiveRadius(const ActiveCollision& c) const {
+  const double ri = radius_[c.i];
+  if (c.record.withWall) return ri;
+  const double rj = radius_[c.j];
+  return ri * rj / (ri + rj);
+}
+
+// Friction state changes at a committed point (eq28, eq38). Sliding -> rolling and rolling -> sliding
+// are located inside the step as events (Stick, Slide); here what remains: a slip already inside
+// eq47's ramp rolls, a constraint above mu_s N slides, and rolling <-> static when the relative
+// rolling and spin fall into eq47's ramp or leave it.
+bool World::updateFrictionStates() {
+  bool changed = false;
+  for (ActiveCollision& c : active_) {
+    if (c.friction == FrictionState::None) continue;
+    const FrictionParameters& p = *c.frictionLaw;
+    if (c.friction == FrictionState::Sliding) {  // slip inside eq47's ramp: it rolls
+      if (slipOf(state_, c).norm() <= p.eps2) {
+        c.friction = FrictionState::Rolling;
+        changed = true;
+      }
+      continue;
+    }
+    if (c.force > 0 && c.requiredTangential > p.staticCoefficient * c.force) {
+      c.friction = FrictionState::Sliding;
+      changed = true;
+      continue;
+    }
+    const bool wall = c.record.withWall;
+    const Vec3 w = Vec3(state_.omega.col(c.i)) - (wall ? Vec3::Zero() : Vec3(state_.omega.col(c.j)));
+    const double spin = w.dot(c.geometry.normal);
+    const double rollingSpeed = (w - spin * c.geometry.normal).norm() * effectiveRadius(c);
+    const double torsionSpeed = 0.5 * c.geometry.width * std::abs(spin);
+    // Rolling and static apply the same (continuous) loads, so this switch needs no restart: static
+    // is a contact whose rolling and spin are inside eq47's ramp, where the resistance fades out.
+    const double motion = std::max(rollingSpeed, torsionSpeed);
+    c.friction = motion < p.eps2 ? FrictionState::Static : FrictionState::Rolling;
+  }
+  return changed;
+}
+
+Vec3 World::slipOf(const MotionState& s, const ActiveCollision& c) const {
+  const bool wall = c.record.withWall;
+  const ContactGeometry g = geometryOf(s, c.i, c.j, wall);
+  const Vec3 wj = wall ? Vec3::Zero() : Vec3(s.omega.col(c.j));
+  const Vec3 vj = wall ? Vec3::Zero() : Vec3(s.velocity.col(c.j));
+  const Vec3 u = relativeVelocity(g, s.velocity.col(c.i), s.omega.col(c.i), vj, wj).total;
+  return u - u.dot(g.normal) * g.normal;
+}
+
+// The rates at the committed state, and each collision's values there, from one evaluation.
+void World::refreshCommitted(const StepSpan& span) {
+  evaluate(state_, span, rates_, &loads_);
+  for (std::size_t k = 0; k < active_.size(); ++k) {
+    ActiveCollision& c = active_[k];
+    const ContactLoad& load = loads_[k];
+    c.geometry = load.geometry;
+    c.normalVelocity = load.rate;
+    c.previousRawForce = c.rawForce;
+    c.rawForce = load.raw;
+    c.force = load.normal;
+    c.tangentialForce = load.force;
+    c.requiredTangential = load.required;
+    c.record.peakForce = std::max(c.record.peakForce, c.force);
+    c.record.minForce = std::min(c.record.minForce, c.rawForce);
+    c.record.peakOverlap = std::max(c.record.peakOverlap, c.geometry.overlap);
+  }
+}
+
+std::string World::nonFiniteReport(const MotionState& s) const {
+  std::ostringstream msg;
+  msg.precision(17);
+  msg << "the state became non-finite between t = " << state_.t << " and t = " << s.t << " s";
+  for (Eigen::Index i = 0; i < s.position.cols(); ++i) {
+    const bool position = s.position.col(i).allFinite(), velocity = s.velocity.col(i).allFinite(),
+               omega = s.omega.col(i).allFinite();
+    if (position && velocity && omega) continue;
+    const Sphere& sphere = spheres_[static_cast<std::size_t>(i)];
+    std::string what;
+    for (const auto& [ok, name] : {std::pair{position, "position"}, std::pair{velocity, "velocity"},
+                                   std::pair{omega, "angular velocity"}})
+      if (!ok) what += (what.empty() ? "" : ", ") + std::string(name);
+    msg << ": particle " << sphere.id << " (" << what << ")";
+    bool first = true;
+    for (const ActiveCollision& c : active_) {
+      if (c.i != i && (c.record.withWall || c.j != i)) continue;
+      msg << (first ? ", in collision " : ", ") << c.record.id << " (" << c.record.first
+          << (c.record.withWall ? "-w" : "-") << c.record.second << ", begun at t = " << c.record.beginTime
+          << " s, overlap " << c.geometry.overlap << " m, normal force " << c.force << " N)";
+      first = false;
+    }
+    if (first) msg << ", in no collision";
+    break;  // the first such particle: the one to look at
+  }
+  return msg.str();
+}
+
+void World::commit(const MotionState& s, const StepSpan& span) {
+  if (!s.position.allFinite() || !s.velocity.allFinite() || !s.omega.allFinite())
+    throw std::runtime_error(nonFiniteReport(s));
+  state_ = s;
+  for (ActiveCollision& c : active_) {
+    ContactGeometry g;
+    c.law->commit(sampleOf(state_, c, g));
+    c.frame = c.frame.transported(g.normal);
+  }
+  refreshCommitted(span);
+  if (updateFrictionStates()) {  // the tangential forces jump: restart the multistep history here
+    integrator_.restart();
+    refreshCommitted(StepSpan{state_.t, state_.t});
+  }
+  integrator_.accept(state_, rates_);
+  forgetSeparated();
+}
+
+void World::forgetSeparated() {
+  for (auto it = residual_.begin(); it != residual_.end();) {
+    if (geometryOf(state_, it->first.i, it->first.j, it->first.wall).overlap <= 0)
+      it = residual_.erase(it);
+    else
+      ++it;
+  }
+}
+
+void World::notify(CommitKind kind) {
+  if (observer_) observer_(*this, kind);
+}
+
+std::vector<World::Candidate> World::detect(const MotionState& from, const MotionState& to) {
+  std::vector<Candidate> found;
+  std::set<Key> busy;
+  const StepSpan span{from.t, to.t};
+  for (const ActiveCollision& c : active_) {
+    busy.insert(Key{c.i, c.j, c.record.withWall});
+    ContactGeometry g;
+    const NormalSample sample = sampleOf(to, c, g);
+    Candidate cand;
+    cand.collisionId = c.record.id;
+    if (sample.overlap <= 0) {  // eq24
+      cand.kind = Candidate::EndOverlap;
+      found.push_back(cand);
+    }
+    if (!c.lawType->allowsTension() && c.law->force(sample, span) <= 0) {  // eq25
+      cand.kind = Candidate::EndForce;
+      found.push_back(cand);
+    }
+    // A branch switch is a sign change inside the step: a collision that begins on the boundary
+    // (zero rate, touching bodies) has not switched.
+    if (c.law->branchIndicator(sample) <= 0) {
+      ContactGeometry atStart;
+      if (c.law->branchIndicator(sampleOf(from, c, atStart)) > 0) {
+        cand.kind = Candidate::Kink;
+        found.push_back(cand);
+      }
+    }
+  }
+  for (const ActiveCollision& c : active_) {
+    if (c.friction != FrictionState::Sliding) continue;
+    // The slip enters eq47's ramp (|slip| <= eps2, where the force starts to fade) or reverses.
+    const Vec3 before = slipOf(from, c), after = slipOf(to, c);
+    if (before.norm() > c.frictionLaw->eps2 && (after.norm() <= c.frictionLaw->eps2 || after.dot(before) <= 0)) {
+      Candidate cand;
+      cand.kind = Candidate::Stick;
+      cand.collisionId = c.record.id;
+      cand.direction = before.normalized();
+      found.push_back(cand);
+    }
+  }
+  const bool held = std::any_of(active_.begin(), active_.end(), [](const ActiveCollision& c) {
+    return c.friction == FrictionState::Rolling || c.friction == FrictionState::Static;
+  });
+  if (held) {
+    evaluate(to, span, scratchRates_, &scratchLoads_);
+    for (std::size_t k = 0; k < active_.size(); ++k) {
+      const ActiveCollision& c = active_[k];
+      if (c.friction != FrictionState::Rolling && c.friction != FrictionState::Static) continue;
+      const double bound = c.frictionLaw->staticCoefficient;
+      if (scratchLoads_[k].required > bound * scratchLoads_[k].normal && c.requiredTangential <= bound * c.force) {
+        Candidate cand;
+        cand.kind = Candidate::Slide;
+        cand.collisionId = c.record.id;
+        found.push_back(cand);
+      }
+    }
+  }
+  auto consider = [&](int i, int j, bool wall) {
+    const Key key{i, j, wall};
+    if (busy.count(key)) return;
+    const auto it = residual_.find(key);
+    const double reference = it == residual_.end() ? 0.0 : it->second;
+    if (geometryOf(to, i, j, wall).overlap - reference > 0) {  // Def. 1 (re-contact: past the residual)
+      Candidate cand;
+      cand.kind = Candidate::Begin;
+      cand.i = i;
+      cand.j = j;
+      cand.wall = wall;
+      cand.reference = reference;
+      found.push_back(cand);
+    }
+  };
+  cells_.findPairs(to.position, radius_, 0.0, pairs_);
+  for (auto [i, j] : pairs_) consider(i, j, false);
+  for (int i = 0; i < static_cast<int>(spheres_.size()); ++i)
+    for (int w = 0; w < static_cast<int>(walls_.size()); ++w)
+      if (walls_[w].distance(to.position.col(i)) < radius_[i]) consider(i, w, true);
+  return found;
+}
+
+void World::step() {
+  const double dt = settings_.timeStep;
+  const double tolerance = settings_.locateTolerance * dt;
+  double target = startTime_ + static_cast<double>(gridIndex_ + 1) * dt;
+  if (target - state_.t <= tolerance) {  // an event landed on the grid point
+    ++gridIndex_;
+    target += dt;
+  }
+  const double h = target - state_.t;
+  const MotionState from = state_;
+  integrator_.advance(from, h, trial_);
+  std::vector<Candidate> candidates = detect(from, trial_);
+  ++steps_;
+  if (candidates.empty()) return completeRegularStep(trial_, from.t);
+
+  locate(from, h, candidates);
+  // Events the trial step saw but the RK4 re-step does not (the two differ by the integration
+  // error) are not inside this step after all.
+  std::erase_if(candidates, [](const Candidate& c) { return c.tau < 0; });
+  if (candidates.empty()) {
+    integrator_.rungeKutta4(from, h, located_);
+    return completeRegularStep(located_, from.t);
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return a.tau < b.tau || (a.tau == b.tau && a.kind < b.kind);
+  });
+  const double first = candidates.front().tau;
+  stalled_ = first > 0 ? 0 : stalled_ + 1;
+  if (stalled_ > 1000) {
+    std::ostringstream msg;
+    msg << "more than 1000 collision events at t = " << from.t << " s without the time advancing";
+    throw std::runtime_error(msg.str());
+  }
+  if (first > 0) {
+    integrator_.rungeKutta4(from, first, located_);
+    commit(located_, StepSpan{from.t, located_.t});
+  }
+  if (h - first <= tolerance) ++gridIndex_;
+
+  std::set<int> ended;
+  for (const Candidate& cand : candidates) {
+    if (cand.tau > first + tolerance) break;
+    switch (cand.kind) {
+      case Candidate::Begin:
+        begin(cand);
+        ++events_;
+        break;
+      case Candidate::Kink:  // nothing to do: the step stops at the kink and the integrator restarts
+        break;
+      case Candidate::Stick:
+        if (!ended.count(cand.collisionId)) active_[indexOf(cand.collisionId)].friction = FrictionState::Rolling;
+        break;
+      case Candidate::Slide:
+        if (!ended.count(cand.collisionId)) active_[indexOf(cand.collisionId)].friction = FrictionState::Sliding;
+        break;
+      case Candidate::EndOverlap:
+      case Candidate::EndForce:
+        if (ended.insert(cand.collisionId).second) {
+          end(indexOf(cand.collisionId),
+              cand.kind == Candidate::EndOverlap ? EndCriterion::OverlapClosed : EndCriterion::ForceVanished);
+          ++events_;
+        }
+        break;
+    }
+  }
+  restartAfterEvents();
+}
+
+// Brackets, for every candidate, the sub-step length tau at which its event happens, by
+// re-stepping from `from` with RK4 (Defs. 1-2). tau < 0: no crossing inside [0, h].
+void World::locate(const MotionState& from, double h, std::vector<Candidate>& candidates) {
+  auto stepped = [&](double tau) -> const MotionState& {
+    if (tau <= 0) return from;
+    integrator_.rungeKutta4(from, tau, located_);
+    return located_;
+  };
+  for (Candidate& cand : candidates) {
+    std::function<double(double)> g;
+    ContactGeometry geometry;  // scratch for the functions below; lives as long as g is used
+    if (cand.kind == Candidate::Begin) {
+      g = [&](double tau) { return geometryOf(stepped(tau), cand.i, cand.j, cand.wall).overlap - cand.reference; };
+    } else {
+      const ActiveCollision* collision = &active_[indexOf(cand.collisionId)];
+      switch (cand.kind) {
+        case Candidate::EndOverlap:  // eq24
+          g = [&, collision](double tau) { return -sampleOf(stepped(tau), *collision, geometry).overlap; };
+          break;
+        case Candidate::EndForce:  // eq25
+          g = [&, collision](double tau) {
+            return -collision->law->force(sampleOf(stepped(tau), *collision, geometry), StepSpan{from.t, from.t + tau});
+          };
+          break;
+        case Candidate::Slide:
+          g = [&, collision](double tau) {
+            evaluate(stepped(tau), StepSpan{from.t, from.t + tau}, scratchRates_, &scratchLoads_);
+            const std::size_t k = static_cast<std::size_t>(collision - active_.data());
+            return scratchLoads_[k].required - collision->frictionLaw->staticCoefficient * scratchLoads_[k].normal;
+          };
+          break;
+        case Candidate::Stick:
+          g = [&, collision](double tau) {
+            const Vec3 slip = slipOf(stepped(tau), *collision);
+            return std::max(collision->frictionLaw->eps2 - slip.norm(), -slip.dot(cand.direction));
+          };
+          break;
+        default:  // Kink
+          g = [&, collision](double tau) { return -collision->law->branchIndicator(sampleOf(stepped(tau), *collision, geometry)); };
+          break;
+      }
+    }
+    cand.tau = locateCrossing(g, h, settings_.locateTolerance * settings_.timeStep);
+  }
+}
+
+// A step without located events: commit it, then apply Def. 3 (eq26), which ends a collision at
+// the step where R -> 0+ falls below the threshold without crossing zero.
+void World::completeRegularStep(const MotionState& s, double from) {
+  stalled_ = 0;
+  commit(s, StepSpan{from, s.t});
+  ++gridIndex_;
+  bool ended = false;
+  for (std::size_t k = active_.size(); k-- > 0;) {
+    const ActiveCollision& c = active_[k];
+    const bool decaying = c.rawForce > 0 && c.rawForce < settings_.decayThreshold * c.record.peakForce &&
+                          2.0 * c.rawForce - c.previousRawForce > 0;
+    if (decaying) {
+      end(k, EndCriterion::ForceDecayed);
+      ++events_;
+      ended = true;
+    }
+  }
+  if (ended)
+    restartAfterEvents();
+  else
+    notify(CommitKind::Step);
+}
+
+// The set of collisions changed at the current time: the forces jump, so the multistep history
+// restarts from here.
+void World::restartAfterEvents() {
+  integrator_.restart();
+  refreshCommitted(StepSpan{state_.t, state_.t});
+  integrator_.accept(state_, rates_);
+  notify(CommitKind::Event);
+}
+
+std::size_t World::indexOf(int collisionId) const {
+  const auto it = std::find_if(active_.begin(), active_.end(),
+                               [collisionId](const ActiveCollision& c) { return c.record.id == collisionId; });
+  return static_cast<std::size_t>(it - active_.begin());
+}
+
+void World::advanceTo(double t) {
+  const double tolerance = settings_.locateTolerance * settings_.timeStep;
+  while (state_.t < t - tolerance) step();
+}
+
+// Bodies connected to the new collision through collisions going on now (spheres i, walls n + w).
+int World::clusterSize(const Candidate& cand) const {
+  const int n = static_cast<int>(spheres_.size());
+  auto body = [n](int j, bool wall) { return wall ? n + j : j; };
+  std::vector<int> members{cand.i, body(cand.j, cand.wall)};
+  auto member = [&](int b) { return std::find(members.begin(), members.end(), b) != members.end(); };
+  for (bool grown = true; grown;) {
+    grown = false;
+    for (const ActiveCollision& c : active_) {
+      const int a = c.i, b = body(c.j, c.record.withWall);
+      if (member(a) != member(b)) {
+        members.push_back(member(a) ? b : a);
+        grown = true;
+      }
+    }
+  }
+  return static_cast<int>(members.size());
+}
+
+void World::begin(const Candidate& cand) {
+  ActiveCollision c;
+  c.i = cand.i;
+  c.j = cand.j;
+  c.record.withWall = cand.wall;
+  c.record.id = nextId_++;
+  c.record.first = spheres_[cand.i].id;
+  c.record.second = cand.wall ? walls_[cand.j].id : spheres_[cand.j].id;
+  c.record.beginTime = state_.t;
+  c.record.referenceOverlap = cand.reference;
+  c.lawType = cand.wall ? laws_.walls.get() : laws_.spheres.get();
+  ContactGeometry g;
+  const NormalSample sample = sampleOf(state_, c, g);
+  c.record.normalVelocityBegin = sample.rate;
+  c.record.clusterSize = clusterSize(cand);
+  c.law = c.lawType->begin(sample, CollisionContext{c.record.clusterSize});
+  c.frame = ContactFrame::atBegin(g.normal);
+  c.geometry = g;
+  c.normalVelocity = sample.rate;
+  c.frictionLaw = cand.wall ? &laws_.wallFriction : &laws_.sphereFriction;
+  if (c.frictionLaw->enabled())
+    c.friction = slipOf(state_, c).norm() > c.frictionLaw->eps2 ? FrictionState::Sliding : FrictionState::Rolling;
+  active_.push_back(std::move(c));
+}
+
+Outcome World::classify(const ActiveCollision& c, EndCriterion criterion) const {
+  const bool wall = c.record.withWall;
+  const ContactGeometry g = geometryOf(state_, c.i, c.j, wall);
+  const Vec3 wi = state_.omega.col(c.i);
+  const Vec3 wj = wall ? Vec3::Zero() : Vec3(state_.omega.col(c.j));
+  const Vec3 vj = wall ? Vec3::Zero() : Vec3(state_.velocity.col(c.j));
+  const RelativeVelocity u = relativeVelocity(g, state_.velocity.col(c.i), wi, vj, wj);
+  return classifyOutcome(criterion, g, u, wi, wj, radius_[c.i], c.record.normalVelocityBegin);
+}
+
+void World::end(std::size_t index, EndCriterion criterion) {
+  ActiveCollision& c = active_[index];
+  CollisionRecord rec = c.record;
+  ContactGeometry g;
+  const NormalSample sample = sampleOf(state_, c, g);
+  rec.endTime = state_.t;
+  rec.end = criterion;
+  rec.residualOverlap = g.overlap;
+  rec.normalVelocityEnd = sample.rate;
+  rec.deformed = criterion == EndCriterion::ForceVanished || criterion == EndCriterion::ForceDecayed;
+  rec.outcome = classify(c, criterion);
+  const Key key{c.i, c.j, rec.withWall};
+  if (g.overlap > 0)
+    residual_[key] = g.overlap;  // re-contact rule: a new collision begins past this overlap
+  else
+    residual_.erase(key);
+  log_.push_back(rec);
+  active_.erase(active_.begin() + static_cast<std::ptrdiff_t>(index));
+}
+
+void World::finish() {
+  for (ActiveCollision& c : active_) {
+    CollisionRecord rec = c.record;
+    rec.end = EndCriterion::Unfinished;
+    rec.outcome = Outcome::Unfinished;
+    rec.residualOverlap = c.geometry.overlap;
+    rec.normalVelocityEnd = c.normalVelocity;
+    log_.push_back(rec);
+  }
+  active_.clear();
+  std::sort(log_.begin(), log_.end(), [](const CollisionRecord& a, const CollisionRecord& b) { return a.id < b.id; });
+}
+
+std::vector<ContactView> World::contacts() const {
+  std::vector<ContactView> out;
+  out.reserve(active_.size());
+  for (const ActiveCollision& c : active_)
+    out.push_back(ContactView{c.i, c.j, c.record, c.geometry, c.normalVelocity, c.force, c.tangentialForce, c.friction,
+                              c.frame});
+  return out;
+}
+
+void World::observeCommits(CommitObserver observer) {
+  if (!observer) {
+    observer_ = nullptr;
+    return;
+  }
+  observer_ = [observer = std::move(observer)](const World& w, CommitKind kind) { observer(w, kind); };
+}
+
+ContactGeometry World::pairGeometry(int i, int j) const { return geometryOf(state_, i, j, false); }
+
+double World::pairNormalVelocity(int i, int j) const {
+  return normalVelocityOf(state_, pairGeometry(i, j), i, j, false);
+}
+
+Vec3 World::contactForce(int sphere) const {
+  return spheres_[sphere].mass * (Vec3(rates_.acceleration.col(sphere)) - settings_.gravity);
+}
+
+Vec3 World::contactTorque(int sphere) const {
+  return spheres_[sphere].inertia * Vec3(rates_.angularAcceleration.col(sphere));
+}
+
+double World::kineticEnergy() const { return fracviz::kineticEnergy(spheres_, state_); }
+
+Vec3 World::momentum() const { return fracviz::momentum(spheres_, state_); }
+
+Vec3 World::angularMomentum() const { return fracviz::angularMomentum(spheres_, state_); }
+
+namespace {
+// Tags that mark the parts of a saved world: a misaligned or foreign state fails where it starts.
+constexpr std::uint32_t worldTag = 0x57524C44;      // "WRLD"
+constexpr std::uint32_t collisionTag = 0x434F4C4C;  // "COLL"
+constexpr std::uint32_t endTag = 0x454E4421;        // "END!"
+constexpr std::int64_t worldFormat = 1;
+
+void put(StateWriter& out, const ContactGeometry& g) {
+  out.putDouble(g.overlap);
+  out.putDouble(g.width);
+  for (const Vec3* v : {&g.normal, &g.point, &g.branchI, &g.branchJ}) out.putVector(*v);
+}
+
+ContactGeometry getGeometry(StateReader& in) {
+  ContactGeometry g;
+  g.overlap = in.getDouble();
+  g.width = in.getDouble();
+  for (Vec3* v : {&g.normal, &g.point, &g.branchI, &g.branchJ}) *v = in.getVector();
+  return g;
+}
+
+void putMatrices(StateWriter& out, std::initializer_list<const Eigen::Matrix3Xd*> matrices) {
+  for (const Eigen::Matrix3Xd* m : matrices) out.putMatrix(*m);
+}
+}  // namespace
+
+void World::save(StateWriter& out) const {
+  putHeader(out, worldTag, worldFormat, spheres_.size(), walls_.size());
+  out.putDouble(state_.t);
+  putMatrices(out, {&state_.position, &state_.velocity, &state_.omega});
+  putMatrices(out, {&rates_.velocity, &rates_.acceleration, &rates_.angularAcceleration});
+  integrator_.save(out);
+  out.putInt(gridIndex_);
+  out.putDouble(startTime_);
+  out.putInt(nextId_);
+  out.putCount(steps_);
+  out.putCount(events_);
+  out.putInt(stalled_);
+  out.putSize(residual_.size());
+  for (const auto& [key, overlap] : residual_) {
+    out.putInt(key.i);
+    out.putInt(key.j);
+    out.putBool(key.wall);
+    out.putDouble(overlap);
+  }
+  out.putSize(log_.size());
+  for (const CollisionRecord& r : log_) putRecord(out, r);
+  out.putSize(active_.size());
+  for (const ActiveCollision& c : active_) {
+    out.putTag(collisionTag);
+    putRecord(out, c.record);
+    out.putInt(c.i);
+    out.putInt(c.j);
+    for (const Vec3* v : {&c.frame.xi, &c.frame.eta, &c.frame.zeta}) out.putVector(*v);
+    put(out, c.geometry);
+    for (double v : {c.normalVelocity, c.rawForce, c.force, c.previousRawForce}) out.putDouble(v);
+    out.putInt(static_cast<int>(c.friction));
+    out.putVector(c.tangentialForce);
+    out.putDouble(c.requiredTangential);
+    c.law->save(out);
+  }
+  out.putTag(endTag);
+}
+
+void World::restore(StateReader& in) {
+  expectHeader(in, worldTag, "a saved world", worldFormat, spheres_.size(), walls_.size());
+  const std::size_t n = spheres_.size(), walls = walls_.size();
+  MotionState state;
+  state.t = in.getDouble();
+  for (Eigen::Matrix3Xd* m : {&state.position, &state.velocity, &state.omega}) *m = getSphereMatrix(in, n);
+  MotionRates rates;
+  for (Eigen::Matrix3Xd* m : {&rates.velocity, &rates.acceleration, &rates.angularAcceleration}) *m = getSphereMatrix(in, n);
+  integrator_.restore(in);
+  const long long gridIndex = in.getInt();
+  const double startTime = in.getDouble();
+  const int nextId = in.getInt(1, INT32_MAX, "a next collision id");
+  const std::uintmax_t steps = in.getCount(), events = in.getCount();
+  const int stalled = in.getInt(0, INT32_MAX, "a stall count");
+  const int sphereCount = static_cast<int>(n), wallCount = static_cast<int>(walls);
+  auto index = [&](bool wall, bool second) {
+    return in.getInt(0, (wall && second ? wallCount : sphereCount) - 1, "a body index out of range:");
+  };
+  std::map<Key, double> residual;
+  for (std::size_t k = in.getSize(); k-- > 0;) {
+    const std::int64_t i = in.getInt(), j = in.getInt();
+    const bool wall = in.getBool();
+    if (i < 0 || i >= sphereCount || j < 0 || j >= (wall ? wallCount : sphereCount))
+      throw StateArchiveError("the engine state holds a residual overlap of bodies out of range");
+    residual[Key{static_cast<int>(i), static_cast<int>(j), wall}] = in.getDouble();
+  }
+  CollisionLog log(in.getSize());
+  for (CollisionRecord& r : log) r = getRecord(in);
+  std::vector<ActiveCollision> active(in.getSize());
+  for (ActiveCollision& c : active) {
+    in.expectTag(collisionTag, "a collision in progress");
+    c.record = getRecord(in);
+    c.i = index(c.record.withWall, false);
+    c.j = index(c.record.withWall, true);
+    for (Vec3* v : {&c.frame.xi, &c.frame.eta, &c.frame.zeta}) *v = in.getVector();
+    c.geometry = getGeometry(in);
+    for (double* v : {&c.normalVelocity, &c.rawForce, &c.force, &c.previousRawForce}) *v = in.getDouble();
+    c.friction = static_cast<FrictionState>(in.getInt(0, static_cast<int>(FrictionState::Sliding), "a friction state"));
+    c.tangentialForce = in.getVector();
+    c.requiredTangential = in.getDouble();
+    c.lawType = c.record.withWall ? laws_.walls.get() : laws_.spheres.get();
+    c.frictionLaw = c.record.withWall ? &laws_.wallFriction : &laws_.sphereFriction;
+    // The law's own state class for this collision (its a may depend on the cluster), then its history.
+    c.law = c.lawType->begin(NormalSample{c.record.beginTime, 0.0, c.record.normalVelocityBegin},
+                             CollisionContext{c.record.clusterSize});
+    c.law->restore(in);
+  }
+  in.expectTag(endTag, "the end of the saved world");
+  state_ = std::move(state);
+  rates_ = std::move(rates);
+  gridIndex_ = gridIndex;
+  startTime_ = startTime;
+  nextId_ = nextId;
+  steps_ = static_cast<std::size_t>(steps);
+  events_ = static_cast<std::size_t>(events);
+  stalled_ = stalled;
+  residual_ = std::move(residual);
+  log_ = std::move(log);
+  active_ = std::move(active);
+}
+
+}  // namespace fracviz
