@@ -34,6 +34,7 @@ void runCalibrate(const CalibrateOptions& o, std::ostream& out) {
     const double k = o.stiffness > 0 ? o.stiffness : laws[1].coefficient("k");
     laws.back() = calibrateFractionalDamping(target, k, *o.conversionDegree);
   }
+  laws.push_back(calibrateHertz(target));  // beyond the paper's Table 1
   char line[256];
   std::snprintf(line, sizeof line, "target: m_eff = %g kg, v0 = %g m/s, t_c = %g s, e = %g (%s)\n", o.mass, o.speed,
                 o.time, o.restitution, o.wall ? "sphere against a wall" : "two spheres");

@@ -21,13 +21,8 @@ struct PreparedLaw {
 };
 
 CalibratedLaw calibrateFor(const ColumnLawSpec& law, const CalibrationTarget& target) {
-  switch (law.type) {
-    case ColumnLawSpec::Type::Linear: return calibrateLinearForceEnd(target);
-    case ColumnLawSpec::Type::KuwabaraKono: return calibrateKuwabaraKono(target);
-    case ColumnLawSpec::Type::WaltonBraun: return calibrateWaltonBraun(target);
-    case ColumnLawSpec::Type::EventDriven: return {};
-    case ColumnLawSpec::Type::Fractional: break;
-  }
+  if (law.eventDriven()) return {};
+  if (!law.fractional()) return calibrateLaw(law.type, target);
   // The paper fixes k to the linear2 value; a given: c from t_c; a absent: a from e, then c.
   const double k = calibrateLinearForceEnd(target).coefficient("k");
   CalibratedLaw calibrated = law.conversionDegree ? calibrateFractionalDamping(target, k, *law.conversionDegree)
@@ -53,7 +48,7 @@ void writeCalibration(const std::filesystem::path& file, const std::vector<Prepa
   AtomicFile out(file);
   out.stream() << "law,contact,coefficient,value,unit,check_collisional_time,check_restitution\n";
   for (const PreparedLaw& law : laws) {
-    if (law.spec->type == ColumnLawSpec::Type::EventDriven) {
+    if (law.spec->eventDriven()) {
       std::string line = law.spec->name + ",both,e,";
       appendNumber(line, s.restitution);
       out.stream() << line << ",1,,\n";
@@ -102,8 +97,8 @@ RunResult runColumnStudy(const std::string& sceneName, const ColumnStudySpec& st
   int done = 0;
   RunResult result;
   for (const PreparedLaw& law : laws) {
-    nlohmann::json entry{{"name", law.spec->name}, {"type", toString(law.spec->type)}};
-    if (law.spec->type != ColumnLawSpec::Type::EventDriven) {
+    nlohmann::json entry{{"name", law.spec->name}, {"type", law.spec->type}};
+    if (!law.spec->eventDriven()) {
       entry["pair"] = coefficientsOf(law.pair);
       entry["plate"] = coefficientsOf(law.plate);
     }
@@ -118,7 +113,7 @@ RunResult runColumnStudy(const std::string& sceneName, const ColumnStudySpec& st
       setup.count = np;
       ColumnOutcome o;
       try {
-        o = law.spec->type == ColumnLawSpec::Type::EventDriven
+        o = law.spec->eventDriven()
                 ? runColumnEventDriven(setup, study.restitution, study.restitution, law.spec->elasticBelow)
                 : runColumn(setup, law.pair.law, law.plate.law);
       } catch (const std::exception& e) {

@@ -19,12 +19,12 @@ endfunction()
 
 # Bodies, contact geometry and frames, totals of the motion, the checkpoint archive.
 fracviz_engine_library(fracviz_core
-  SOURCES core/ContactGeometry.cpp core/ContactFrame.cpp core/MotionTotals.cpp core/StateArchive.cpp
+  SOURCES core/ContactGeometry.cpp core/ContactFrame.cpp core/MotionTotals.cpp core/StateArchive.cpp core/NumberText.cpp
   LINKS Eigen3::Eigen)
 
 # The normal laws and their registry; laws/fractional/ holds the fractional law with its memories.
 fracviz_engine_library(fracviz_laws
-  SOURCES laws/LinearLaw.cpp laws/KuwabaraKonoLaw.cpp laws/WaltonBraunLaw.cpp
+  SOURCES laws/LinearLaw.cpp laws/KuwabaraKonoLaw.cpp laws/WaltonBraunLaw.cpp laws/HertzLaw.cpp laws/LawRegistry.cpp
           laws/fractional/FractionalMemory.cpp laws/fractional/FastFractionalMemory.cpp
           laws/fractional/FixedStepMemory.cpp laws/fractional/SumOfExponentials.cpp laws/fractional/FractionalLaw.cpp
           laws/fractional/ConversionDegreeRule.cpp

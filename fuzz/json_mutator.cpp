@@ -5,6 +5,8 @@
 // by a copy of another node of the document (a crossover inside the scene, e.g. a particle list
 // into a variant's patch) or by wrapping it one level deeper. The other half, and every input that
 // is not JSON, go to libFuzzer's own byte mutations (with the dictionary fuzz/scene.dict).
+#include "engine/laws/LawRegistry.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <array>
@@ -37,14 +39,20 @@ constexpr std::size_t kKeyCount = sizeof kKeys / sizeof kKeys[0];
 // Values the format gives a meaning, and strings that make good trouble as names.
 const std::vector<std::string>& strings() {
   static const std::vector<std::string> list = [] {
-    std::vector<std::string> s{"linear", "kuwabara-kono", "walton-braun", "fractional", "event-driven", "l1",
-                               "paper", "vector", "per-component", "constant", "scale", "derivative", "column",
+    std::vector<std::string> s{"event-driven", "vector", "per-component", "constant", "scale", "derivative", "column",
                                "fig2_fractional_alpha", "fig3_maps", "fig4_laws", "fig5_column",
                                "fig6_trajectories", "fig7_velocities", "fig8_timeline", "", ".", "..", "a/b",
                                "summary.json", "summary.json.partial", "figures", "base", "a,b", "a\"b", "a\nb",
                                "\xc3\xa9t\xc3\xa9", "\xe5\x90\x8d\xe5\x89\x8d", std::string("a\0b", 3), "a=0.3",
                                "-", "_", "+"};
     for (const char* k : kKeys) s.emplace_back(k);
+    for (const LawSpec& law : lawRegistry()) {  // every law's type, parameter names and choices
+      s.push_back(law.type);
+      for (const LawParameter& p : law.parameters) {
+        s.push_back(p.name);
+        s.insert(s.end(), p.choices.begin(), p.choices.end());
+      }
+    }
     s.push_back(std::string(255, 'n'));
     s.push_back(std::string(256, 'n'));
     s.push_back(std::string(1000, 'x'));

@@ -1,5 +1,7 @@
 #include "scene/ColumnStudy.hpp"
 
+#include "engine/laws/LawRegistry.hpp"
+#include "engine/studies/Calibration.hpp"
 #include "scene/JsonReader.hpp"
 
 #include <algorithm>
@@ -23,15 +25,15 @@ ColumnLawSpec parseLaw(JsonReader r, std::set<std::string>& names) {
   if (!names.insert(law.name).second) nameReader.fail("must be unique among the laws");
 
   const JsonReader typeReader = r.required("type");
-  const std::string type = typeReader.value().is_string() ? typeReader.string() : "";
-  if (type == "linear") law.type = ColumnLawSpec::Type::Linear;
-  else if (type == "kuwabara-kono") law.type = ColumnLawSpec::Type::KuwabaraKono;
-  else if (type == "walton-braun") law.type = ColumnLawSpec::Type::WaltonBraun;
-  else if (type == "fractional") law.type = ColumnLawSpec::Type::Fractional;
-  else if (type == "event-driven") law.type = ColumnLawSpec::Type::EventDriven;
-  else typeReader.fail("must be one of linear, kuwabara-kono, walton-braun, fractional, event-driven");
+  law.type = typeReader.value().is_string() ? typeReader.string() : "";
+  if (!law.eventDriven() && !(findLaw(law.type) && hasCalibration(law.type))) {
+    std::string types;
+    for (const LawSpec& spec : lawRegistry())
+      if (hasCalibration(spec.type)) types += spec.type + ", ";
+    typeReader.fail("must be one of " + types + "event-driven");
+  }
 
-  if (law.type == ColumnLawSpec::Type::Fractional) {
+  if (law.fractional()) {
     if (auto a = r.optional("a")) law.conversionDegree = a->inInterval(0.0, false, 1.0, false);
     if (auto rule = r.optional("rule")) {
       constexpr ConversionDegreeRule::Kind kinds[] = {ConversionDegreeRule::Kind::Constant, ConversionDegreeRule::Kind::Scale,
@@ -45,7 +47,7 @@ ColumnLawSpec parseLaw(JsonReader r, std::set<std::string>& names) {
       law.slope = -1;  // the base a, once known
     }
     if (auto ceiling = r.optional("ceiling")) law.ceiling = ceiling->inInterval(0.0, false, 1.0, false);
-  } else if (law.type == ColumnLawSpec::Type::EventDriven) {
+  } else if (law.eventDriven()) {
     if (auto cut = r.optional("elasticBelow")) law.elasticBelow = cut->nonNegative();
   }
   r.finish();
@@ -89,17 +91,6 @@ ColumnStudySpec parseColumnStudy(JsonReader& root) {
   if (items.empty()) list.fail("expected a non-empty array");
   for (const JsonReader& item : items) study.laws.push_back(parseLaw(item, names));
   return study;
-}
-
-std::string_view toString(ColumnLawSpec::Type type) {
-  switch (type) {
-    case ColumnLawSpec::Type::Linear: return "linear";
-    case ColumnLawSpec::Type::KuwabaraKono: return "kuwabara-kono";
-    case ColumnLawSpec::Type::WaltonBraun: return "walton-braun";
-    case ColumnLawSpec::Type::Fractional: return "fractional";
-    case ColumnLawSpec::Type::EventDriven: return "event-driven";
-  }
-  return "?";
 }
 
 }  // namespace fracviz

@@ -17,9 +17,12 @@ namespace fracviz {
 class JsonReader;
 
 struct ColumnLawSpec {
-  enum class Type { Linear, KuwabaraKono, WaltonBraun, Fractional, EventDriven };
   std::string name;
-  Type type = Type::Linear;
+  // A law of the registry that has a calibration (engine/studies/Calibration.hpp: calibrateLaw), or
+  // "event-driven" (the hard-sphere line).
+  std::string type = "linear";
+  bool eventDriven() const { return type == "event-driven"; }
+  bool fractional() const { return type == "fractional"; }
   std::optional<double> conversionDegree;  // fractional: a given (c from t_c); absent: a calibrated from e
   ConversionDegreeRule::Kind rule = ConversionDegreeRule::Kind::Constant;
   double slope = 0;                        // derivative rule; default: the base a
@@ -38,7 +41,5 @@ struct ColumnStudySpec {
 // Reads the study part of a scene whose "study" is "column" (the caller has read "name",
 // "description" and "study"); errors are SceneError with the JSON path.
 ColumnStudySpec parseColumnStudy(JsonReader& root);
-
-std::string_view toString(ColumnLawSpec::Type type);
 
 }  // namespace fracviz

@@ -1,7 +1,6 @@
 #include "scene/JsonReader.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <limits>
 
@@ -68,14 +67,6 @@ std::string printable(std::string_view text) {
     }
   }
   return out;
-}
-
-std::string formatNumber(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char text[64];
-  const auto result = std::to_chars(text, text + sizeof text, x);  // shortest round trip: 3924, 2e-06
-  return std::string(text, result.ptr);
 }
 
 std::string describe(const nlohmann::json& value) {

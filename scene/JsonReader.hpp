@@ -3,6 +3,7 @@
 // path, what was expected and what was found: `particles[1].radius: must be > 0, got -0.003`.
 // Reading an object's member marks the key as known; finish() then rejects every other key.
 #include "engine/core/Body.hpp"
+#include "engine/core/NumberText.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -75,8 +76,6 @@ class JsonReader {
   std::vector<std::string> known_;  // keys asked for, in the order asked
 };
 
-// A number as written in messages: the shortest text that reads back the same (2e-06, 0.1).
-std::string formatNumber(double x);
 
 // The path of member `key` of the value at `path`: `time.step`, or, for a key that is not a short
 // run of printable ASCII (it comes from the file: a NUL, a newline, a dot, 5000 characters), the

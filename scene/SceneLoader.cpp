@@ -1,10 +1,7 @@
 #include "scene/SceneLoader.hpp"
 
-#include "engine/laws/fractional/FractionalLaw.hpp"
-#include "engine/laws/KuwabaraKonoLaw.hpp"
-#include "engine/laws/LinearLaw.hpp"
+#include "engine/laws/LawRegistry.hpp"
 #include "engine/world/LinkedCells.hpp"
-#include "engine/laws/WaltonBraunLaw.hpp"
 #include "scene/ColumnStudy.hpp"
 #include "scene/JsonReader.hpp"
 #include "scene/WorldBuilder.hpp"
@@ -13,6 +10,7 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <set>
@@ -42,53 +40,56 @@ void checkNameLength(const JsonReader& reader, const std::string& name) {
 
 // ---- laws ----------------------------------------------------------------------------------------
 
-// duration: the run's; no collision is older, so it is the fractional law's memory horizon.
+// A law of the registry (engine/laws/LawRegistry.hpp): each declared parameter read and checked as
+// the law declares it, then the law's rules between them. duration: the run's (LawContext).
+double readNumber(const JsonReader& r, const LawParameter& p) {
+  const bool unbounded = p.low == -std::numeric_limits<double>::infinity() && p.high == std::numeric_limits<double>::infinity();
+  if (unbounded) return r.number();
+  if (p.low == 0 && p.high == std::numeric_limits<double>::infinity()) return p.lowClosed ? r.nonNegative() : r.positive();
+  return r.inInterval(p.low, p.lowClosed, p.high, p.highClosed);
+}
+
+double readValue(const JsonReader& r, const LawParameter& p) {
+  switch (p.kind) {
+    case LawParameter::Kind::Number: return readNumber(r, p);
+    case LawParameter::Kind::Flag: return r.boolean() ? 1.0 : 0.0;
+    case LawParameter::Kind::Choice: break;
+  }
+  const json& v = r.value();
+  if (v.is_string())
+    for (std::size_t k = 0; k < p.choices.size(); ++k)
+      if (v.get<std::string>() == p.choices[k]) return static_cast<double>(k);
+  std::string expected = "must be one of ";
+  for (std::size_t k = 0; k < p.choices.size(); ++k) expected += (k ? ", " : "") + p.choices[k];
+  r.fail(expected);
+}
+
 std::shared_ptr<const NormalLaw> parseLaw(JsonReader r, double duration) {
   r.expectObject();
   const JsonReader typeReader = r.required("type");
-  static const std::vector<std::string> types{"linear", "kuwabara-kono", "walton-braun", "fractional"};
   const json& t = typeReader.value();
-  if (!t.is_string() || std::find(types.begin(), types.end(), t.get<std::string>()) == types.end())
-    typeReader.fail("must be one of linear, kuwabara-kono, walton-braun, fractional");
-  const std::string type = t.get<std::string>();
+  const LawSpec* spec = t.is_string() ? findLaw(t.get<std::string>()) : nullptr;
+  if (!spec) typeReader.fail("must be one of " + lawTypeList());
 
-  std::shared_ptr<const NormalLaw> law;
-  if (type == "linear") {
-    const double k = r.required("k").positive();
-    const double c = r.required("c").nonNegative();
-    const auto tension = r.optional("allowTension");
-    law = std::make_shared<LinearLaw>(k, c, tension ? tension->boolean() : false);
-  } else if (type == "kuwabara-kono") {
-    const double k = r.required("k").positive();
-    const double c = r.required("c").nonNegative();
-    law = std::make_shared<KuwabaraKonoLaw>(k, c);
-  } else if (type == "walton-braun") {
-    const double k1 = r.required("k1").positive();
-    const JsonReader k2Reader = r.required("k2");
-    const double k2 = k2Reader.number();
-    if (!(k2 >= k1)) k2Reader.fail("must be >= k1 (" + formatNumber(k1) + ")");
-    law = std::make_shared<WaltonBraunLaw>(k1, k2);
-  } else {
-    const double k = r.required("k").positive();
-    const double c = r.required("c").positive();
-    const double a = r.required("a").inInterval(-2.0, false, 2.0, false);
-    FractionalScheme scheme = FractionalScheme::L1;
-    if (const auto s = r.optional("scheme"))
-      scheme = s->oneOf({"l1", "paper"}) == 0 ? FractionalScheme::L1 : FractionalScheme::Paper;
-    // docs/numerics.md, "Fast memory": fast where its bound holds (-1 < a < 2), the exact sums elsewhere.
-    FractionalMemoryChoice memory = FractionalMemoryChoice::FastWhereAvailable;
-    if (const auto m = r.optional("memory")) {
-      memory = m->oneOf({"exact", "fast"}) == 0 ? FractionalMemoryChoice::Exact : FractionalMemoryChoice::Fast;
-      if (memory == FractionalMemoryChoice::Fast && !FractionalLaw::fastMemoryAllowed(a))
-        m->fail("must be exact for a = " + formatNumber(a) +
-                (a <= -1.0 ? " (the fast memory needs a in (-1, 2))"
-                           : " (the fast memory takes kernel exponents from 1e-7 on, so a may not lie within 1e-7 "
-                             "above -1, 0 or 1: docs/numerics.md, \"Fast memory\")"));
+  LawValues values;
+  std::map<std::string, JsonReader> readers;
+  for (const LawParameter& p : spec->parameters) {
+    std::optional<JsonReader> reader;
+    if (p.required)
+      reader = r.required(p.name);
+    else
+      reader = r.optional(p.name);
+    if (reader) {
+      values.set(p.name, readValue(*reader, p));
+      readers.emplace(p.name, *reader);
+    } else if (p.fallback) {
+      values.set(p.name, *p.fallback);
     }
-    law = std::make_shared<FractionalLaw>(k, c, a, scheme, memory, duration);
   }
+  if (spec->rules)
+    if (const auto broken = spec->rules(values)) readers.at(broken->parameter).fail(broken->expected);
   r.finish();
-  return law;
+  return spec->make(values, LawContext{duration});
 }
 
 // ---- friction ------------------------------------------------------------------------------------

@@ -24,6 +24,7 @@ add_executable(engine_tests
   test_packing.cpp
   test_balanced_blocks.cpp
   test_large_pages.cpp
+  test_laws_both_engines.cpp
   AllocationCount.cpp)
 target_link_libraries(engine_tests PRIVATE fracviz_engine fracviz_catch_main fracviz_options)
 # The quotes survive catch_discover_tests' cmake -D round trip, which would strip the trailing space.

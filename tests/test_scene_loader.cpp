@@ -205,7 +205,7 @@ TEST_CASE("error messages name the JSON path, the expectation and the value foun
     json s = minimalScene();
     s["laws"]["spheres"]["type"] = "hooke";
     CHECK(errorOf(s) ==
-          "inline: laws.spheres.type: must be one of linear, kuwabara-kono, walton-braun, fractional, got \"hooke\"");
+          "inline: laws.spheres.type: must be one of linear, kuwabara-kono, walton-braun, fractional, hertz, got \"hooke\"");
   }
   SECTION("law coefficient ranges") {
     json s = minimalScene();
@@ -215,6 +215,15 @@ TEST_CASE("error messages name the JSON path, the expectation and the value foun
     CHECK(errorOf(s) == "inline: laws.spheres.k2: must be >= k1 (3924), got 3923.5");
     s["laws"]["spheres"] = json::parse(R"({ "type": "linear", "k": 7316, "c": -1 })");
     CHECK(errorOf(s) == "inline: laws.spheres.c: must be >= 0, got -1");
+    s["laws"]["spheres"] = json::parse(R"({ "type": "hertz", "k": 2e5, "c": 0.01 })");
+    CHECK(errorOf(s) == "(no error)");
+    s["laws"]["spheres"].erase("c");
+    CHECK(errorOf(s) == "inline: laws.spheres.c: required key is missing");
+    s["laws"]["spheres"] = json::parse(R"({ "type": "hertz", "k": 2e5, "c": 0.01, "a": 0.5 })");
+    CHECK(errorOf(s).starts_with("inline: laws.spheres.a: unknown key"));
+    s["laws"]["spheres"] = json::parse(R"({ "type": "fractional", "k": 5225, "c": 0.297, "a": -1.5, "memory": "fast" })");
+    CHECK(errorOf(s) == "inline: laws.spheres.memory: must be exact for a = -1.5 (the fast memory needs a in (-1, 2)), "
+                        "got \"fast\"");
   }
   SECTION("overlap at t = 0 names the later particle") {
     json s = minimalScene();

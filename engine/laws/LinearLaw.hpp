@@ -11,6 +11,7 @@ class LinearLaw final : public NormalLaw {
   LinearLaw(double stiffness, double damping, bool allowTension);
   bool allowsTension() const override { return allowTension_; }
   std::string name() const override { return "linear"; }
+  std::optional<LinearForm> linearForm() const override { return LinearForm{k_, c_}; }
   double stiffness() const { return k_; }
   double damping() const { return c_; }
 

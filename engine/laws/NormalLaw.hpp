@@ -3,12 +3,14 @@
 // gets its own NormalLawState holding that collision's history.
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace fracviz {
 
 class StateWriter;
 class StateReader;
+class FixedStepMemory;
 
 // The normal kinematics of a collision at time t. `overlap` is measured from the collision's
 // reference (zero, or the residual overlap of an earlier collision of the pair: docs/physics.md).
@@ -58,6 +60,19 @@ struct CollisionContext {
   int clusterSize = 2;
 };
 
+// A law whose force is R = k zeta + c zeta' with no history: an engine may evaluate it inline.
+struct LinearForm {
+  double stiffness = 0;
+  double damping = 0;
+};
+
+// A law whose collisions, stepped at one fixed step, keep their memory in records the engine lays
+// out (engine/laws/fractional/FixedStepMemory.hpp): R = coefficient * memory.advance(...).
+struct FixedStepForm {
+  std::shared_ptr<const FixedStepMemory> memory;
+  double coefficient = 0;
+};
+
 class NormalLaw {
  public:
   virtual ~NormalLaw() = default;
@@ -68,6 +83,10 @@ class NormalLaw {
   // True if R may turn negative (attractive) before the overlap closes: Cundall-Strack "linear1".
   virtual bool allowsTension() const { return false; }
   virtual std::string name() const = 0;
+  // The forms a fixed-step engine can evaluate without a NormalLawState per collision; none by
+  // default. fixedStepForm: for a binary collision (clusters count as binary there) at step `step`.
+  virtual std::optional<LinearForm> linearForm() const { return std::nullopt; }
+  virtual std::optional<FixedStepForm> fixedStepForm(double /*step*/) const { return std::nullopt; }
 
  protected:
   virtual std::unique_ptr<NormalLawState> start(const NormalSample& atBegin, const CollisionContext& context) const = 0;

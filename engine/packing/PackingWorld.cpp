@@ -4,8 +4,6 @@
 #include "engine/core/ContactGeometry.hpp"
 #include "engine/events/DriftCrossing.hpp"
 #include "engine/laws/fractional/FixedStepMemory.hpp"
-#include "engine/laws/fractional/FractionalLaw.hpp"
-#include "engine/laws/LinearLaw.hpp"
 #include "engine/core/MotionTotals.hpp"
 #include "engine/packing/Parallel.hpp"
 #include "engine/contact/EngineArchive.hpp"
@@ -55,18 +53,16 @@ struct PackingLawKernel {
   std::size_t memoryLinesFor(std::size_t entries) const {
     return memoryLines == 0 ? 0 : (entries + recordAhead) * memoryLines + 2;
   }
+  // The law's own forms, where it offers one (NormalLaw::linearForm, fixedStepForm); else its states.
   PackingLawKernel(const NormalLaw& l, double step) : law(&l), tension(l.allowsTension()) {
-    if (const auto* lin = dynamic_cast<const LinearLaw*>(&l)) {
+    if (const auto form = l.linearForm()) {
       linear = true;
-      k = lin->stiffness();
-      c = lin->damping();
-    } else if (const auto* fractional = dynamic_cast<const FractionalLaw*>(&l)) {
-      const double a = fractional->rule().at(2);  // clusters count as binary
-      if (auto constants = fractional->constantsFor(a); constants && FixedStepMemory::fits(*constants, step)) {
-        fixedStep = std::make_shared<const FixedStepMemory>(*constants, step);
-        coefficient = fractional->coefficientFor(a);
-        memoryLines = fixedStep->recordBytes() / sizeof(PackingMemoryLine);
-      }
+      k = form->stiffness;
+      c = form->damping;
+    } else if (auto memory = l.fixedStepForm(step)) {
+      fixedStep = std::move(memory->memory);
+      coefficient = memory->coefficient;
+      memoryLines = fixedStep->recordBytes() / sizeof(PackingMemoryLine);
     }
   }
   // True if its collisions keep a NormalLawState (on the heap, prefetched by the sweep).

@@ -2,6 +2,7 @@
 
 #include "engine/laws/fractional/FractionalLaw.hpp"
 #include "engine/studies/HeadOnCollision.hpp"
+#include "engine/laws/HertzLaw.hpp"
 #include "engine/laws/KuwabaraKonoLaw.hpp"
 #include "engine/laws/LinearLaw.hpp"
 #include "engine/laws/WaltonBraunLaw.hpp"
@@ -127,6 +128,22 @@ CalibratedLaw calibrateKuwabaraKono(const CalibrationTarget& t) {
   return finish(t, "non-linear", law(k, c), {{"k", k, "kg/(s^2 m^0.5)"}, {"c", c, "kg/(s m^0.5)"}});
 }
 
+CalibratedLaw calibrateHertz(const CalibrationTarget& t) {
+  validate(t);
+  const double m = t.effectiveMass;
+  // Undamped Hertz, as Kuwabara-Kono's: t_c = 3.2145 (m/k)^(2/5) v0^(-1/5), an estimate to start from.
+  const double k0 = m * std::pow(3.2145 / t.collisionalTime, 2.5) / std::sqrt(t.impactSpeed);
+  auto law = [](double k, double c) { return std::make_shared<HertzLaw>(k, c); };
+  // e depends on c / sqrt(m k) alone (Tsuji's damping): solve for c at k0, then t_c ~ k^(-2/5) at a
+  // fixed c / sqrt(m k): scale k by lambda, c by sqrt(lambda).
+  const double cScale = std::sqrt(m * k0);
+  const double c0 = solve([&](double c) { return simulate(t, law(k0, c)).restitution(); }, t.restitution,
+                          1e-6 * cScale, 20 * cScale, "hertz", "the damping c");
+  const double lambda = std::pow(simulate(t, law(k0, c0)).collisionalTime() / t.collisionalTime, 2.5);
+  const double k = lambda * k0, c = std::sqrt(lambda) * c0;
+  return finish(t, "hertz", law(k, c), {{"k", k, "kg/(s^2 m^0.5)"}, {"c", c, "kg/(s m^0.25)"}});
+}
+
 CalibratedLaw calibrateWaltonBraun(const CalibrationTarget& t) {
   validate(t);
   const double e = t.restitution;
@@ -170,6 +187,21 @@ CalibratedLaw calibrateFractionalDamping(const CalibrationTarget& t, double k, d
   if (!(k > 0)) throw CalibrationError("fractional stiffness k: must be > 0, got " + number(k));
   if (!(a > 0 && a < 1)) throw CalibrationError("conversion degree a: must be in (0, 1), got " + number(a));
   return fractionalFor(t, k, a);
+}
+
+CalibratedLaw calibrateLaw(std::string_view type, const CalibrationTarget& t) {
+  if (type == "linear") return calibrateLinearForceEnd(t);
+  if (type == "kuwabara-kono") return calibrateKuwabaraKono(t);
+  if (type == "walton-braun") return calibrateWaltonBraun(t);
+  if (type == "hertz") return calibrateHertz(t);
+  if (type == "fractional") return calibrateFractional(t, calibrateLinearForceEnd(t).coefficient("k"));
+  throw CalibrationError("the law " + std::string(type) + " has no calibration from t_c and e");
+}
+
+bool hasCalibration(std::string_view type) {
+  for (std::string_view known : {"linear", "kuwabara-kono", "walton-braun", "hertz", "fractional"})
+    if (type == known) return true;
+  return false;
 }
 
 std::vector<CalibratedLaw> calibrateAll(const CalibrationTarget& t, double fractionalStiffness) {

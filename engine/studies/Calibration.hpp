@@ -8,6 +8,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace fracviz {
@@ -48,6 +49,8 @@ CalibratedLaw calibrateLinearOverlapEnd(const CalibrationTarget& target);
 CalibratedLaw calibrateLinearForceEnd(const CalibrationTarget& target);
 // Kuwabara-Kono: e depends on c~ k~^(-3/5) (at fixed m, v0) only; solved for it, then scaled to t_c.
 CalibratedLaw calibrateKuwabaraKono(const CalibrationTarget& target);
+// Hertz with Tsuji's damping: e depends on c / sqrt(m k) only; solved for it, then scaled to t_c.
+CalibratedLaw calibrateHertz(const CalibrationTarget& target);
 // Walton-Braun: e^2 = k1/k2 and t_c = pi/2 (sqrt(m/k1) + sqrt(m/k2)).
 CalibratedLaw calibrateWaltonBraun(const CalibrationTarget& target);
 // Fractional: e depends on a alone, solved for a; then c from t_c for the given stiffness k.
@@ -55,6 +58,12 @@ CalibratedLaw calibrateFractional(const CalibrationTarget& target, double stiffn
 // Fractional with a given conversion degree: c from t_c only; the restitution is then e(a)
 // (reported in `check`, the target's restitution is not used).
 CalibratedLaw calibrateFractionalDamping(const CalibrationTarget& target, double stiffness, double conversionDegree);
+
+// The calibration of a law of the registry (engine/laws/LawRegistry.hpp) by its type: linear is
+// linear2 (it ends at zero force, as the scenes run it), fractional takes linear2's k (as the paper).
+// hasCalibration: the types calibrateLaw takes; CalibrationError for another.
+CalibratedLaw calibrateLaw(std::string_view type, const CalibrationTarget& target);
+bool hasCalibration(std::string_view type);
 
 // The five laws of Table 1; the fractional law takes linear2's k unless `fractionalStiffness` > 0.
 std::vector<CalibratedLaw> calibrateAll(const CalibrationTarget& target, double fractionalStiffness = 0);

@@ -1,5 +1,6 @@
 #include "engine/laws/fractional/FractionalLaw.hpp"
 #include "engine/core/StateArchive.hpp"
+#include "engine/laws/fractional/FixedStepMemory.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -106,6 +107,13 @@ std::unique_ptr<NormalLawState> FractionalLaw::start(const NormalSample& atBegin
   if (usesFastMemory(a))
     return std::make_unique<FractionalState<FastFractionalMemory>>(coefficientFor(a), constantsFor(a), atBegin);
   return std::make_unique<FractionalState<FractionalMemory>>(coefficientFor(a), a, scheme_, atBegin);
+}
+
+std::optional<FixedStepForm> FractionalLaw::fixedStepForm(double step) const {
+  const double a = rule_.at(2);  // a binary collision
+  const auto constants = constantsFor(a);
+  if (!constants || !FixedStepMemory::fits(*constants, step)) return std::nullopt;
+  return FixedStepForm{std::make_shared<const FixedStepMemory>(*constants, step), coefficientFor(a)};
 }
 
 }  // namespace fracviz

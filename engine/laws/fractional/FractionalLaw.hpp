@@ -39,6 +39,8 @@ class FractionalLaw final : public NormalLaw {
                 FractionalMemoryChoice memory = FractionalMemoryChoice::FastWhereAvailable,
                 double horizon = longestHorizon);
   std::string name() const override { return "fractional"; }
+  // The fast memory on the engine's step, where its constants fit that step (FixedStepMemory::fits).
+  std::optional<FixedStepForm> fixedStepForm(double step) const override;
 
   // K = c^a k^(1-a): the only dimensional group of m zeta'' = -K D^a zeta (PAPER_NOTES section 3).
   double coefficient() const { return coefficientFor(rule_.base); }

@@ -1,0 +1,142 @@
+// Every normal law of the registry (engine/laws/LawRegistry.hpp) through both engines: the
+// event-located World and the fixed-step PackingWorld, on the calibration's head-on collision, plus
+// Hertz-Tsuji against its closed forms.
+#include "TwoBody.hpp"
+
+#include "engine/laws/HertzLaw.hpp"
+#include "engine/laws/LawRegistry.hpp"
+#include "engine/packing/PackingWorld.hpp"
+#include "engine/studies/Calibration.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <gsl/gsl_sf_gamma.h>
+
+#include <cmath>
+#include <string>
+
+using namespace fracviz;
+
+namespace {
+
+// Table 1's experiment: two spheres, m_eff = 7.06858e-6 kg, v0 = 0.5 m/s, t_c = 1e-4 s, e = 0.5.
+const CalibrationTarget table1{};
+
+enum class Engine { World, Packing };
+
+// The first collision of the head-on experiment, on `engine` at step `step`.
+// The gap closes at t_b = 1.23e-8 s, inside the first step of either engine.
+CollisionRecord collide(Engine engine, std::shared_ptr<const NormalLaw> law, double step, double speed = 0.5,
+                        bool wall = false) {
+  testing::TwoBody setup;
+  setup.timeStep = step;
+  setup.impactSpeed = speed;
+  setup.withWall = wall;
+  if (wall) setup.effectiveMass = 2 * setup.effectiveMass;
+  setup.gap = 1.23e-8 * speed;
+  const auto world = testing::makeTwoBody(setup, law);
+  if (engine == Engine::World) return testing::firstCollision(*world, 1e-2);
+  PackingSettings s;
+  s.timeStep = step;
+  PackingWorld packing(world->spheres(), world->walls(), world->state(), Interactions{law, law}, s);
+  return testing::firstCollision(packing, 1e-2);
+}
+
+}  // namespace
+
+TEST_CASE("every registered law runs through both engines and they agree on t_c and e", "[laws][packing]") {
+  for (const LawSpec& spec : lawRegistry()) {
+    if (!hasCalibration(spec.type)) continue;
+    for (const bool wall : {false, true}) {
+      DYNAMIC_SECTION(spec.type << (wall ? " against a wall" : " sphere against sphere")) {
+        CalibrationTarget target = table1;
+        target.withWall = wall;
+        if (wall) target.effectiveMass = 2 * table1.effectiveMass;
+        const CalibratedLaw calibrated = calibrateLaw(spec.type, target);
+        // The event engine at the calibration's own step reproduces the target to the calibration's
+        // tolerance (its solvers stop at 1e-12, its begin differs: 8e-7 at most, measured) ...
+        const CollisionRecord located = collide(Engine::World, calibrated.law, target.collisionalTime / 200, 0.5, wall);
+        CHECK(located.collisionalTime() == Approx(target.collisionalTime).epsilon(1e-5));
+        CHECK(located.restitution() == Approx(target.restitution).epsilon(1e-5));
+        // ... and the packing engine's velocity Verlet at t_c / 2000 gets there to its order in h / t_c.
+        const CollisionRecord fixed = collide(Engine::Packing, calibrated.law, target.collisionalTime / 2000, 0.5, wall);
+        CAPTURE(located.collisionalTime(), fixed.collisionalTime(), located.restitution(), fixed.restitution());
+        CHECK(fixed.end == located.end);
+        CHECK(fixed.withWall == wall);
+        CHECK(fixed.beginTime == Approx(located.beginTime).epsilon(1e-9));
+        CHECK(fixed.collisionalTime() == Approx(located.collisionalTime()).epsilon(2e-3));
+        CHECK(fixed.restitution() == Approx(located.restitution()).epsilon(2e-3));
+        CHECK(fixed.peakForce == Approx(located.peakForce).epsilon(2e-3));
+      }
+    }
+  }
+}
+
+TEST_CASE("the registry builds each law from its declared parameters, and declares their units", "[laws]") {
+  for (const LawSpec& spec : lawRegistry()) {
+    INFO(spec.type);
+    CHECK(findLaw(spec.type) == &spec);
+    CHECK(!spec.parameters.empty());
+    for (const LawParameter& p : spec.parameters)
+      if (p.kind == LawParameter::Kind::Number) CHECK(!p.unit.empty());
+  }
+  CHECK(findLaw("hooke") == nullptr);
+  CHECK(lawTypeList() == "linear, kuwabara-kono, walton-braun, fractional, hertz");
+  LawValues v;
+  v.set("k", 2e5);
+  v.set("c", 0.1);
+  const auto law = findLaw("hertz")->make(v, LawContext{1.0});
+  REQUIRE(law->name() == "hertz");
+  const auto state = law->begin(NormalSample{0, 0, 0.5});
+  // R = k zeta^(3/2) + c zeta^(1/4) zeta' at zeta = 1e-5 m, zeta' = 0.2 m/s.
+  CHECK(state->force(NormalSample{0, 1e-5, 0.2}, StepSpan{}) ==
+        Approx(2e5 * std::pow(1e-5, 1.5) + 0.1 * std::pow(1e-5, 0.25) * 0.2).epsilon(1e-14));
+  CHECK(state->force(NormalSample{0, 0, 0.2}, StepSpan{}) == 0);
+}
+
+TEST_CASE("Hertz: without damping t_c follows its closed form, ~ v0^(-1/5); with Tsuji's damping e does not depend on v0",
+          "[laws][packing]") {
+  const double m = table1.effectiveMass, k = 2e5;
+  // m zeta'' = -k zeta^(3/2): zeta_max = (5 m v0^2 / (4 k))^(2/5) and
+  // t_c = 2 zeta_max / v0 * int_0^1 (1 - x^(5/2))^(-1/2) dx = 2 zeta_max / v0 * (2/5) B(2/5, 1/2).
+  auto closedForm = [&](double v0) {
+    const double peak = std::pow(5 * m * v0 * v0 / (4 * k), 0.4);
+    return 2 * peak / v0 * 0.4 * gsl_sf_beta(0.4, 0.5);
+  };
+  const auto elastic = std::make_shared<HertzLaw>(k, 0.0);
+  for (const Engine engine : {Engine::World, Engine::Packing}) {
+    DYNAMIC_SECTION((engine == Engine::World ? "World" : "PackingWorld")) {
+      const double step = engine == Engine::World ? 2e-7 : 2e-8;
+      const CollisionRecord slow = collide(engine, elastic, step, 0.1), fast = collide(engine, elastic, step, 1.0);
+      const double tolerance = engine == Engine::World ? 1e-6 : 1e-3;
+      CHECK(slow.collisionalTime() == Approx(closedForm(0.1)).epsilon(tolerance));
+      CHECK(fast.collisionalTime() == Approx(closedForm(1.0)).epsilon(tolerance));
+      CHECK(fast.collisionalTime() / slow.collisionalTime() == Approx(std::pow(10.0, -0.2)).epsilon(tolerance));
+      CHECK(slow.restitution() == Approx(1.0).epsilon(tolerance));
+
+      const auto damped = std::make_shared<HertzLaw>(k, 0.3 * std::sqrt(m * k));
+      const double e1 = collide(engine, damped, step, 0.1).restitution(), e2 = collide(engine, damped, step, 1.0).restitution();
+      CAPTURE(e1, e2);
+      CHECK(e1 < 0.9);
+      CHECK(e1 == Approx(e2).epsilon(engine == Engine::World ? 1e-5 : 1e-3));
+    }
+  }
+}
+
+TEST_CASE("Hertz: calibration from (t_c, e) reproduces the target, for a pair and against a wall", "[laws][calibration]") {
+  for (const bool wall : {false, true}) {
+    CalibrationTarget t = table1;
+    t.withWall = wall;
+    t.restitution = 0.8;
+    const CalibratedLaw law = calibrateHertz(t);
+    CHECK(law.name == "hertz");
+    CHECK(law.check.collisionalTime() == Approx(t.collisionalTime).epsilon(1e-5));
+    CHECK(law.check.restitution() == Approx(t.restitution).epsilon(1e-5));
+    // Tsuji's damping ratio c / sqrt(m k) sets e alone: the same e at another mass needs the same ratio.
+    CalibrationTarget heavier = t;
+    heavier.effectiveMass *= 4;
+    const CalibratedLaw other = calibrateHertz(heavier);
+    CHECK(other.coefficient("c") / std::sqrt(heavier.effectiveMass * other.coefficient("k")) ==
+          Approx(law.coefficient("c") / std::sqrt(t.effectiveMass * law.coefficient("k"))).epsilon(1e-4));
+  }
+}
