@@ -43,7 +43,7 @@ fracviz_engine_library(fracviz_events
 # The contact model both engines drive: its lifecycle, the collision record and log, the outcome.
 fracviz_engine_library(fracviz_contact
   SOURCES contact/CollisionRecord.cpp contact/CollisionOutcome.cpp contact/EngineArchive.cpp
-          contact/LargePageAllocator.cpp
+          contact/LargePageAllocator.cpp contact/ContactLifecycle.cpp
   LINKS fracviz_laws fracviz_friction)
 
 # What a run drives, whichever engine computes it.

@@ -1,6 +1,8 @@
 #include "engine/packing/PackingWorld.hpp"
 
 #include "engine/contact/CollisionOutcome.hpp"
+#include "engine/contact/ContactLifecycle.hpp"
+#include "engine/friction/RollingConstraint.hpp"
 #include "engine/core/ContactGeometry.hpp"
 #include "engine/events/DriftCrossing.hpp"
 #include "engine/laws/fractional/FixedStepMemory.hpp"
@@ -215,14 +217,10 @@ template <class OnEnd>
 [[gnu::noinline]] void endCollision(std::uint8_t& status, PackingContact& c, PackingHistory& history, EndCriterion why,
                                     double endTime, double overlap, double rate, double raw, OnEnd& onEnd) {
   CollisionRecord record = recordOf(c, history);
-  record.endTime = std::max(endTime, history.beginTime);
-  record.end = why;
-  record.deformed = why == EndCriterion::ForceVanished || why == EndCriterion::ForceDecayed;
+  closeRecord(record, why, endTime, overlap, rate);
   record.minForce = std::min(history.minForce, raw);
-  record.residualOverlap = overlap;
-  record.normalVelocityEnd = rate;
   history.law.reset();
-  c.reference = overlap > 0 ? overlap : 0;
+  c.reference = residualAfter(overlap);
   status = overlap > 0 ? Residual : Apart;
   onEnd(record);
 }
@@ -258,16 +256,14 @@ double advance(std::uint8_t& status, PackingContact& c, PackingHistory& history,
                  rate, raw, onEnd);
     return 0;
   }
-  if (raw > 0 && raw < decayThreshold * c.peakForce && 2 * raw - c.raw > 0) [[unlikely]] {  // eq26
+  if (forceDecayed(raw, c.raw, c.peakForce, decayThreshold)) [[unlikely]] {  // eq26
     endCollision(status, c, history, EndCriterion::ForceDecayed, t, overlap, rate, raw, onEnd);
     return 0;
   }
   if (law.keepsStates()) history.law->commit(sample);
-  const double applied = law.tension ? raw : std::max(raw, 0.0);  // eq31
+  const double applied = appliedForce(law.tension, zeta, raw);  // eq31
   c.raw = raw;
-  c.peakForce = std::max(c.peakForce, applied);
-  if (raw < 0 && raw < history.minForce) history.minForce = raw;  // the linear law reads no history otherwise
-  c.peakOverlap = std::max(c.peakOverlap, overlap);
+  trackPeaks(c.peakForce, history.minForce, c.peakOverlap, applied, raw, overlap);
   return applied;
 }
 
@@ -283,7 +279,7 @@ bool tangentialLoads(PackingFriction& f, const FrictionParameters& p, const Cont
   const double slip = k.slip.norm();
   if (f.state == FrictionState::None) {  // its first step (World::begin)
     f.frame = ContactFrame::atBegin(g.normal);
-    f.state = slip > p.eps2 ? FrictionState::Sliding : FrictionState::Rolling;
+    f.state = frictionStateAtBegin(slip, p);
   } else {
     f.frame = f.frame.transported(g.normal);
     if (f.state == FrictionState::Sliding && (slip <= p.eps2 || (f.slip.norm() > p.eps2 && k.slip.dot(f.slip) <= 0)))
@@ -379,15 +375,10 @@ PackingWorld::PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls,
   // Bodies touching at t = 0 (as World: within the tolerance times the smaller radius) start from
   // that overlap; deeper overlaps are errors.
   auto admit = [&](std::uint8_t& status, PackingContact& c, double overlap, double smaller, auto&& what) {
-    if (overlap <= 0) return;
-    const double touch = settings_.touchTolerance * smaller;
-    if (overlap > touch) {
-      std::ostringstream msg;
-      msg << what() << " overlap by " << overlap << " m at t = " << state_.t << " (touching allows " << touch << " m)";
-      throw std::invalid_argument(msg.str());
+    if (const double start = admitTouching(overlap, smaller, settings_.touchTolerance, state_.t, what); start > 0) {
+      c.reference = start;
+      status = Residual;
     }
-    c.reference = overlap;
-    status = Residual;
   };
   for (std::size_t i = 0; i < spheres_.size(); ++i) {
     const Vec3 xi = state_.position.col(static_cast<Eigen::Index>(i));
@@ -636,46 +627,31 @@ bool PackingWorld::computeAccelerations(bool kick) {
 }
 
 void PackingWorld::holdRollingContacts() {
+  auto response = [&](int b) {
+    const Sphere& sphere = spheres_[static_cast<std::size_t>(b)];
+    return BodyResponse{acceleration_.col(b), angularAcceleration_.col(b), sphere.mass, sphere.inertia};
+  };
+  // Each one given every force before it (eq37), then its state for the next step.
   auto hold = [&](const PackingConstraint& k, bool wall) {
     const FrictionParameters& p = wall ? laws_.wallFriction : laws_.sphereFriction;
     PackingFriction& f = wall ? wallFrictions_[k.entry] : pairFrictions_[k.entry];
-    const Vec3& n = k.g.normal;
-    const Sphere& si = spheres_[static_cast<std::size_t>(k.i)];
-    Vec3 accel = Vec3(acceleration_.col(k.i)) + Vec3(angularAcceleration_.col(k.i)).cross(k.g.branchI);
-    double mobility = 1 / si.mass + k.g.branchI.squaredNorm() / si.inertia;
+    const BodyResponse bi = response(k.i);
+    const BodyResponse bj = wall ? BodyResponse{} : response(k.j);
+    const double bound = p.staticCoefficient * k.normalForce;
+    const HeldTangential held = holdRolling(k.g, bi, wall ? nullptr : &bj, f.slip, settings_.timeStep, bound);
+    acceleration_.col(k.i) += held.force / bi.mass;
+    angularAcceleration_.col(k.i) += k.g.branchI.cross(held.force) / bi.inertia;
     Vec3 spin = state_.omega.col(k.i);
-    double effective = radius_[static_cast<std::size_t>(k.i)];
     if (!wall) {
-      const Sphere& sj = spheres_[static_cast<std::size_t>(k.j)];
-      accel -= Vec3(acceleration_.col(k.j)) + Vec3(angularAcceleration_.col(k.j)).cross(k.g.branchJ);
-      mobility += 1 / sj.mass + k.g.branchJ.squaredNorm() / sj.inertia;
+      acceleration_.col(k.j) -= held.force / bj.mass;
+      angularAcceleration_.col(k.j) += k.g.branchJ.cross(-held.force) / bj.inertia;
       spin -= state_.omega.col(k.j);
-      effective = effective * radius_[static_cast<std::size_t>(k.j)] / (effective + radius_[static_cast<std::size_t>(k.j)]);
     }
-    // eq37, eq371: the force that keeps the slip's acceleration zero, and undoes the slip left over
-    // one step; at most mu_s N (beyond it the contact slides from the next step on).
-    const Vec3 wanted = accel + f.slip / settings_.timeStep;
-    Vec3 force = -(wanted - wanted.dot(n) * n) / mobility;
-    const double required = force.norm(), bound = p.staticCoefficient * k.normalForce;
-    if (required > bound) force *= bound / required;
-    acceleration_.col(k.i) += force / si.mass;
-    angularAcceleration_.col(k.i) += k.g.branchI.cross(force) / si.inertia;
-    if (!wall) {
-      const Sphere& sj = spheres_[static_cast<std::size_t>(k.j)];
-      acceleration_.col(k.j) -= force / sj.mass;
-      angularAcceleration_.col(k.j) += k.g.branchJ.cross(-force) / sj.inertia;
-    }
-    f.force = force;
-    f.required = required;
-    // The state for the next step (World::updateFrictionStates): above mu_s N it slides; else it is
-    // static once the relative rolling and spin are inside eq47's ramp, where the resistance fades.
-    if (required > bound) {
-      f.state = FrictionState::Sliding;
-      return;
-    }
-    const double twist = spin.dot(n);
-    const double motion = std::max((spin - twist * n).norm() * effective, 0.5 * k.g.width * std::abs(twist));
-    f.state = motion < p.eps2 ? FrictionState::Static : FrictionState::Rolling;
+    f.force = held.force;
+    f.required = held.required;
+    const double rj = wall ? 0.0 : radius_[static_cast<std::size_t>(k.j)];
+    f.state = heldFrictionState(held.required, bound, spin, k.g.normal, k.g.width,
+                                rollingRadius(radius_[static_cast<std::size_t>(k.i)], rj), p);
   };
   // Chunk by chunk: by sphere and entry, for any thread count and schedule.
   for (PackingConstraints& lists : constraintsByChunk_) {
@@ -816,8 +792,7 @@ void PackingWorld::finish() {
   forEachCollision([&](std::size_t i, std::size_t e, int partner, bool wall, const ContactGeometry& g, double rate) {
     CollisionRecord r = recordSoFar(i, e, partner, wall);
     r.id = static_cast<int>(log_.size()) + 1;
-    r.residualOverlap = g.overlap;
-    r.normalVelocityEnd = rate;
+    closeUnfinished(r, g.overlap, rate);
     if (settings_.collisionLog) log_.push_back(r);
     (wall ? wallHistories_ : pairHistories_)[e].law.reset();
     (wall ? wallStatus_ : pairStatus_)[e] = Apart;
@@ -861,7 +836,7 @@ std::vector<ContactView> PackingWorld::contacts() const {
     v.record = recordSoFar(i, e, partner, wall);
     v.geometry = g;
     v.normalVelocity = rate;
-    v.force = (wall ? *wallLaw_ : *sphereLaw_).tension ? c.raw : std::max(c.raw, 0.0);  // eq31, at the last step
+    v.force = appliedForce((wall ? *wallLaw_ : *sphereLaw_).tension, g.overlap, c.raw);  // eq31, at the last step
     v.frame = ContactFrame::atBegin(g.normal);
     if (wall ? wallFriction_ : sphereFriction_) {
       const PackingFriction& f = (wall ? wallFrictions_ : pairFrictions_)[e];

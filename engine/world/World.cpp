@@ -1,6 +1,8 @@
 #include "engine/world/World.hpp"
 
 #include "engine/contact/CollisionOutcome.hpp"
+#include "engine/contact/ContactLifecycle.hpp"
+#include "engine/friction/RollingConstraint.hpp"
 #include "engine/events/EventLocator.hpp"
 #include "engine/core/MotionTotals.hpp"
 #include "engine/contact/EngineArchive.hpp"
@@ -45,15 +47,10 @@ World::World(std::vector<Sphere> spheres, std::vector<Wall> walls, MotionState i
   // Bodies touching at t = 0 (overlap within the tolerance times the smaller radius of the two)
   // start from that overlap; deeper overlaps are errors.
   auto admit = [&](const Key& key, double overlap, const std::string& what) {
-    if (overlap <= 0) return;
-    const double touch =
-        settings_.touchTolerance * (key.wall ? radius_[key.i] : std::min(radius_[key.i], radius_[key.j]));
-    if (overlap > touch) {
-      std::ostringstream msg;
-      msg << what << " overlap by " << overlap << " m at t = " << state_.t << " (touching allows " << touch << " m)";
-      throw std::invalid_argument(msg.str());
-    }
-    residual_[key] = overlap;
+    const double smaller = key.wall ? radius_[key.i] : std::min(radius_[key.i], radius_[key.j]);
+    if (const double start = admitTouching(overlap, smaller, settings_.touchTolerance, state_.t, [&] { return what; });
+        start > 0)
+      residual_[key] = start;
   };
   cells_.findPairs(state_.position, radius_, 0.0, pairs_);
   for (auto [i, j] : pairs_)
@@ -83,14 +80,6 @@ NormalSample World::sampleOf(const MotionState& s, const ActiveCollision& c, Con
   return NormalSample{s.t, g.overlap - c.record.referenceOverlap, normalVelocityOf(s, g, c.i, c.j, c.record.withWall)};
 }
 
-namespace {
-// eq31: no force for a negative overlap; clipped to max(0, R) unless the law allows tension.
-double applied(const NormalLaw& law, const NormalSample& sample, double raw) {
-  if (sample.overlap < 0) return 0;
-  return law.allowsTension() ? raw : std::max(raw, 0.0);
-}
-}  // namespace
-
 void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& out,
                      std::vector<ContactLoad>* loads) const {
   const auto count = s.position.cols();
@@ -118,7 +107,7 @@ void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& ou
     ContactGeometry g;
     const NormalSample sample = sampleOf(s, c, g);
     const double raw = c.law->force(sample, span);
-    const double R = applied(*c.lawType, sample, raw);
+    const double R = appliedForce(c.lawType->allowsTension(), sample.overlap, raw);
     const Vec3 force = -R * g.normal;  // on i; the normal points from i to j (eq30: -R_zeta)
     apply(c, force, g.branchI.cross(force), g.branchJ.cross(-force));
     if (loads) {
@@ -148,36 +137,27 @@ void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& ou
     }
     constraints.push_back(Constraint{k, g, kin.slip, R});
   }
-  // Rolling and static contacts (eq37, eq371): the tangential force that keeps the slip
-  // acceleration zero given every other force and torque, plus a relaxation of the residual slip
-  // over one time step; bounded by mu_s N (beyond it the contact slides: updateFrictionStates).
+  // Rolling and static contacts (eq37, eq371), one after the other given every force before them;
+  // beyond mu_s N the contact slides (updateFrictionStates).
+  auto response = [&](int b) {
+    return BodyResponse{out.acceleration.col(b), out.angularAcceleration.col(b), spheres_[b].mass, spheres_[b].inertia};
+  };
   for (const Constraint& k : constraints) {
     const ActiveCollision& c = active_[k.index];
-    const bool wall = c.record.withWall;
-    const Vec3& n = k.g.normal;
-    Vec3 accel = Vec3(out.acceleration.col(c.i)) + Vec3(out.angularAcceleration.col(c.i)).cross(k.g.branchI);
-    double mobility = 1 / spheres_[c.i].mass + k.g.branchI.squaredNorm() / spheres_[c.i].inertia;
-    if (!wall) {
-      accel -= Vec3(out.acceleration.col(c.j)) + Vec3(out.angularAcceleration.col(c.j)).cross(k.g.branchJ);
-      mobility += 1 / spheres_[c.j].mass + k.g.branchJ.squaredNorm() / spheres_[c.j].inertia;
-    }
-    const Vec3 wanted = accel + k.slip / settings_.timeStep;
-    Vec3 force = -(wanted - wanted.dot(n) * n) / mobility;
-    const double required = force.norm(), bound = c.frictionLaw->staticCoefficient * k.normalForce;
-    if (required > bound) force *= bound / required;
-    apply(c, force, k.g.branchI.cross(force), k.g.branchJ.cross(-force));
+    const BodyResponse bi = response(c.i);
+    const BodyResponse bj = c.record.withWall ? BodyResponse{} : response(c.j);
+    const HeldTangential held = holdRolling(k.g, bi, c.record.withWall ? nullptr : &bj, k.slip, settings_.timeStep,
+                                            c.frictionLaw->staticCoefficient * k.normalForce);
+    apply(c, held.force, k.g.branchI.cross(held.force), k.g.branchJ.cross(-held.force));
     if (loads) {
-      (*loads)[k.index].force = force;
-      (*loads)[k.index].required = required;
+      (*loads)[k.index].force = held.force;
+      (*loads)[k.index].required = held.required;
     }
   }
 }
 
 double World::effectiveRadius(const ActiveCollision& c) const {
-  const double ri = radius_[c.i];
-  if (c.record.withWall) return ri;
-  const double rj = radius_[c.j];
-  return ri * rj / (ri + rj);
+  return rollingRadius(radius_[c.i], c.record.withWall ? 0.0 : radius_[c.j]);
 }
 
 // Friction state changes at a committed point (eq28, eq38). Sliding -> rolling and rolling -> sliding
@@ -196,20 +176,12 @@ bool World::updateFrictionStates() {
       }
       continue;
     }
-    if (c.force > 0 && c.requiredTangential > p.staticCoefficient * c.force) {
-      c.friction = FrictionState::Sliding;
-      changed = true;
-      continue;
-    }
     const bool wall = c.record.withWall;
     const Vec3 w = Vec3(state_.omega.col(c.i)) - (wall ? Vec3::Zero() : Vec3(state_.omega.col(c.j)));
-    const double spin = w.dot(c.geometry.normal);
-    const double rollingSpeed = (w - spin * c.geometry.normal).norm() * effectiveRadius(c);
-    const double torsionSpeed = 0.5 * c.geometry.width * std::abs(spin);
-    // Rolling and static apply the same (continuous) loads, so this switch needs no restart: static
-    // is a contact whose rolling and spin are inside eq47's ramp, where the resistance fades out.
-    const double motion = std::max(rollingSpeed, torsionSpeed);
-    c.friction = motion < p.eps2 ? FrictionState::Static : FrictionState::Rolling;
+    const FrictionState next = heldFrictionState(c.force > 0 ? c.requiredTangential : 0.0, std::max(0.0, p.staticCoefficient * c.force),
+                                                 w, c.geometry.normal, c.geometry.width, effectiveRadius(c), p);
+    changed = changed || next == FrictionState::Sliding;  // the tangential force jumps
+    c.friction = next;
   }
   return changed;
 }
@@ -236,9 +208,7 @@ void World::refreshCommitted(const StepSpan& span) {
     c.force = load.normal;
     c.tangentialForce = load.force;
     c.requiredTangential = load.required;
-    c.record.peakForce = std::max(c.record.peakForce, c.force);
-    c.record.minForce = std::min(c.record.minForce, c.rawForce);
-    c.record.peakOverlap = std::max(c.record.peakOverlap, c.geometry.overlap);
+    trackPeaks(c.record.peakForce, c.record.minForce, c.record.peakOverlap, c.force, c.rawForce, c.geometry.overlap);
   }
 }
 
@@ -504,9 +474,7 @@ void World::completeRegularStep(const MotionState& s, double from) {
   bool ended = false;
   for (std::size_t k = active_.size(); k-- > 0;) {
     const ActiveCollision& c = active_[k];
-    const bool decaying = c.rawForce > 0 && c.rawForce < settings_.decayThreshold * c.record.peakForce &&
-                          2.0 * c.rawForce - c.previousRawForce > 0;
-    if (decaying) {
+    if (forceDecayed(c.rawForce, c.previousRawForce, c.record.peakForce, settings_.decayThreshold)) {
       end(k, EndCriterion::ForceDecayed);
       ++events_;
       ended = true;
@@ -577,8 +545,7 @@ void World::begin(const Candidate& cand) {
   c.geometry = g;
   c.normalVelocity = sample.rate;
   c.frictionLaw = cand.wall ? &laws_.wallFriction : &laws_.sphereFriction;
-  if (c.frictionLaw->enabled())
-    c.friction = slipOf(state_, c).norm() > c.frictionLaw->eps2 ? FrictionState::Sliding : FrictionState::Rolling;
+  if (c.frictionLaw->enabled()) c.friction = frictionStateAtBegin(slipOf(state_, c).norm(), *c.frictionLaw);
   active_.push_back(std::move(c));
 }
 
@@ -597,15 +564,11 @@ void World::end(std::size_t index, EndCriterion criterion) {
   CollisionRecord rec = c.record;
   ContactGeometry g;
   const NormalSample sample = sampleOf(state_, c, g);
-  rec.endTime = state_.t;
-  rec.end = criterion;
-  rec.residualOverlap = g.overlap;
-  rec.normalVelocityEnd = sample.rate;
-  rec.deformed = criterion == EndCriterion::ForceVanished || criterion == EndCriterion::ForceDecayed;
+  closeRecord(rec, criterion, state_.t, g.overlap, sample.rate);
   rec.outcome = classify(c, criterion);
   const Key key{c.i, c.j, rec.withWall};
-  if (g.overlap > 0)
-    residual_[key] = g.overlap;  // re-contact rule: a new collision begins past this overlap
+  if (const double residual = residualAfter(g.overlap); residual > 0)
+    residual_[key] = residual;
   else
     residual_.erase(key);
   log_.push_back(rec);
@@ -615,10 +578,7 @@ void World::end(std::size_t index, EndCriterion criterion) {
 void World::finish() {
   for (ActiveCollision& c : active_) {
     CollisionRecord rec = c.record;
-    rec.end = EndCriterion::Unfinished;
-    rec.outcome = Outcome::Unfinished;
-    rec.residualOverlap = c.geometry.overlap;
-    rec.normalVelocityEnd = c.normalVelocity;
+    closeUnfinished(rec, c.geometry.overlap, c.normalVelocity);
     log_.push_back(rec);
   }
   active_.clear();

@@ -1,0 +1,65 @@
+#pragma once
+// The life of a collision, as both engines live it: admission of bodies touching at t = 0, the
+// applied force (eq31's clip), Def. 3's decay end (eq26), the peaks it records, how it closes its
+// record (Defs. 2-3) and what it leaves for a re-contact. The engines keep the integration, the
+// contact search and the storage, and call these on their own layout; each rule is written here once.
+#include "engine/contact/CollisionRecord.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <string>
+
+namespace fracviz {
+
+// Bodies touching at t = 0 start from their overlap, up to `tolerance` times the smaller radius of
+// the two; a deeper one is an error (std::invalid_argument: what(), "overlap by ... m at t = ...").
+// Returns the overlap the pair starts from: 0 if apart.
+double admitTouching(double overlap, double smallerRadius, double tolerance, double t,
+                     const std::function<std::string()>& what);
+
+// eq31: no force for a negative overlap; R clipped to max(0, R) unless the law allows tension.
+inline double appliedForce(bool tension, double overlap, double raw) {
+  if (overlap < 0) return 0;
+  return tension ? raw : std::max(raw, 0.0);
+}
+
+// eq26 (Def. 3): R -> 0+ below `threshold` times the collision's peak without crossing zero, and
+// still falling (the next step, extrapolated, stays above zero).
+inline bool forceDecayed(double raw, double previousRaw, double peakForce, double threshold) {
+  return raw > 0 && raw < threshold * peakForce && 2 * raw - previousRaw > 0;
+}
+
+// The peaks a collision's record keeps at each committed point: the applied force, the most
+// negative raw force (written only when it is one: an engine may keep it apart from the hot data)
+// and the geometric overlap.
+inline void trackPeaks(double& peakForce, double& minForce, double& peakOverlap, double applied, double raw,
+                       double overlap) {
+  peakForce = std::max(peakForce, applied);
+  if (raw < minForce) minForce = raw;
+  peakOverlap = std::max(peakOverlap, overlap);
+}
+
+// A collision ends at endTime by `why` (Def. 2: eq24, eq25; Def. 3: eq26): the record's end, with
+// the geometric overlap and the normal rate there. Def. 5: an end by the force leaves it deformed.
+// The caller adds the outcome (Defs. 4-6, engine/contact/CollisionOutcome.hpp).
+inline void closeRecord(CollisionRecord& r, EndCriterion why, double endTime, double overlap, double rate) {
+  r.endTime = std::max(endTime, r.beginTime);
+  r.end = why;
+  r.deformed = why == EndCriterion::ForceVanished || why == EndCriterion::ForceDecayed;
+  r.residualOverlap = overlap;
+  r.normalVelocityEnd = rate;
+}
+
+// A collision still going when the run ends: its record as far as it got.
+inline void closeUnfinished(CollisionRecord& r, double overlap, double rate) {
+  r.end = EndCriterion::Unfinished;
+  r.outcome = Outcome::Unfinished;
+  r.residualOverlap = overlap;
+  r.normalVelocityEnd = rate;
+}
+
+// The re-contact rule (docs/physics.md): a collision that ends with the pair overlapping leaves that
+// overlap, and the pair's next collision begins past it (Def. 1); 0: the pair is free.
+inline double residualAfter(double overlap) { return overlap > 0 ? overlap : 0; }
+
+}  // namespace fracviz
