@@ -6,7 +6,8 @@ add_library(fracviz_engine STATIC
   CollisionRecord.cpp EventLocator.cpp Integrator.cpp LinkedCells.cpp World.cpp
   HeadOnCollision.cpp Calibration.cpp HardSphereLine.cpp ConversionDegreeRule.cpp
   ColumnExperiment.cpp CompleteEllipticIntegrals.cpp TorsionSlidingFunctions.cpp Friction.cpp StateArchive.cpp
-  CollisionOutcome.cpp DriftCrossing.cpp MotionTotals.cpp NeighbourList.cpp PackingWorld.cpp BalancedBlocks.cpp EngineArchive.cpp)
+  CollisionOutcome.cpp DriftCrossing.cpp MotionTotals.cpp NeighbourList.cpp PackingWorld.cpp BalancedBlocks.cpp EngineArchive.cpp
+  IdOrderRelease.cpp)
 target_include_directories(fracviz_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fracviz_engine PUBLIC Eigen3::Eigen GSL::gsl PRIVATE fracviz_options)
 target_compile_features(fracviz_engine PUBLIC cxx_std_20)

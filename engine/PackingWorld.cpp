@@ -706,12 +706,19 @@ void PackingWorld::collectEnded() {
   });
   for (PackingEnded& e : all) {
     CollisionRecord& r = e.record;
-    r.id = static_cast<int>(log_.size()) + 1;
     r.first = spheres_[static_cast<std::size_t>(e.i)].id;
     r.second = e.wall ? walls_[static_cast<std::size_t>(e.j)].id : spheres_[static_cast<std::size_t>(e.j)].id;
-    log_.push_back(r);
+    logRecord(r);
   }
   all.clear();
+}
+
+void PackingWorld::logRecord(CollisionRecord& r) {
+  r.id = static_cast<int>(++logged_);
+  if (sink_)
+    sink_->ended(r);
+  else
+    log_.push_back(r);
 }
 
 void PackingWorld::rebuildNeighbours() {
@@ -819,10 +826,9 @@ CollisionRecord PackingWorld::recordSoFar(std::size_t i, std::size_t e, int part
 void PackingWorld::finish() {
   forEachCollision([&](std::size_t i, std::size_t e, int partner, bool wall, const ContactGeometry& g, double rate) {
     CollisionRecord r = recordSoFar(i, e, partner, wall);
-    r.id = static_cast<int>(log_.size()) + 1;
     r.residualOverlap = g.overlap;
     r.normalVelocityEnd = rate;
-    if (settings_.collisionLog) log_.push_back(r);
+    if (settings_.collisionLog) logRecord(r);
     (wall ? wallHistories_ : pairHistories_)[e].law.reset();
     (wall ? wallStatus_ : pairStatus_)[e] = Apart;
   });
@@ -1000,6 +1006,7 @@ void PackingWorld::restore(StateReader& in) {
   steps_ = static_cast<std::size_t>(steps);
   ended_ = static_cast<std::size_t>(ended);
   log_ = std::move(log);
+  logged_ = settings_.collisionLog ? ended_ : 0;  // before finish(), every collision that ended was logged
   // Every entry not apart is written at the next step; the apart ones hold zero, as in the run.
   sizeForces();
 }

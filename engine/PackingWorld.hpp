@@ -84,6 +84,7 @@ class PackingWorld final : public Simulation {
   // Ended collisions in the order they ended (within a step: by sphere, then partner, walls last);
   // ids number the log in that order.
   const CollisionLog& log() const override { return log_; }
+  void streamCollisions(CollisionSink* sink) override { sink_ = sink; }  // ids are given at the end: already in order
   std::size_t endedCount() const { return ended_; }  // collisions ended so far, logged or not
   std::size_t stepCount() const override { return steps_; }
   std::size_t eventCount() const override { return 0; }  // no step is split: events are located per contact
@@ -135,6 +136,7 @@ class PackingWorld final : public Simulation {
   void saveSlots(StateWriter& out, bool wall) const;
   void restoreSlots(StateReader& in, bool wall);
   void collectEnded();
+  void logRecord(CollisionRecord& r);  // every record logged: numbered, then to log_ or the sink
 
   std::vector<Sphere> spheres_;
   std::vector<double> radius_, inverseMass_;
@@ -160,6 +162,8 @@ class PackingWorld final : public Simulation {
   std::unique_ptr<PackingLawKernel> sphereLaw_, wallLaw_;
   std::vector<std::vector<PackingEnded>> endedByThread_;
   CollisionLog log_;
+  CollisionSink* sink_ = nullptr;
+  std::size_t logged_ = 0;  // records logged, to log_ or the sink: the last id given
   CommitObserver observer_;
   double startTime_ = 0;
   std::size_t steps_ = 0;

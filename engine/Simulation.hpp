@@ -4,6 +4,7 @@
 // packings, each event located per contact). The scene's "engine" chooses (docs/scenes.md).
 #include "engine/Body.hpp"
 #include "engine/CollisionLog.hpp"
+#include "engine/CollisionSink.hpp"
 #include "engine/ContactFrame.hpp"
 #include "engine/ContactGeometry.hpp"
 #include "engine/Friction.hpp"
@@ -40,14 +41,21 @@ class Simulation {
 
   virtual void step() = 0;    // one step (World: or to the next collision event inside it)
   // Close the run: collisions still going are logged as unfinished, and the log is then in order of
-  // id, as the outputs list it (they write it as it is, without a copy: it can take gigabytes).
+  // id, as the outputs list it. With a sink attached they go to the sink, and every record has then
+  // been handed on.
   virtual void finish() = 0;
 
   virtual double time() const = 0;
   virtual const MotionState& state() const = 0;
   virtual const std::vector<Sphere>& spheres() const = 0;
   virtual const std::vector<Wall>& walls() const = 0;
+  // The records kept in memory: every one logged so far without a sink; with a sink, only those
+  // World holds back until a lower id ends (none after finish()).
   virtual const CollisionLog& log() const = 0;
+  // Hands every record logged from now on to `sink` (not owned; it must outlive the run or be
+  // detached with nullptr) instead of keeping it in log(). Attach before the first step, or right
+  // after restore() with the sink continued from the same checkpoint.
+  virtual void streamCollisions(CollisionSink* sink) = 0;
   virtual std::size_t stepCount() const = 0;
   virtual std::size_t eventCount() const = 0;  // steps split at a collision event (0 for PackingWorld)
 

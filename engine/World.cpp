@@ -3,6 +3,7 @@
 #include "engine/CollisionOutcome.hpp"
 #include "engine/EventLocator.hpp"
 #include "engine/MotionTotals.hpp"
+#include "engine/IdOrderRelease.hpp"
 #include "engine/EngineArchive.hpp"
 #include "engine/StateArchive.hpp"
 
@@ -608,8 +609,8 @@ void World::end(std::size_t index, EndCriterion criterion) {
     residual_[key] = g.overlap;  // re-contact rule: a new collision begins past this overlap
   else
     residual_.erase(key);
-  log_.push_back(rec);
   active_.erase(active_.begin() + static_cast<std::ptrdiff_t>(index));
+  logEnded(rec);
 }
 
 void World::finish() {
@@ -619,10 +620,29 @@ void World::finish() {
     rec.outcome = Outcome::Unfinished;
     rec.residualOverlap = c.geometry.overlap;
     rec.normalVelocityEnd = c.normalVelocity;
-    log_.push_back(rec);
+    logEnded(rec);
   }
   active_.clear();
   std::sort(log_.begin(), log_.end(), [](const CollisionRecord& a, const CollisionRecord& b) { return a.id < b.id; });
+  if (sink_) releaseInIdOrder(log_, nextId_, *sink_);
+}
+
+void World::logEnded(const CollisionRecord& rec) {
+  if (sink_)
+    holdInIdOrder(log_, rec, lowestOpenId(), *sink_);
+  else
+    log_.push_back(rec);
+}
+
+int World::lowestOpenId() const {
+  int lowest = nextId_;
+  for (const ActiveCollision& c : active_) lowest = std::min(lowest, c.record.id);
+  return lowest;
+}
+
+void World::streamCollisions(CollisionSink* sink) {
+  sink_ = sink;
+  if (sink_) releaseInIdOrder(log_, lowestOpenId(), *sink_);  // what an in-memory log held before
 }
 
 std::vector<ContactView> World::contacts() const {

@@ -92,6 +92,7 @@ class World final : public Simulation {
   const std::vector<ActiveCollision>& active() const { return active_; }
   std::vector<ContactView> contacts() const override;  // active(), as the outputs read it
   const CollisionLog& log() const override { return log_; }
+  void streamCollisions(CollisionSink* sink) override;
   std::size_t stepCount() const override { return steps_; }
   std::size_t eventCount() const override { return events_; }
 
@@ -150,6 +151,8 @@ class World final : public Simulation {
   void begin(const Candidate& c);
   int clusterSize(const Candidate& c) const;
   void end(std::size_t index, EndCriterion criterion);
+  void logEnded(const CollisionRecord& rec);  // every record logged: to log_, or to the sink in order of id
+  int lowestOpenId() const;                   // the lowest id in progress, else the next to be given
   Outcome classify(const ActiveCollision& c, EndCriterion criterion) const;
   void forgetSeparated();
 
@@ -164,7 +167,8 @@ class World final : public Simulation {
   LinkedCells cells_;
   std::vector<ActiveCollision> active_;
   std::map<Key, double> residual_;  // overlap left by a collision that ended with the pair overlapping
-  CollisionLog log_;
+  CollisionLog log_;  // with a sink: the records held until every lower id has ended (IdOrderRelease)
+  CollisionSink* sink_ = nullptr;
   Observer observer_;
   long long gridIndex_ = 0;
   double startTime_ = 0;
