@@ -4,7 +4,6 @@
 #include "engine/StateArchive.hpp"
 #include "results/AtomicFile.hpp"
 #include "results/BuildInfo.hpp"
-#include "results/CollisionLogWriter.hpp"
 #include "results/RunRecorder.hpp"
 #include "results/SummaryWriter.hpp"
 #include "scene/WorldBuilder.hpp"
@@ -103,6 +102,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
       } else {
         recorder = std::make_unique<RunRecorder>(dir, run, *world, options.version);
       }
+      world->streamCollisions(&recorder->collisions());
       world->observeCommits([&](const Simulation& w, CommitKind kind) {
         recorder->observe(w, kind);
         bar.update((done + w.time()) / total, "variant " + run.name, w.time());
@@ -132,17 +132,18 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
       world->finish();
       world->observeCommits(nullptr);
       recorder->close(*world, complete);
-      writeCollisionLog(dir / "collisions.csv", world->log());
+      world->streamCollisions(nullptr);
       AtomicFile resolved(dir / "scene.json");
       resolved.stream() << run.resolved.dump(2) << '\n';
       resolved.commit();
-      summary.add(run, *world, complete);
+      summary.add(run, *world, recorder->collisions().tally(), complete);
       summary.write();
       if (complete && checkpointing && index + 1 < scene.runs.size()) checkpoint(index + 1, nullptr, nullptr);
     } catch (const std::exception& e) {
       bar.clear();
       if (world) world->observeCommits(nullptr);
       if (recorder) recorder->abandon(*world);
+      if (world) world->streamCollisions(nullptr);
       const std::string when = world ? " at t = " + seconds(world->time()) + " s" : std::string();
       try {  // summary.json says which run failed, where and why; the runs before it stay listed
         summary.addFailed(run, world ? world->time() : 0.0, e.what());
@@ -156,7 +157,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
     lastTime = world->time();
     if (!options.quiet) {
       bar.clear();
-      const std::size_t n = world->log().size();
+      const std::size_t n = recorder->collisions().rows();
       report << run.name << ": " << n << (n == 1 ? " collision, " : " collisions, ") << world->stepCount()
              << " steps, " << world->eventCount() << " events, " << recorder->frames() << " frames"
              << (complete ? "" : " (stopped at t = " + seconds(world->time()) + " s)") << std::endl;

@@ -9,8 +9,17 @@
 
 #include <filesystem>
 #include <span>
+#include <string>
+#include <string_view>
 
 namespace fracviz {
+
+// The header line, with its newline.
+extern const std::string_view collisionLogHeader;
+
+// Appends `r`'s row, with its newline, to `line`: the one format of collisions.csv, whether the log
+// is written at once or streamed (results/CollisionStream).
+void appendCollisionRow(std::string& line, const CollisionRecord& r);
 
 // `log` in order of id, as Simulation::finish leaves it: the rows are written as they come.
 void writeCollisionLog(const std::filesystem::path& file, std::span<const CollisionRecord> log);

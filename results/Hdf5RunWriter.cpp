@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <fstream>
 #include <stdexcept>
 #include <string_view>
 #include <utility>
@@ -96,6 +97,11 @@ std::vector<hsize_t> piecesBeside(const std::filesystem::path& target) {
   return firsts;
 }
 
+// Where the rows of /collisions wait until close(): run.h5.collisions.partial beside it.
+std::filesystem::path spillPath(const std::filesystem::path& target) { return target.string() + ".collisions.partial"; }
+
+constexpr std::size_t spillBlockRows = 4096;  // rows gathered before they go to the spill file
+
 void removeFile(const std::filesystem::path& file) {
   std::error_code ignored;
   std::filesystem::remove(file, ignored);
@@ -126,6 +132,11 @@ struct Hdf5RunWriter::Impl {
   std::vector<hsize_t> closedPieces;  // the first frames of the pieces before it, ascending
   int flushEvery = 100;
   bool closed = false;
+  // The rows appended: the first `spilled` in the spill file, the rest gathered here.
+  std::ofstream spill;
+  std::vector<CollisionRow> spillBlock;
+  hsize_t spilled = 0;
+  bool spillNeeded = false;  // by a checkpoint: it holds rows one saved
 
   std::filesystem::path mainPath() const { return temporaryPath(target); }
   std::filesystem::path writingPath() const { return writingMain ? mainPath() : piecePath(target, pieceFirst); }
@@ -328,9 +339,8 @@ struct Hdf5RunWriter::Impl {
     }
   }
 
-  // /collisions from the log, in order of id (Simulation::finish), whole chunks at a time: a large
-  // packing logs millions of collisions, and the table is never held twice.
-  void writeCollisions(const CollisionLog& log) const {
+  // The memory type of a CollisionRow, the table's columns in collisions.csv's order.
+  Id collisionType() const {
     Id memType = fail.check(H5Tcreate(H5T_COMPOUND, sizeof(CollisionRow)), H5Tclose, "collision type");
     Id criterionType = fail.check(H5Tcopy(H5T_C_S1), H5Tclose, "collision type");
     fail.check(H5Tset_size(criterionType, sizeof(CollisionRow::endCriterion)), "collision type");
@@ -362,12 +372,91 @@ struct Hdf5RunWriter::Impl {
         {"restitution", HOFFSET(CollisionRow, restitution), H5T_NATIVE_DOUBLE},
     };
     for (const Column& c : columns) fail.check(H5Tinsert(memType, c.name, c.offset, c.type), "collision type");
+    return memType;
+  }
+
+  // The spill file of the rows appended: must not be a link or anything but a file fracviz wrote.
+  std::filesystem::path spillFile(bool mayExist) const {
+    const std::filesystem::path path = spillPath(target);
+    std::error_code ec;
+    const std::filesystem::file_status status = std::filesystem::symlink_status(path, ec);
+    if (status.type() != std::filesystem::file_type::not_found &&
+        (status.type() != std::filesystem::file_type::regular || !mayExist))
+      throw std::runtime_error("cannot write " + path.string() + ": something other than fracviz's own file is there");
+    return path;
+  }
+
+  void appendCollision(const CollisionRecord& r) {
+    spillBlock.push_back(rowOf(r));
+    if (spillBlock.size() >= spillBlockRows) flushSpill();
+  }
+
+  // The rows gathered, to the spill file (created by the first).
+  void flushSpill() {
+    if (spillBlock.empty()) return;
+    if (!spill.is_open()) {
+      const std::filesystem::path path = spillFile(spilled > 0);
+      spill.open(path, std::ios::binary | (spilled > 0 ? std::ios::app : std::ios::trunc));
+      if (!spill) throw std::runtime_error("cannot create " + path.string());
+    }
+    spill.write(reinterpret_cast<const char*>(spillBlock.data()),
+                static_cast<std::streamsize>(spillBlock.size() * sizeof(CollisionRow)));
+    if (!spill) throw std::runtime_error("cannot write " + spillPath(target).string());
+    spilled += spillBlock.size();
+    spillBlock.clear();
+  }
+
+  // A restart: the spill file cut back to the checkpoint's `spilled` rows. A stopped run's close()
+  // built /collisions and removed the file: its first rows, in the main file, are those rows.
+  void resumeSpill() {
+    const std::filesystem::path path = spillFile(true);
+    const auto bytes = static_cast<std::uintmax_t>(spilled * sizeof(CollisionRow));
+    std::error_code ec;
+    if (std::filesystem::exists(path, ec)) {
+      const std::uintmax_t length = std::filesystem::file_size(path, ec);
+      if (ec || length < bytes)
+        throw std::runtime_error("cannot continue " + path.string() + ": it holds fewer than the " + std::to_string(spilled) +
+                                 " collisions it had at the checkpoint");
+      std::filesystem::resize_file(path, bytes, ec);
+      if (ec) throw std::runtime_error("cannot cut " + path.string() + " back to the checkpoint: " + ec.message());
+    } else if (spilled > 0) {
+      Id f = fail.check(H5Fopen(mainPath().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open");
+      Id d = fail.check(H5Dopen2(f, "collisions", H5P_DEFAULT), H5Dclose, "/collisions");
+      Id space = fail.check(H5Dget_space(d), H5Sclose, "/collisions");
+      hsize_t rows = 0;
+      if (H5Sget_simple_extent_ndims(space) != 1 || H5Sget_simple_extent_dims(space, &rows, nullptr) < 0 || rows < spilled)
+        fail.refuse("/collisions holds fewer than the " + std::to_string(spilled) + " collisions of the checkpoint");
+      Id memType = collisionType();
+      std::ofstream out(path, std::ios::binary | std::ios::trunc);
+      std::vector<CollisionRow> block(spillBlockRows);
+      for (hsize_t first = 0; first < spilled; first += spillBlockRows) {
+        const hsize_t length = std::min<hsize_t>(spillBlockRows, spilled - first);
+        fail.check(H5Sselect_hyperslab(space, H5S_SELECT_SET, &first, nullptr, &length, nullptr), "/collisions");
+        Id memory = fail.check(H5Screate_simple(1, &length, nullptr), H5Sclose, "/collisions");
+        fail.check(H5Dread(d, memType, memory, space, H5P_DEFAULT, block.data()), "read /collisions");
+        out.write(reinterpret_cast<const char*>(block.data()), static_cast<std::streamsize>(length * sizeof(CollisionRow)));
+      }
+      if (!out.flush()) throw std::runtime_error("cannot write " + path.string());
+    }
+    if (spilled == 0) removeFile(path);
+    spillNeeded = spilled > 0;
+  }
+
+  // /collisions: the spilled rows, then `log` (in order of id, Simulation::finish), whole chunks at
+  // a time: a large packing logs millions of collisions, and the table is never held in memory.
+  void writeCollisions(const CollisionLog& log) {
+    Id memType = collisionType();
     Id fileType = fail.check(H5Tcopy(memType), H5Tclose, "collision type");
     fail.check(H5Tpack(fileType), "collision type");
 
     Id d = extendible(file, "collisions", {}, fileType, sizeof(CollisionRow), nullptr, 1024);
-    if (log.empty()) return;
-    const hsize_t n = log.size();
+    flushSpill();
+    if (spill.is_open()) {
+      spill.close();
+      if (spill.fail()) throw std::runtime_error("cannot write " + spillPath(target).string());
+    }
+    const hsize_t n = spilled + log.size();
+    if (n == 0) return;
     fail.check(H5Dset_extent(d, &n), "/collisions");
     hsize_t chunk = 1;
     {
@@ -376,10 +465,18 @@ struct Hdf5RunWriter::Impl {
     }
     const hsize_t block = 64 * chunk;  // rows written at a time: 64 chunks, about 4 MB
     std::vector<CollisionRow> rows(static_cast<std::size_t>(std::min(n, block)));
+    std::ifstream in;
+    if (spilled > 0) {
+      in.open(spillFile(true), std::ios::binary);
+      if (!in) throw std::runtime_error("cannot read " + spillPath(target).string());
+    }
     Id space = fail.check(H5Dget_space(d), H5Sclose, "/collisions");
     for (hsize_t first = 0; first < n; first += block) {
       const hsize_t length = std::min(block, n - first);
-      for (hsize_t k = 0; k < length; ++k) rows[k] = rowOf(log[static_cast<std::size_t>(first + k)]);
+      const hsize_t fromSpill = first < spilled ? std::min(length, spilled - first) : 0;
+      if (fromSpill > 0 && !in.read(reinterpret_cast<char*>(rows.data()), static_cast<std::streamsize>(fromSpill * sizeof(CollisionRow))))
+        throw std::runtime_error("cannot read " + spillPath(target).string() + ": it is shorter than its rows");
+      for (hsize_t k = fromSpill; k < length; ++k) rows[k] = rowOf(log[static_cast<std::size_t>(first + k - spilled)]);
       fail.check(H5Sselect_hyperslab(space, H5S_SELECT_SET, &first, nullptr, &length, nullptr), "/collisions");
       Id memory = fail.check(H5Screate_simple(1, &length, nullptr), H5Sclose, "/collisions");
       fail.check(H5Dwrite(d, memType, memory, space, H5P_DEFAULT, rows.data()), "/collisions");
@@ -509,6 +606,7 @@ Hdf5RunWriter::Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& r
   Impl& m = *impl_;
   m.target = file;
   m.count = resume.getCount();
+  m.spilled = resume.getCount();
   m.fail.verb = "cannot continue";
   m.fail.file = temporaryPath(file).string();
   m.flushEvery = std::max(1, run.flushEvery);
@@ -533,6 +631,7 @@ Hdf5RunWriter::Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& r
   }
   for (hsize_t first : stale) removeFile(piecePath(file, first));
   removeFile(mergedPath(file));
+  m.resumeSpill();
   m.fail.verb = "cannot write";
   m.createPiece();
 }
@@ -541,7 +640,13 @@ void Hdf5RunWriter::save(StateWriter& out) {
   Impl& m = *impl_;
   m.startPiece();
   out.putCount(m.count);
+  m.flushSpill();
+  if (m.spill.is_open() && !m.spill.flush()) throw std::runtime_error("cannot write " + spillPath(m.target).string());
+  out.putCount(m.spilled);
+  m.spillNeeded = m.spilled > 0;
 }
+
+void Hdf5RunWriter::appendCollision(const CollisionRecord& record) { impl_->appendCollision(record); }
 
 Hdf5RunWriter::~Hdf5RunWriter() {
   Impl& m = *impl_;
@@ -550,6 +655,8 @@ Hdf5RunWriter::~Hdf5RunWriter() {
   // What a checkpoint may still need stays: the main file once a piece was begun, and the closed pieces.
   removeFile(m.writingPath());
   removeFile(mergedPath(m.target));
+  m.spill.close();
+  if (!m.spillNeeded) removeFile(spillPath(m.target));
 }
 
 std::size_t Hdf5RunWriter::frames() const { return static_cast<std::size_t>(impl_->count); }
@@ -617,6 +724,7 @@ void Hdf5RunWriter::close(const Simulation& world, bool complete) {
     if (ec) throw std::runtime_error("cannot rename " + mergedPath(m.target).string() + " to " + m.target.string() + ": " + ec.message());
     m.removePieces();
   }
+  removeFile(spillPath(m.target));  // its rows are in /collisions
   m.closed = true;
 }
 

@@ -16,6 +16,12 @@
 // of run.h5.partial (its frames up to the first piece) and the pieces' frames (each up to the
 // next; a frame larger than a chunk is copied as its compressed chunks), and removes them. A restart takes the pieces that start before the checkpoint's frame
 // count, reads them without writing, removes the later ones and starts a new piece.
+//
+// The collision table. A streamed log (results/CollisionStream) hands each row to appendCollision(),
+// which spills it to run.h5.collisions.partial, a flat file of the table's rows: the HDF5 file a
+// row would go to may be closed by the next checkpoint, and a flat file is cut back to a
+// checkpoint's row count by a restart. close() builds /collisions from it (then removes it), as
+// it built it from the whole log in memory, so the table is the same.
 #include "engine/StateArchive.hpp"
 #include "engine/Simulation.hpp"
 #include "results/ParticleLoads.hpp"
@@ -47,13 +53,17 @@ class Hdf5RunWriter {
   // The world's committed state as the next frame.
   void writeFrame(const Simulation& world, const ParticleLoads& loads);
 
-  // After world.finish(): writes /collisions from world.log(), `complete` and `time_reached`
-  // (world.time()), closes the file and renames it. Throws std::runtime_error.
+  // A row of /collisions, in order of id.
+  void appendCollision(const CollisionRecord& record);
+
+  // After world.finish(): writes /collisions (the rows appended, then world.log()'s), `complete`
+  // and `time_reached` (world.time()), closes the file and renames it. Throws std::runtime_error.
   void close(const Simulation& world, bool complete);
 
   std::size_t frames() const;
 
-  // For a checkpoint: closes the file being written, begins the next piece, saves the number of frames.
+  // For a checkpoint: closes the file being written, begins the next piece, saves the number of
+  // frames; puts the rows appended on disk and saves their number.
   void save(StateWriter& out);
 
  private:

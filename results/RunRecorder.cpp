@@ -10,6 +10,7 @@ RunRecorder::RunRecorder(const std::filesystem::path& dir, const RunSpec& run, c
     particles_ = std::make_unique<ParticleSeriesWriter>(dir, world, run.particleSeries, run.localFrames);
   if (run.vtk) vtk_ = std::make_unique<VtkFrameWriter>(dir / "frames", world);
   if (run.hdf5) hdf5_ = std::make_unique<Hdf5RunWriter>(dir / "run.h5", run, world, version);
+  collisions_.emplace(dir / "collisions.csv", hdf5_.get(), run.summaryCollisions);
 }
 
 namespace {
@@ -27,6 +28,7 @@ RunRecorder::RunRecorder(const std::filesystem::path& dir, const RunSpec& run, c
     particles_ = std::make_unique<ParticleSeriesWriter>(dir, world, run.particleSeries, run.localFrames, &resume);
   if (run.vtk) vtk_ = std::make_unique<VtkFrameWriter>(dir / "frames", world, resume);
   if (run.hdf5) hdf5_ = std::make_unique<Hdf5RunWriter>(dir / "run.h5", run, resume);
+  collisions_.emplace(dir / "collisions.csv", hdf5_.get(), run.summaryCollisions, resume);
 }
 
 void RunRecorder::save(StateWriter& out) {
@@ -37,6 +39,7 @@ void RunRecorder::save(StateWriter& out) {
   if (particles_) particles_->save(out);
   if (vtk_) vtk_->save(out);
   if (hdf5_) hdf5_->save(out);
+  collisions_->save(out);
 }
 
 void RunRecorder::observe(const Simulation& world, CommitKind kind) {
@@ -62,6 +65,7 @@ void RunRecorder::close(const Simulation& world, bool complete) {
   if (particles_) particles_->commit();
   if (vtk_) vtk_->close();
   if (hdf5_) hdf5_->close(world, complete);
+  collisions_->close(world);
 }
 
 void RunRecorder::abandon(const Simulation& world) noexcept {

@@ -1,13 +1,16 @@
 #pragma once
-// Everything a run writes frame by frame, under the variant's folder: timeseries.csv, the VTK
+// Everything a run writes as it goes, under the variant's folder: timeseries.csv, the VTK
 // frames (frames/, if output.vtk) and run.h5 (if output.hdf5), all at the frames of one
-// FrameSchedule (so frame k is the same state in every file).
+// FrameSchedule (so frame k is the same state in every file); and collisions.csv with run.h5's
+// /collisions and summary.json's collisions, from the log streamed to collisions().
 //
-// Use: construct before the first step, observe(world, Start), pass every commit to observe(),
-// then after the last step writeFinalFrame(), world.finish(), close(). A run that failed calls
+// Use: construct before the first step, world.streamCollisions(&collisions()), observe(world,
+// Start), pass every commit to observe(), then after the last step writeFinalFrame(),
+// world.finish(), close(). A run that failed calls
 // abandon() instead: the VTK collections and run.h5 are closed as incomplete, timeseries.csv is
 // dropped (as before), and nothing is left under a .partial name.
 #include "engine/Simulation.hpp"
+#include "results/CollisionStream.hpp"
 #include "results/FrameSchedule.hpp"
 #include "results/Hdf5RunWriter.hpp"
 #include "results/ParticleLoads.hpp"
@@ -49,6 +52,9 @@ class RunRecorder {
   void abandon(const Simulation& world) noexcept;
 
   std::size_t frames() const { return frames_; }
+  // The sink for the world's collision log (Simulation::streamCollisions).
+  CollisionStream& collisions() { return *collisions_; }
+  const CollisionStream& collisions() const { return *collisions_; }
 
  private:
   void writeFrame(const Simulation& world);
@@ -59,6 +65,7 @@ class RunRecorder {
   std::unique_ptr<ParticleSeriesWriter> particles_;
   std::unique_ptr<VtkFrameWriter> vtk_;
   std::unique_ptr<Hdf5RunWriter> hdf5_;
+  std::optional<CollisionStream> collisions_;  // always there once constructed
   std::size_t frames_ = 0;
 };
 

@@ -23,16 +23,16 @@ SummaryWriter::SummaryWriter(std::filesystem::path file, const std::string& scen
                {"variants", Json::array()}};
 }
 
-void SummaryWriter::add(const RunSpec& run, const Simulation& world, bool complete) {
+void SummaryWriter::add(const RunSpec& run, const Simulation& world, const CollisionTally& tally, bool complete) {
   Json entry = {{"name", run.name},
                 {"description", run.description},
                 {"complete", complete},
                 {"time_reached", world.time()},
                 {"steps", world.stepCount()},
                 {"events", world.eventCount()}};
-  if (run.summaryCollisions) {
+  if (tally.listing()) {
     Json collisions = Json::array();
-    for (const CollisionRecord& r : world.log()) {
+    for (const CollisionRecord& r : tally.records()) {
       const bool finished = r.end != EndCriterion::Unfinished;
       collisions.push_back({{"id", r.id},
                             {"pair", pairLabel(r)},
@@ -48,12 +48,9 @@ void SummaryWriter::add(const RunSpec& run, const Simulation& world, bool comple
     entry["collisions"] = std::move(collisions);
   } else {  // a dense packing ends millions: counts here, every one of them in collisions.csv
     Json ends = Json::object(), outcomes = Json::object();
-    auto count = [](Json& n) { n = n.is_null() ? 1 : n.get<std::size_t>() + 1; };
-    for (const CollisionRecord& r : world.log()) {
-      count(ends[std::string(toString(r.end))]);
-      count(outcomes[std::string(toString(r.outcome))]);
-    }
-    entry["collision_count"] = world.log().size();
+    for (const auto& [end, n] : tally.endCriteria()) ends[std::string(toString(end))] = n;
+    for (const auto& [outcome, n] : tally.outcomes()) outcomes[std::string(toString(outcome))] = n;
+    entry["collision_count"] = tally.count();
     entry["end_criteria"] = std::move(ends);
     entry["outcomes"] = std::move(outcomes);
   }

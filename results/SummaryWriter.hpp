@@ -10,6 +10,7 @@
 // output.summaryCollisions false, "collisions" gives way to "collision_count", "end_criteria" and
 // "outcomes" (counts by name); collisions.csv still lists every collision.
 #include "engine/Simulation.hpp"
+#include "results/CollisionTally.hpp"
 #include "scene/Scene.hpp"
 
 #include <nlohmann/json.hpp>
@@ -23,8 +24,9 @@ class SummaryWriter {
  public:
   SummaryWriter(std::filesystem::path file, const std::string& scene, const std::string& version);
 
-  // A run after world.finish(); `complete` is false if it was stopped before its duration.
-  void add(const RunSpec& run, const Simulation& world, bool complete = true);
+  // A run after world.finish(), with its collisions as tallied while they were logged
+  // (RunRecorder::collisions()); `complete` is false if it was stopped before its duration.
+  void add(const RunSpec& run, const Simulation& world, const CollisionTally& collisions, bool complete = true);
 
   // A run that failed (a non-finite state, an I/O error): listed with complete = false, the time
   // it reached and the error; the scene is marked incomplete.
