@@ -29,5 +29,6 @@ fracviz_app_tests(output_tests
   ${CMAKE_CURRENT_LIST_DIR}/test_interrupt.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_restart.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_record_pieces.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/test_packing_scene.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/test_packing_scene.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/test_collision_stream.cpp)
 target_link_libraries(output_tests PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOXMLParser HDF5::HDF5)
