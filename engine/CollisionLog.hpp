@@ -1,8 +1,10 @@
 #pragma once
-// The collision log of a run: every ended collision's record, in the order the engine logged them,
-// and in order of id once the run is finished (Simulation::finish), as the outputs write it. It lives
-// in memory until the run writes it, and grows to hundreds of megabytes on a large packing, hence
-// its allocator (engine/LargePageAllocator.hpp).
+// The collision log an engine keeps in memory: every ended collision's record, in the order the
+// engine logged them, and in order of id once the run is finished (Simulation::finish). A run of
+// fracviz streams its records to the outputs instead (engine/CollisionSink.hpp), and the engine
+// then keeps here only the few World holds back for id order; without a sink (tests, tools) it
+// holds the whole log, hundreds of megabytes on a large packing, hence its allocator
+// (engine/LargePageAllocator.hpp).
 #include "engine/CollisionRecord.hpp"
 #include "engine/LargePageAllocator.hpp"
 

@@ -58,8 +58,8 @@ struct PackingSettings {
   double decayThreshold = 1e-6;  // eq26, as WorldSettings
   double touchTolerance = 1e-9;  // as WorldSettings
   // false: collisions that end are counted (endedCount) but not recorded. A settling packing ends
-  // about 10 collisions per sphere per 1000 steps (rattling), so its log grows by ~1 KB per sphere
-  // per 1000 steps.
+  // about 10 collisions per sphere per 1000 steps (rattling), so a log held in memory (no sink
+  // attached) grows by ~1 KB per sphere per 1000 steps.
   bool collisionLog = true;
 };
 

@@ -67,12 +67,14 @@ class World final : public Simulation {
   // Step until time >= t.
   void advanceTo(double t);
   // Close the run: collisions still going are logged as unfinished, and the log is sorted by id (a
-  // collision is numbered at its begin and logged at its end).
+  // collision is numbered at its begin and logged at its end); with a sink, every record held back
+  // is handed on.
   void finish() override;
 
   // Checkpoints (engine/StateArchive.hpp): everything that decides the steps to come: the state,
   // the rates and the integrator's history, every collision in progress with its law's history,
-  // frame and friction state, the residual overlaps, the log and the counters. restore() needs a
+  // frame and friction state, the residual overlaps, the log (with a sink: the records held back)
+  // and the counters. restore() needs a
   // World built from the same scene (same spheres, walls and laws); it then continues exactly as
   // the saved one would have, bit for bit. Throws StateArchiveError if the state does not fit
   // (the World is then half restored: discard it).

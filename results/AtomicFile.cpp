@@ -30,6 +30,11 @@ AtomicFile::AtomicFile(std::filesystem::path target)
 std::filesystem::path reopenTemporary(const std::filesystem::path& target) {
   const std::filesystem::path temporary = temporaryPath(target);
   std::error_code ec;
+  // A restart cuts the file back: only a regular file, never what a link points to.
+  for (const std::filesystem::path& file : {temporary, target})
+    if (std::filesystem::is_symlink(std::filesystem::symlink_status(file, ec)))
+      throw std::runtime_error("cannot continue " + target.string() + ": " + file.filename().string() +
+                               " is a symbolic link, not a file fracviz wrote");
   if (std::filesystem::exists(temporary, ec)) return temporary;
   if (!std::filesystem::exists(target, ec))
     throw std::runtime_error("cannot continue " + target.string() + ": neither it nor " + temporary.filename().string() +
