@@ -7,6 +7,7 @@
 #include "engine/core/MotionTotals.hpp"
 #include "engine/contact/EngineArchive.hpp"
 #include "engine/core/StateArchive.hpp"
+#include "engine/contact/IdOrderRelease.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -571,18 +572,37 @@ void World::end(std::size_t index, EndCriterion criterion) {
     residual_[key] = residual;
   else
     residual_.erase(key);
-  log_.push_back(rec);
   active_.erase(active_.begin() + static_cast<std::ptrdiff_t>(index));
+  logEnded(rec);
 }
 
 void World::finish() {
   for (ActiveCollision& c : active_) {
     CollisionRecord rec = c.record;
     closeUnfinished(rec, c.geometry.overlap, c.normalVelocity);
-    log_.push_back(rec);
+    logEnded(rec);
   }
   active_.clear();
   std::sort(log_.begin(), log_.end(), [](const CollisionRecord& a, const CollisionRecord& b) { return a.id < b.id; });
+  if (sink_) releaseInIdOrder(log_, nextId_, *sink_);
+}
+
+void World::logEnded(const CollisionRecord& rec) {
+  if (sink_)
+    holdInIdOrder(log_, rec, lowestOpenId(), *sink_);
+  else
+    log_.push_back(rec);
+}
+
+int World::lowestOpenId() const {
+  int lowest = nextId_;
+  for (const ActiveCollision& c : active_) lowest = std::min(lowest, c.record.id);
+  return lowest;
+}
+
+void World::streamCollisions(CollisionSink* sink) {
+  sink_ = sink;
+  if (sink_) releaseInIdOrder(log_, lowestOpenId(), *sink_);  // what an in-memory log held before
 }
 
 std::vector<ContactView> World::contacts() const {

@@ -61,12 +61,14 @@ class World final : public Simulation {
   // Step until time >= t.
   void advanceTo(double t);
   // Close the run: collisions still going are logged as unfinished, and the log is sorted by id (a
-  // collision is numbered at its begin and logged at its end).
+  // collision is numbered at its begin and logged at its end); with a sink, every record held back
+  // is handed on.
   void finish() override;
 
   // Checkpoints (engine/core/StateArchive.hpp): everything that decides the steps to come: the state,
   // the rates and the integrator's history, every collision in progress with its law's history,
-  // frame and friction state, the residual overlaps, the log and the counters. restore() needs a
+  // frame and friction state, the residual overlaps, the log (with a sink: the records held back)
+  // and the counters. restore() needs a
   // World built from the same scene (same spheres, walls and laws); it then continues exactly as
   // the saved one would have, bit for bit. Throws StateArchiveError if the state does not fit
   // (the World is then half restored: discard it).
@@ -86,6 +88,7 @@ class World final : public Simulation {
   const std::vector<ActiveCollision>& active() const { return active_; }
   std::vector<ContactView> contacts() const override;  // active(), as the outputs read it
   const CollisionLog& log() const override { return log_; }
+  void streamCollisions(CollisionSink* sink) override;
   std::size_t stepCount() const override { return steps_; }
   std::size_t eventCount() const override { return events_; }
 
@@ -144,6 +147,8 @@ class World final : public Simulation {
   void begin(const Candidate& c);
   int clusterSize(const Candidate& c) const;
   void end(std::size_t index, EndCriterion criterion);
+  void logEnded(const CollisionRecord& rec);  // every record logged: to log_, or to the sink in order of id
+  int lowestOpenId() const;                   // the lowest id in progress, else the next to be given
   Outcome classify(const ActiveCollision& c, EndCriterion criterion) const;
   void forgetSeparated();
 
@@ -158,7 +163,8 @@ class World final : public Simulation {
   LinkedCells cells_;
   std::vector<ActiveCollision> active_;
   std::map<Key, double> residual_;  // overlap left by a collision that ended with the pair overlapping
-  CollisionLog log_;
+  CollisionLog log_;  // with a sink: the records held until every lower id has ended (IdOrderRelease)
+  CollisionSink* sink_ = nullptr;
   Observer observer_;
   long long gridIndex_ = 0;
   double startTime_ = 0;
