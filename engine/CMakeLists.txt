@@ -24,7 +24,7 @@ fracviz_engine_library(fracviz_core
 
 # The normal laws and their registry; laws/fractional/ holds the fractional law with its memories.
 fracviz_engine_library(fracviz_laws
-  SOURCES laws/LinearLaw.cpp laws/KuwabaraKonoLaw.cpp laws/WaltonBraunLaw.cpp laws/HertzLaw.cpp laws/LawRegistry.cpp
+  SOURCES laws/LinearLaw.cpp laws/KuwabaraKonoLaw.cpp laws/WaltonBraunLaw.cpp laws/HertzLaw.cpp laws/LawRegistry.cpp laws/LawCalibration.cpp
           laws/fractional/FractionalMemory.cpp laws/fractional/FastFractionalMemory.cpp
           laws/fractional/FixedStepMemory.cpp laws/fractional/SumOfExponentials.cpp laws/fractional/FractionalLaw.cpp
           laws/fractional/ConversionDegreeRule.cpp

@@ -61,14 +61,16 @@ std::vector<LawSpec> makeRegistry() {
       nullptr,
       [](const LawValues& v, const LawContext&) -> std::shared_ptr<const NormalLaw> {
         return std::make_shared<LinearLaw>(v["k"], v["c"], v.flag("allowTension"));
-      }});
+      },
+      fitLinearForceEnd});  // linear2: the scenes' linear law ends at zero force
   laws.push_back(LawSpec{
       "kuwabara-kono", "R = k zeta^(3/2) + c zeta^(1/2) zeta'",
       {positive("k", "kg/(s^2 m^0.5)", "stiffness"), nonNegative("c", "kg/(s m^0.5)", "damping")},
       nullptr,
       [](const LawValues& v, const LawContext&) -> std::shared_ptr<const NormalLaw> {
         return std::make_shared<KuwabaraKonoLaw>(v["k"], v["c"]);
-      }});
+      },
+      fitKuwabaraKono});
   {
     const LawParameter k2 = number("k2", "kg/s^2", "unloading and reloading stiffness, >= k1");
     laws.push_back(LawSpec{
@@ -80,7 +82,8 @@ std::vector<LawSpec> makeRegistry() {
         },
         [](const LawValues& v, const LawContext&) -> std::shared_ptr<const NormalLaw> {
           return std::make_shared<WaltonBraunLaw>(v["k1"], v["k2"]);
-        }});
+        },
+        [](const CalibrationTarget& t, const HeadOnTrial&) { return fitWaltonBraun(t); }});
   }
   {
     const LawParameter degree = number("a", "1", "conversion degree: 0 elastic, 1 viscous", -2.0, false, 2.0, false);
@@ -106,6 +109,9 @@ std::vector<LawSpec> makeRegistry() {
                                                 : v["memory"] == 0 ? FractionalMemoryChoice::Exact
                                                                    : FractionalMemoryChoice::Fast;
           return std::make_shared<FractionalLaw>(v["k"], v["c"], v["a"], scheme, memory, context.duration);
+        },
+        [](const CalibrationTarget& t, const HeadOnTrial& trial) {  // k: linear2's, as the paper's Table 1
+          return fitFractional(t, trial, fitLinearForceEnd(t, trial).coefficient("k"));
         }});
   }
   laws.push_back(LawSpec{
@@ -114,7 +120,8 @@ std::vector<LawSpec> makeRegistry() {
       nullptr,
       [](const LawValues& v, const LawContext&) -> std::shared_ptr<const NormalLaw> {
         return std::make_shared<HertzLaw>(v["k"], v["c"]);
-      }});
+      },
+      fitHertz});
   return laws;
 }
 

@@ -1,8 +1,10 @@
 #pragma once
 // The normal laws a scene can name, each with the parameters it declares (name, unit, range) and
-// how to build it from their values. The scene loader, its messages, the column study, calibration
-// and the fuzzer's dictionary take the names and specs from here, so a new law is its own two files
-// and one row in LawRegistry.cpp (docs/architecture.md, "Adding a normal law").
+// how to build it from their values, and how to fit it to a target t_c and e. The scene loader, its
+// messages, the column study, calibration and the fuzzer's dictionary take the names and specs from
+// here, so a new law is its own two files and one row in LawRegistry.cpp (docs/architecture.md,
+// "Adding a normal law").
+#include "engine/laws/LawCalibration.hpp"
 #include "engine/laws/NormalLaw.hpp"
 
 #include <functional>
@@ -65,6 +67,9 @@ struct LawSpec {
   std::vector<LawParameter> parameters;  // in the order they are read and listed
   std::function<std::optional<LawRuleBroken>(const LawValues&)> rules;  // may be empty
   std::function<std::shared_ptr<const NormalLaw>(const LawValues&, const LawContext&)> make;
+  // The law's fit to a target t_c and e (engine/laws/LawCalibration.hpp), which calibration and the
+  // column study run; empty: the law has none.
+  std::function<LawFit(const CalibrationTarget&, const HeadOnTrial&)> calibrate;
 };
 
 // Every law, in the order the docs and messages list them.

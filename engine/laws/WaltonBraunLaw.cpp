@@ -1,6 +1,8 @@
 #include "engine/laws/WaltonBraunLaw.hpp"
 #include "engine/core/StateArchive.hpp"
 
+#include <cmath>
+#include <numbers>
 #include <algorithm>
 
 namespace fracviz {
@@ -41,6 +43,14 @@ WaltonBraunLaw::WaltonBraunLaw(double loadingStiffness, double unloadingStiffnes
 
 std::unique_ptr<NormalLawState> WaltonBraunLaw::start(const NormalSample&, const CollisionContext&) const {
   return std::make_unique<WaltonBraunState>(k1_, k2_);
+}
+
+LawFit fitWaltonBraun(const CalibrationTarget& t) {
+  validateTarget(t);
+  const double e = t.restitution;
+  const double k1 = t.effectiveMass * std::pow(std::numbers::pi * (1 + e) / (2 * t.collisionalTime), 2);
+  const double k2 = k1 / (e * e);
+  return LawFit{"hysteretic", std::make_shared<WaltonBraunLaw>(k1, k2), {{"k1", k1, "kg/s^2"}, {"k2", k2, "kg/s^2"}}};
 }
 
 }  // namespace fracviz

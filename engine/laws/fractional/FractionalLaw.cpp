@@ -2,6 +2,7 @@
 #include "engine/core/StateArchive.hpp"
 #include "engine/laws/fractional/FixedStepMemory.hpp"
 
+#include <numbers>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -114,6 +115,44 @@ std::optional<FixedStepForm> FractionalLaw::fixedStepForm(double step) const {
   const auto constants = constantsFor(a);
   if (!constants || !FixedStepMemory::fits(*constants, step)) return std::nullopt;
   return FixedStepForm{std::make_shared<const FixedStepMemory>(*constants, step), coefficientFor(a)};
+}
+
+namespace {
+// The damping c that gives the fractional law the time scale T: m / K = T^(2-a), K = c^a k^(1-a) (eq31).
+double dampingForScale(double m, double k, double a, double timeScale) {
+  const double K = m / std::pow(timeScale, 2 - a);
+  return std::pow(K / std::pow(k, 1 - a), 1 / a);
+}
+
+std::shared_ptr<const NormalLaw> fractionalWithScale(double m, double k, double a, double timeScale) {
+  return std::make_shared<FractionalLaw>(k, dampingForScale(m, k, a, timeScale), a);
+}
+
+LawFit fractionalFor(const CalibrationTarget& t, const HeadOnTrial& trial, double k, double a) {
+  // t_c is proportional to T = (m/K)^(1/(2-a)): one simulation gives the ratio.
+  const double T0 = t.collisionalTime / std::numbers::pi;
+  const double tc0 = trial(fractionalWithScale(t.effectiveMass, k, a, T0)).collisionalTime;
+  const double c = dampingForScale(t.effectiveMass, k, a, T0 * t.collisionalTime / tc0);
+  return LawFit{"fractional", std::make_shared<FractionalLaw>(k, c, a),
+                {{"k", k, "kg/s^2"}, {"c", c, "kg/s"}, {"a", a, "1"}}};
+}
+}  // namespace
+
+LawFit fitFractional(const CalibrationTarget& t, const HeadOnTrial& trial, double k) {
+  validateTarget(t);
+  if (!(k > 0)) throw CalibrationError("fractional stiffness k: must be > 0, got " + calibrationNumber(k));
+  const double T0 = t.collisionalTime / std::numbers::pi;
+  const double a = solveRestitution(
+      [&](double degree) { return trial(fractionalWithScale(t.effectiveMass, k, degree, T0)).restitution; },
+      t.restitution, 1e-3, 0.95, "fractional", "the conversion degree a");
+  return fractionalFor(t, trial, k, a);
+}
+
+LawFit fitFractionalDamping(const CalibrationTarget& t, const HeadOnTrial& trial, double k, double a) {
+  validateTarget(t);
+  if (!(k > 0)) throw CalibrationError("fractional stiffness k: must be > 0, got " + calibrationNumber(k));
+  if (!(a > 0 && a < 1)) throw CalibrationError("conversion degree a: must be in (0, 1), got " + calibrationNumber(a));
+  return fractionalFor(t, trial, k, a);
 }
 
 }  // namespace fracviz

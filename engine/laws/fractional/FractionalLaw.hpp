@@ -4,6 +4,7 @@
 #include "engine/laws/fractional/ConversionDegreeRule.hpp"
 #include "engine/laws/fractional/FastFractionalMemory.hpp"
 #include "engine/laws/fractional/FractionalMemory.hpp"
+#include "engine/laws/LawCalibration.hpp"
 #include "engine/laws/NormalLaw.hpp"
 #include "engine/laws/fractional/SumOfExponentials.hpp"
 
@@ -76,5 +77,11 @@ class FractionalLaw final : public NormalLaw {
   std::shared_ptr<KernelCache> kernels_ = std::make_shared<KernelCache>();
   std::shared_ptr<const FastFractionalMemory::Constants> baseConstants_;  // constantsFor(rule_.base), or null
 };
+
+// e depends on a alone, solved for a; then c from t_c for the given stiffness k.
+LawFit fitFractional(const CalibrationTarget& target, const HeadOnTrial& trial, double stiffness);
+// With a given conversion degree: c from t_c only; the restitution is then e(a) (the target's is not used).
+LawFit fitFractionalDamping(const CalibrationTarget& target, const HeadOnTrial& trial, double stiffness,
+                            double conversionDegree);
 
 }  // namespace fracviz
