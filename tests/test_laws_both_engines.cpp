@@ -140,3 +140,88 @@ TEST_CASE("Hertz: calibration from (t_c, e) reproduces the target, for a pair an
           Approx(law.coefficient("c") / std::sqrt(t.effectiveMass * law.coefficient("k"))).epsilon(1e-4));
   }
 }
+
+namespace {
+
+// An oblique, spinning impact with friction: a sphere against a wall (the plane z = 0) or against
+// a sphere at rest, offset so that the contact slides and may roll before it ends.
+struct Oblique {
+  std::vector<Sphere> spheres;
+  std::vector<Wall> walls;
+  MotionState state;
+};
+Oblique oblique(bool wall, double radius, double mass, double speed) {
+  Oblique o;
+  const int n = wall ? 1 : 2;
+  for (int k = 0; k < n; ++k) o.spheres.push_back(Sphere::solid(k + 1, radius, mass));
+  o.state.position.setZero(3, n);
+  o.state.velocity.setZero(3, n);
+  o.state.omega.setZero(3, n);
+  const Vec3 direction = Vec3(0.6, 0.0, -0.8);  // 37 degrees from the normal
+  if (wall) {
+    o.walls.push_back(Wall{});
+    o.state.position.col(0) = Vec3(0, 0, radius + 1e-9);
+  } else {
+    o.state.position.col(1) = Vec3(0, 0, -2 * radius - 1e-9);
+  }
+  o.state.velocity.col(0) = speed * direction;
+  o.state.omega.col(0) = Vec3(0, 40.0, 0.0);  // topspin
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("friction: an oblique impact with topspin goes the same way through both engines, for every registered law",
+          "[laws][packing][friction]") {
+  const double radius = 3e-3, mass = 2 * table1.effectiveMass, speed = 0.5;
+  FrictionParameters friction;
+  friction.staticCoefficient = 0.4;
+  friction.dynamicCoefficient = 0.3;
+  for (const LawSpec& spec : lawRegistry()) {
+    if (!hasCalibration(spec.type)) continue;
+    for (const bool wall : {false, true}) {
+      DYNAMIC_SECTION(spec.type << (wall ? " against a wall" : " sphere against sphere")) {
+        CalibrationTarget target = table1;
+        target.withWall = wall;
+        target.effectiveMass = wall ? mass : mass / 2;
+        const auto law = calibrateLaw(spec.type, target).law;
+        const Oblique o = oblique(wall, radius, mass, speed);
+        const Interactions laws{law, law, friction, friction};
+        // The event engine's sliding contact needs a step this fine to stick when it should: at
+        // t_c / 200 its slip stays at about 1e-3 m/s under the full mu N and it rolls four times
+        // later (the friction's convergence in the step, docs/physics.md); the packing engine's
+        // answer at t_c / 200 is already the converged one.
+        WorldSettings ws;
+        ws.timeStep = 2e-8;
+        World world(o.spheres, o.walls, o.state, laws, ws);
+        PackingSettings ps;
+        ps.timeStep = 5e-7;
+        PackingWorld packing(o.spheres, o.walls, o.state, laws, ps);
+        const CollisionRecord located = testing::firstCollision(world, 1e-2);
+        const CollisionRecord fixed = testing::firstCollision(packing, 1e-2);
+        // Both a little past the end, at the same time: the bodies' motion after the collision.
+        const double after = std::max(world.time(), packing.time()) + 1e-5;
+        world.advanceTo(after);
+        packing.advanceTo(after);
+        CAPTURE(located.collisionalTime(), fixed.collisionalTime(), located.restitution(), fixed.restitution(),
+                toString(located.outcome), toString(fixed.outcome));
+        REQUIRE(located.end != EndCriterion::Unfinished);
+        CHECK(fixed.end == located.end);
+        CHECK(fixed.outcome == located.outcome);
+        CHECK(fixed.collisionalTime() == Approx(located.collisionalTime()).epsilon(3e-3));
+        CHECK(fixed.restitution() == Approx(located.restitution()).epsilon(3e-3));
+        // Friction turned the spheres (the second one from rest): their spins and velocities changed,
+        // the same in both engines.
+        const Eigen::Matrix3Xd dwWorld = world.state().omega - o.state.omega, dwPacking = packing.state().omega - o.state.omega;
+        const Eigen::Matrix3Xd dvWorld = world.state().velocity - o.state.velocity,
+                               dvPacking = packing.state().velocity - o.state.velocity;
+        CAPTURE(world.state().omega, packing.state().omega, world.state().velocity, packing.state().velocity);
+        // Measured: spins to 5.6e-3 (the fractional law against a wall; 3e-5 or less for pairs),
+        // velocities to 8.1e-4, t_c to 2e-3 (velocity Verlet's error at h = t_c / 200).
+        CHECK(dwWorld.norm() > 0.1 * o.state.omega.norm());
+        CHECK((dwPacking - dwWorld).norm() < 1e-2 * dwWorld.norm());
+        CHECK((dvPacking - dvWorld).norm() < 2e-3 * dvWorld.norm());
+      }
+    }
+  }
+}
