@@ -2,7 +2,8 @@
 // sum-of-exponentials memory (engine/laws/fractional/FastFractionalMemory), as a function of the contact's age.
 // One "step" = the evaluations of an RK4 step (4 trial points) + one commit, on a contact held at
 // zeta = z0 (1 + 0.03 sin(2 pi t / P)), dt = 1e-6 s. Medians over repeats, ns per step.
-// Built by bench/CMakeLists.txt as fracviz_fractional_memory_bench; results: bench/MEMORY_REPORT.md.
+// Built by bench/CMakeLists.txt as fracviz_fractional_memory_bench; results: docs/performance.md,
+// "The fractional memory's cost".
 //   fractional_memory_bench [a]      (default a = 0.3)
 #include "engine/laws/fractional/FastFractionalMemory.hpp"
 #include "engine/laws/fractional/FractionalMemory.hpp"
