@@ -1,4 +1,4 @@
-# Benchmark helpers (issue 7). The scene generator is plain C++20 (standard library only).
+# Benchmark helpers. The scene generator is plain C++20 (standard library only).
 add_executable(fracviz_dense_scene dense_scene.cpp)
 target_link_libraries(fracviz_dense_scene PRIVATE fracviz_options)
 # Exact vs fast fractional memory, ns per step at contact ages 1e2..1e5 (docs/numerics.md, "Fast memory").

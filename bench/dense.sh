@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Dense-packing benchmark (issue 7): fracviz against Debian's LAMMPS on the same scene.
+# Dense-packing benchmark (the packing engine's speed): fracviz against Debian's LAMMPS on the same scene.
 # n^3 spheres on a cubic lattice settling under gravity in a box of 6 walls (bench/dense_scene.cpp
 # writes both codes' inputs). fracviz is measured with its fixed-step packing engine
 # (engine/packing/PackingWorld.hpp, driver bench/packing_run.cpp: fracviz_packing_run), which times the steps
@@ -10,7 +10,7 @@
 #   fractional-fast   packing 1t and 2t (LAMMPS has no fractional law), FRACTIONAL_STEPS steps
 #   fractional-exact  packing 1t at the --exact-n sizes only, EXACT_STEPS steps (it is O(steps^2))
 # Optionally (--event-n) the event-located engine too, the `fracviz` command line (World), at a few steps.
-# Writes bench/REPORT.md: medians, ns per particle-step, the ratios against the issue's targets,
+# Writes bench/REPORT.md: medians, ns per particle-step, the ratios against their targets,
 # peak RSS, contacts at the end, the CPU, load averages, the commands. bench/README.md explains it all.
 # No timing assertions.
 #
@@ -400,7 +400,7 @@ largest=${n_list##* }
   echo "LAMMPS ${lammps_version:-?} (Debian lammps $lammps_pkg), \`lmp\` run directly: 1 MPI rank, OMP_NUM_THREADS=1."
   [ "$quick" = 1 ] && echo "**Quick mode**: one small size, few steps, one repeat; not a measurement to quote."
   if [ "$quick" = 0 ] && [ "$n_list" != "20 40 60" ]; then
-    echo "**Not the issue's full run** (N = 8,000, 64,000, 216,000): n = $n_list."
+    echo "**Not the full run** (N = 8,000, 64,000, 216,000): n = $n_list."
   fi
   echo
   echo "Scene (bench/dense_scene.cpp, details in bench/README.md): n^3 spheres d = $(p diameter) m, $(p density) kg/m^3,"
@@ -448,11 +448,11 @@ largest=${n_list##* }
                    num(f[7], "%.4g"), ratio, (f[8] == "nan" ? "" : sprintf("%.0f", f[8] / 1024)), num(f[9], "%.3g"), num(f[10], "%.4g"), num(f[11], "%d"),
                    num(f[12], "%d"), num(f[13], "%.6g"), f[16], extra, note } }' "$medians"
   echo
-  echo "## The issue's targets"
+  echo "## Targets"
   echo
   echo "Wall-clock medians. Speedup = packing-1t / packing-2t. fractional / linear: the same n, 1 thread, fractional-fast"
   echo "at $fractional_steps steps against linear-off at $steps (a verdict only for the same step count: the contacts grow as the packing settles)."
-  echo "N-scaling: ns/particle-step at N divided by that at N = $((smallest ** 3)); the issue's target is for N = 216,000."
+  echo "N-scaling: ns/particle-step at N divided by that at N = $((smallest ** 3)); the target is for N = 216,000."
   echo
   echo "| quantity | N | value | target | verdict |"
   echo "|---|---|---|---|---|"

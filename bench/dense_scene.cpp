@@ -1,4 +1,4 @@
-// Dense-packing benchmark scene (issue 7): writes the same physics for fracviz and for LAMMPS.
+// Dense-packing benchmark scene: writes the same physics for fracviz and for LAMMPS.
 //
 // n x n x n spheres (d = 3 mm, 2500 kg/m^3) on a simple-cubic lattice of spacing s = (1 + gap) d in a
 // closed box of six plane walls, each wall s/2 from the outermost centres (a gap of (s - d)/2), under

@@ -81,7 +81,7 @@ elapsed=$(( $(date +%s) - started ))
     echo "| $((n * n * n)) | $linear | $fractional | $median | $low - $high | ${info%%$'\t'*} | ${info#*$'\t'} |"
   done
   echo
-  echo "The issue's target for the ratio is 1.5 at most."
+  echo "The target for the ratio is 1.5 at most."
   echo
   echo "## Raw pairs"
   echo

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Drawing speed (issue 6): how long each of the paper's figures takes to draw off-screen
+# Drawing speed: how long each of the paper's figures takes to draw off-screen
 # (OSMesa, llvmpipe) from results already on disk, and a 100-frame sequence at two sizes.
 # Builds Release, runs the paper scenes once, then draws REPEATS times (fracviz --draw-only,
 # whose per-figure lines give the time of each figure) and writes bench/RENDER_REPORT.md
