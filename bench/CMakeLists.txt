@@ -8,10 +8,10 @@ target_link_libraries(fracviz_fractional_memory_bench PRIVATE fracviz_engine fra
 add_executable(fracviz_packing_run packing_run.cpp)
 target_link_libraries(fracviz_packing_run PRIVATE fracviz_engine fracviz_scene fracviz_options)
 # FixedStepMemory::advance() alone over records laid out with gaps and prefetched or not, ns per call
-# (bench/README.md, "Where the fractional law's time goes").
+# (docs/performance.md, "Where the fractional law's time goes").
 add_executable(fracviz_record_layout record_layout.cpp)
 target_link_libraries(fracviz_record_layout PRIVATE fracviz_engine fracviz_options)
 # The complete elliptic integrals of the torsion-sliding law, the engine's against GSL's, ns per pair
-# (bench/README.md, "The elliptic integrals").
+# (docs/performance.md, "Friction: the elliptic integrals and the serial pass").
 add_executable(fracviz_elliptic_integrals elliptic_integrals.cpp)
 target_link_libraries(fracviz_elliptic_integrals PRIVATE fracviz_engine fracviz_options)

@@ -6,7 +6,8 @@
 // pass over them R times. Prints one line of key=value pairs:
 //   elliptic_integrals: moduli=M repeats=R agm_ns=X gsl_ns=X max_relative_difference_K=X _E=X
 // agm_ns, gsl_ns: per pair (K and E of one modulus), the loop included. The differences are the
-// largest |agm / gsl - 1| over the moduli (bench/README.md, "The elliptic integrals").
+// largest |agm / gsl - 1| over the moduli (docs/performance.md, "Friction: the elliptic
+// integrals and the serial pass").
 // Usage: fracviz_elliptic_integrals [--moduli M] [--repeats R]
 #include "bench/WholeNumber.hpp"
 #include "engine/friction/CompleteEllipticIntegrals.hpp"

@@ -7,7 +7,7 @@
 //   record_layout: records=R spacing=S prefetch=P steps=N exponentials=E record_bytes=B
 //                  ns_per_advance=X loop_ns=X checksum=X
 // loop_ns: the same loop without advance() (the overlap it feeds it), per record; ns_per_advance
-// includes it. bench/README.md ("Where the fractional law's time goes") reads these.
+// includes it. docs/performance.md ("Where the fractional law's time goes") reads these.
 // Usage: fracviz_record_layout [--records R] [--spacing S] [--prefetch P] [--steps N]
 #include "bench/WholeNumber.hpp"
 #include "engine/laws/fractional/FastFractionalMemory.hpp"

@@ -4,8 +4,8 @@
 // madvise(MADV_HUGEPAGE), honoured when /sys/kernel/mm/transparent_hugepage/enabled is "always" or
 // "madvise"), so that the kernel maps it 2 MiB at a time rather than 4 KiB. Smaller blocks come
 // from std::allocator as usual. Why: the first touch of each 4 KiB page is a page fault, and in a
-// virtual machine one costs about 10 us (measured on the benchmark machine: bench/README.md, "The
-// collision log's pages"). A 216,000-sphere run logs 2.3 million collisions per 1000 steps (255 MB),
+// virtual machine one costs about 10 us (measured on the benchmark machine: docs/performance.md,
+// "The collision log's pages"). A 216,000-sphere run logs 2.3 million collisions per 1000 steps (255 MB),
 // and as the log doubled it touched twice that, one fifth of a two-thread step's time. Written by
 // hand: the standard library has no such allocator or memory resource.
 #include <cstddef>

@@ -2,7 +2,7 @@
 // Contiguous blocks of a parallel loop's iterations, one per thread, sized to the threads' measured
 // speed: a core that runs slower (another tenant on a shared machine, a lower clock) gets fewer
 // iterations, so that the threads reach the loop's barrier together. On the 2-core machine of
-// bench/README.md one core is often 1.3-1.8 times slower than the other for seconds at a time
+// docs/performance.md one core is often 1.3-1.8 times slower than the other for seconds at a time
 // ("Balanced blocks"). PackingWorld's results do not depend on the blocks (its sums run in a fixed
 // order whatever thread computes them), only its speed does.
 #include <cstddef>

@@ -36,8 +36,8 @@ struct alignas(64) PackingMemoryLine {
 // lines it saves: a loop over a sphere's entries that skipped the others took about two
 // mispredicted branches per particle-step (the entries in use follow no pattern a predictor
 // learns), and a choice without a branch (a mask) 36 instructions per entry, as fast at 8,000
-// spheres of the dense scene and 4-8 % slower at 64,000 and 216,000 (bench/README.md, "The record
-// stream").
+// spheres of the dense scene and 4-8 % slower at 64,000 and 216,000 (docs/performance.md, "The
+// record stream").
 constexpr std::size_t recordAhead = 12;
 
 struct PackingLawKernel {
@@ -171,8 +171,8 @@ const FixedStepMemory::Record* memoryRecord(const std::vector<PackingMemoryLine>
 // wherever the heap put them when each collision began, so without this every one is a miss the
 // sweep waits for. Issued a few spheres ahead of the sweep (prefetchAhead).
 // Both prefetch helpers are always inlined: GCC 12 takes an out-of-line function whose only statements
-// are prefetches for one without side effects and deletes its calls (bench/README.md, "The lost
-// prefetch").
+// are prefetches for one without side effects and deletes its calls (docs/performance.md, "The
+// record prefetch").
 constexpr std::size_t prefetchAhead = 4;
 [[gnu::always_inline]] inline void prefetchLawStates(const std::vector<PackingHistory>& histories,
                                                      const std::uint8_t* status, std::size_t first, std::size_t last) {
@@ -189,7 +189,7 @@ constexpr std::size_t prefetchAhead = 4;
 // tests it, or has a version without records: pairsOf). Its first three lines without a loop (the
 // dense scene's law has 3-line records), and no bound: the array runs on past the last entry
 // (PackingLawKernel::memoryLinesFor). A loop over the lines, with the bound, took 26 instructions per
-// entry (bench/README.md, "The record prefetch unrolled").
+// entry (docs/performance.md, "The record prefetch").
 [[gnu::always_inline]] inline void prefetchRecord(const std::vector<PackingMemoryLine>& memory, std::size_t lines,
                                                   std::size_t entry) {
   const PackingMemoryLine* record = memory.data() + (entry + recordAhead) * lines;
@@ -432,7 +432,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
 
     // The pairs of sphere i, each computed once: the force on i goes to pairForce_ (read by both).
     // Two versions, with the law's records (prefetched) and without: a test inside, per entry, cost
-    // the linear law 2 % more instructions (bench/README.md, "The record prefetch unrolled").
+    // the linear law 2 % more instructions (docs/performance.md, "The record prefetch").
     auto pairsOf = [&](Eigen::Index ii, auto withRecords) {
       const auto i = static_cast<std::size_t>(ii);
       if (const std::size_t ahead = i + prefetchAhead; sphereLaw.keepsStates() && ahead < static_cast<std::size_t>(n))

@@ -12,8 +12,8 @@ namespace fracviz {
 namespace {
 // advance()'s pass over the accumulators (fixedStep::SumAndFold), a block of eight lanes at a time
 // in GCC's vector extension: as Eigen expressions it was a third of the fractional sweep's
-// instructions, two passes of 2 lanes with their size and alias checks (bench/README.md,
-// "Instructions per particle-step"). One source for every instruction set: compiled for AVX-512 a
+// instructions, two passes of 2 lanes with their size and alias checks (docs/performance.md,
+// "The pass over the accumulators"). One source for every instruction set: compiled for AVX-512 a
 // block is one Vector of eight lanes, for AVX2 two of four, for SSE2 four of two, and each lane's
 // arithmetic is the same, since the engine never contracts a * b + c into one rounding
 // (engine/CMakeLists.txt); the eight lanes' sums are then added in one order for every width. So

@@ -46,8 +46,8 @@ using SumAndFold = double(double* h, const double* factors, std::size_t blocks, 
 // bits (the same arithmetic lane by lane, the lanes' sums added in one order): the pass does not make
 // a result depend on the processor.
 // flat: the version for ramp = 0 only (it ignores ramp), with the same bits as the other one there:
-// the compact record's, whose density is flat (bench/README.md, "The flat pass": 1.5 % fewer
-// instructions on the dense scene).
+// the compact record's, whose density is flat (docs/performance.md, "The pass over the accumulators":
+// 1.5 % fewer instructions on the dense scene).
 SumAndFold* sumAndFoldHere(bool flat);
 // Every version this processor can run, the portable one first and the one sumAndFoldHere() takes
 // last (tests/test_fixed_step_memory.cpp).
@@ -198,8 +198,8 @@ inline double FixedStepMemory::advance(Record& r, const NormalSample& s, const S
 // 0 < a < 1 with the L1 scheme, the default, on the compact record's lanes x: advance()'s
 // windowTerm, density and value written out for two intervals of one step each, the slopes by the
 // step's reciprocal: no division and no switch on the range, 8 % fewer instructions per
-// particle-step on the dense scene of 8,000 spheres (bench/README.md, "The fixed-step memory
-// without divisions").
+// particle-step on the dense scene of 8,000 spheres (docs/performance.md, "The pass over the
+// accumulators").
 inline double FixedStepMemory::advanceDerivativeL1(double* x, const NormalSample& s) const {
   const FastFractionalMemory::Constants& k = *constants_;
   const double newer = x[newerLane()];
