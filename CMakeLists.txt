@@ -34,7 +34,7 @@ else()
   add_subdirectory(results) # CSV / JSON result writers
   add_subdirectory(render)  # drawing off-screen (OSMesa + VTK): figures, frames
   add_subdirectory(app)     # the fracviz command line
-  add_subdirectory(bench)   # benchmark helpers: the dense-scene generator (issue 7); not in fuzz builds
+  add_subdirectory(bench)   # benchmark helpers: the dense-scene generator; not in fuzz builds
 endif()
 
 if(FRACVIZ_BUILD_TESTS)

@@ -215,7 +215,7 @@ Derived derive(const Options& o) {
 void writeFracviz(const Options& o, const Derived& d, const std::vector<Sphere>& spheres) {
   std::ofstream f = open(o.out + ".json");
   f << "{\n  \"name\": \"" << o.name << "\",\n";
-  f << "  \"description\": \"issue 7 dense benchmark: " << spheres.size() << " spheres d = " << num(o.diameter)
+  f << "  \"description\": \"dense benchmark: " << spheres.size() << " spheres d = " << num(o.diameter)
     << " m, " << num(o.density) << " kg/m^3 on a cubic lattice (spacing " << num(1 + o.gap)
     << " d) in a box of 6 walls under gravity, " << o.law << " law, friction " << (o.friction ? "on" : "off")
     << ", " << o.steps << " steps of " << num(o.dt) << " s; written by fracviz_dense_scene\",\n";

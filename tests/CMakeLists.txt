@@ -82,7 +82,7 @@ foreach(case box3d two_particle)
                    -D H5DIFF=${FRACVIZ_H5DIFF} -P ${CMAKE_CURRENT_SOURCE_DIR}/reproducibility_test.cmake)
 endforeach()
 
-# Checkpoint and restart (issue 8): a run stopped with --until, or killed with SIGKILL once it has
+# Checkpoint and restart: a run stopped with --until, or killed with SIGKILL once it has
 # written a checkpoint, and continued with --restart ends with the same files as the uninterrupted
 # run, byte for byte (run.h5: by h5diff). Cases: walls and the fractional memory (box3d), friction
 # and the particle series (five_particle), several variants with a trace (two_particle), a kill,

@@ -1,4 +1,4 @@
-# The same scene run twice on the same build gives the same results (issue 8, "Reproducibility"):
+# The same scene run twice on the same build gives the same results (docs/scenes.md, "Reproducibility"):
 # every CSV, JSON, VTK file byte for byte, and every dataset and attribute of run.h5
 # (compare_outputs.cmake). Run as
 #   cmake -D FRACVIZ=<exe> -D SCENE=<scene> -D OUT=<dir> [-D ARGS=<extra;args>] [-D H5DIFF=<exe>] -P this

@@ -1,6 +1,6 @@
 #!/bin/bash
 # A run stopped or killed and continued with --restart ends bit-identical to the uninterrupted run
-# (issue 8, "Checkpoint and restart"): the same files, every one byte for byte but run.h5, whose
+# (docs/scenes.md, "Checkpoint and restart"): the same files, every one byte for byte but run.h5, whose
 # datasets and attributes h5diff compares (compare_outputs.cmake).
 #   restart_test.sh FRACVIZ SCENE OUT H5DIFF EVERY MODE [fracviz args...]
 # EVERY: --checkpoint-every; MODE: until:T (stop with --until T, then restart) or kill (SIGKILL the

@@ -1,4 +1,4 @@
-// Checkpoints of the engine (issue 8): a World saved mid-run and restored into a World built afresh
+// Checkpoints of the engine: a World saved mid-run and restored into a World built afresh
 // from the same bodies and laws continues bit for bit as the uninterrupted one, for every normal
 // law (and each range of the fractional law's a), with friction; a state that does not fit is refused.
 #include "engine/laws/fractional/FractionalLaw.hpp"

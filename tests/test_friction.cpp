@@ -1,4 +1,4 @@
-// Friction on walls and between spheres (issue 4 physics): the sliding-to-rolling transition,
+// Friction on walls and between spheres: the sliding-to-rolling transition,
 // torsion on a resting sphere, the bound of the two direction forms, momentum bookkeeping.
 #include "engine/laws/fractional/FractionalLaw.hpp"
 #include "engine/laws/LinearLaw.hpp"

@@ -1,4 +1,4 @@
-// --checkpoint-every, --until and --restart at the command line (issue 8, "Checkpoint and restart"):
+// --checkpoint-every, --until and --restart at the command line (docs/scenes.md, "Checkpoint and restart"):
 // what a stopped run leaves, that a checkpoint which does not fit is refused before anything is
 // touched, and the restart of a run stopped between two variants. (Bit-identical continuation of
 // whole scenes: tests/restart_test.sh; of the engine alone: test_checkpoint_state.cpp.)

@@ -43,6 +43,18 @@ void putRecord(StateWriter& out, const CollisionRecord& r) {
     out.putDouble(v);
 }
 
+void putFriction(StateWriter& out, FrictionState state, const ContactFrame& frame, const Vec3& force, double required) {
+  out.putInt(static_cast<int>(state));
+  for (const Vec3* v : {&frame.xi, &frame.eta, &frame.zeta, &force}) out.putVector(*v);
+  out.putDouble(required);
+}
+
+void getFriction(StateReader& in, FrictionState& state, ContactFrame& frame, Vec3& force, double& required) {
+  state = static_cast<FrictionState>(in.getInt(0, static_cast<int>(FrictionState::Sliding), "a friction state"));
+  for (Vec3* v : {&frame.xi, &frame.eta, &frame.zeta, &force}) *v = in.getVector();
+  required = in.getDouble();
+}
+
 CollisionRecord getRecord(StateReader& in) {
   CollisionRecord r;
   r.id = in.getInt(1, INT32_MAX, "a collision id");

@@ -1,8 +1,10 @@
 #pragma once
 // The pieces both engines' checkpoints share (engine/core/StateArchive.hpp): the header that says which
-// engine saved the state and for how many bodies, the per-sphere matrices, and the collision record.
+// engine saved the state and for how many bodies, the per-sphere matrices, the collision record and a
+// contact's friction.
 #include "engine/contact/CollisionRecord.hpp"
 #include "engine/core/StateArchive.hpp"
+#include "engine/friction/Friction.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -19,6 +21,12 @@ void expectHeader(StateReader& in, std::uint32_t tag, const char* what, std::int
 Eigen::Matrix3Xd getSphereMatrix(StateReader& in, std::size_t spheres);
 
 void putRecord(StateWriter& out, const CollisionRecord& r);
+
+// A contact's friction as both engines keep it: its state, its carried frame, the tangential force
+// on i and the constraint's size before the mu_s N bound. get: throws StateArchiveError for a state
+// out of range.
+void putFriction(StateWriter& out, FrictionState state, const ContactFrame& frame, const Vec3& force, double required);
+void getFriction(StateReader& in, FrictionState& state, ContactFrame& frame, Vec3& force, double& required);
 // Throws StateArchiveError for a value out of its range (id, end criterion, outcome, cluster size).
 CollisionRecord getRecord(StateReader& in);
 

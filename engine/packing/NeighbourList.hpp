@@ -1,5 +1,5 @@
 #pragma once
-// Verlet neighbour list with a skin (issue 7): every sphere pair closer than r_i + r_j + skin, and
+// Verlet neighbour list with a skin (the packing engine): every sphere pair closer than r_i + r_j + skin, and
 // every sphere closer to a wall than r_i + skin. Built in O(N) by binning the spheres into cells of
 // edge 2 max(r) + skin (a counting sort) and comparing each sphere with the 27 cells around it;
 // kept until some sphere has moved more than skin / 2 since the build, so that no pair can come

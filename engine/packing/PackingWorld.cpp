@@ -860,7 +860,9 @@ namespace {
 constexpr std::uint32_t packingTag = 0x5041434B;  // "PACK"
 constexpr std::uint32_t slotsTag = 0x534C4F54;    // "SLOT"
 constexpr std::uint32_t endTag = 0x454E4421;      // "END!"
-constexpr std::int64_t packingFormat = 3;  // 2: the fixed-step memories; 3: their kernels truncated (SumOfExponentials)
+// 2: the fixed-step memories; 3: their kernels truncated (SumOfExponentials); 4: the friction fields
+// in the engines' shared order (putFriction).
+constexpr std::int64_t packingFormat = 4;
 }  // namespace
 
 // The slots that hold a state (Active or Residual), each with its entry and partner, so that
@@ -890,9 +892,8 @@ void PackingWorld::saveSlots(StateWriter& out, bool wall) const {
     if (h.law) h.law->save(out);
     if (frictions.empty()) continue;
     const PackingFriction& f = frictions[e];
-    out.putInt(static_cast<int>(f.state));
-    for (const Vec3* x : {&f.frame.xi, &f.frame.eta, &f.frame.zeta, &f.force, &f.slip}) out.putVector(*x);
-    out.putDouble(f.required);
+    putFriction(out, f.state, f.frame, f.force, f.required);
+    out.putVector(f.slip);
   }
 }
 
@@ -933,9 +934,8 @@ void PackingWorld::restoreSlots(StateReader& in, bool wall) {
     }
     if (frictions.empty()) continue;
     PackingFriction& f = frictions[e];
-    f.state = static_cast<FrictionState>(in.getInt(0, static_cast<int>(FrictionState::Sliding), "a friction state"));
-    for (Vec3* x : {&f.frame.xi, &f.frame.eta, &f.frame.zeta, &f.force, &f.slip}) *x = in.getVector();
-    f.required = in.getDouble();
+    getFriction(in, f.state, f.frame, f.force, f.required);
+    f.slip = in.getVector();
   }
 }
 

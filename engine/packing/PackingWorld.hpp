@@ -1,5 +1,5 @@
 #pragma once
-// A fixed-step engine for dense packings (issue 7), beside the event-located World.
+// A fixed-step engine for dense packings, beside the event-located World.
 //
 // World locates every collision event by re-stepping the whole system (Defs. 1-3 to 1e-9 of a
 // step), which is exact but costs O(N) per event: a settling packing has an event every few

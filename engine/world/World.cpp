@@ -647,7 +647,7 @@ namespace {
 constexpr std::uint32_t worldTag = 0x57524C44;      // "WRLD"
 constexpr std::uint32_t collisionTag = 0x434F4C4C;  // "COLL"
 constexpr std::uint32_t endTag = 0x454E4421;        // "END!"
-constexpr std::int64_t worldFormat = 1;
+constexpr std::int64_t worldFormat = 2;  // 2: the friction fields in the engines' shared order (putFriction)
 
 void put(StateWriter& out, const ContactGeometry& g) {
   out.putDouble(g.overlap);
@@ -695,12 +695,9 @@ void World::save(StateWriter& out) const {
     putRecord(out, c.record);
     out.putInt(c.i);
     out.putInt(c.j);
-    for (const Vec3* v : {&c.frame.xi, &c.frame.eta, &c.frame.zeta}) out.putVector(*v);
     put(out, c.geometry);
     for (double v : {c.normalVelocity, c.rawForce, c.force, c.previousRawForce}) out.putDouble(v);
-    out.putInt(static_cast<int>(c.friction));
-    out.putVector(c.tangentialForce);
-    out.putDouble(c.requiredTangential);
+    putFriction(out, c.friction, c.frame, c.tangentialForce, c.requiredTangential);
     c.law->save(out);
   }
   out.putTag(endTag);
@@ -740,12 +737,9 @@ void World::restore(StateReader& in) {
     c.record = getRecord(in);
     c.i = index(c.record.withWall, false);
     c.j = index(c.record.withWall, true);
-    for (Vec3* v : {&c.frame.xi, &c.frame.eta, &c.frame.zeta}) *v = in.getVector();
     c.geometry = getGeometry(in);
     for (double* v : {&c.normalVelocity, &c.rawForce, &c.force, &c.previousRawForce}) *v = in.getDouble();
-    c.friction = static_cast<FrictionState>(in.getInt(0, static_cast<int>(FrictionState::Sliding), "a friction state"));
-    c.tangentialForce = in.getVector();
-    c.requiredTangential = in.getDouble();
+    getFriction(in, c.friction, c.frame, c.tangentialForce, c.requiredTangential);
     c.lawType = c.record.withWall ? laws_.walls.get() : laws_.spheres.get();
     c.frictionLaw = c.record.withWall ? &laws_.wallFriction : &laws_.sphereFriction;
     // The law's own state class for this collision (its a may depend on the cluster), then its history.
