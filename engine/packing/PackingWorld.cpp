@@ -201,14 +201,12 @@ constexpr std::size_t prefetchAhead = 4;
 
 // A collision's record from its slot so far: t_b and the rate there, the reference and the peaks.
 CollisionRecord recordOf(const PackingContact& c, const PackingHistory& history) {
-  CollisionRecord r;
-  r.beginTime = history.beginTime;
-  r.normalVelocityBegin = history.normalVelocityBegin;
-  r.referenceOverlap = c.reference;
-  r.peakForce = c.peakForce;
-  r.minForce = history.minForce;
-  r.peakOverlap = c.peakOverlap;
-  return r;
+  return CollisionRecord{.beginTime = history.beginTime,
+                         .referenceOverlap = c.reference,
+                         .peakForce = c.peakForce,
+                         .minForce = history.minForce,
+                         .peakOverlap = c.peakOverlap,
+                         .normalVelocityBegin = history.normalVelocityBegin};
 }
 
 // A collision ends at endTime by `why`: its record (times, criterion, history; the caller's onEnd adds
