@@ -17,10 +17,11 @@ namespace fracviz {
 double admitTouching(double overlap, double smallerRadius, double tolerance, double t,
                      const std::function<std::string()>& what);
 
-// eq31: no force for a negative overlap; R clipped to max(0, R) unless the law allows tension.
+// eq31: R clipped to max(0, R) unless the law allows tension, for a collision whose overlap is
+// positive; appliedForce for any overlap (none for a negative one).
+inline double clippedForce(bool tension, double raw) { return tension ? raw : std::max(raw, 0.0); }
 inline double appliedForce(bool tension, double overlap, double raw) {
-  if (overlap < 0) return 0;
-  return tension ? raw : std::max(raw, 0.0);
+  return overlap < 0 ? 0 : clippedForce(tension, raw);
 }
 
 // eq26 (Def. 3): R -> 0+ below `threshold` times the collision's peak without crossing zero, and
@@ -30,12 +31,13 @@ inline bool forceDecayed(double raw, double previousRaw, double peakForce, doubl
 }
 
 // The peaks a collision's record keeps at each committed point: the applied force, the most
-// negative raw force (written only when it is one: an engine may keep it apart from the hot data)
-// and the geometric overlap.
+// negative raw force and the geometric overlap. minForce starts at 0 and is read only when raw < 0,
+// so an engine may keep it apart from the data every step touches (the packing engine does: a read
+// of it at every step cost a cache miss per contact).
 inline void trackPeaks(double& peakForce, double& minForce, double& peakOverlap, double applied, double raw,
                        double overlap) {
   peakForce = std::max(peakForce, applied);
-  if (raw < minForce) minForce = raw;
+  if (raw < 0 && raw < minForce) minForce = raw;
   peakOverlap = std::max(peakOverlap, overlap);
 }
 

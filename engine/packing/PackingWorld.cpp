@@ -259,7 +259,7 @@ double advance(std::uint8_t& status, PackingContact& c, PackingHistory& history,
     return 0;
   }
   if (law.keepsStates()) history.law->commit(sample);
-  const double applied = appliedForce(law.tension, zeta, raw);  // eq31
+  const double applied = clippedForce(law.tension, raw);  // eq31 (zeta > 0 here)
   c.raw = raw;
   trackPeaks(c.peakForce, history.minForce, c.peakOverlap, applied, raw, overlap);
   return applied;
