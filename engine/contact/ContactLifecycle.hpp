@@ -6,16 +6,23 @@
 #include "engine/contact/CollisionRecord.hpp"
 
 #include <algorithm>
-#include <functional>
 #include <string>
 
 namespace fracviz {
 
+// Throws std::invalid_argument: `what overlap by ... m at t = ... (touching allows ... m)`.
+[[noreturn]] void refuseOverlap(const std::string& what, double overlap, double touch, double t);
+
 // Bodies touching at t = 0 start from their overlap, up to `tolerance` times the smaller radius of
-// the two; a deeper one is an error (std::invalid_argument: what(), "overlap by ... m at t = ...").
-// Returns the overlap the pair starts from: 0 if apart.
-double admitTouching(double overlap, double smallerRadius, double tolerance, double t,
-                     const std::function<std::string()>& what);
+// the two; a deeper one is an error naming them (what(): "spheres 1 and 2"). Returns the overlap
+// the pair starts from: 0 if apart. A template, as an engine calls it for every pair it builds.
+template <class What>
+double admitTouching(double overlap, double smallerRadius, double tolerance, double t, const What& what) {
+  if (overlap <= 0) return 0;
+  const double touch = tolerance * smallerRadius;
+  if (overlap > touch) refuseOverlap(what(), overlap, touch, t);
+  return overlap;
+}
 
 // eq31: R clipped to max(0, R) unless the law allows tension, for a collision whose overlap is
 // positive; appliedForce for any overlap (none for a negative one).
