@@ -26,8 +26,8 @@ struct HeldTangential {
 // eq37, eq371: the force that keeps the slip's acceleration zero given every other force on both
 // bodies, and undoes the slip left over one step; bounded by mu_s N (beyond it the contact slides).
 // j: null against a wall.
-inline HeldTangential holdRolling(const ContactGeometry& g, const BodyResponse& i, const BodyResponse* j, const Vec3& slip,
-                                  double timeStep, double bound) {
+inline HeldTangential holdRolling(const ContactGeometry& g, const BodyResponse& i, const BodyResponse* j,
+                                  const Vec3& slip, double timeStep, double bound) {
   Vec3 accel = i.acceleration + i.angularAcceleration.cross(g.branchI);
   double mobility = 1 / i.mass + g.branchI.squaredNorm() / i.inertia;
   if (j) {

@@ -57,7 +57,8 @@ std::vector<LawSpec> makeRegistry() {
   laws.push_back(LawSpec{
       "linear", "R = k zeta + c zeta' (Cundall-Strack)",
       {positive("k", "kg/s^2", "stiffness"), nonNegative("c", "kg/s", "damping"),
-       optionalFlag("allowTension", "R may turn attractive; the collision ends when the overlap closes (Table 1 linear1)")},
+       optionalFlag("allowTension",
+                    "R may turn attractive; the collision ends when the overlap closes (Table 1 linear1)")},
       nullptr,
       [](const LawValues& v, const LawContext&) -> std::shared_ptr<const NormalLaw> {
         return std::make_shared<LinearLaw>(v["k"], v["c"], v.flag("allowTension"));

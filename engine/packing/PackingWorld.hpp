@@ -41,7 +41,7 @@
 
 namespace fracviz {
 
-struct PackingContact;    // one neighbour entry's collision state, what every step touches (engine/packing/PackingWorld.cpp)
+struct PackingContact;    // one neighbour entry's collision state, what every step touches (PackingWorld.cpp)
 struct PackingHistory;    // the rest of it: what only its begin and end touch, and the law's own state
 struct PackingLawKernel;  // a normal law, with the linear law's coefficients inline
 struct PackingEnded;      // a collision that ended in the current step, before it is logged

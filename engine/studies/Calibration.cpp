@@ -49,7 +49,9 @@ CalibratedLaw calibrateLinearForceEnd(const CalibrationTarget& t) {
   return checked(t, fitLinearForceEnd(t, headOnTrial(t)));
 }
 
-CalibratedLaw calibrateKuwabaraKono(const CalibrationTarget& t) { return checked(t, fitKuwabaraKono(t, headOnTrial(t))); }
+CalibratedLaw calibrateKuwabaraKono(const CalibrationTarget& t) {
+  return checked(t, fitKuwabaraKono(t, headOnTrial(t)));
+}
 
 CalibratedLaw calibrateWaltonBraun(const CalibrationTarget& t) { return checked(t, fitWaltonBraun(t)); }
 

@@ -179,8 +179,9 @@ bool World::updateFrictionStates() {
     }
     const bool wall = c.record.withWall;
     const Vec3 w = Vec3(state_.omega.col(c.i)) - (wall ? Vec3::Zero() : Vec3(state_.omega.col(c.j)));
-    const FrictionState next = heldFrictionState(c.force > 0 ? c.requiredTangential : 0.0, std::max(0.0, p.staticCoefficient * c.force),
-                                                 w, c.geometry.normal, c.geometry.width, effectiveRadius(c), p);
+    const double required = c.force > 0 ? c.requiredTangential : 0.0;
+    const FrictionState next = heldFrictionState(required, std::max(0.0, p.staticCoefficient * c.force), w,
+                                                 c.geometry.normal, c.geometry.width, effectiveRadius(c), p);
     changed = changed || next == FrictionState::Sliding;  // the tangential force jumps
     c.friction = next;
   }

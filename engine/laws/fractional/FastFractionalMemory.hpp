@@ -1,7 +1,7 @@
 #pragma once
 // The memory of the fractional operator (eq32-eq34) in constant time per step: the fast L1 idea of
 // Jiang, Zhang, Zhang, Zhang, Commun. Comput. Phys. 21 (2017) 650, on non-uniform steps.
-//   history = local window (exact, engine/laws/fractional/FractionalIntervals.hpp) + older intervals (sum of exponentials).
+//   history = local window (exact, FractionalIntervals.hpp) + older intervals (sum of exponentials).
 // The window holds the committed points of the last `delta` (the kernel's lower bound): an interval
 // leaves it once it ended at least delta before the newest point, so every interval in the
 // accumulated part is at least delta old at any trial time and the kernel's bound holds for it.
