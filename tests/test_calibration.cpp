@@ -1,9 +1,11 @@
 // Calibration from a target collisional time and restitution: the paper's Table 1.
 #include "engine/studies/Calibration.hpp"
+#include "engine/laws/LinearLaw.hpp"
 #include "engine/studies/HeadOnCollision.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <map>
 
 using namespace fracviz;
@@ -71,4 +73,18 @@ TEST_CASE("unreachable or malformed targets are clear errors") {
   CHECK_THROWS_WITH(calibrateLinearForceEnd(CalibrationTarget{7e-6, 0.5, 1e-4, 0.001, false}),
                     Catch::Contains("linear2 cannot reach e = 0.001"));
   CHECK_THROWS_AS(calibrateFractionalDamping(CalibrationTarget{}, 5225, 1.5), CalibrationError);
+}
+
+TEST_CASE("a head-on trial whose bodies never touch returns an unfinished record, and calibration says so",
+          "[calibration]") {
+  HeadOn setup;
+  setup.gap = 1e-3;  // 2 ms at 0.5 m/s
+  const CollisionRecord none = collideHeadOn(setup, std::make_shared<LinearLaw>(7316, 0.0979, false), 1e-4);
+  CHECK(none.end == EndCriterion::Unfinished);
+  CHECK(std::isnan(none.beginTime));
+  // A collisional time the engine's steps cannot resolve: an error naming the cause, not a crash.
+  CalibrationTarget t;
+  t.collisionalTime = 1e-300;
+  REQUIRE_THROWS_AS(calibrateLinearForceEnd(t), CalibrationError);
+  REQUIRE_THROWS_WITH(calibrateLinearForceEnd(t), Catch::Contains("did not end within 100 t_c"));
 }

@@ -30,6 +30,9 @@ CollisionRecord collideHeadOn(const HeadOn& p, std::shared_ptr<const NormalLaw> 
   auto world = headOnWorld(p, std::move(law));
   while (world->log().empty() && world->time() < maxTime) world->step();
   if (world->log().empty()) world->finish();
+  // No collision began before maxTime (a step so small that the gap does not close in time): an
+  // unfinished record with no begin, which the callers treat as a collision that did not end.
+  if (world->log().empty()) return CollisionRecord{};
   return world->log().front();
 }
 

@@ -23,7 +23,7 @@ struct HeadOn {
 std::unique_ptr<World> headOnWorld(const HeadOn& setup, std::shared_ptr<const NormalLaw> law);
 
 // Runs the experiment until its first collision has ended, or until `maxTime` (the record is then
-// `unfinished`).
+// `unfinished`; with no begin either, t_b NaN, if the bodies have not touched by then).
 CollisionRecord collideHeadOn(const HeadOn& setup, std::shared_ptr<const NormalLaw> law, double maxTime);
 
 }  // namespace fracviz
