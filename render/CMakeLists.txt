@@ -1,4 +1,4 @@
-# Drawing off-screen (../shared/DESIGN.md, "Rendering without a display"): the OSMesa context VTK
+# Drawing off-screen (docs/figures.md, "How it is drawn"): the OSMesa context VTK
 # draws into, the paper's figures drawn from a run's result files, frame sequences, image hashes.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMesa REQUIRED IMPORTED_TARGET osmesa)

@@ -1,5 +1,5 @@
 #pragma once
-// Comparing pictures (../shared/DESIGN.md, "Tests that can fail": image regression): the luminance
+// Comparing pictures (docs/figures.md, "How it is drawn": the regression tests): the luminance
 // of a PNG, a 64-bit difference hash (dHash) of it, and a pixel tolerance on a common thumbnail.
 // The figure baselines in tests/baselines/ (README.md there) are checked with these.
 #include <cstdint>

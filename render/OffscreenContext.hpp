@@ -1,5 +1,5 @@
 #pragma once
-// Drawing without a display (../shared/DESIGN.md, "Rendering without a display"): an OSMesa
+// Drawing without a display (docs/figures.md, "How it is drawn"): an OSMesa
 // core-profile context on our own RGBA buffer, made current, and a vtkGenericOpenGLRenderWindow
 // that VTK draws into, told the context is current and owned here. No X server, no DISPLAY.
 #include <vtkSmartPointer.h>
