@@ -1,6 +1,8 @@
 // Checkpoints of the engine: a World saved mid-run and restored into a World built afresh
 // from the same bodies and laws continues bit for bit as the uninterrupted one, for every normal
 // law (and each range of the fractional law's a), with friction; a state that does not fit is refused.
+#include "ThrownBox.hpp"
+
 #include "engine/laws/fractional/FractionalLaw.hpp"
 #include "engine/laws/KuwabaraKonoLaw.hpp"
 #include "engine/laws/LinearLaw.hpp"
@@ -11,55 +13,23 @@
 #include <catch2/catch.hpp>
 
 #include <cstring>
-#include <random>
 
 using namespace fracviz;
 
 namespace {
 
-// 27 spheres (r = 3 mm, rho = 2500) on a loose lattice in a closed 24 mm box under gravity, thrown
-// at each other with speeds up to 0.6 m/s and spins up to 200 rad/s: many collisions, several at
-// once, with the walls and between spheres, in every friction state.
+// The thrown box (ThrownBox.hpp) with spin: every friction state.
 struct Box {
   std::shared_ptr<const NormalLaw> law;
   bool friction = true;
 
   std::unique_ptr<World> make() const {
-    const double r = 0.003, m = 4.0 / 3.0 * 3.14159265358979 * r * r * r * 2500;
-    std::vector<Sphere> spheres;
-    MotionState s;
-    s.position.resize(3, 27);
-    s.velocity.resize(3, 27);
-    s.omega.resize(3, 27);
-    std::mt19937 random(7);
-    std::uniform_real_distribution<double> unit(-1.0, 1.0);
-    for (int k = 0; k < 27; ++k) {
-      spheres.push_back(Sphere::solid(k + 1, r, m));
-      s.position.col(k) = Vec3(k % 3 - 1, (k / 3) % 3 - 1, k / 9 - 1) * 0.0065 + Vec3(0, 0, 0.012);
-      s.velocity.col(k) = 0.6 * Vec3(unit(random), unit(random), unit(random));
-      s.omega.col(k) = 200 * Vec3(unit(random), unit(random), unit(random));
-    }
-    std::vector<Wall> walls;
-    for (int axis = 0; axis < 3; ++axis)
-      for (int side : {-1, 1}) {
-        Wall w;
-        w.id = static_cast<int>(walls.size()) + 1;
-        w.normal = Vec3::Zero();
-        w.normal[axis] = -side;
-        w.point = Vec3::Zero();
-        w.point[axis] = (axis == 2 ? (side > 0 ? 0.024 : 0.0) : side * 0.012);
-        walls.push_back(w);
-      }
     FrictionParameters mu;
     if (friction) {
       mu.staticCoefficient = 0.4;
       mu.dynamicCoefficient = 0.3;
     }
-    WorldSettings settings;
-    settings.timeStep = 2e-6;
-    settings.gravity = Vec3(0, 0, -9.81);
-    return std::make_unique<World>(std::move(spheres), std::move(walls), std::move(s),
-                                   Interactions{law, law, mu, mu}, settings);
+    return testing::thrownBox(law, true, mu);
   }
 };
 

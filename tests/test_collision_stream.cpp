@@ -3,6 +3,7 @@
 // log held in memory gives, and a checkpoint in the middle of collisions continues to the same
 // records and files.
 #include "RunFracviz.hpp"
+#include "ThrownBox.hpp"
 #include "TempDir.hpp"
 #include "engine/laws/fractional/FractionalLaw.hpp"
 #include "engine/packing/PackingWorld.hpp"
@@ -49,38 +50,9 @@ std::vector<std::string> rowsOf(const std::vector<CollisionRecord>& records) {
 
 std::vector<CollisionRecord> recordsOf(const CollisionLog& log) { return {log.begin(), log.end()}; }
 
-// 27 spheres thrown at each other in a closed 24 mm box (as test_checkpoint_state.cpp's): many
-// collisions at once, sphere-wall ones lasting longer than pairs, so they end out of id order.
+// The thrown box without spin: sphere-wall collisions lasting longer than pairs end out of id order.
 std::unique_ptr<World> thrownBox() {
-  const double r = 0.003, m = 4.0 / 3.0 * 3.14159265358979 * r * r * r * 2500;
-  std::vector<Sphere> spheres;
-  MotionState s;
-  s.position.resize(3, 27);
-  s.velocity.resize(3, 27);
-  s.omega.setZero(3, 27);
-  std::mt19937 random(7);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  for (int k = 0; k < 27; ++k) {
-    spheres.push_back(Sphere::solid(k + 1, r, m));
-    s.position.col(k) = Vec3(k % 3 - 1, (k / 3) % 3 - 1, k / 9 - 1) * 0.0065 + Vec3(0, 0, 0.012);
-    s.velocity.col(k) = 0.6 * Vec3(unit(random), unit(random), unit(random));
-  }
-  std::vector<Wall> walls;
-  for (int axis = 0; axis < 3; ++axis)
-    for (int side : {-1, 1}) {
-      Wall w;
-      w.id = static_cast<int>(walls.size()) + 1;
-      w.normal = Vec3::Zero();
-      w.normal[axis] = -side;
-      w.point = Vec3::Zero();
-      w.point[axis] = (axis == 2 ? (side > 0 ? 0.024 : 0.0) : side * 0.012);
-      walls.push_back(w);
-    }
-  WorldSettings settings;
-  settings.timeStep = 2e-6;
-  settings.gravity = Vec3(0, 0, -9.81);
-  auto law = std::make_shared<FractionalLaw>(5000, 0.1, 0.3);
-  return std::make_unique<World>(spheres, walls, s, Interactions{law, law}, settings);
+  return testing::thrownBox(std::make_shared<FractionalLaw>(5000, 0.1, 0.3), false);
 }
 
 constexpr double boxTime = 0.02;
