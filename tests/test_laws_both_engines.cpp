@@ -13,6 +13,7 @@
 #include <gsl/gsl_sf_gamma.h>
 
 #include <cmath>
+#include <map>
 #include <string>
 
 using namespace fracviz;
@@ -21,6 +22,23 @@ namespace {
 
 // Table 1's experiment: two spheres, m_eff = 7.06858e-6 kg, v0 = 0.5 m/s, t_c = 1e-4 s, e = 0.5.
 const CalibrationTarget table1{};
+
+// Table 1's target for the experiment's pair, or for one of its spheres against a wall (m_eff = m).
+CalibrationTarget table1For(bool wall) {
+  CalibrationTarget target = table1;
+  target.withWall = wall;
+  if (wall) target.effectiveMass = 2 * table1.effectiveMass;
+  return target;
+}
+
+// The registered law of `type` calibrated to table1For(wall), once per test run: two test cases run
+// every law, and each calibration is some twenty head-on collisions.
+std::shared_ptr<const NormalLaw> table1Law(const std::string& type, bool wall) {
+  static std::map<std::pair<std::string, bool>, std::shared_ptr<const NormalLaw>> calibrated;
+  auto [it, fresh] = calibrated.try_emplace({type, wall});
+  if (fresh) it->second = calibrateLaw(type, table1For(wall)).law;
+  return it->second;
+}
 
 enum class Engine { World, Packing };
 
@@ -49,17 +67,15 @@ TEST_CASE("every registered law runs through both engines and they agree on t_c 
     if (!hasCalibration(spec.type)) continue;
     for (const bool wall : {false, true}) {
       DYNAMIC_SECTION(spec.type << (wall ? " against a wall" : " sphere against sphere")) {
-        CalibrationTarget target = table1;
-        target.withWall = wall;
-        if (wall) target.effectiveMass = 2 * table1.effectiveMass;
-        const CalibratedLaw calibrated = calibrateLaw(spec.type, target);
+        const CalibrationTarget target = table1For(wall);
+        const auto law = table1Law(spec.type, wall);
         // The event engine at the calibration's own step reproduces the target to the calibration's
         // tolerance (its solvers stop at 1e-12, its begin differs: 8e-7 at most, measured) ...
-        const CollisionRecord located = collide(Engine::World, calibrated.law, target.collisionalTime / 200, 0.5, wall);
+        const CollisionRecord located = collide(Engine::World, law, target.collisionalTime / 200, 0.5, wall);
         CHECK(located.collisionalTime() == Approx(target.collisionalTime).epsilon(1e-5));
         CHECK(located.restitution() == Approx(target.restitution).epsilon(1e-5));
         // ... and the packing engine's velocity Verlet at t_c / 2000 gets there to its order in h / t_c.
-        const CollisionRecord fixed = collide(Engine::Packing, calibrated.law, target.collisionalTime / 2000, 0.5, wall);
+        const CollisionRecord fixed = collide(Engine::Packing, law, target.collisionalTime / 2000, 0.5, wall);
         CAPTURE(located.collisionalTime(), fixed.collisionalTime(), located.restitution(), fixed.restitution());
         CHECK(fixed.end == located.end);
         CHECK(fixed.withWall == wall);
@@ -181,16 +197,13 @@ TEST_CASE("friction: an oblique impact with topspin goes the same way through bo
     if (!hasCalibration(spec.type)) continue;
     for (const bool wall : {false, true}) {
       DYNAMIC_SECTION(spec.type << (wall ? " against a wall" : " sphere against sphere")) {
-        CalibrationTarget target = table1;
-        target.withWall = wall;
-        target.effectiveMass = wall ? mass : mass / 2;
-        const auto law = calibrateLaw(spec.type, target).law;
+        const auto law = table1Law(spec.type, wall);
         const Oblique o = oblique(wall, radius, mass, speed);
         const Interactions laws{law, law, friction, friction};
         // The event engine's sliding contact needs a step this fine to stick when it should: at
         // t_c / 200 its slip stays at about 1e-3 m/s under the full mu N and it rolls four times
-        // later (the friction's convergence in the step, docs/physics.md); the packing engine's
-        // answer at t_c / 200 is already the converged one.
+        // later (its friction does not yet converge in the step); the packing engine's answer at
+        // t_c / 200 is already the converged one.
         WorldSettings ws;
         ws.timeStep = 2e-8;
         World world(o.spheres, o.walls, o.state, laws, ws);
