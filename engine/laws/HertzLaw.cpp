@@ -21,12 +21,10 @@ LawFit fitHertz(const CalibrationTarget& t, const HeadOnTrial& trial) {
   // Undamped Hertz, as Kuwabara-Kono's: t_c = 3.2145 (m/k)^(2/5) v0^(-1/5), an estimate to start from.
   const double k0 = m * std::pow(3.2145 / t.collisionalTime, 2.5) / std::sqrt(t.impactSpeed);
   auto law = [](double k, double c) { return std::make_shared<HertzLaw>(k, c); };
-  // Solve for c at k0, then t_c ~ k^(-2/5) at a fixed c / sqrt(m k): scale k by lambda, c by sqrt(lambda).
+  // t_c ~ k^(-2/5) at a fixed c / sqrt(m k): k scales by lambda = (t_c0 / t_c)^(5/2), c by sqrt(lambda).
   const double cScale = std::sqrt(m * k0);
-  const double c0 = solveRestitution([&](double c) { return trial(law(k0, c)).restitution; }, t.restitution,
-                                     1e-6 * cScale, 20 * cScale, "hertz", "the damping c");
-  const double lambda = std::pow(trial(law(k0, c0)).collisionalTime / t.collisionalTime, 2.5);
-  const double k = lambda * k0, c = std::sqrt(lambda) * c0;
+  const auto [k, c] = fitDampingThenStiffness(t, trial, law, k0, 1e-6 * cScale, 20 * cScale, 2.5,
+                                              [](double lambda) { return std::sqrt(lambda); }, "hertz");
   return LawFit{"hertz", law(k, c), {{"k", k, "kg/(s^2 m^0.5)"}, {"c", c, "kg/(s m^0.25)"}}};
 }
 

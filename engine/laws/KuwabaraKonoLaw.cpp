@@ -22,11 +22,10 @@ LawFit fitKuwabaraKono(const CalibrationTarget& t, const HeadOnTrial& trial) {
   const double k0 = m * std::pow(3.2145 / t.collisionalTime, 2.5) / std::sqrt(v0);
   auto law = [](double k, double c) { return std::make_shared<KuwabaraKonoLaw>(k, c); };
   // Time scale T ~ (m / (k sqrt v0))^(2/5); e depends on c v0^(1/2) T^(3/2) / m ~ c k^(-3/5) only.
+  // t_c ~ k^(-2/5) at a fixed c k^(-3/5): k scales by lambda = (t_c0 / t_c)^(5/2), c by lambda^(3/5).
   const double cScale = m / (std::sqrt(v0) * std::pow(t.collisionalTime, 1.5));
-  const double c0 = solveRestitution([&](double c) { return trial(law(k0, c)).restitution; }, t.restitution,
-                                     1e-6 * cScale, 20 * cScale, "non-linear", "the damping c");
-  const double lambda = std::pow(trial(law(k0, c0)).collisionalTime / t.collisionalTime, 2.5);
-  const double k = lambda * k0, c = std::pow(lambda, 0.6) * c0;
+  const auto [k, c] = fitDampingThenStiffness(t, trial, law, k0, 1e-6 * cScale, 20 * cScale, 2.5,
+                                              [](double lambda) { return std::pow(lambda, 0.6); }, "non-linear");
   return LawFit{"non-linear", law(k, c), {{"k", k, "kg/(s^2 m^0.5)"}, {"c", c, "kg/(s m^0.5)"}}};
 }
 

@@ -60,4 +60,15 @@ double solveRestitution(const std::function<double(double)>& restitution, double
   return root;
 }
 
+StiffnessAndDamping fitDampingThenStiffness(const CalibrationTarget& t, const HeadOnTrial& trial,
+                                            const std::function<std::shared_ptr<const NormalLaw>(double, double)>& law,
+                                            double k0, double low, double high, double timePower,
+                                            const std::function<double(double)>& dampingScale, const std::string& name) {
+  const double c0 =
+      solveRestitution([&](double c) { return trial(law(k0, c)).restitution; }, t.restitution, low, high, name,
+                       "the damping c");
+  const double lambda = std::pow(trial(law(k0, c0)).collisionalTime / t.collisionalTime, timePower);
+  return StiffnessAndDamping{lambda * k0, dampingScale(lambda) * c0};
+}
+
 }  // namespace fracviz

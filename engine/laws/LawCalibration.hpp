@@ -58,6 +58,19 @@ void validateTarget(const CalibrationTarget& target);
 double solveRestitution(const std::function<double(double)>& restitution, double target, double low, double high,
                         const std::string& law, const std::string& parameter);
 
+// The fit of a law with a stiffness k and a damping c whose restitution depends on one combination
+// of the two (a damping ratio): c solved in [low, high] for the target's e at a first stiffness k0,
+// then k scaled by lambda = (t_c(k0, c0) / t_c)^timePower and c by dampingScale(lambda), which keeps
+// that combination and brings t_c to the target. law(k, c) builds the candidate; `name` is the
+// law's in messages.
+struct StiffnessAndDamping {
+  double stiffness = 0, damping = 0;
+};
+StiffnessAndDamping fitDampingThenStiffness(const CalibrationTarget& target, const HeadOnTrial& trial,
+                                            const std::function<std::shared_ptr<const NormalLaw>(double, double)>& law,
+                                            double k0, double low, double high, double timePower,
+                                            const std::function<double(double)>& dampingScale, const std::string& name);
+
 // A number in calibration messages.
 std::string calibrationNumber(double x);
 

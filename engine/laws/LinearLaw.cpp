@@ -25,13 +25,11 @@ LawFit fitLinearForceEnd(const CalibrationTarget& t, const HeadOnTrial& trial) {
   const double m = t.effectiveMass;
   const double k0 = m * std::pow(std::numbers::pi / t.collisionalTime, 2);  // undamped estimate
   auto law = [](double k, double c) { return std::make_shared<LinearLaw>(k, c, false); };
-  // e depends on the damping ratio c / (2 sqrt(m k)) only: solve for c at k0 ...
+  // e depends on the damping ratio c / (2 sqrt(m k)) only; t_c ~ sqrt(m/k) at a fixed ratio: k
+  // scales by lambda = (t_c0 / t_c)^2, c by sqrt(lambda).
   const double critical = 2 * std::sqrt(m * k0);
-  const double c0 = solveRestitution([&](double c) { return trial(law(k0, c)).restitution; }, t.restitution,
-                                     1e-6 * critical, 5 * critical, "linear2", "the damping c");
-  // ... then t_c ~ sqrt(m/k) at a fixed damping ratio: scale k by lambda, c by sqrt(lambda).
-  const double lambda = std::pow(trial(law(k0, c0)).collisionalTime / t.collisionalTime, 2);
-  const double k = lambda * k0, c = std::sqrt(lambda) * c0;
+  const auto [k, c] = fitDampingThenStiffness(t, trial, law, k0, 1e-6 * critical, 5 * critical, 2,
+                                              [](double lambda) { return std::sqrt(lambda); }, "linear2");
   return LawFit{"linear2", law(k, c), {{"k", k, "kg/s^2"}, {"c", c, "kg/s"}}};
 }
 
