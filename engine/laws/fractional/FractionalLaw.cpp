@@ -1,6 +1,7 @@
 #include "engine/laws/fractional/FractionalLaw.hpp"
 #include "engine/core/StateArchive.hpp"
 #include "engine/laws/fractional/FixedStepMemory.hpp"
+#include "engine/laws/MemorylessState.hpp"
 
 #include <numbers>
 #include <algorithm>
@@ -11,30 +12,6 @@
 
 namespace fracviz {
 namespace {
-class ElasticState final : public NormalLawState {  // a = 0
- public:
-  explicit ElasticState(double k) : k_(k) {}
-  double force(const NormalSample& s, const StepSpan&) const override { return k_ * s.overlap; }
-  void commit(const NormalSample&) override {}
-  void save(StateWriter&) const override {}  // no history
-  void restore(StateReader&) override {}
-
- private:
-  double k_;
-};
-
-class ViscousState final : public NormalLawState {  // a = 1 (eq33, integer order)
- public:
-  explicit ViscousState(double c) : c_(c) {}
-  double force(const NormalSample& s, const StepSpan&) const override { return c_ * s.rate; }
-  void commit(const NormalSample&) override {}
-  void save(StateWriter&) const override {}  // no history
-  void restore(StateReader&) override {}
-
- private:
-  double c_;
-};
-
 // The collision's memory: the exact sums (FractionalMemory) or the fast approximation
 // (FastFractionalMemory), same interface.
 template <class Memory>
@@ -103,8 +80,8 @@ double FractionalLaw::coefficientFor(double a) const { return std::pow(c_, a) * 
 
 std::unique_ptr<NormalLawState> FractionalLaw::start(const NormalSample& atBegin, const CollisionContext& context) const {
   const double a = rule_.at(context.clusterSize);
-  if (a == 0.0) return std::make_unique<ElasticState>(k_);
-  if (a == 1.0) return std::make_unique<ViscousState>(c_);
+  if (a == 0.0) return memorylessState([k = k_](const NormalSample& s) { return k * s.overlap; });
+  if (a == 1.0) return memorylessState([c = c_](const NormalSample& s) { return c * s.rate; });  // eq33, integer order
   if (usesFastMemory(a))
     return std::make_unique<FractionalState<FastFractionalMemory>>(coefficientFor(a), constantsFor(a), atBegin);
   return std::make_unique<FractionalState<FractionalMemory>>(coefficientFor(a), a, scheme_, atBegin);
