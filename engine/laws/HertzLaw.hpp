@@ -11,8 +11,6 @@ class HertzLaw final : public NormalLaw {
  public:
   HertzLaw(double stiffness, double damping);  // k [N/m^(3/2)], c [N s/m^(5/4)]
   std::string name() const override { return "hertz"; }
-  double stiffness() const { return k_; }
-  double damping() const { return c_; }
 
  private:
   std::unique_ptr<NormalLawState> start(const NormalSample& atBegin, const CollisionContext& context) const override;

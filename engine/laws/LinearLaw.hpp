@@ -13,8 +13,6 @@ class LinearLaw final : public NormalLaw {
   bool allowsTension() const override { return allowTension_; }
   std::string name() const override { return "linear"; }
   std::optional<LinearForm> linearForm() const override { return LinearForm{k_, c_}; }
-  double stiffness() const { return k_; }
-  double damping() const { return c_; }
 
  private:
   std::unique_ptr<NormalLawState> start(const NormalSample& atBegin, const CollisionContext& context) const override;
