@@ -42,10 +42,12 @@ void checkNameLength(const JsonReader& reader, const std::string& name) {
 
 // A law of the registry (engine/laws/LawRegistry.hpp): each declared parameter read and checked as
 // the law declares it, then the law's rules between them. duration: the run's (LawContext).
+// The reader's own check for the interval, so that the messages say "must be > 0" or ">= 0" where
+// the interval is a half line, as every other key's do.
 double readNumber(const JsonReader& r, const LawParameter& p) {
-  const bool unbounded = p.low == -std::numeric_limits<double>::infinity() && p.high == std::numeric_limits<double>::infinity();
-  if (unbounded) return r.number();
-  if (p.low == 0 && p.high == std::numeric_limits<double>::infinity()) return p.lowClosed ? r.nonNegative() : r.positive();
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  if (p.low == -inf && p.high == inf) return r.number();
+  if (p.low == 0 && p.high == inf) return p.lowClosed ? r.nonNegative() : r.positive();
   return r.inInterval(p.low, p.lowClosed, p.high, p.highClosed);
 }
 
