@@ -10,12 +10,14 @@ inline std::unique_ptr<World> makeTwoBody(const TwoBody& p, std::shared_ptr<cons
   return headOnWorld(p, std::move(law));
 }
 
-// Runs until the first collision has ended (or `maxTime`), returns its record. Any engine with
-// step(), time(), log() and finish(): World, PackingWorld.
+// Runs until the first collision has ended (or `maxTime`), returns its record (unfinished, with no
+// begin, if the bodies have not touched by then). Any engine with step(), time(), log() and
+// finish(): World, PackingWorld.
 template <class Engine>
 CollisionRecord firstCollision(Engine& w, double maxTime) {
   while (w.log().empty() && w.time() < maxTime) w.step();
   if (w.log().empty()) w.finish();
+  if (w.log().empty()) return CollisionRecord{};  // no collision began: unfinished, as collideHeadOn's
   return w.log().front();
 }
 
