@@ -33,6 +33,9 @@ catch_discover_tests(engine_tests TEST_PREFIX "'engine: '")
 # Scene loading, result writers and the command line (scene/, results/, app/).
 include(${CMAKE_CURRENT_SOURCE_DIR}/app_tests.cmake OPTIONAL)
 
+# The safety suite: the user's files, restarts, links, signals, full disks (safety/CMakeLists.txt).
+add_subdirectory(safety)
+
 # Drawing off-screen and comparing pictures (render/): OSMesa, no display needed.
 add_executable(render_tests test_render.cpp)
 target_link_libraries(render_tests PRIVATE fracviz_render fracviz_catch_main fracviz_options)
