@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
+#include <string_view>
 
 namespace fracviz {
 
@@ -27,11 +28,17 @@ constexpr double timeSlack = 1e-9;  // as FrameSchedule: step times reach multip
 // The first multiple of `every` after `t`.
 double nextMultiple(double t, double every) { return (std::floor(t / every + timeSlack) + 1) * every; }
 
-// A run's folder left by a run that stopped or was killed before its first checkpoint: it starts afresh.
-void clearFolder(const std::filesystem::path& dir) {
-  std::error_code ec;
-  std::filesystem::remove_all(dir, ec);
-  if (ec) throw std::runtime_error("cannot clear " + dir.string() + " to run it again: " + ec.message());
+// The streams a checkpoint's run continues (AtomicFile, cut back to these lengths on --restart): the
+// CSV files being written in the variant's folder, just flushed by RunRecorder::save.
+std::vector<RecordedFile> continuedFiles(const std::filesystem::path& outputDir, const std::string& variant) {
+  std::vector<RecordedFile> files;
+  constexpr std::string_view suffix = ".csv.partial";
+  for (const auto& entry : std::filesystem::directory_iterator(outputDir / variant)) {
+    const std::string name = entry.path().filename().string();
+    if (!name.ends_with(suffix) || !entry.is_regular_file()) continue;
+    files.push_back({variant + "/" + name.substr(0, name.size() - std::string_view(".partial").size()), entry.file_size()});
+  }
+  return files;
 }
 }  // namespace
 
@@ -46,6 +53,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
   const bool checkpointing = options.checkpointEvery > 0 || options.checkpointOnStop;
   auto checkpoint = [&](std::size_t index, const Simulation* world, RunRecorder* recorder) {
     Checkpoint c;
+    c.runId = options.folder ? options.folder->runId() : std::string();
     c.version = options.version;
     c.build = buildDescription();
     c.sceneSource = options.sceneSource;
@@ -62,6 +70,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
       recorder->save(outputs);
       c.engine = engine.bytes();
       c.outputs = outputs.bytes();
+      c.files = continuedFiles(options.outputDir, c.variant);
     }
     writeCheckpoint(checkpointFile, c);
   };
@@ -90,7 +99,10 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
     std::unique_ptr<RunRecorder> recorder;
     bool complete = true, untilReached = false;
     try {
-      if (resume && index == resume->variantIndex && !continued) clearFolder(dir);
+      if (resume && index == resume->variantIndex && !continued) {  // stopped or killed before its first checkpoint
+        if (!options.folder) throw std::logic_error("runScene: a restart needs the claimed output folder");
+        options.folder->clearVariant(run.name);
+      }
       std::filesystem::create_directories(dir);
       world = buildSimulation(run, options.threads);
       if (continued) {

@@ -3,6 +3,7 @@
 //   DIR/summary.json, and per run DIR/<variant>/timeseries.csv, collisions.csv, scene.json,
 //   frames/ (VTK polydata and .pvd collections) and run.h5 (docs/output-format.md).
 #include "results/CheckpointFile.hpp"
+#include "results/RunFolder.hpp"
 #include "scene/Scene.hpp"
 
 #include <csignal>
@@ -16,6 +17,9 @@ namespace fracviz {
 
 struct RunOptions {
   std::filesystem::path outputDir;
+  // The claimed, locked output folder (app/OutputDirectory): its run id goes into checkpoints, and
+  // a variant started afresh on --restart is cleared through it.
+  RunFolder* folder = nullptr;
   bool quiet = false;      // no progress bar, no per-variant lines
   std::string version;     // written into summary.json and run.h5
   // Checked between steps: non-zero stops the run cleanly (StopSignal.hpp). May be null.

@@ -23,6 +23,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #ifndef FRACVIZ_VERSION
@@ -101,7 +102,8 @@ int main(int argc, char** argv) {
   int threads = 0;
   std::string restartFile;
   app.add_option("SCENE.json", scenePath, "the scene file (a run scene, or a column study: docs/scenes.md)");
-  app.add_option("-o,--output", outputDir, "output directory (default: output/<scene name>)")->type_name("DIR");
+  CLI::Option* outputOption =
+      app.add_option("-o,--output", outputDir, "output directory (default: output/<scene name>)")->type_name("DIR");
   app.add_option("--variant", variants, "run only this variant; repeat for several (default: all)")
       ->type_name("NAME")
       ->expected(1)
@@ -169,6 +171,11 @@ int main(int argc, char** argv) {
     return fail(exitBadInput, "--checkpoint-every: must be a time > 0 in seconds, got " + checkpointOption->as<std::string>());
   if (untilOption->count() > 0 && !(until > 0 && std::isfinite(until)))
     return fail(exitBadInput, "--until: must be a time > 0 in seconds, got " + untilOption->as<std::string>());
+  if (outputOption->count() > 0 && outputDir.empty())
+    return fail(exitBadInput, "--output: an empty folder name (leave out -o for the default output/<scene name>)");
+  if (outputOption->count() > 0 && outputDir.front() == '-')
+    return fail(exitBadInput, "--output: expected a folder, got the option-like '" + outputDir +
+                                  "' (for a folder of that name write ./" + outputDir + ")");
   if (threadsOption->count() > 0 && !(threads >= 1 && threads <= 1024))
     return fail(exitBadInput, "--threads: must be an integer from 1 to 1024, got " + threadsOption->as<std::string>());
 
@@ -217,6 +224,7 @@ int main(int argc, char** argv) {
   if (restarting && (checkpoint.variantIndex >= scene.runs.size() || scene.runs[checkpoint.variantIndex].name != checkpoint.variant))
     return fail(exitBadInput, "cannot restart from " + restartFile + ": its variant '" + checkpoint.variant +
                                   "' is not run " + std::to_string(checkpoint.variantIndex + 1) + " of its scene");
+  std::optional<fracviz::RunFolder> folder;  // held, locked, until fracviz exits
   if (restarting && !checkpoint.engine.empty()) {  // before any file is touched: does the state fit its scene?
     try {
       auto world = fracviz::buildSimulation(scene.runs[checkpoint.variantIndex], threads);
@@ -270,6 +278,11 @@ int main(int argc, char** argv) {
     if (!std::filesystem::is_directory(options.outputDir, ec))
       return fail(exitBadInput, "--draw-only: " + options.outputDir.string() + " holds no results (run the scene first)");
     try {
+      folder = fracviz::lockResultsDirectory(options.outputDir);
+    } catch (const fracviz::OutputDirectoryError& e) {
+      return fail(e.badInput() ? exitBadInput : exitRuntime, std::string("--draw-only: ") + e.what());
+    }
+    try {
       if (!noFigures) fracviz::drawFigures(scene, draw, std::cout);
       if (draw.frames) fracviz::drawFrameSequences(scene, draw, std::cout);
     } catch (const std::exception& e) {
@@ -293,10 +306,17 @@ int main(int argc, char** argv) {
                                     "output.everyTime, switch off output.vtk / output.hdf5, or pass --large-output");
   }
   try {
-    if (!restarting) fracviz::prepareOutputDirectory(options.outputDir, force, scenePath);
+    if (restarting) {
+      folder = fracviz::reopenOutputDirectory(options.outputDir, checkpoint, FRACVIZ_VERSION);
+    } else {
+      std::vector<std::string> names;
+      for (const fracviz::RunSpec& run : scene.runs) names.push_back(run.name);
+      folder = fracviz::prepareOutputDirectory(options.outputDir, force, scenePath, names, FRACVIZ_VERSION);
+    }
   } catch (const fracviz::OutputDirectoryError& e) {
-    return fail(e.badInput() ? exitBadInput : exitRuntime, e.what());
+    return fail(e.badInput() ? exitBadInput : exitRuntime, (restarting ? "cannot restart from " + restartFile + ": " : std::string()) + e.what());
   }
+  options.folder = &*folder;
   fracviz::installStopHandlers();
   options.stop = &fracviz::stopSignal;
   fracviz::RunResult result;

@@ -7,7 +7,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 add_library(fracviz_results STATIC
   AtomicFile.cpp CsvNumber.cpp TimeSeriesWriter.cpp CollisionLogWriter.cpp CollisionStream.cpp CollisionTally.cpp SummaryWriter.cpp
   FrameSchedule.cpp ParticleLoads.cpp WallQuad.cpp PvdCollection.cpp VtkFrameWriter.cpp Hdf5RunWriter.cpp
-  RunRecorder.cpp ParticleSeriesWriter.cpp BuildInfo.cpp Hdf5Objects.cpp CheckpointFile.cpp)
+  RunRecorder.cpp ParticleSeriesWriter.cpp BuildInfo.cpp Hdf5Objects.cpp CheckpointFile.cpp RunFolder.cpp RunLayout.cpp)
 # What BuildInfo.cpp records of this build (summary.json, run.h5).
 string(TOUPPER "${CMAKE_BUILD_TYPE}" fracviz_build_type_upper)
 string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${fracviz_build_type_upper}}" fracviz_build_flags)

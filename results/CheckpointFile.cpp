@@ -13,7 +13,8 @@ namespace {
 // 2: the fast fractional memory holds 6 window points and the trapezoidal kernel (format 1: 16 and
 // 116 exponentials), so a format-1 engine state would not restore. 3: the kernel is the balanced
 // truncation of the trapezoidal one (fewer exponentials, other rates), so neither would a format 2.
-constexpr int formatVersion = 3;
+// 4: it names the run it belongs to and the lengths of the files it continues.
+constexpr int formatVersion = 4;
 constexpr const char* kind = "checkpoint";
 
 // A 1-D dataset of bytes, chunked so that HDF5 checksums it (Fletcher-32) and finds damage.
@@ -65,9 +66,14 @@ void writeCheckpoint(const std::filesystem::path& file, const Checkpoint& c) {
       hdf5::setInt(fail, f, "variant_index", static_cast<int>(c.variantIndex));
       hdf5::setDouble(fail, f, "time", c.time);
       hdf5::setDouble(fail, f, "checkpoint_every", c.checkpointEvery);
+      hdf5::setText(fail, f, "run_id", c.runId);
       const std::string selection = nlohmann::json(c.selection).dump();
+      nlohmann::json files = nlohmann::json::array();
+      for (const RecordedFile& recorded : c.files) files.push_back({{"path", recorded.path}, {"length", recorded.length}});
+      const std::string fileList = files.dump();
       writeBytes(fail, f, "scene", c.sceneText.data(), c.sceneText.size());
       writeBytes(fail, f, "selection", selection.data(), selection.size());
+      writeBytes(fail, f, "files", fileList.data(), fileList.size());
       writeBytes(fail, f, "summary", c.summary.data(), c.summary.size());
       writeBytes(fail, f, "engine", c.engine.data(), c.engine.size());
       writeBytes(fail, f, "outputs", c.outputs.data(), c.outputs.size());
@@ -106,11 +112,18 @@ Checkpoint readCheckpoint(const std::filesystem::path& file) {
   c.variantIndex = static_cast<std::size_t>(index);
   c.time = hdf5::getDouble(fail, f, "time");
   c.checkpointEvery = hdf5::getDouble(fail, f, "checkpoint_every");
+  c.runId = hdf5::getText(fail, f, "run_id");
   c.sceneText = readText(fail, f, "scene");
   try {
     c.selection = nlohmann::json::parse(readText(fail, f, "selection")).get<std::vector<std::string>>();
   } catch (const nlohmann::json::exception&) {
     fail.refuse("selection is not a list of variant names");
+  }
+  try {
+    for (const nlohmann::json& recorded : nlohmann::json::parse(readText(fail, f, "files")))
+      c.files.push_back({recorded.at("path").get<std::string>(), recorded.at("length").get<std::uintmax_t>()});
+  } catch (const nlohmann::json::exception&) {
+    fail.refuse("files is not a list of paths and lengths");
   }
   c.summary = readText(fail, f, "summary");
   c.engine = readBytes(fail, f, "engine");

@@ -3,18 +3,28 @@
 // to continue exactly where it stood. HDF5, written as checkpoint.h5.partial and renamed, so a
 // crash while writing leaves the previous checkpoint whole. Root attributes say what it is for a
 // reader (h5dump -A): program, kind = "checkpoint", format_version, version, build, scene_source,
-// variant, variant_index, time, checkpoint_every. Datasets (bytes, Fletcher-32 checksummed):
-// scene (the scene file's text), selection (the --variant names, JSON), summary (summary.json's
-// document so far), engine (World::save) and outputs (RunRecorder::save). HDF5 stays in the
-// implementation.
+// variant, variant_index, time, checkpoint_every, run_id. Datasets (bytes, Fletcher-32
+// checksummed): scene (the scene file's text), selection (the --variant names, JSON), files (the
+// files the run continues and their lengths, JSON), summary (summary.json's document so far),
+// engine (World::save) and outputs (RunRecorder::save). HDF5 stays in the implementation.
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 namespace fracviz {
 
+// A file the checkpoint's run goes on writing, and how long it was then: a restart checks it
+// before it touches anything.
+struct RecordedFile {
+  std::string path;  // relative to the output folder, without ".partial"
+  std::uintmax_t length = 0;
+};
+
 struct Checkpoint {
+  std::string runId;          // the run of the output folder it belongs to (RunFolder)
+  std::vector<RecordedFile> files;
   std::string version;        // fracviz's version that wrote it
   std::string build;          // BuildInfo's description of that build
   std::string sceneSource;    // the scene file as named on the command line (for messages)

@@ -398,6 +398,8 @@ std::vector<Variant> parseVariants(JsonReader list) {
     if (v.name == "summary.json" || v.name == "summary.json.partial") nameReader.fail("is reserved for the summary file");
     if (v.name == "checkpoint.h5" || v.name == "checkpoint.h5.partial") nameReader.fail("is reserved for the checkpoint file");
     if (v.name == "figures") nameReader.fail("is reserved for the figures folder");
+    // Hidden names are the output folder's own (its marker .fracviz-run).
+    if (v.name.front() == '.') nameReader.fail("must not begin with '.' (hidden names are reserved for fracviz's own files)");
     if (const auto [it, inserted] = names.emplace(v.name, item.path()); !inserted)
       nameReader.fail("must be unique (" + it->second + " has the same name)");
     if (const auto d = item.optional("description")) v.description = d->string();

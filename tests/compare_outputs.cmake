@@ -1,5 +1,6 @@
-# Two output directories hold the same results: the same files, every one but run.h5 byte for byte
-# (one diff -r; diffutils is essential on Debian), and every run.h5 by its datasets and attributes
+# Two output directories hold the same results: the same files, every one but run.h5 and the
+# folder's marker .fracviz-run (its run id and process differ by design) byte for byte (one diff -r;
+# diffutils is essential on Debian), and every run.h5 by its datasets and attributes
 # (h5diff: the files' bytes differ by HDF5's object timestamps and metadata placement, not by any
 # number). Used by reproducibility_test.cmake (include()d, FIRST and SECOND set) and restart_test.sh:
 #   cmake -D FIRST=<dir> -D SECOND=<dir> [-D H5DIFF=<exe>] -P this
@@ -8,7 +9,7 @@ file(GLOB_RECURSE second RELATIVE "${SECOND}" "${SECOND}/*")
 if(NOT first STREQUAL second)
   message(FATAL_ERROR "the two runs wrote different files:\n${first}\n---\n${second}")
 endif()
-execute_process(COMMAND diff -r -q -x "*.h5" "${FIRST}" "${SECOND}" RESULT_VARIABLE differ OUTPUT_VARIABLE report)
+execute_process(COMMAND diff -r -q -x "*.h5" -x ".fracviz-run" "${FIRST}" "${SECOND}" RESULT_VARIABLE differ OUTPUT_VARIABLE report)
 if(NOT differ EQUAL 0)
   message(FATAL_ERROR "the two runs differ:\n${report}")
 endif()

@@ -272,15 +272,22 @@ TEST_CASE("a non-empty output directory is an error without --force, --force rep
     CHECK(o.err.find("output directory output/two_particle is not empty; use --force") != std::string::npos);
     CHECK(fracviz({goodScene.string(), "--variant", "table1_linear2", "-q", "--force"}, tmp.path()).exitCode == 0);
   }
-  SECTION("with --force: the old content is removed, the run writes anew") {
+  SECTION("with --force: only what fracviz wrote goes, and a stray file stops it before anything is removed") {
     std::vector<std::string> forced = run;
     forced.push_back("--force");
-    const Outcome o = fracviz(forced, tmp.path());
+    Outcome o = fracviz(forced, tmp.path());
+    CHECK(o.exitCode == 2);
+    CHECK(o.err == "fracviz: --force: refusing to clear output directory " + output.string() +
+                       ": it holds stray.txt, which fracviz did not write; move them elsewhere first\n");
+    CHECK(fs::is_regular_file(output / "stray.txt"));
+    CHECK(slurp(output / "summary.json") == summary);
+    fs::remove(output / "stray.txt");
+    forced[2] = "table1_linear1";  // another variant: the old one's folder goes with the rest
+    o = fracviz(forced, tmp.path());
     INFO("stderr: " << o.err);
     CHECK(o.exitCode == 0);
-    CHECK_FALSE(fs::exists(output / "stray.txt"));
-    CHECK(fs::is_regular_file(output / "table1_linear2" / "run.h5"));
-    CHECK(slurp(output / "summary.json") == summary);  // the same run again, deterministic
+    CHECK_FALSE(fs::exists(output / "table1_linear2"));
+    CHECK(fs::is_regular_file(output / "table1_linear1" / "run.h5"));
     CHECK_FALSE(anyPartialFile(output));
   }
   SECTION("--force with a bad scene: exit 2 and nothing is removed (the scene is checked first)") {
@@ -299,7 +306,7 @@ TEST_CASE("a non-empty output directory is an error without --force, --force rep
     CHECK(fs::is_regular_file(output / "scene_copy.json"));
     o = fracviz({goodScene.string(), "--variant", "table1_linear2", "-q", "-o", ".", "--force"}, output);
     CHECK(o.exitCode == 2);
-    CHECK(o.err.find("it holds the current directory") != std::string::npos);
+    CHECK(o.err.find("it is the current directory") != std::string::npos);
     CHECK(fs::is_regular_file(output / "stray.txt"));
   }
   SECTION("an empty existing directory needs no --force") {

@@ -7,7 +7,7 @@
 
 using namespace safety;
 
-TEST_CASE("--force refuses a folder fracviz did not write, naming what is in it, and touches nothing",
+TEST_CASE("a folder fracviz did not write is refused by --force, its content named, nothing touched",
           "[safety][force]") {
   TempDir tmp;
   writeFile(tmp.path() / "scene.json", pairScene());
