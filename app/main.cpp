@@ -54,7 +54,10 @@ Writes, under DIR (default: output/<scene name>/ in the current directory):
                              (removed once every variant is complete)
 Each file is written as <name>.partial and renamed when complete. A scene without
 "variants" runs once as the variant "base". The scene format is docs/scenes.md, the
-VTK and HDF5 layout docs/output-format.md. DIR must be new or empty, or --force given.
+VTK and HDF5 layout docs/output-format.md. DIR must be new or empty, or --force given:
+it clears only a folder a fracviz run wrote (its .fracviz-run marker), and only that run's
+files; a folder in use by another fracviz is refused (docs/scenes.md, "What fracviz
+promises about your files").
 
 Exit codes:
   0  success
@@ -111,7 +114,9 @@ int main(int argc, char** argv) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_flag("--list-variants", listVariants, "print the scene's variants and exit");
   app.add_flag("-q,--quiet", quiet, "no progress bar and no per-variant lines");
-  app.add_flag("--force", force, "replace the content of a non-empty output directory");
+  app.add_flag("--force", force,
+               "replace the results of the fracviz run in a non-empty output directory (only its own files: anything "
+               "else there is refused)");
   app.add_flag("--large-output", largeOutput,
                "write the outputs even when they are estimated above 20 GB or the free disk space");
   app.add_flag("--no-figures", noFigures, "run without drawing the scene's figures");

@@ -11,16 +11,17 @@ function(run)
 endfunction()
 
 if(CHECK STREQUAL "redraw")
-  # Keep the pictures of the run, draw them again from the same results, compare the bytes.
-  file(REMOVE_RECURSE "${OUT}/figures_first")
-  file(COPY "${OUT}/figures/" DESTINATION "${OUT}/figures_first")
+  # Keep the pictures of the run beside its folder (not in it: --force clears only what fracviz
+  # wrote), draw them again from the same results, compare the bytes.
+  file(REMOVE_RECURSE "${OUT}.figures_first")
+  file(COPY "${OUT}/figures/" DESTINATION "${OUT}.figures_first")
   run("${FRACVIZ}" "${SCENE}" -o "${OUT}" --draw-only --quiet)
   if(NOT run_code EQUAL 0)
     message(FATAL_ERROR "fracviz --draw-only failed")
   endif()
   foreach(figure ${FIGURES})
     foreach(kind png csv)
-      execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files "${OUT}/figures_first/${figure}.${kind}"
+      execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files "${OUT}.figures_first/${figure}.${kind}"
                               "${OUT}/figures/${figure}.${kind}" RESULT_VARIABLE differ)
       if(NOT differ EQUAL 0)
         message(FATAL_ERROR "${figure}.${kind} differs when drawn again")

@@ -26,3 +26,162 @@ TEST_CASE("a folder fracviz did not write is refused by --force, its content nam
   CHECK(o.err.find(".ssh") != std::string::npos);
   CHECK(fingerprint(precious) == before);
 }
+
+namespace {
+
+// The scene file `name`.json in `dir`, `duration` seconds of the pair scene.
+fs::path sceneIn(const fs::path& dir, const std::string& name, double duration = 0.002) {
+  const fs::path file = dir / (name + ".json");
+  writeFile(file, pairScene(name, duration));
+  return file;
+}
+
+}  // namespace
+
+TEST_CASE("the root folder with --force with the current directory deleted is refused, nothing touched", "[safety][force]") {
+  if (geteuid() != 0) {
+    WARN("skipped: needs root, to run fracviz as the unprivileged user nobody (so a failure could delete nothing)");
+    return;
+  }
+  TempDir tmp;
+  const fs::path scene = sceneIn(tmp.path(), "pair");
+  fs::permissions(tmp.path(), fs::perms::owner_all | fs::perms::others_read | fs::perms::others_exec);
+  fs::create_directory(tmp.path() / "gone");
+  const auto before = fingerprint(tmp.path());
+  // The shell enters the folder, removes it, and becomes fracviz as nobody there.
+  const std::string command = "cd " + fracviz_test::quoted((tmp.path() / "gone").string()) + " && rmdir ../gone && " +
+                              "exec setpriv --reuid=65534 --regid=65534 --clear-groups " + FRACVIZ_EXE + " " +
+                              fracviz_test::quoted(scene.string()) + " -q -o / --force 2>" +
+                              fracviz_test::quoted((tmp.path() / "err.txt").string());
+  const int status = std::system(command.c_str());
+  const std::string err = slurp(tmp.path() / "err.txt");
+  INFO("stderr: " << err);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 2);
+  CHECK(err.find("--force: refusing to clear output directory /:") != std::string::npos);
+  fs::remove(tmp.path() / "err.txt");
+  auto after = before;
+  after.erase("gone/");
+  CHECK(fingerprint(tmp.path()) == after);
+}
+
+TEST_CASE("with the current directory deleted, --force refuses even a folder fracviz wrote", "[safety][force]") {
+  TempDir tmp;
+  const fs::path scene = sceneIn(tmp.path(), "pair"), output = tmp.path() / "out";
+  REQUIRE(fracviz({scene.string(), "-q", "-o", output.string()}, tmp.path()).exitCode == 0);
+  const auto before = fingerprint(output);
+  fs::create_directory(tmp.path() / "gone");
+  const std::string command = "cd " + fracviz_test::quoted((tmp.path() / "gone").string()) + " && rmdir ../gone && exec " +
+                              FRACVIZ_EXE + " " + fracviz_test::quoted(scene.string()) + " -q -o " +
+                              fracviz_test::quoted(output.string()) + " --force 2>" +
+                              fracviz_test::quoted((tmp.path() / "err.txt").string());
+  const int status = std::system(command.c_str());
+  const std::string err = slurp(tmp.path() / "err.txt");
+  INFO("stderr: " << err);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 2);
+  CHECK(err.find("the current directory cannot be resolved") != std::string::npos);
+  CHECK(fingerprint(output) == before);
+}
+
+TEST_CASE("a run folder is refused by --force when it holds anything beside the run's own files", "[safety][force]") {
+  TempDir tmp;
+  const fs::path scene = sceneIn(tmp.path(), "pair"), output = tmp.path() / "out";
+  REQUIRE(fracviz({scene.string(), "-q", "-o", output.string()}, tmp.path()).exitCode == 0);
+  REQUIRE(fs::is_regular_file(output / ".fracviz-run"));
+  REQUIRE(fs::is_regular_file(output / "base" / "frames" / "particles_000000.vtp"));
+  const std::vector<std::string> forced{scene.string(), "-q", "-o", output.string(), "--force"};
+  SECTION("a note among the frames") {
+    writeFile(output / "base" / "frames" / "notes.txt", "my notes\n");
+    const auto before = fingerprint(output);
+    const Outcome o = fracviz(forced, tmp.path());
+    CHECK(o.exitCode == 2);
+    CHECK(o.err.find("it holds base/frames/notes.txt, which fracviz did not write") != std::string::npos);
+    CHECK(fingerprint(output) == before);
+  }
+  SECTION("a link to a folder outside, and a folder named like a variant of another run") {
+    fs::create_directory(tmp.path() / "data");
+    writeFile(tmp.path() / "data" / "keep.txt", "keep\n");
+    fs::create_directory_symlink(tmp.path() / "data", output / "base" / "data");
+    fs::create_directory(output / "other");
+    const auto before = fingerprint(output);
+    const Outcome o = fracviz(forced, tmp.path());
+    CHECK(o.exitCode == 2);
+    CHECK(o.err.find("base/data") != std::string::npos);
+    CHECK(o.err.find("other") != std::string::npos);
+    CHECK(fingerprint(output) == before);
+    CHECK(slurp(tmp.path() / "data" / "keep.txt") == "keep\n");
+  }
+  SECTION("a marker that is a link is refused, not followed") {
+    const fs::path elsewhere = tmp.path() / "elsewhere.txt";
+    writeFile(elsewhere, "not a marker\n");
+    fs::remove(output / ".fracviz-run");
+    fs::create_symlink(elsewhere, output / ".fracviz-run");
+    const Outcome o = fracviz(forced, tmp.path());
+    CHECK(o.exitCode == 2);
+    CHECK(o.err.find(".fracviz-run is a symbolic link") != std::string::npos);
+    CHECK(slurp(elsewhere) == "not a marker\n");
+    CHECK(fs::is_regular_file(output / "summary.json"));
+  }
+  SECTION("with only the run's own files, --force clears and runs again") {
+    const std::string marker = slurp(output / ".fracviz-run");
+    const Outcome o = fracviz(forced, tmp.path());
+    INFO("stderr: " << o.err);
+    CHECK(o.exitCode == 0);
+    CHECK(fs::is_regular_file(output / "base" / "run.h5"));
+    CHECK(slurp(output / ".fracviz-run") != marker);  // a new run id
+  }
+}
+
+TEST_CASE("an -o value that looks like an option, or is empty, is refused and creates nothing", "[safety][cli]") {
+  TempDir tmp;
+  const fs::path scene = sceneIn(tmp.path(), "pair");
+  Outcome o = fracviz({scene.string(), "-q", "-o", "--force"}, tmp.path());
+  CHECK(o.exitCode == 2);
+  CHECK(o.err.find("--output: expected a folder, got the option-like '--force'") != std::string::npos);
+  o = fracviz({scene.string(), "-q", "-o", ""}, tmp.path());
+  CHECK(o.exitCode == 2);
+  CHECK(o.err.find("--output: an empty folder name") != std::string::npos);
+  CHECK(fingerprint(tmp.path()) == std::map<std::string, std::string>{{"pair.json", std::to_string(fs::file_size(scene)) + " bytes"}});
+}
+
+TEST_CASE("a second run into a folder in use is refused naming the process, and changes nothing", "[safety][lock]") {
+  TempDir tmp;
+  const fs::path scene = sceneIn(tmp.path(), "pair", 0.2), output = tmp.path() / "out";
+  const pid_t first = start({scene.string(), "-q", "-o", output.string()}, tmp.path());
+  const std::string holder = "process " + std::to_string(first) + "\n";
+  REQUIRE(waitFor([&] { return slurp(output / ".fracviz-run").find(holder) != std::string::npos; }));
+  fs::create_directory(tmp.path() / "second");
+  for (const bool force : {false, true}) {
+    std::vector<std::string> args{scene.string(), "-q", "-o", output.string()};
+    if (force) args.push_back("--force");
+    const Outcome o = fracviz(args, tmp.path() / "second");
+    INFO("stderr: " << o.err);
+    CHECK(o.exitCode == 2);
+    CHECK(o.err.find("is in use by process " + std::to_string(first)) != std::string::npos);
+  }
+  CHECK(waitExit(first) == 0);
+  const std::string summary = slurp(output / "summary.json");
+  CHECK(summary.find("\"complete\": true") != std::string::npos);
+}
+
+TEST_CASE("two runs started at once into one new folder: one runs, the other is refused", "[safety][lock]") {
+  TempDir tmp;
+  const fs::path scene = sceneIn(tmp.path(), "pair", 0.02);
+  for (int trial = 0; trial < 10; ++trial) {
+    const fs::path output = tmp.path() / ("out" + std::to_string(trial));
+    fs::create_directories(tmp.path() / "a");
+    fs::create_directories(tmp.path() / "b");
+    const pid_t a = start({scene.string(), "-q", "-o", output.string()}, tmp.path() / "a");
+    const pid_t b = start({scene.string(), "-q", "-o", output.string()}, tmp.path() / "b");
+    const int codeA = waitExit(a), codeB = waitExit(b);
+    INFO("trial " << trial << ": exit codes " << codeA << ", " << codeB << "; stderr " << slurp(tmp.path() / "a" / "stderr.txt")
+                  << " | " << slurp(tmp.path() / "b" / "stderr.txt"));
+    CHECK(std::min(codeA, codeB) == 0);
+    CHECK(std::max(codeA, codeB) == 2);
+    const std::string loser = slurp(tmp.path() / (codeA == 2 ? "a" : "b") / "stderr.txt");
+    CHECK((loser.find("is in use by") != std::string::npos || loser.find("is not empty") != std::string::npos));
+    CHECK(slurp(output / "summary.json").find("\"complete\": true") != std::string::npos);
+    CHECK(fs::is_regular_file(output / "base" / "collisions.csv"));
+  }
+}
