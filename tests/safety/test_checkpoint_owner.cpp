@@ -73,7 +73,7 @@ TEST_CASE("two restarts of one checkpoint at once: the second is refused naming 
   TempDir tmp;
   const fs::path output = tmp.path() / "out", whole = tmp.path() / "whole";
   const fs::path scene = tmp.path() / "pair.json";
-  writeFile(scene, pairScene("pair", 0.2));
+  writeFile(scene, pairScene("pair", 0.05));
   REQUIRE(fracviz({scene.string(), "-q", "-o", output.string(), "--until", "0.001"}, tmp.path()).exitCode == 0);
   fs::create_directory(tmp.path() / "first");
   const pid_t first = start({"--restart", (output / "checkpoint.h5").string(), "-q"}, tmp.path() / "first");

@@ -147,7 +147,7 @@ TEST_CASE("an -o value that looks like an option, or is empty, is refused and cr
 
 TEST_CASE("a second run into a folder in use is refused naming the process, and changes nothing", "[safety][lock]") {
   TempDir tmp;
-  const fs::path scene = sceneIn(tmp.path(), "pair", 0.2), output = tmp.path() / "out";
+  const fs::path scene = sceneIn(tmp.path(), "pair", 0.05), output = tmp.path() / "out";
   const pid_t first = start({scene.string(), "-q", "-o", output.string()}, tmp.path());
   const std::string holder = "process " + std::to_string(first) + "\n";
   REQUIRE(waitFor([&] { return slurp(output / ".fracviz-run").find(holder) != std::string::npos; }));
