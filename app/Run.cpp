@@ -35,7 +35,7 @@ std::vector<RecordedFile> continuedFiles(const std::filesystem::path& outputDir,
   constexpr std::string_view suffix = ".csv.partial";
   for (const auto& entry : std::filesystem::directory_iterator(outputDir / variant)) {
     const std::string name = entry.path().filename().string();
-    if (!name.ends_with(suffix) || !entry.is_regular_file()) continue;
+    if (!name.ends_with(suffix) || !std::filesystem::is_regular_file(entry.symlink_status())) continue;
     files.push_back({variant + "/" + name.substr(0, name.size() - std::string_view(".partial").size()), entry.file_size()});
   }
   return files;

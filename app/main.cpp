@@ -229,7 +229,6 @@ int main(int argc, char** argv) {
   if (restarting && (checkpoint.variantIndex >= scene.runs.size() || scene.runs[checkpoint.variantIndex].name != checkpoint.variant))
     return fail(exitBadInput, "cannot restart from " + restartFile + ": its variant '" + checkpoint.variant +
                                   "' is not run " + std::to_string(checkpoint.variantIndex + 1) + " of its scene");
-  std::optional<fracviz::RunFolder> folder;  // held, locked, until fracviz exits
   if (restarting && !checkpoint.engine.empty()) {  // before any file is touched: does the state fit its scene?
     try {
       auto world = fracviz::buildSimulation(scene.runs[checkpoint.variantIndex], threads);
@@ -278,6 +277,7 @@ int main(int argc, char** argv) {
   options.selection = variants;
   if (restarting) options.resume = &checkpoint;
   draw.outputDir = options.outputDir;
+  std::optional<fracviz::RunFolder> folder;  // claimed and locked from here until fracviz exits
   if (drawOnly) {
     std::error_code ec;
     if (!std::filesystem::is_directory(options.outputDir, ec))
