@@ -15,7 +15,8 @@ void expectHeader(StateReader& in, std::uint32_t tag, const char* what, std::int
                   std::size_t walls) {
   in.expectTag(tag, what);
   if (in.getInt() != format) throw StateArchiveError("the engine state was saved in another format");
-  const std::size_t n = in.getSize(), w = in.getSize();
+  // The scene's counts, compared below, not lengths of what follows (a wall saves nothing of its own).
+  const std::uintmax_t n = in.getCount(), w = in.getCount();
   if (n != spheres || w != walls)
     throw StateArchiveError("the engine state holds " + std::to_string(n) + " spheres and " + std::to_string(w) +
                             " walls; this scene has " + std::to_string(spheres) + " and " + std::to_string(walls));

@@ -67,6 +67,15 @@ std::uintmax_t StateReader::getCount() {
   return static_cast<std::uintmax_t>(v);
 }
 
+std::size_t StateReader::getIndex(std::size_t bound, const char* what) {
+  const std::int64_t v = getInt();
+  if (v < 0 || static_cast<std::uint64_t>(v) >= bound)
+    throw StateArchiveError(std::string("the engine state holds ") + what + " " + std::to_string(v) + " at byte " +
+                            std::to_string(offset_ - sizeof(std::int64_t)) + ", outside the " + std::to_string(bound) +
+                            " entries it indexes");
+  return static_cast<std::size_t>(v);
+}
+
 Eigen::Vector3d StateReader::getVector() {
   Eigen::Vector3d v;
   raw(v.data(), sizeof(double) * 3);

@@ -55,6 +55,9 @@ class StateReader {
   bool getBool();
   std::size_t getSize();       // a length of what follows: throws if negative or beyond the bytes left
   std::uintmax_t getCount();   // a counter: throws if negative
+  // An index into a table of `bound` entries (a slot, a body): throws StateArchiveError naming
+  // `what` unless 0 <= index < bound. Not getSize(): an index says nothing of the bytes left.
+  std::size_t getIndex(std::size_t bound, const char* what);
   Eigen::Vector3d getVector();
   Eigen::Matrix3Xd getMatrix();
   std::vector<double> getDoubles();

@@ -904,7 +904,8 @@ void PackingWorld::restoreSlots(StateReader& in, bool wall) {
   const PackingLawKernel& law = wall ? *wallLaw_ : *sphereLaw_;
   const std::size_t entries = wall ? neighbours_.wallPairCount() : neighbours_.pairCount();
   in.expectTag(slotsTag, wall ? "the sphere-wall contacts" : "the sphere-sphere contacts");
-  if (in.getSize() != entries)
+  // The table's size, not a length of what follows: most of its entries are apart and not saved.
+  if (in.getCount() != entries)
     throw StateArchiveError("the neighbour list built from the checkpoint's positions differs from the saved one");
   status.assign(entries, Apart);
   contacts.assign(entries, PackingContact{});
@@ -913,9 +914,9 @@ void PackingWorld::restoreSlots(StateReader& in, bool wall) {
   if (wall ? wallFriction_ : sphereFriction_) frictions.assign(entries, PackingFriction{});
   memory.assign(law.memoryLinesFor(entries), PackingMemoryLine{});
   for (std::size_t k = in.getSize(); k-- > 0;) {
-    const std::size_t e = in.getSize();
+    const std::size_t e = in.getIndex(entries, wall ? "a sphere-wall contact slot" : "a sphere-sphere contact slot");
     const std::int64_t partner = in.getInt();
-    if (e >= entries || partner != (wall ? neighbours_.wall(e) : neighbours_.partner(e)))
+    if (partner != (wall ? neighbours_.wall(e) : neighbours_.partner(e)))
       throw StateArchiveError("the neighbour list built from the checkpoint's positions differs from the saved one");
     status[e] = static_cast<std::uint8_t>(in.getInt(Active, Residual, "a contact status"));
     PackingContact& c = contacts[e];

@@ -5,7 +5,7 @@
 # skip with the reason printed where that is not possible.
 file(GLOB fracviz_safety_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/test_*.cpp)
 add_executable(safety_tests ${fracviz_safety_sources})
-target_link_libraries(safety_tests PRIVATE fracviz_scene fracviz_results fracviz_catch_main fracviz_options HDF5::HDF5)
+target_link_libraries(safety_tests PRIVATE fracviz_engine fracviz_scene fracviz_results fracviz_catch_main fracviz_options HDF5::HDF5)
 target_include_directories(safety_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/..)
 target_compile_definitions(safety_tests PRIVATE
   FRACVIZ_EXE="$<TARGET_FILE:fracviz>"

@@ -91,6 +91,42 @@ inline int waitExit(pid_t pid) {
   return -1;
 }
 
+// The raw wait status of a child started above (WIFEXITED / WIFSIGNALED tell an exit from a kill).
+inline int waitStatus(pid_t pid) {
+  int status = 0;
+  return waitpid(pid, &status, 0) == pid ? status : -1;
+}
+
+// fracviz `args` in `cwd` with its stdout on `stdoutFd` (stderr into cwd/stderr.txt), SIGPIPE back
+// to its default as a shell leaves it; returns the raw wait status.
+inline int runWithStdout(const std::vector<std::string>& args, const fs::path& cwd, int stdoutFd) {
+  std::vector<std::string> all{FRACVIZ_EXE};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string dir = cwd.string();
+  const pid_t pid = fork();
+  if (pid == 0) {  // only async-signal-safe calls until exec
+    signal(SIGPIPE, SIG_DFL);
+    if (chdir(dir.c_str()) != 0) _exit(126);
+    const int in = open("/dev/null", O_RDONLY);
+    const int e = open("stderr.txt", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (in < 0 || e < 0 || dup2(in, 0) < 0 || dup2(stdoutFd, 1) < 0 || dup2(e, 2) < 0) _exit(126);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return waitStatus(pid);
+}
+
+// Every file below `dir` whose name ends in .partial.
+inline std::vector<std::string> partialFiles(const fs::path& dir) {
+  std::vector<std::string> found;
+  for (const auto& [path, what] : fingerprint(dir))
+    if (path.size() > 8 && path.ends_with(".partial")) found.push_back(path);
+  return found;
+}
+
 // Polls until `ready` holds or `seconds` pass; returns whether it held.
 template <class Ready>
 bool waitFor(Ready ready, double seconds = 60) {
@@ -100,6 +136,16 @@ bool waitFor(Ready ready, double seconds = 60) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   return ready();
+}
+
+// The raw wait status of `pid` if it ends within `seconds`; else it is killed (SIGKILL), reaped,
+// and -1 returned, so that a case that hangs fails instead of holding up the suite.
+inline int waitStatusWithin(pid_t pid, double seconds) {
+  int status = 0;
+  if (waitFor([&] { return waitpid(pid, &status, WNOHANG) == pid; }, seconds)) return status;
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return -1;
 }
 
 }  // namespace safety
