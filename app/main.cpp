@@ -20,7 +20,9 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -58,15 +60,17 @@ VTK and HDF5 layout docs/output-format.md. DIR must be new or empty, or --force 
 Exit codes:
   0  success
   1  runtime failure: a run failed (e.g. the state became non-finite) or a file
-     could not be written; the message names the variant and the simulated time
+     could not be written; the message names the variant and the simulated time;
+     also when stdout could not be written (a closed pipe, a full disk): the
+     run's files are complete all the same
   2  bad input: bad command line, unreadable or invalid scene file, unknown
      --variant, DIR not empty without --force; the whole scene is checked first
      and nothing is written
-  130, 143  stopped by SIGINT (Ctrl-C) or SIGTERM: the run ends after its current
-     step, every file is closed complete and valid, and run.h5 and summary.json
-     say complete = false and the simulated time reached (a second signal of the
-     same kind ends fracviz at once); with --checkpoint-every, a checkpoint is
-     written there too
+  130, 143, 129  stopped by SIGINT (Ctrl-C), SIGTERM or SIGHUP: the run ends after
+     its current step, every file is closed complete and valid, and run.h5 and
+     summary.json say complete = false and the simulated time reached; further
+     signals do not cut that short (only SIGKILL does); with --checkpoint-every, a
+     checkpoint is written there too
 
 Checkpoint and restart (docs/scenes.md):
   fracviz SCENE.json --checkpoint-every 0.01     a checkpoint every 0.01 s simulated
@@ -80,9 +84,24 @@ int fail(int code, const std::string& message) {
   return code;
 }
 
+// What fracviz printed must have reached stdout: a closed pipe (EPIPE, SIGPIPE being ignored) or a
+// full disk (ENOSPC) turns success into a runtime failure, said on stderr. The reason is known only
+// if this last flush is what failed: stdio forgets it after an earlier failed write.
+int checkStdout(int code) {
+  errno = 0;
+  std::cout.flush();
+  const int error = errno;
+  if (std::cout) return code;
+  std::cerr << "fracviz: cannot write to stdout"
+            << (error != 0 ? std::string(": ") + std::strerror(error) : std::string(" (a closed pipe, a full disk)"))
+            << "; what fracviz printed there is incomplete, the files it wrote are not affected\n";
+  return code == exitOk ? exitRuntime : code;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  fracviz::ignoreBrokenPipe();
   CLI::App app{"fracviz " FRACVIZ_VERSION
                ": runs the DEM scene SCENE.json (spheres, walls, a normal interaction law, optional\n"
                "variants) with the fractional-law collision engine and writes time series, collision logs\n"
@@ -158,7 +177,7 @@ int main(int argc, char** argv) {
   if (calibrate->parsed()) {
     try {
       fracviz::runCalibrate(calibration, std::cout);
-      return exitOk;
+      return checkStdout(exitOk);
     } catch (const fracviz::CalibrationError& e) {
       return fail(exitBadInput, std::string("calibrate: ") + e.what());
     } catch (const std::exception& e) {
@@ -233,7 +252,7 @@ int main(int argc, char** argv) {
     for (const auto& run : scene.runs) width = std::max(width, run.name.size());
     for (const auto& run : scene.runs)
       std::cout << std::left << std::setw(static_cast<int>(width)) << run.name << "  " << run.description << '\n';
-    return exitOk;
+    return checkStdout(exitOk);
   }
 
   fracviz::DrawOptions draw;
@@ -275,7 +294,7 @@ int main(int argc, char** argv) {
     } catch (const std::exception& e) {
       return fail(exitRuntime, e.what());
     }
-    return exitOk;
+    return checkStdout(exitOk);
   }
   // A restart continues a run that passed these checks when it started, in the folder it wrote.
   if (!restarting)
@@ -321,14 +340,14 @@ int main(int argc, char** argv) {
     if (!quiet)
       std::cout << "stopped at t = " << result.time << " s in variant " << result.variant << " (--until)" << continuation
                 << '\n';
-    return exitOk;
+    return checkStdout(exitOk);
   }
   if (!result.complete) {
     const int signal = fracviz::stopSignal;
     std::ostringstream message;
     message << "stopped by " << fracviz::signalName(signal) << ": variant " << result.variant << " at t = "
             << result.time << " s; every file is complete up to there and marked complete = false" << continuation;
-    return fail(fracviz::exitCodeFor(signal), message.str());
+    return checkStdout(fail(fracviz::exitCodeFor(signal), message.str()));
   }
-  return exitOk;
+  return checkStdout(exitOk);
 }

@@ -135,7 +135,7 @@ TEST_CASE("the help explains the outputs and the exit codes", "[cli]") {
   CHECK(o.out.find("--force") != std::string::npos);
   CHECK(o.out.find("run.h5") != std::string::npos);
   CHECK(o.out.find("particles_NNNNNN.vtp") != std::string::npos);
-  CHECK(o.out.find("130, 143  stopped by SIGINT (Ctrl-C) or SIGTERM") != std::string::npos);
+  CHECK(o.out.find("130, 143, 129  stopped by SIGINT (Ctrl-C), SIGTERM or SIGHUP") != std::string::npos);
   CHECK(o.out.find("figures/<name>.png") != std::string::npos);
   CHECK(o.out.find("--draw-only") != std::string::npos);
   CHECK(o.out.find("--frames") != std::string::npos);
