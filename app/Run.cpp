@@ -37,9 +37,12 @@ void clearFolder(const std::filesystem::path& dir) {
 
 RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostream& report) {
   std::filesystem::create_directories(options.outputDir);
-  SummaryWriter summary(options.outputDir / "summary.json", scene.name, options.version);
+  SummaryWriter summary(options.outputDir / "summary.json", scene.name, options.version, scene.runs);
   const Checkpoint* resume = options.resume;
   if (resume) summary.restore(resume->summary);
+  // Before the first step: a process killed outright leaves a summary that lists every variant
+  // still to come as pending, never one that reads as complete.
+  summary.write();
   ProgressBar bar(ProgressBar::wanted(options.quiet));
   auto stopRequested = [&] { return options.stop != nullptr && *options.stop != 0; };
   const std::filesystem::path checkpointFile = options.outputDir / "checkpoint.h5";
@@ -81,8 +84,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
     const bool continued = resume && index == resume->variantIndex && !resume->engine.empty();
     if (stopRequested()) {  // between two runs: the next one does not start
       result = RunResult{false, run.name, 0.0, false, checkpointing};  // the checkpoint after the run before
-      summary.markIncomplete();
-      summary.write();
+      summary.write();  // the runs not started stay listed as pending
       break;
     }
     const std::filesystem::path dir = options.outputDir / run.name;

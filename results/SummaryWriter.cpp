@@ -4,6 +4,7 @@
 #include "results/BuildInfo.hpp"
 #include "results/PairLabel.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -14,13 +15,27 @@ using Json = nlohmann::ordered_json;
 Json number(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 }  // namespace
 
-SummaryWriter::SummaryWriter(std::filesystem::path file, const std::string& scene, const std::string& version)
+SummaryWriter::SummaryWriter(std::filesystem::path file, const std::string& scene, const std::string& version,
+                             const std::vector<RunSpec>& runs)
     : file_(std::move(file)) {
+  Json variants = Json::array();
+  for (const RunSpec& run : runs)
+    variants.push_back({{"name", run.name}, {"description", run.description}, {"complete", false}, {"pending", true}});
   document_ = {{"scene", scene},
                {"version", version},
                {"build", buildDescription()},
-               {"complete", true},
-               {"variants", Json::array()}};
+               {"complete", runs.empty()},
+               {"variants", std::move(variants)}};
+}
+
+void SummaryWriter::record(Json entry) {
+  Json& variants = document_["variants"];
+  auto same = std::find_if(variants.begin(), variants.end(), [&](const Json& v) { return v.at("name") == entry.at("name"); });
+  if (same != variants.end())
+    *same = std::move(entry);
+  else  // not among the runs given at the start: listed after them
+    variants.push_back(std::move(entry));
+  document_["complete"] = std::all_of(variants.begin(), variants.end(), [](const Json& v) { return v.at("complete") == true; });
 }
 
 void SummaryWriter::add(const RunSpec& run, const Simulation& world, const CollisionTally& tally, bool complete) {
@@ -54,17 +69,15 @@ void SummaryWriter::add(const RunSpec& run, const Simulation& world, const Colli
     entry["end_criteria"] = std::move(ends);
     entry["outcomes"] = std::move(outcomes);
   }
-  document_["variants"].push_back(std::move(entry));
-  if (!complete) markIncomplete();
+  record(std::move(entry));
 }
 
 void SummaryWriter::addFailed(const RunSpec& run, double timeReached, const std::string& error) {
-  document_["variants"].push_back({{"name", run.name},
-                                   {"description", run.description},
-                                   {"complete", false},
-                                   {"time_reached", timeReached},
-                                   {"error", error}});
-  markIncomplete();
+  record({{"name", run.name},
+          {"description", run.description},
+          {"complete", false},
+          {"time_reached", timeReached},
+          {"error", error}});
 }
 
 void SummaryWriter::write() const {

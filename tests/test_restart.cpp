@@ -59,7 +59,9 @@ TEST_CASE("a run stopped by --until leaves a checkpoint that names its scene, va
   const auto summary = nlohmann::json::parse(slurp(dir.path() / "out" / "summary.json"));
   CHECK(summary["complete"] == false);
   CHECK(summary["variants"][0]["complete"] == false);
-  CHECK(summary["variants"].size() == 1);  // the second variant never started
+  REQUIRE(summary["variants"].size() == 2);  // the second variant never started: listed as pending
+  CHECK(summary["variants"][1]["name"] == "table1_fractional");
+  CHECK(summary["variants"][1]["pending"] == true);
   CHECK_FALSE(fs::exists(dir.path() / "out" / "table1_fractional"));
 }
 

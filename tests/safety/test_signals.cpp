@@ -1,5 +1,6 @@
 // Signals and standard output: a stop completes every file whatever further signals arrive,
-// SIGHUP stops like SIGTERM, and a stdout that cannot be written is an error exit (not a kill).
+// SIGHUP stops like SIGTERM, a process killed outright leaves a summary that does not claim a
+// finished scene, and a stdout that cannot be written is an error exit (not a kill).
 #include "safety/Safety.hpp"
 
 #include <nlohmann/json.hpp>
@@ -97,6 +98,29 @@ TEST_CASE("signals: SIGHUP stops a run as SIGTERM does, exit 129", "[safety][sig
   kill(pid, SIGHUP);
   const int status = waitStatusWithin(pid, 30);
   requireStoppedCleanly(tmp.path(), status, 129, "SIGHUP");
+}
+
+TEST_CASE("signals: killed outright in the second variant, summary.json says incomplete and lists the variant "
+          "still pending",
+          "[safety][signals][summary]") {
+  TempDir tmp;
+  writeFile(tmp.path() / "scene.json", twoVariantScene());
+  const pid_t pid = start({"scene.json", "-q", "-o", "out"}, tmp.path());
+  REQUIRE(waitFor([&] { return fs::exists(tmp.path() / "out" / "long" / "timeseries.csv.partial"); }, 30));
+  kill(pid, SIGKILL);
+  REQUIRE(waitExit(pid) == 128 + SIGKILL);
+  const json summary = readJson(tmp.path() / "out" / "summary.json");
+  INFO(summary.dump(2));
+  REQUIRE(summary.is_object());
+  CHECK(summary["complete"] == false);
+  REQUIRE(summary["variants"].size() == 2);
+  CHECK(summary["variants"][0]["name"] == "short");
+  CHECK(summary["variants"][0]["complete"] == true);
+  CHECK(summary["variants"][0]["steps"] == 2001);  // measured: 2,000 steps, one of them split at a collision event
+  CHECK(summary["variants"][0]["time_reached"] == 0.002);
+  CHECK(summary["variants"][1]["name"] == "long");
+  CHECK(summary["variants"][1]["complete"] == false);
+  CHECK(summary["variants"][1]["pending"] == true);
 }
 
 TEST_CASE("stdout: a full disk (/dev/full) is an error exit naming stdout; the run's files are complete",
