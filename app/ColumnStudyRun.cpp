@@ -96,6 +96,7 @@ RunResult runColumnStudy(const std::string& sceneName, const ColumnStudySpec& st
   const double total = static_cast<double>(perLaw) * static_cast<double>(laws.size());
   int done = 0;
   RunResult result;
+  const StopRequest stopRequested = [&options] { return options.stop != nullptr && *options.stop != 0; };
   for (const PreparedLaw& law : laws) {
     nlohmann::json entry{{"name", law.spec->name}, {"type", law.spec->type}};
     if (!law.spec->eventDriven()) {
@@ -104,7 +105,7 @@ RunResult runColumnStudy(const std::string& sceneName, const ColumnStudySpec& st
     }
     nlohmann::json lost = nlohmann::json::array();
     for (int np = study.from; np <= study.to; ++np) {
-      if (options.stop && *options.stop) {
+      if (stopRequested()) {
         result = RunResult{false, law.spec->name, static_cast<double>(np)};
         break;
       }
@@ -114,10 +115,14 @@ RunResult runColumnStudy(const std::string& sceneName, const ColumnStudySpec& st
       ColumnOutcome o;
       try {
         o = law.spec->eventDriven()
-                ? runColumnEventDriven(setup, study.restitution, study.restitution, law.spec->elasticBelow)
-                : runColumn(setup, law.pair.law, law.plate.law);
+                ? runColumnEventDriven(setup, study.restitution, study.restitution, law.spec->elasticBelow, stopRequested)
+                : runColumn(setup, law.pair.law, law.plate.law, stopRequested);
       } catch (const std::exception& e) {
         throw std::runtime_error("law " + law.spec->name + ", np = " + std::to_string(np) + ": " + e.what());
+      }
+      if (o.stopped) {  // a column cut short has no energy lost to report: not listed
+        result = RunResult{false, law.spec->name, static_cast<double>(np)};
+        break;
       }
       std::string line = law.spec->name + "," + std::to_string(np) + ",";
       appendNumber(line, o.energyLost);

@@ -20,7 +20,7 @@ bool approaching(const World& w) {
 }  // namespace
 
 ColumnOutcome runColumn(const ColumnSetup& s, std::shared_ptr<const NormalLaw> spheres,
-                        std::shared_ptr<const NormalLaw> plate) {
+                        std::shared_ptr<const NormalLaw> plate, const StopRequest& stop) {
   if (s.count < 1) throw std::invalid_argument("column: the number of spheres must be >= 1");
   std::vector<Sphere> bodies;
   MotionState state;
@@ -44,6 +44,10 @@ ColumnOutcome runColumn(const ColumnSetup& s, std::shared_ptr<const NormalLaw> s
     out.largestCluster = std::max(out.largestCluster, cluster);
   });
   while (world.time() < s.maxTime) {
+    if (stop && stop()) {
+      out.stopped = true;
+      break;
+    }
     world.step();
     if (world.active().empty() && !approaching(world)) {
       out.settled = true;
@@ -57,7 +61,7 @@ ColumnOutcome runColumn(const ColumnSetup& s, std::shared_ptr<const NormalLaw> s
 }
 
 ColumnOutcome runColumnEventDriven(const ColumnSetup& s, double restitution, double plateRestitution,
-                                   double elasticBelow) {
+                                   double elasticBelow, const StopRequest& stop) {
   std::vector<double> radius(s.count, s.radius), mass(s.count, s.mass), position(s.count), velocity(s.count, -s.speed);
   for (int i = 0; i < s.count; ++i) position[i] = positionOf(s, i);
   HardSphereLineSettings settings;
@@ -67,7 +71,8 @@ ColumnOutcome runColumnEventDriven(const ColumnSetup& s, double restitution, dou
   HardSphereLine line(radius, mass, position, velocity, 0.0, settings);
   const double initial = line.kineticEnergy();
   ColumnOutcome out;
-  out.settled = line.run();
+  out.settled = line.run(stop);
+  out.stopped = !out.settled && stop && stop();
   out.settleTime = line.time();
   out.collisions = line.collisions();
   out.energyLost = 1 - line.kineticEnergy() / initial;

@@ -4,6 +4,7 @@
 #include "engine/laws/NormalLaw.hpp"
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 
 namespace fracviz {
@@ -23,15 +24,20 @@ struct ColumnOutcome {
   std::size_t collisions = 0;   // collisions (soft) or binary collision events (event-driven)
   int largestCluster = 0;       // most bodies in one cluster of simultaneous collisions (soft)
   bool settled = false;
+  bool stopped = false;         // `stop` said so before it settled: the other numbers are where it stood
 };
+
+// Asked between steps (soft) or every few thousand collisions (hard): true ends the column there.
+// A column of a thousand spheres takes a minute, and a caller (Ctrl-C) cannot wait for its end.
+using StopRequest = std::function<bool()>;
 
 // Soft spheres: the engine's World with the given normal laws. Settled means: no collision going
 // on, no sphere moving towards its neighbour or the plate, so none can begin again.
 ColumnOutcome runColumn(const ColumnSetup& setup, std::shared_ptr<const NormalLaw> spheres,
-                        std::shared_ptr<const NormalLaw> plate);
+                        std::shared_ptr<const NormalLaw> plate, const StopRequest& stop = {});
 
 // Hard spheres: the event-driven line, e = 1 below `elasticBelow` (collapse cut-off).
 ColumnOutcome runColumnEventDriven(const ColumnSetup& setup, double restitution, double plateRestitution,
-                                   double elasticBelow);
+                                   double elasticBelow, const StopRequest& stop = {});
 
 }  // namespace fracviz

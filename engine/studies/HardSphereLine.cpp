@@ -66,9 +66,11 @@ bool HardSphereLine::soft(double speed, double t, int a, int b) const {
   return false;
 }
 
-bool HardSphereLine::run() {
+bool HardSphereLine::run(const std::function<bool()>& stop) {
+  constexpr std::size_t stopCheckEvery = 4096;  // a collision costs a heap operation: the check is cheap next to a batch
   while (!queue_.empty()) {
     if (collisions_ >= settings_.maxCollisions) return false;
+    if (stop && collisions_ % stopCheckEvery == 0 && stop()) return false;
     const Event ev = queue_.top();
     queue_.pop();
     const auto j = static_cast<std::size_t>(ev.second);

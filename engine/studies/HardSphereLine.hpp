@@ -10,6 +10,7 @@
 //    less than this time ago.
 // Either may be zero (off). docs/physics.md says which the column uses and why.
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <queue>
 #include <vector>
@@ -32,8 +33,9 @@ class HardSphereLine {
                  std::vector<double> velocity, std::optional<double> wall, HardSphereLineSettings settings);
 
   // Processes collisions, in time order, until none is predicted any more (every pair and the wall
-  // contact separating) or the collision limit is reached. Returns true if none is predicted.
-  bool run();
+  // contact separating), the collision limit is reached or `stop` (asked every few thousand
+  // collisions; may be empty) says so. Returns true if none is predicted.
+  bool run(const std::function<bool()>& stop = {});
 
   double time() const { return now_; }
   std::size_t collisions() const { return collisions_; }

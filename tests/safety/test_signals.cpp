@@ -1,6 +1,7 @@
 // Signals and standard output: a stop completes every file whatever further signals arrive,
 // SIGHUP stops like SIGTERM, a process killed outright leaves a summary that does not claim a
-// finished scene, and a stdout that cannot be written is an error exit (not a kill).
+// finished scene, a stdout that cannot be written is an error exit (not a kill), and a column
+// study stops inside a column.
 #include "safety/Safety.hpp"
 
 #include <nlohmann/json.hpp>
@@ -168,3 +169,30 @@ TEST_CASE("stdout: a reader that went away (fracviz scene.json | true) is an err
   CHECK(partialFiles(tmp.path() / "out").empty());
 }
 
+TEST_CASE("signals: a column study of 1000 spheres stops on SIGINT inside its column, exit 130 within seconds",
+          "[safety][signals][column]") {
+  TempDir tmp;
+  writeFile(tmp.path() / "column.json", R"({"name": "column_big", "study": "column",
+  "column": {"radius": 0.0015, "mass": 1.41e-05, "speed": 0.5, "counts": {"from": 1000, "to": 1000},
+             "timeStep": 2e-06, "maxTime": 1.0},
+  "calibration": {"collisionalTime": 0.0001, "restitution": 0.945},
+  "laws": [{"name": "linear", "type": "linear"}]})");
+  const pid_t pid = start({"column.json", "-q", "-o", "out"}, tmp.path());
+  // calibration.csv is written before the first column.
+  REQUIRE(waitFor([&] { return fs::exists(tmp.path() / "out" / "calibration.csv"); }, 30));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // inside the column
+  const auto sent = std::chrono::steady_clock::now();
+  kill(pid, SIGINT);
+  const int status = waitStatusWithin(pid, 10);  // the column alone takes more than a minute
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  const std::string err = slurp(tmp.path() / "stderr.txt");
+  INFO("stderr: " << err << "; exited " << took << " s after SIGINT");
+  REQUIRE(status != -1);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 130);
+  CHECK(err.find("stopped by SIGINT") != std::string::npos);
+  const json summary = readJson(tmp.path() / "out" / "summary.json");
+  REQUIRE(summary.is_object());
+  CHECK(summary["complete"] == false);
+  CHECK(partialFiles(tmp.path() / "out").empty());
+}
