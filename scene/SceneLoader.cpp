@@ -6,9 +6,15 @@
 #include "scene/JsonReader.hpp"
 #include "scene/WorldBuilder.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -432,7 +438,14 @@ class DuplicateKeyCheck {
   bool boolean(bool) { return element(); }
   bool number_integer(json::number_integer_t) { return element(); }
   bool number_unsigned(json::number_unsigned_t) { return element(); }
-  bool number_float(json::number_float_t, const std::string&) { return element(); }
+  bool number_float(json::number_float_t value, const std::string& text) {
+    element();
+    // 1e-400 reads as 0: say what the file wrote, or a check would report "got 0".
+    const std::string digits = text.substr(0, text.find_first_of("eE"));
+    if (value == 0 && digits.find_first_of("123456789") != std::string::npos)
+      throw SceneError(where() + ": " + text + " is too small for a double (it underflows to 0; the smallest is about 4.9e-324)");
+    return true;
+  }
   bool string(std::string&) { return element(); }
   bool binary(json::binary_t&) { return element(); }
   bool start_object(std::size_t) { return open(false); }
@@ -472,6 +485,10 @@ class DuplicateKeyCheck {
   bool close() {
     if (!frames_.empty()) frames_.pop_back();
     return true;
+  }
+  std::string where() const {
+    const std::string p = path();
+    return p.empty() ? std::string("(document)") : p;
   }
   std::string path() const {
     std::string p;
@@ -545,21 +562,57 @@ SceneSpec parseScene(const json& document, std::string sourceName) {
 
 SceneSpec loadScene(const std::filesystem::path& file) { return parseSceneText(readSceneText(file), file.string()); }
 
+namespace {
+// `size`: "3221225472 bytes" when the file says, "no end after N bytes read" for a device or a pipe.
+std::string tooLarge(const std::string& source, const std::string& size) {
+  return source + ": " + size + ", larger than the " + std::to_string(maxSceneFileBytes >> 20) +
+         " MB a scene file may have (" + std::to_string(maxSceneFileBytes) + " bytes)";
+}
+}  // namespace
+
 std::string readSceneText(const std::filesystem::path& file) {
   const std::string source = file.string();
-  std::error_code ec;
-  if (!std::filesystem::exists(file, ec)) throw SceneError(source + ": no such file");
-  if (std::filesystem::is_directory(file, ec)) throw SceneError(source + ": is a directory, expected a scene file");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw SceneError(source + ": cannot be opened for reading");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad() || buffer.bad()) throw SceneError(source + ": cannot be read");
-  return buffer.str();
+  // open() and fstat() on what was opened, so that the reason given is the system's (a symbolic
+  // link loop, a permission) and the file measured is the file read.
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    const int error = errno;
+    if (error == ENOENT) throw SceneError(source + ": no such file");
+    throw SceneError(source + ": cannot be opened for reading: " + std::strerror(error));
+  }
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat info {};
+  if (::fstat(fd, &info) != 0) throw SceneError(source + ": cannot be read: " + std::strerror(errno));
+  if (S_ISDIR(info.st_mode)) throw SceneError(source + ": is a directory, expected a scene file");
+  if (S_ISREG(info.st_mode) && static_cast<std::uintmax_t>(info.st_size) > maxSceneFileBytes)
+    throw SceneError(tooLarge(source, std::to_string(info.st_size) + " bytes"));
+  // A device or a pipe has no size to check first: read until the cap is passed.
+  std::string text;
+  if (S_ISREG(info.st_mode)) text.reserve(static_cast<std::size_t>(info.st_size));
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw SceneError(source + ": cannot be read: " + std::strerror(errno));
+    if (n == 0) break;
+    text.append(buffer, static_cast<std::size_t>(n));
+    if (text.size() > maxSceneFileBytes) throw SceneError(tooLarge(source, "no end after " + std::to_string(maxSceneFileBytes) + " bytes read"));
+  }
+  return text;
 }
 
 SceneSpec parseSceneText(const std::string& text, std::string sourceName) {
   json document;
+  // nlohmann's reader takes a NUL byte for the end of the input and ignores what follows it; JSON
+  // text cannot hold one (in a string it must be written \u0000), so the file is not a scene.
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
+    throw SceneError(withSource(sourceName, "malformed JSON: a NUL byte at byte " + std::to_string(nul) + " (line " +
+                                                std::to_string(1 + std::count(text.begin(), text.begin() +
+                                                    static_cast<std::ptrdiff_t>(nul), '\n')) +
+                                                "); a scene file is JSON text"));
   try {
     DuplicateKeyCheck check;
     json::sax_parse(text, &check);

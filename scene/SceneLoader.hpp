@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -15,8 +16,13 @@ namespace fracviz {
 // `scenes/x.json: particles[1].radius: must be > 0, got -0.003`.
 SceneSpec loadScene(const std::filesystem::path& file);
 
+// The largest scene file read (docs/scenes.md): a scene of a million spheres is about 150 MB, and a
+// path such as /dev/zero or a file of gigabytes must be refused, not read until memory runs out.
+inline constexpr std::uintmax_t maxSceneFileBytes = std::uintmax_t{256} << 20;
+
 // The content of `file` (loadScene's first half: a checkpoint keeps the text it ran). SceneError
-// if it is missing, a directory or unreadable.
+// if it is missing, a directory, unreadable (with the system's reason) or larger than
+// maxSceneFileBytes (checked before reading where the size is known, else while reading).
 std::string readSceneText(const std::filesystem::path& file);
 
 // Parses `text` as a scene file's content (JSON, duplicate keys rejected) and validates it: what
