@@ -217,20 +217,21 @@ std::vector<Wall> parseWalls(JsonReader list) {
 
 std::vector<std::pair<int, int>> parseTrace(JsonReader list, const std::vector<Sphere>& spheres) {
   std::vector<std::pair<int, int>> trace;
+  // Sets, not scans of the lists: a trace of every pair of a few hundred spheres has tens of thousands.
+  std::set<int> ids;
+  for (const Sphere& s : spheres) ids.insert(s.id);
+  std::map<std::pair<int, int>, std::size_t> seen;  // the pair, smaller id first -> its index
   for (const JsonReader& item : list.elements()) {
     if (!item.value().is_array() || item.value().size() != 2) item.fail("expected a pair of particle ids");
-    const std::vector<JsonReader> ids = item.elements();
+    const std::vector<JsonReader> pairIds = item.elements();
     int pair[2] = {0, 0};
     for (int e = 0; e < 2; ++e) {
-      pair[e] = ids[static_cast<std::size_t>(e)].integer();
-      const bool exists = std::any_of(spheres.begin(), spheres.end(), [&](const Sphere& s) { return s.id == pair[e]; });
-      if (!exists) ids[static_cast<std::size_t>(e)].fail("must be the id of a particle");
+      pair[e] = pairIds[static_cast<std::size_t>(e)].integer();
+      if (!ids.contains(pair[e])) pairIds[static_cast<std::size_t>(e)].fail("must be the id of a particle");
     }
     if (pair[0] == pair[1]) item.fail("must name two different particles");
-    const bool repeated = std::any_of(trace.begin(), trace.end(), [&](const std::pair<int, int>& q) {
-      return (q.first == pair[0] && q.second == pair[1]) || (q.first == pair[1] && q.second == pair[0]);
-    });
-    if (repeated) item.fail("repeats an earlier pair");
+    const auto [earlier, added] = seen.emplace(std::minmax(pair[0], pair[1]), trace.size());
+    if (!added) item.fail("repeats " + list.path() + "[" + std::to_string(earlier->second) + "]");
     trace.emplace_back(pair[0], pair[1]);
   }
   return trace;

@@ -1,5 +1,5 @@
 // Hostile or broken scene input: a file too large to be a scene (or no end at all), bytes after a
-// NUL, a number below the smallest double and a symbolic link loop. Each is
+// NUL, a number below the smallest double, a symbolic link loop, and a long output.trace. Each is
 // refused with exit 2 and a message naming the file, the field and the value, quickly and without
 // running out of memory.
 #include "safety/Safety.hpp"
@@ -90,3 +90,36 @@ TEST_CASE("input: a symbolic link loop as the scene path is reported as such, no
   CHECK(missing.err.find("missing.json: no such file") != std::string::npos);
 }
 
+TEST_CASE("input: an output.trace of 20,000 pairs loads, and a repeated pair at its end is found and named with "
+          "the earlier one",
+          "[safety][input][trace]") {
+  TempDir tmp;
+  constexpr int spheres = 201;  // 20,100 pairs
+  std::string particles, trace;
+  for (int i = 0; i < spheres; ++i)
+    particles += (i ? ",\n" : "") + std::string(R"({"id": )") + std::to_string(i + 1) +
+                 R"(, "radius": 0.001, "mass": 1e-05, "position": [)" + std::to_string(0.01 * (i % 20)) + ", " +
+                 std::to_string(0.01 * (i / 20)) + ", 0]}";
+  int pairs = 0;
+  for (int i = 1; i <= spheres && pairs < 20000; ++i)
+    for (int j = i + 1; j <= spheres && pairs < 20000; ++j, ++pairs)
+      trace += (pairs ? ", [" : "[") + std::to_string(i) + ", " + std::to_string(j) + "]";
+  REQUIRE(pairs == 20000);
+  auto scene = [&](const std::string& extra) {
+    return R"({"name": "traced", "time": {"step": 1e-06, "duration": 0.001},
+      "laws": {"spheres": {"type": "linear", "k": 5000, "c": 0.05}},
+      "particles": [)" + particles + R"(],
+      "output": {"every": 100, "trace": [)" + trace + extra + "]}}";
+  };
+  writeFile(tmp.path() / "scene.json", scene(""));
+  const Outcome fine = fracviz({"scene.json", "--list-variants"}, tmp.path());
+  INFO("stderr: " << fine.err);
+  CHECK(fine.exitCode == 0);
+  CHECK(fine.out.find("base") == 0);
+  // Pair 8 of the list is [1, 9]; the same two particles the other way round, after all 20,000.
+  writeFile(tmp.path() / "scene.json", scene(", [9, 1]"));
+  const Outcome repeated = fracviz({"scene.json", "--list-variants"}, tmp.path());
+  INFO("stderr: " << repeated.err);
+  CHECK(repeated.exitCode == 2);
+  CHECK(repeated.err.find("output.trace[20000]: repeats output.trace[7], got [9,1]") != std::string::npos);
+}
