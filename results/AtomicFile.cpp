@@ -8,24 +8,24 @@
 namespace fracviz {
 
 namespace {
-std::string reason() { return errno != 0 ? std::string(": ") + std::strerror(errno) : std::string(); }
+std::string reason(const DescriptorStream& file) {
+  return file.error() != 0 ? std::string(": ") + std::strerror(file.error()) : std::string();
+}
 }  // namespace
 
 std::filesystem::path temporaryPath(const std::filesystem::path& target) { return target.string() + ".partial"; }
 
 void commitTemporary(const std::filesystem::path& target) {
   const std::filesystem::path temporary = temporaryPath(target);
+  expectFileOrNothing(target);
   std::error_code ec;
   std::filesystem::rename(temporary, target, ec);
   if (ec) throw std::runtime_error("cannot rename " + temporary.string() + " to " + target.string() + ": " + ec.message());
 }
 
 AtomicFile::AtomicFile(std::filesystem::path target)
-    : target_(std::move(target)), temporary_(temporaryPath(target_)) {
-  errno = 0;
-  out_.open(temporary_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw std::runtime_error("cannot create " + temporary_.string() + reason());
-}
+    : target_(std::move(target)), temporary_(temporaryPath(target_)),
+      file_(std::make_unique<DescriptorStream>(createOwnFile(temporary_), std::ios::out)) {}
 
 std::filesystem::path reopenTemporary(const std::filesystem::path& target) {
   const std::filesystem::path temporary = temporaryPath(target);
@@ -45,42 +45,26 @@ std::filesystem::path reopenTemporary(const std::filesystem::path& target) {
 }
 
 AtomicFile::AtomicFile(std::filesystem::path target, std::uintmax_t size)
-    : target_(std::move(target)), temporary_(reopenTemporary(target_)) {
-  std::error_code ec;
-  const std::uintmax_t length = std::filesystem::file_size(temporary_, ec);
-  if (ec) throw std::runtime_error("cannot continue " + temporary_.string() + ": " + ec.message());
-  if (length < size)
-    throw std::runtime_error("cannot continue " + temporary_.string() + ": it has " + std::to_string(length) +
-                             " bytes, fewer than the " + std::to_string(size) + " it had at the checkpoint");
-  std::filesystem::resize_file(temporary_, size, ec);
-  if (ec) throw std::runtime_error("cannot cut " + temporary_.string() + " back to the checkpoint: " + ec.message());
-  errno = 0;
-  out_.open(temporary_, std::ios::binary | std::ios::in | std::ios::out);  // not app: tellp() must be the length
-  out_.seekp(0, std::ios::end);
-  if (!out_) throw std::runtime_error("cannot open " + temporary_.string() + reason());
-}
+    : target_(std::move(target)), temporary_(reopenTemporary(target_)),
+      file_(std::make_unique<DescriptorStream>(continueOwnFile(temporary_, size), std::ios::out)) {}
 
 std::uintmax_t AtomicFile::flushedSize() {
-  errno = 0;
-  out_.flush();
-  const auto position = out_.tellp();
-  if (!out_ || position < 0) throw std::runtime_error("cannot write " + temporary_.string() + reason());
+  const bool written = file_->flush();
+  const auto position = file_->out().tellp();
+  if (!written || position < 0) throw std::runtime_error("cannot write " + temporary_.string() + reason(*file_));
   return static_cast<std::uintmax_t>(position);
 }
 
 AtomicFile::~AtomicFile() {
   if (committed_) return;
-  out_.close();
+  file_->close();
   std::error_code ignored;
-  std::filesystem::remove(temporary_, ignored);
+  std::filesystem::remove(temporary_, ignored);  // created by this, never a link (createOwnFile)
 }
 
 void AtomicFile::commit() {
   if (committed_) return;
-  errno = 0;
-  out_.flush();
-  out_.close();
-  if (!out_) throw std::runtime_error("cannot write " + temporary_.string() + reason());
+  if (!file_->close()) throw std::runtime_error("cannot write " + temporary_.string() + reason(*file_));
   commitTemporary(target_);
   committed_ = true;
 }

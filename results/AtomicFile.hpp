@@ -1,15 +1,20 @@
 #pragma once
 // A file that appears complete or not at all: written as `<name>.partial` in the same directory and
 // renamed to `<name>` by commit(). Destroyed without commit() (an error, an exception), the
-// temporary file is removed and an existing `<name>` is left untouched.
+// temporary file is removed and an existing `<name>` is left untouched. The
+// temporary file is created and continued as results/OwnFile.hpp says: never through a link.
+#include "results/OwnFile.hpp"
+
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
+#include <memory>
+#include <ostream>
 
 namespace fracviz {
 
 // The same rule for files that a library writes by name (VTK, HDF5): write to temporaryPath(target),
-// then commitTemporary() renames it to `target` (throws std::runtime_error naming both).
+// then commitTemporary() renames it to `target` (throws std::runtime_error naming both; refuses a
+// link or anything but a regular file at `target`).
 std::filesystem::path temporaryPath(const std::filesystem::path& target);
 void commitTemporary(const std::filesystem::path& target);
 
@@ -30,7 +35,7 @@ class AtomicFile {
   AtomicFile& operator=(const AtomicFile&) = delete;
   ~AtomicFile();
 
-  std::ostream& stream() { return out_; }
+  std::ostream& stream() { return file_->out(); }
   const std::filesystem::path& target() const { return target_; }
 
   // Writes out what is buffered and returns the file's length (for a checkpoint). Throws
@@ -42,7 +47,7 @@ class AtomicFile {
 
  private:
   std::filesystem::path target_, temporary_;
-  std::ofstream out_;
+  std::unique_ptr<DescriptorStream> file_;
   bool committed_ = false;
 };
 

@@ -5,7 +5,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonMisc I
 find_package(HDF5 REQUIRED COMPONENTS C)
 
 add_library(fracviz_results STATIC
-  AtomicFile.cpp CsvNumber.cpp TimeSeriesWriter.cpp CollisionLogWriter.cpp CollisionStream.cpp CollisionTally.cpp SummaryWriter.cpp
+  AtomicFile.cpp OwnFile.cpp CsvNumber.cpp TimeSeriesWriter.cpp CollisionLogWriter.cpp CollisionStream.cpp CollisionTally.cpp SummaryWriter.cpp
   FrameSchedule.cpp ParticleLoads.cpp WallQuad.cpp PvdCollection.cpp VtkFrameWriter.cpp Hdf5RunWriter.cpp
   RunRecorder.cpp ParticleSeriesWriter.cpp BuildInfo.cpp Hdf5Objects.cpp CheckpointFile.cpp)
 # What BuildInfo.cpp records of this build (summary.json, run.h5).

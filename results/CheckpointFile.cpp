@@ -53,7 +53,7 @@ void writeCheckpoint(const std::filesystem::path& file, const Checkpoint& c) {
   hdf5::quietErrors();
   hdf5::Failure fail{"cannot write", temporary.string()};
   {
-    hdf5::Id f = fail.check(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "create");
+    hdf5::Id f = hdf5::createFile(fail, temporary);
     try {
       hdf5::setText(fail, f, "program", "fracviz");
       hdf5::setText(fail, f, "kind", kind);

@@ -1,5 +1,7 @@
 #include "results/Hdf5Objects.hpp"
 
+#include "results/OwnFile.hpp"
+
 #include <stdexcept>
 
 namespace fracviz::hdf5 {
@@ -41,6 +43,11 @@ void quietErrors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 void Failure::operator()(std::string_view what) const { refuse(std::string(what) + ": " + reason()); }
 
 void Failure::refuse(std::string_view what) const { throw std::runtime_error(verb + " " + file + ": " + std::string(what)); }
+
+Id createFile(const Failure& fail, const std::filesystem::path& file) {
+  freeNameFor(file);
+  return fail.check(H5Fcreate(file.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "create");
+}
 
 void setText(const Failure& fail, hid_t object, const char* name, const std::string& value) {
   Id type = textType(fail);

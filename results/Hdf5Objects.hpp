@@ -5,6 +5,7 @@
 // includes hdf5.h.
 #include <hdf5.h>
 
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -64,6 +65,11 @@ struct Failure {
     if (status < 0) (*this)(what);
   }
 };
+
+// Creates the HDF5 file `file`, new: a killed run's leftover regular file there is removed first,
+// anything else is refused (results/OwnFile.hpp), and H5F_ACC_EXCL makes HDF5 create it, never
+// open what is there.
+Id createFile(const Failure& fail, const std::filesystem::path& file);
 
 // Scalar attributes of `object`, created or overwritten.
 void setText(const Failure& fail, hid_t object, const char* name, const std::string& value);

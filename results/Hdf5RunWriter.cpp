@@ -3,6 +3,7 @@
 #include "results/AtomicFile.hpp"
 #include "results/BuildInfo.hpp"
 #include "results/Hdf5Objects.hpp"
+#include "results/OwnFile.hpp"
 
 #include <hdf5.h>
 
@@ -11,7 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
+#include <memory>
 #include <stdexcept>
 #include <string_view>
 #include <utility>
@@ -102,6 +103,11 @@ std::filesystem::path spillPath(const std::filesystem::path& target) { return ta
 
 constexpr std::size_t spillBlockRows = 4096;  // rows gathered before they go to the spill file
 
+// ": <the system's reason>" for a failed write of `file`, if it gave one.
+std::string reason(const DescriptorStream& file) {
+  return file.error() != 0 ? std::string(": ") + std::strerror(file.error()) : std::string();
+}
+
 void removeFile(const std::filesystem::path& file) {
   std::error_code ignored;
   std::filesystem::remove(file, ignored);
@@ -133,10 +139,11 @@ struct Hdf5RunWriter::Impl {
   int flushEvery = 100;
   bool closed = false;
   // The rows appended: the first `spilled` in the spill file, the rest gathered here.
-  std::ofstream spill;
+  std::unique_ptr<DescriptorStream> spill;
   std::vector<CollisionRow> spillBlock;
   hsize_t spilled = 0;
   bool spillNeeded = false;  // by a checkpoint: it holds rows one saved
+  bool spillCreated = false;  // by this writer: only then is it removed
 
   std::filesystem::path mainPath() const { return temporaryPath(target); }
   std::filesystem::path writingPath() const { return writingMain ? mainPath() : piecePath(target, pieceFirst); }
@@ -375,15 +382,18 @@ struct Hdf5RunWriter::Impl {
     return memType;
   }
 
-  // The spill file of the rows appended: must not be a link or anything but a file fracviz wrote.
-  std::filesystem::path spillFile(bool mayExist) const {
+  // The spill file, new or (a restart) continued from its first `rows` rows: never through a link.
+  void openSpill(bool continued, hsize_t rows) {
     const std::filesystem::path path = spillPath(target);
-    std::error_code ec;
-    const std::filesystem::file_status status = std::filesystem::symlink_status(path, ec);
-    if (status.type() != std::filesystem::file_type::not_found &&
-        (status.type() != std::filesystem::file_type::regular || !mayExist))
-      throw std::runtime_error("cannot write " + path.string() + ": something other than fracviz's own file is there");
-    return path;
+    const int fd = continued ? continueOwnFile(path, static_cast<std::uintmax_t>(rows * sizeof(CollisionRow)))
+                             : createOwnFile(path);
+    spill = std::make_unique<DescriptorStream>(fd, std::ios::out);
+    spillCreated = true;
+  }
+
+  void closeSpill() {
+    if (spill && !spill->close()) throw std::runtime_error("cannot write " + spillPath(target).string() + reason(*spill));
+    spill.reset();
   }
 
   void appendCollision(const CollisionRecord& r) {
@@ -394,14 +404,10 @@ struct Hdf5RunWriter::Impl {
   // The rows gathered, to the spill file (created by the first).
   void flushSpill() {
     if (spillBlock.empty()) return;
-    if (!spill.is_open()) {
-      const std::filesystem::path path = spillFile(spilled > 0);
-      spill.open(path, std::ios::binary | (spilled > 0 ? std::ios::app : std::ios::trunc));
-      if (!spill) throw std::runtime_error("cannot create " + path.string());
-    }
-    spill.write(reinterpret_cast<const char*>(spillBlock.data()),
-                static_cast<std::streamsize>(spillBlock.size() * sizeof(CollisionRow)));
-    if (!spill) throw std::runtime_error("cannot write " + spillPath(target).string());
+    if (!spill) openSpill(false, 0);
+    spill->out().write(reinterpret_cast<const char*>(spillBlock.data()),
+                       static_cast<std::streamsize>(spillBlock.size() * sizeof(CollisionRow)));
+    if (!spill->out()) throw std::runtime_error("cannot write " + spillPath(target).string() + reason(*spill));
     spilled += spillBlock.size();
     spillBlock.clear();
   }
@@ -409,37 +415,34 @@ struct Hdf5RunWriter::Impl {
   // A restart: the spill file cut back to the checkpoint's `spilled` rows. A stopped run's close()
   // built /collisions and removed the file: its first rows, in the main file, are those rows.
   void resumeSpill() {
-    const std::filesystem::path path = spillFile(true);
-    const auto bytes = static_cast<std::uintmax_t>(spilled * sizeof(CollisionRow));
-    std::error_code ec;
-    if (std::filesystem::exists(path, ec)) {
-      const std::uintmax_t length = std::filesystem::file_size(path, ec);
-      if (ec || length < bytes)
-        throw std::runtime_error("cannot continue " + path.string() + ": it holds fewer than the " + std::to_string(spilled) +
-                                 " collisions it had at the checkpoint");
-      std::filesystem::resize_file(path, bytes, ec);
-      if (ec) throw std::runtime_error("cannot cut " + path.string() + " back to the checkpoint: " + ec.message());
-    } else if (spilled > 0) {
-      Id f = fail.check(H5Fopen(mainPath().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open");
-      Id d = fail.check(H5Dopen2(f, "collisions", H5P_DEFAULT), H5Dclose, "/collisions");
-      Id space = fail.check(H5Dget_space(d), H5Sclose, "/collisions");
-      hsize_t rows = 0;
-      if (H5Sget_simple_extent_ndims(space) != 1 || H5Sget_simple_extent_dims(space, &rows, nullptr) < 0 || rows < spilled)
-        fail.refuse("/collisions holds fewer than the " + std::to_string(spilled) + " collisions of the checkpoint");
-      Id memType = collisionType();
-      std::ofstream out(path, std::ios::binary | std::ios::trunc);
-      std::vector<CollisionRow> block(spillBlockRows);
-      for (hsize_t first = 0; first < spilled; first += spillBlockRows) {
-        const hsize_t length = std::min<hsize_t>(spillBlockRows, spilled - first);
-        fail.check(H5Sselect_hyperslab(space, H5S_SELECT_SET, &first, nullptr, &length, nullptr), "/collisions");
-        Id memory = fail.check(H5Screate_simple(1, &length, nullptr), H5Sclose, "/collisions");
-        fail.check(H5Dread(d, memType, memory, space, H5P_DEFAULT, block.data()), "read /collisions");
-        out.write(reinterpret_cast<const char*>(block.data()), static_cast<std::streamsize>(length * sizeof(CollisionRow)));
-      }
-      if (!out.flush()) throw std::runtime_error("cannot write " + path.string());
-    }
-    if (spilled == 0) removeFile(path);
+    const std::filesystem::path path = spillPath(target);
     spillNeeded = spilled > 0;
+    if (spilled == 0) {
+      freeNameFor(path);
+      return;
+    }
+    std::error_code ec;
+    if (std::filesystem::symlink_status(path, ec).type() != std::filesystem::file_type::not_found) {
+      openSpill(true, spilled);
+      return;
+    }
+    Id f = fail.check(H5Fopen(mainPath().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open");
+    Id d = fail.check(H5Dopen2(f, "collisions", H5P_DEFAULT), H5Dclose, "/collisions");
+    Id space = fail.check(H5Dget_space(d), H5Sclose, "/collisions");
+    hsize_t rows = 0;
+    if (H5Sget_simple_extent_ndims(space) != 1 || H5Sget_simple_extent_dims(space, &rows, nullptr) < 0 || rows < spilled)
+      fail.refuse("/collisions holds fewer than the " + std::to_string(spilled) + " collisions of the checkpoint");
+    Id memType = collisionType();
+    openSpill(false, 0);
+    std::vector<CollisionRow> block(spillBlockRows);
+    for (hsize_t first = 0; first < spilled; first += spillBlockRows) {
+      const hsize_t length = std::min<hsize_t>(spillBlockRows, spilled - first);
+      fail.check(H5Sselect_hyperslab(space, H5S_SELECT_SET, &first, nullptr, &length, nullptr), "/collisions");
+      Id memory = fail.check(H5Screate_simple(1, &length, nullptr), H5Sclose, "/collisions");
+      fail.check(H5Dread(d, memType, memory, space, H5P_DEFAULT, block.data()), "read /collisions");
+      spill->out().write(reinterpret_cast<const char*>(block.data()), static_cast<std::streamsize>(length * sizeof(CollisionRow)));
+    }
+    if (!spill->flush()) throw std::runtime_error("cannot write " + path.string() + reason(*spill));
   }
 
   // /collisions: the spilled rows, then `log` (in order of id, Simulation::finish), whole chunks at
@@ -451,10 +454,7 @@ struct Hdf5RunWriter::Impl {
 
     Id d = extendible(file, "collisions", {}, fileType, sizeof(CollisionRow), nullptr, 1024);
     flushSpill();
-    if (spill.is_open()) {
-      spill.close();
-      if (spill.fail()) throw std::runtime_error("cannot write " + spillPath(target).string());
-    }
+    closeSpill();
     const hsize_t n = spilled + log.size();
     if (n == 0) return;
     fail.check(H5Dset_extent(d, &n), "/collisions");
@@ -465,16 +465,13 @@ struct Hdf5RunWriter::Impl {
     }
     const hsize_t block = 64 * chunk;  // rows written at a time: 64 chunks, about 4 MB
     std::vector<CollisionRow> rows(static_cast<std::size_t>(std::min(n, block)));
-    std::ifstream in;
-    if (spilled > 0) {
-      in.open(spillFile(true), std::ios::binary);
-      if (!in) throw std::runtime_error("cannot read " + spillPath(target).string());
-    }
+    std::unique_ptr<DescriptorStream> in;
+    if (spilled > 0) in = std::make_unique<DescriptorStream>(readOwnFile(spillPath(target)), std::ios::in);
     Id space = fail.check(H5Dget_space(d), H5Sclose, "/collisions");
     for (hsize_t first = 0; first < n; first += block) {
       const hsize_t length = std::min(block, n - first);
       const hsize_t fromSpill = first < spilled ? std::min(length, spilled - first) : 0;
-      if (fromSpill > 0 && !in.read(reinterpret_cast<char*>(rows.data()), static_cast<std::streamsize>(fromSpill * sizeof(CollisionRow))))
+      if (fromSpill > 0 && !in->in().read(reinterpret_cast<char*>(rows.data()), static_cast<std::streamsize>(fromSpill * sizeof(CollisionRow))))
         throw std::runtime_error("cannot read " + spillPath(target).string() + ": it is shorter than its rows");
       for (hsize_t k = fromSpill; k < length; ++k) rows[k] = rowOf(log[static_cast<std::size_t>(first + k - spilled)]);
       fail.check(H5Sselect_hyperslab(space, H5S_SELECT_SET, &first, nullptr, &length, nullptr), "/collisions");
@@ -514,7 +511,7 @@ struct Hdf5RunWriter::Impl {
   // The piece that starts at frame pieceFirst, created empty.
   void createPiece() {
     fail.file = writingPath().string();
-    file = fail.check(H5Fcreate(fail.file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "create");
+    file = hdf5::createFile(fail, fail.file);
     setText(file, "program", "fracviz");
     setText(file, "piece_of", target.filename().string());
     frames = group("frames");
@@ -545,7 +542,7 @@ Hdf5RunWriter::Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& r
   m.flushEvery = std::max(1, run.flushEvery);
   hdf5::quietErrors();  // errors become exceptions with HDF5's reason
 
-  m.file = m.fail.check(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "create");
+  m.file = hdf5::createFile(m.fail, temporary);
   try {
     m.setText(m.file, "program", "fracviz");
     m.setText(m.file, "version", version);
@@ -641,7 +638,7 @@ void Hdf5RunWriter::save(StateWriter& out) {
   m.startPiece();
   out.putCount(m.count);
   m.flushSpill();
-  if (m.spill.is_open() && !m.spill.flush()) throw std::runtime_error("cannot write " + spillPath(m.target).string());
+  if (m.spill && !m.spill->flush()) throw std::runtime_error("cannot write " + spillPath(m.target).string() + reason(*m.spill));
   out.putCount(m.spilled);
   m.spillNeeded = m.spilled > 0;
 }
@@ -655,8 +652,8 @@ Hdf5RunWriter::~Hdf5RunWriter() {
   // What a checkpoint may still need stays: the main file once a piece was begun, and the closed pieces.
   removeFile(m.writingPath());
   removeFile(mergedPath(m.target));
-  m.spill.close();
-  if (!m.spillNeeded) removeFile(spillPath(m.target));
+  if (m.spill) m.spill->close();
+  if (!m.spillNeeded && m.spillCreated) removeFile(spillPath(m.target));
 }
 
 std::size_t Hdf5RunWriter::frames() const { return static_cast<std::size_t>(impl_->count); }
@@ -692,9 +689,7 @@ void Hdf5RunWriter::close(const Simulation& world, bool complete) {
     if (!m.closeAll()) m.fail("close");
     const std::filesystem::path merged = mergedPath(m.target);
     m.fail.file = merged.string();
-    std::error_code ec;
-    std::filesystem::copy_file(m.mainPath(), merged, std::filesystem::copy_options::overwrite_existing, ec);
-    if (ec) throw std::runtime_error("cannot copy " + m.mainPath().string() + " to " + merged.string() + ": " + ec.message());
+    copyToOwnFile(m.mainPath(), merged);
     m.file = m.fail.check(H5Fopen(merged.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "open");
     m.frames = m.fail.check(H5Gopen2(m.file, "frames", H5P_DEFAULT), H5Gclose, "/frames");
     for (Impl::Series* s : m.all) {
@@ -719,6 +714,7 @@ void Hdf5RunWriter::close(const Simulation& world, bool complete) {
   if (m.writingMain) {
     commitTemporary(m.target);
   } else {
+    expectFileOrNothing(m.target);
     std::error_code ec;
     std::filesystem::rename(mergedPath(m.target), m.target, ec);
     if (ec) throw std::runtime_error("cannot rename " + mergedPath(m.target).string() + " to " + m.target.string() + ": " + ec.message());

@@ -1,0 +1,82 @@
+// No link is followed inside the output folder: a symbolic link found where fracviz writes or
+// continues one of its files is refused, naming it, and what it points to is never truncated or
+// written; likewise a FIFO or a device.
+#include "safety/Safety.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace safety;
+
+namespace {
+
+// A file outside the output folder, of 4 MB, that a followed link would truncate or overwrite.
+fs::path preciousFile(const fs::path& dir) {
+  fs::create_directories(dir);
+  const fs::path file = dir / "precious.dat";
+  std::string text;
+  for (int k = 0; text.size() < 4'000'000; ++k) text += "line " + std::to_string(k) + " of the user's data\n";
+  writeFile(file, text);
+  return file;
+}
+
+}  // namespace
+
+TEST_CASE("a restart refuses a symbolic link planted in the output folder and leaves what it points to alone",
+          "[safety][links]") {
+  TempDir tmp;
+  writeFile(tmp.path() / "scene.json", pairScene("pair", 0.004));
+  const fs::path out = tmp.path() / "out";
+  const Outcome first = fracviz({"scene.json", "-q", "-o", out.string(), "--checkpoint-every", "0.001", "--until", "0.002"},
+                                tmp.path());
+  INFO("first run: " << first.err);
+  REQUIRE(first.exitCode == 0);
+  REQUIRE(fs::exists(out / "checkpoint.h5"));
+
+  const fs::path user = tmp.path() / "user";
+  const fs::path precious = preciousFile(user);
+  const std::string content = slurp(precious);
+  const auto before = fingerprint(user);
+
+  // Files the restart creates anew, and files it continues (replaced by a link).
+  const char* planted = GENERATE("checkpoint.h5.partial", "summary.json.partial", "base/scene.json.partial",
+                                 "base/frames/particles.pvd.partial", "base/frames/contacts.pvd.partial",
+                                 "base/run.h5.collisions.partial", "base/timeseries.csv", "base/collisions.csv");
+  INFO("planted: " << planted);
+  const fs::path link = out / planted;
+  fs::remove(link);
+  fs::create_symlink(precious, link);
+
+  const Outcome restart = fracviz({"--restart", (out / "checkpoint.h5").string(), "-q"}, tmp.path());
+  INFO("restart: exit " << restart.exitCode << ", stderr: " << restart.err);
+  CHECK(restart.exitCode >= 1);
+  CHECK(restart.exitCode < 128);
+  CHECK(restart.err.find(link.filename().string()) != std::string::npos);
+  CHECK(restart.err.find("symbolic link") != std::string::npos);
+  CHECK(fingerprint(user) == before);
+  CHECK(slurp(precious) == content);
+  CHECK(fs::is_symlink(link));  // the user's link is not removed either
+}
+
+TEST_CASE("a fresh run refuses a symbolic link planted where a frame will be written", "[safety][links]") {
+  TempDir tmp;
+  std::string scene = pairScene("pair", 0.03);  // 30,000 steps: the link is there long before frame 250
+  writeFile(tmp.path() / "scene.json", scene);
+  const fs::path user = tmp.path() / "user";
+  const fs::path precious = preciousFile(user);
+  const std::string content = slurp(precious);
+  const fs::path out = tmp.path() / "out";
+  const pid_t pid = start({"scene.json", "-q", "-o", out.string(), "--no-figures"}, tmp.path());
+  const fs::path frames = out / "base" / "frames";
+  const bool started = waitFor([&] { return fs::exists(frames / "particles_000001.vtp"); });
+  const fs::path link = frames / "particles_000250.vtp.partial";
+  if (started) fs::create_symlink(precious, link);
+  const int exitCode = waitExit(pid);
+  REQUIRE(started);
+  const std::string err = slurp(tmp.path() / "stderr.txt");
+  INFO("exit " << exitCode << ", stderr: " << err);
+  CHECK(exitCode == 1);
+  CHECK(err.find("particles_000250.vtp.partial") != std::string::npos);
+  CHECK(err.find("symbolic link") != std::string::npos);
+  CHECK(slurp(precious) == content);
+  CHECK(fs::is_symlink(link));
+}
