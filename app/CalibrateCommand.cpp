@@ -3,11 +3,41 @@
 #include "engine/studies/Calibration.hpp"
 #include "results/AtomicFile.hpp"
 #include "results/CsvNumber.hpp"
+#include "results/OwnFile.hpp"
 
 #include <cstdio>
+#include <istream>
+#include <stdexcept>
 #include <string>
 
 namespace fracviz {
+
+namespace {
+
+// The first line of every CSV fracviz calibrate writes: a file there is replaced only if it starts
+// with it, since fracviz destroys no file it did not write.
+constexpr const char* csvHeader = "law,coefficient,value,unit,collisional_time,restitution";
+
+// Why `file` may not be written as --csv, or "" if it may: nothing is there, or a regular file
+// whose first line is csvHeader. A link, FIFO, device or directory is refused.
+std::string csvTargetProblem(const std::filesystem::path& file) {
+  try {
+    expectFileOrNothing(file);
+    std::error_code ec;
+    if (std::filesystem::symlink_status(file, ec).type() == std::filesystem::file_type::not_found) return {};
+    DescriptorStream existing(readOwnFile(file), std::ios::in);
+    std::string first;
+    std::getline(existing.in(), first);
+    if (first != csvHeader)
+      return file.string() + " exists and was not written by fracviz calibrate (its first line is not \"" + csvHeader +
+             "\"); choose another file or move it away";
+    return {};
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+}
+
+}  // namespace
 
 CLI::App* addCalibrateCommand(CLI::App& app, CalibrateOptions& o) {
   CLI::App* cmd = app.add_subcommand(
@@ -23,7 +53,10 @@ CLI::App* addCalibrateCommand(CLI::App& app, CalibrateOptions& o) {
   cmd->add_option("--k", o.stiffness, "the fractional law's k [kg/s^2] (default: linear2's k, as the paper)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--a", o.conversionDegree, "the fractional law's a, given: only c is fitted (to t_c)");
-  cmd->add_option("--csv", o.csv, "also write the table as CSV to this file");
+  cmd->add_option("--csv", o.csv,
+                  "also write the table as CSV to this file: a new file, or one fracviz calibrate wrote (its first\n"
+                  "line is the CSV header), which is replaced; a link, FIFO, device, directory or other file is refused")
+      ->check(CLI::Validator([](std::string& file) { return csvTargetProblem(file); }, "FILE"));
   return cmd;
 }
 
@@ -57,8 +90,10 @@ void runCalibrate(const CalibrateOptions& o, std::ostream& out) {
     out << "\n(fractional: a given, so only t_c is matched; its restitution is e(a) above)\n";
 
   if (o.csv.empty()) return;
+  // Checked again: the file may have changed while the laws were calibrated.
+  if (const std::string problem = csvTargetProblem(o.csv); !problem.empty()) throw std::runtime_error(problem);
   AtomicFile csv(o.csv);
-  csv.stream() << "law,coefficient,value,unit,collisional_time,restitution\n";
+  csv.stream() << csvHeader << '\n';
   for (const CalibratedLaw& law : laws)
     for (const Coefficient& c : law.coefficients) {
       std::string row = law.name + "," + c.name + ",";

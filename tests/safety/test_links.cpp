@@ -3,6 +3,8 @@
 // written; likewise a FIFO or a device.
 #include "safety/Safety.hpp"
 
+#include <sys/sysmacros.h>
+
 #include <catch2/catch.hpp>
 
 using namespace safety;
@@ -79,4 +81,57 @@ TEST_CASE("a fresh run refuses a symbolic link planted where a frame will be wri
   CHECK(err.find("symbolic link") != std::string::npos);
   CHECK(slurp(precious) == content);
   CHECK(fs::is_symlink(link));
+}
+
+TEST_CASE("calibrate --csv writes regular files only and replaces only a CSV it wrote", "[safety][links][calibrate]") {
+  TempDir tmp;
+  const fs::path user = tmp.path() / "user";
+  const fs::path precious = preciousFile(user);
+  const std::string content = slurp(precious);
+
+  SECTION("a symbolic link, a FIFO, a device or a directory is refused, naming it, and stays") {
+    // The device is a twin of /dev/full made here (root only): a wrong fracviz replaces it, not /dev/full.
+    const fs::path link = tmp.path() / "link.csv", fifo = tmp.path() / "fifo.csv", folder = tmp.path() / "folder",
+                   device = tmp.path() / "full.csv";
+    fs::create_symlink(precious, link);
+    REQUIRE(mkfifo(fifo.c_str(), 0644) == 0);
+    fs::create_directory(folder);
+    std::vector<fs::path> targets{link, fifo, folder};
+    if (mknod(device.c_str(), S_IFCHR | 0666, makedev(1, 7)) == 0)
+      targets.push_back(device);
+    else
+      WARN("skipped the device: mknod needs root");
+    for (const fs::path& target : targets) {
+      const Outcome o = fracviz({"calibrate", "--csv", target.string()}, tmp.path());
+      INFO(target << ": exit " << o.exitCode << ", stderr: " << o.err);
+      CHECK(o.exitCode == 2);
+      CHECK(o.err.find(target.string()) != std::string::npos);
+      CHECK(o.out.empty());  // refused before anything is calibrated
+      CHECK(!fs::exists(target.string() + ".partial"));
+    }
+    CHECK(fs::is_symlink(link));
+    CHECK(fs::is_fifo(fifo));
+    CHECK(fs::is_empty(folder));
+    if (targets.size() == 4) CHECK(fs::is_character_file(device));
+    CHECK(slurp(precious) == content);
+  }
+
+  SECTION("a file fracviz did not write is refused and kept; a CSV it wrote is replaced") {
+    const fs::path notes = tmp.path() / "notes.csv";
+    writeFile(notes, "my,own,table\n1,2,3\n");
+    const Outcome refused = fracviz({"calibrate", "--csv", notes.string()}, tmp.path());
+    INFO("stderr: " << refused.err);
+    CHECK(refused.exitCode == 2);
+    CHECK(refused.err.find(notes.string()) != std::string::npos);
+    CHECK(refused.err.find("exists and was not written by fracviz calibrate") != std::string::npos);
+    CHECK(slurp(notes) == "my,own,table\n1,2,3\n");
+
+    const fs::path table = tmp.path() / "table.csv";
+    REQUIRE(fracviz({"calibrate", "--csv", table.string()}, tmp.path()).exitCode == 0);
+    const Outcome again = fracviz({"calibrate", "--restitution", "0.6", "--csv", table.string()}, tmp.path());
+    INFO("stderr: " << again.err);
+    CHECK(again.exitCode == 0);
+    CHECK(slurp(table).rfind("law,coefficient,value,unit,collisional_time,restitution\n", 0) == 0);
+    CHECK(fs::is_regular_file(table));
+  }
 }
