@@ -35,10 +35,29 @@ std::string reason() {
   std::string text;
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, &text);
   H5Eclear2(H5E_DEFAULT);
-  return text.empty() ? std::string("HDF5 error") : text;
+  if (text.empty()) return "HDF5 error";
+  // A failed system call: "file write failed: time = ..., filename = ..., errno = 28, error message =
+  // 'No space left on device', buf = ...": its first words and the system's reason say it all.
+  const std::string quoted = "error message = '";
+  const std::size_t message = text.find(quoted), details = text.find(": time = ");
+  if (message != std::string::npos && details != std::string::npos) {
+    const std::size_t begin = message + quoted.size(), end = text.find('\'', begin);
+    if (end != std::string::npos) return text.substr(0, details) + ": " + text.substr(begin, end - begin);
+  }
+  return text;
 }
 
-void quietErrors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+void quietErrors() {
+  // Once, before HDF5 initialises itself: without its exit handler. A file whose close failed (a
+  // full disk) stays half closed in HDF5's tables, and closing it again at exit crashes; every
+  // file fracviz writes is closed by its Id before then, so the handler has nothing left to do.
+  static const bool once = [] {
+    H5dont_atexit();
+    return true;
+  }();
+  (void)once;
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
 
 void Failure::operator()(std::string_view what) const { refuse(std::string(what) + ": " + reason()); }
 

@@ -46,7 +46,8 @@ class Id {
 
 // HDF5's own message for the error just reported (call quietErrors() first), and clears it.
 std::string reason();
-// Turns off HDF5's automatic printing of errors: they become exceptions with reason().
+// Turns off HDF5's automatic printing of errors: they become exceptions with reason(). Called
+// before the first HDF5 call of any path; the first call also keeps HDF5 from closing files at exit.
 void quietErrors();
 
 // Throws std::runtime_error "<verb> <file>: <what>: <HDF5's reason>". The message is built only

@@ -7,11 +7,15 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/mount.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -100,6 +104,48 @@ bool waitFor(Ready ready, double seconds = 60) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   return ready();
+}
+
+// A tmpfs of `bytes` on a fresh folder, unmounted at the end, to fill a disk. Mounting needs root
+// (and a system that allows it): without, skipReason says why and the case skips.
+class SmallDisk {
+ public:
+  explicit SmallDisk(std::uintmax_t bytes) : path_(scratch_.path() / "disk") {
+    fs::create_directory(path_);
+    if (geteuid() != 0) {
+      skipReason = "skipped: not root, so no tmpfs can be mounted for a full disk";
+      return;
+    }
+    const std::string options = "size=" + std::to_string(bytes);
+    if (mount("tmpfs", path_.c_str(), "tmpfs", 0, options.c_str()) != 0) {
+      skipReason = std::string("skipped: mount -t tmpfs failed: ") + std::strerror(errno);
+      return;
+    }
+    mounted_ = true;
+  }
+  SmallDisk(const SmallDisk&) = delete;
+  SmallDisk& operator=(const SmallDisk&) = delete;
+  ~SmallDisk() {
+    if (mounted_) umount2(path_.c_str(), MNT_DETACH);
+  }
+  const fs::path& path() const { return path_; }
+  std::string skipReason;  // empty: mounted
+
+ private:
+  TempDir scratch_;
+  fs::path path_;
+  bool mounted_ = false;
+};
+
+// A file of `bytes` bytes (written, so that a tmpfs holds them).
+inline void fillFile(const fs::path& file, std::uintmax_t bytes) { writeFile(file, std::string(bytes, 'x')); }
+
+// The paths below `dir` whose name ends in ".partial".
+inline std::vector<std::string> partialFiles(const fs::path& dir) {
+  std::vector<std::string> found;
+  for (const auto& [path, what] : fingerprint(dir))
+    if (path.size() >= 8 && path.compare(path.size() - 8, 8, ".partial") == 0) found.push_back(path);
+  return found;
 }
 
 }  // namespace safety
