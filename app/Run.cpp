@@ -89,6 +89,8 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
     std::unique_ptr<Simulation> world;
     std::unique_ptr<RunRecorder> recorder;
     bool complete = true, untilReached = false;
+    // A checkpoint of this variant is on disk: a failure keeps what it needs, so that it restarts.
+    bool restartable = continued;
     try {
       if (resume && index == resume->variantIndex && !continued) clearFolder(dir);
       std::filesystem::create_directories(dir);
@@ -121,11 +123,13 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
         if (world->time() >= nextCheckpoint - timeSlack * options.checkpointEvery &&
             world->time() < run.duration - tolerance) {
           checkpoint(index, world.get(), recorder.get());
+          restartable = true;
           nextCheckpoint = nextMultiple(world->time(), options.checkpointEvery);
         }
       }
       if (!complete && checkpointing) {  // where it stopped, before the files are closed
         checkpoint(index, world.get(), recorder.get());
+        restartable = true;
         result.checkpointed = true;
       }
       recorder->writeFinalFrame(*world);
@@ -142,7 +146,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
     } catch (const std::exception& e) {
       bar.clear();
       if (world) world->observeCommits(nullptr);
-      if (recorder) recorder->abandon(*world);
+      if (recorder) recorder->abandon(*world, restartable);
       if (world) world->streamCollisions(nullptr);
       const std::string when = world ? " at t = " + seconds(world->time()) + " s" : std::string();
       try {  // summary.json says which run failed, where and why; the runs before it stay listed
@@ -151,7 +155,11 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
       } catch (const std::exception&) {
         // the error being reported matters more than the summary
       }
-      throw std::runtime_error("variant " + run.name + " failed" + when + ": " + e.what());
+      const std::string restart =
+          restartable ? "; its files up to the last checkpoint are kept: --restart " + checkpointFile.string() +
+                            " continues it once the cause is fixed"
+                      : std::string();
+      throw std::runtime_error("variant " + run.name + " failed" + when + ": " + e.what() + restart);
     }
     done += run.duration;
     lastTime = world->time();

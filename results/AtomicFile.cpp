@@ -58,6 +58,7 @@ std::uintmax_t AtomicFile::flushedSize() {
 AtomicFile::~AtomicFile() {
   if (committed_) return;
   file_->close();
+  if (kept_) return;
   std::error_code ignored;
   std::filesystem::remove(temporary_, ignored);  // created by this, never a link (createOwnFile)
 }

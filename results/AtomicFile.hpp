@@ -1,7 +1,7 @@
 #pragma once
 // A file that appears complete or not at all: written as `<name>.partial` in the same directory and
 // renamed to `<name>` by commit(). Destroyed without commit() (an error, an exception), the
-// temporary file is removed and an existing `<name>` is left untouched. The
+// temporary file is removed (unless keep()) and an existing `<name>` is left untouched. The
 // temporary file is created and continued as results/OwnFile.hpp says: never through a link.
 #include "results/OwnFile.hpp"
 
@@ -45,10 +45,13 @@ class AtomicFile {
   // Flush, close and rename. Throws std::runtime_error if any write failed.
   void commit();
 
+  // The temporary file stays when this is destroyed without commit(): a checkpoint needs it.
+  void keep() { kept_ = true; }
+
  private:
   std::filesystem::path target_, temporary_;
   std::unique_ptr<DescriptorStream> file_;
-  bool committed_ = false;
+  bool committed_ = false, kept_ = false;
 };
 
 }  // namespace fracviz

@@ -37,6 +37,9 @@ class CollisionStream final : public CollisionSink {
   // then the file is renamed. Throws std::runtime_error.
   void close(const Simulation& world);
 
+  // Keep collisions.csv.partial if this is destroyed without close(): a checkpoint needs it.
+  void keep() { csv_->keep(); }
+
   std::size_t rows() const { return rows_; }
   std::size_t bufferedRows() const { return bufferedRows_; }  // rows not yet written to the file
   const CollisionTally& tally() const { return tally_; }

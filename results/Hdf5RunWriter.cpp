@@ -652,8 +652,9 @@ Hdf5RunWriter::~Hdf5RunWriter() {
   // What a checkpoint may still need stays: the main file once a piece was begun, and the closed pieces.
   removeFile(m.writingPath());
   removeFile(mergedPath(m.target));
+  if (discarded_) m.removePieces();
   if (m.spill) m.spill->close();
-  if (!m.spillNeeded && m.spillCreated) removeFile(spillPath(m.target));
+  if ((discarded_ || !m.spillNeeded) && m.spillCreated) removeFile(spillPath(m.target));
 }
 
 std::size_t Hdf5RunWriter::frames() const { return static_cast<std::size_t>(impl_->count); }

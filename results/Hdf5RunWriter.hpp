@@ -47,8 +47,13 @@ class Hdf5RunWriter {
   Hdf5RunWriter(const Hdf5RunWriter&) = delete;
   Hdf5RunWriter& operator=(const Hdf5RunWriter&) = delete;
   // Without close(): the file being written is closed and removed, unless a checkpoint needs it
-  // (run.h5.partial once a piece was begun, and the pieces before the one being written).
+  // (run.h5.partial once a piece was begun, and the pieces before the one being written), which
+  // discard() says none does.
   ~Hdf5RunWriter();
+
+  // After a failure that no checkpoint of this run can restart: without close(), destruction
+  // removes every file this wrote.
+  void discard() { discarded_ = true; }
 
   // The world's committed state as the next frame.
   void writeFrame(const Simulation& world, const ParticleLoads& loads);
@@ -69,6 +74,7 @@ class Hdf5RunWriter {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  bool discarded_ = false;
 };
 
 }  // namespace fracviz

@@ -69,4 +69,9 @@ void ParticleSeriesWriter::commit() {
   if (local_) local_->commit();
 }
 
+void ParticleSeriesWriter::keep() {
+  if (particles_) particles_->keep();
+  if (local_) local_->keep();
+}
+
 }  // namespace fracviz

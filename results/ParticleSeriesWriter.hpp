@@ -22,6 +22,8 @@ class ParticleSeriesWriter {
                        std::vector<std::pair<int, int>> localFrames, StateReader* resume = nullptr);
   void writeFrame(const Simulation& world, const std::vector<ContactView>& contacts);
   void commit();
+  // Keep the .partial files if this is destroyed without commit(): a checkpoint needs them.
+  void keep();
   // For a checkpoint: puts everything written on disk and saves the files' lengths.
   void save(StateWriter& out);
 

@@ -68,14 +68,21 @@ void RunRecorder::close(const Simulation& world, bool complete) {
   collisions_->close(world);
 }
 
-void RunRecorder::abandon(const Simulation& world) noexcept {
+void RunRecorder::abandon(const Simulation& world, bool keepForCheckpoint) noexcept {
   try {
     if (vtk_) vtk_->close();
   } catch (...) {
   }
+  if (keepForCheckpoint) {  // run.h5 keeps its main file and pieces when it is not closed (Hdf5RunWriter)
+    series_->keep();
+    if (particles_) particles_->keep();
+    collisions_->keep();
+    return;
+  }
   try {
     if (hdf5_) hdf5_->close(world, false);
   } catch (...) {
+    hdf5_->discard();
   }
 }
 

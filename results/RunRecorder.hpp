@@ -8,7 +8,8 @@
 // Start), pass every commit to observe(), then after the last step writeFinalFrame(),
 // world.finish(), close(). A run that failed calls
 // abandon() instead: the VTK collections and run.h5 are closed as incomplete, timeseries.csv is
-// dropped (as before), and nothing is left under a .partial name.
+// dropped (as before), and nothing is left under a .partial name; unless a checkpoint of the run
+// is on disk, which needs the .partial files to restart: then they stay as they are.
 #include "engine/simulation/Simulation.hpp"
 #include "results/CollisionStream.hpp"
 #include "results/FrameSchedule.hpp"
@@ -48,8 +49,9 @@ class RunRecorder {
   // After world.finish(): complete every file. `complete` is false when the run was stopped early.
   void close(const Simulation& world, bool complete);
 
-  // After a failure: close what can be, as incomplete, and swallow further errors.
-  void abandon(const Simulation& world) noexcept;
+  // After a failure: close what can be, as incomplete, and swallow further errors. With
+  // `keepForCheckpoint`, every .partial file a checkpoint of this run needs is kept instead.
+  void abandon(const Simulation& world, bool keepForCheckpoint) noexcept;
 
   std::size_t frames() const { return frames_; }
   // The sink for the world's collision log (Simulation::streamCollisions).

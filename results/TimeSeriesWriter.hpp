@@ -25,6 +25,8 @@ class TimeSeriesWriter {
 
   // Complete the file (rename from .partial).
   void commit() { file_.commit(); }
+  // Keep the .partial file if this is destroyed without commit(): a checkpoint needs it.
+  void keep() { file_.keep(); }
 
   // For a checkpoint: puts everything written on disk and saves the file's length.
   void save(StateWriter& out) { out.putCount(file_.flushedSize()); }

@@ -61,3 +61,54 @@ TEST_CASE("a full disk ends the run with exit 1 naming the file, never a crash, 
   INFO("full on: " << reached);
   CHECK(files.size() >= 3);
 }
+
+TEST_CASE("a full disk with checkpoints keeps what the checkpoint needs: the run restarts once there is room",
+          "[safety][disk-full][restart]") {
+  SmallDisk disk(960 * kB);  // the run with checkpoints needs about 850 kB at its end (run.h5 twice)
+  if (!disk.skipReason.empty()) {
+    WARN(disk.skipReason);
+    return;
+  }
+  TempDir tmp;
+  writeFile(tmp.path() / "scene.json", pairScene("pair", 0.004));
+  const std::vector<std::string> flags{"-q", "--checkpoint-every", "0.0005", "--large-output"};
+  auto run = [&](const fs::path& out, std::vector<std::string> args) {
+    args.insert(args.begin(), {"scene.json", "-o", out.string()});
+    args.insert(args.end(), flags.begin(), flags.end());
+    return fracviz(args, tmp.path());
+  };
+  const fs::path reference = tmp.path() / "reference";
+  REQUIRE(run(reference, {}).exitCode == 0);
+
+  int restarted = 0;
+  for (const std::uintmax_t fill : fillLevels(960 * kB, 64 * kB)) {
+    const fs::path filler = disk.path() / "filler", out = disk.path() / "out";
+    if (fill > 0) fillFile(filler, fill);
+    const Outcome full = run(out, {});
+    INFO("filled " << fill / kB << " kB: exit " << full.exitCode << ", stderr: " << full.err);
+    if (full.exitCode == 0) {  // it fitted
+      fs::remove_all(out);
+      fs::remove(filler);
+      continue;
+    }
+    CHECK(full.exitCode == 1);
+    CHECK(full.err.find("No space left on device") != std::string::npos);
+    fs::remove(filler);
+    if (fs::exists(out / "checkpoint.h5")) {  // the disk filled up after a checkpoint: it restarts
+      CHECK(full.err.find("--restart " + (out / "checkpoint.h5").string()) != std::string::npos);
+      const Outcome restart = fracviz({"--restart", (out / "checkpoint.h5").string(), "-q"}, tmp.path());
+      INFO("restart: exit " << restart.exitCode << ", stderr: " << restart.err);
+      CHECK(restart.exitCode == 0);
+      for (const char* file : {"collisions.csv", "timeseries.csv"}) {
+        INFO(file);
+        CHECK(slurp(out / "base" / file) == slurp(reference / "base" / file));
+      }
+      CHECK(partialFiles(out).empty());
+      ++restarted;
+    } else {
+      CHECK(partialFiles(disk.path()).empty());
+    }
+    fs::remove_all(out);
+  }
+  CHECK(restarted >= 4);
+}
