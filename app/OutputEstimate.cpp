@@ -16,6 +16,10 @@ namespace {
 constexpr double vtkPerFrame = 8e3, vtkPerSphere = 250, hdf5PerSphere = 80, particlesPerSphere = 200,
                  tracePerPair = 110;
 constexpr double defaultLimit = 20e9;
+// The event engine also writes a frame at every collision begin and end (output.events), which no
+// scene states in advance: they are counted at the densest rate measured, a packing ending about
+// 10 collisions per sphere per 1000 steps, so two event frames per 50 sphere-steps.
+constexpr double eventFramesPerSphereStep = 0.02;
 
 }  // namespace
 
@@ -35,9 +39,11 @@ OutputEstimate estimateOutput(const SceneSpec& scene, bool checkpoints) {
   OutputEstimate total;
   double largest = -1;
   for (const RunSpec& run : scene.runs) {
-    const double frames = 2 + (run.everyTime > 0 ? run.duration / run.everyTime
-                                                 : run.duration / run.settings.timeStep / run.every);
     const double n = static_cast<double>(run.spheres.size());
+    const double steps = run.duration / run.settings.timeStep;
+    const double regular = 2 + (run.everyTime > 0 ? run.duration / run.everyTime : steps / run.every);
+    const double events = run.eventFrames && run.engine == EngineKind::Event ? eventFramesPerSphereStep * n * steps : 0;
+    const double frames = regular + events;
     const double vtk = run.vtk ? frames * (vtkPerFrame + vtkPerSphere * n) : 0;
     const double hdf5 = run.hdf5 ? frames * hdf5PerSphere * n : 0;
     const double csv = frames * (tracePerPair * static_cast<double>(run.trace.size()) +
@@ -48,9 +54,12 @@ OutputEstimate estimateOutput(const SceneSpec& scene, bool checkpoints) {
     if (checkpoints) total.rebuilt = std::max(total.rebuilt, hdf5);
     if (bytes > largest) {
       largest = bytes;
-      char count[32];
-      std::snprintf(count, sizeof count, "%.3g", frames);
-      total.largest = run.name + ": " + count + " frames of " + std::to_string(run.spheres.size()) +
+      char count[128];
+      if (events > 0)
+        std::snprintf(count, sizeof count, "%.3g frames (%.3g at collision events: output.events false leaves them out)", frames, events);
+      else
+        std::snprintf(count, sizeof count, "%.3g frames", frames);
+      total.largest = run.name + ": " + count + " of " + std::to_string(run.spheres.size()) +
                       " spheres, VTK frames " + bytesText(vtk) + ", run.h5 " + bytesText(hdf5) + ", CSV " +
                       bytesText(csv);
     }

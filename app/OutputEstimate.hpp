@@ -1,9 +1,10 @@
 #pragma once
 // How much a scene's runs will write, estimated before anything runs, so that a scene that would
 // fill the disk is refused up front (docs/scenes.md, "Large outputs"). The estimate counts the
-// regular frames (output.every / everyTime; not the event frames, which depend on the run) and
-// the measured bytes per frame and per sphere of each output; it is right to within a factor of
-// about two, which is what a refusal needs. With checkpoints, each run.h5 is built at its run's end
+// regular frames (output.every / everyTime), the event frames (output.events, event engine) at the
+// densest collision rate measured, since their number depends on the run, and the measured bytes
+// per frame and per sphere of each output: right to within a factor of about two for the regular
+// frames, an upper estimate for the event frames of all but the densest scenes. With checkpoints, each run.h5 is built at its run's end
 // from run.h5.partial and the pieces written after each checkpoint, which are removed only then
 // (docs/output-format.md): for that moment the disk holds the run's run.h5 twice, so the largest
 // run.h5 counts once more.
@@ -19,7 +20,7 @@ struct OutputEstimate {
   double bytes = 0;     // the most the disk holds at once: all runs, and with checkpoints `rebuilt`
   double frames = 0;    // all runs
   double rebuilt = 0;   // with checkpoints: the largest run.h5, held twice while it is built; else 0
-  std::string largest;  // the run writing most, and what of it: "base: 2.1e6 frames, VTK 17 GB, run.h5 1.6 GB"
+  std::string largest;  // the run writing most, and what of it: "base: 2.1e6 frames (1e6 at collision events) of 256 spheres, VTK frames 17 GB, ..."
 };
 
 OutputEstimate estimateOutput(const SceneSpec& scene, bool checkpoints);
