@@ -16,10 +16,12 @@ namespace {
 constexpr double vtkPerFrame = 8e3, vtkPerSphere = 250, hdf5PerSphere = 80, particlesPerSphere = 200,
                  tracePerPair = 110;
 constexpr double defaultLimit = 20e9;
-// The event engine also writes a frame at every collision begin and end (output.events), which no
-// scene states in advance: they are counted at the densest rate measured, a packing ending about
-// 10 collisions per sphere per 1000 steps, so two event frames per 50 sphere-steps.
-constexpr double eventFramesPerSphereStep = 0.02;
+// The event engine also writes a frame at every collision begin and end (output.events), whose
+// number no scene states in advance: they are counted at the rate of events measured on a crowd of
+// 256 spheres colliding from the start (tests/safety/test_output_size.cpp), 0.0016 per sphere and
+// step, rounded up. Sparser scenes write fewer; packings, denser, run on the packing engine,
+// which writes no event frames.
+constexpr double eventFramesPerSphereStep = 0.002;
 
 }  // namespace
 

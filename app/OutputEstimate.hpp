@@ -2,9 +2,9 @@
 // How much a scene's runs will write, estimated before anything runs, so that a scene that would
 // fill the disk is refused up front (docs/scenes.md, "Large outputs"). The estimate counts the
 // regular frames (output.every / everyTime), the event frames (output.events, event engine) at the
-// densest collision rate measured, since their number depends on the run, and the measured bytes
-// per frame and per sphere of each output: right to within a factor of about two for the regular
-// frames, an upper estimate for the event frames of all but the densest scenes. With checkpoints, each run.h5 is built at its run's end
+// rate of events of a crowd colliding from the start, since their number depends on the run, and
+// the measured bytes per frame and per sphere of each output: right to within a factor of about
+// two for the regular frames, more than most scenes write at events. With checkpoints, each run.h5 is built at its run's end
 // from run.h5.partial and the pieces written after each checkpoint, which are removed only then
 // (docs/output-format.md): for that moment the disk holds the run's run.h5 twice, so the largest
 // run.h5 counts once more.

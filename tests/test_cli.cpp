@@ -81,8 +81,8 @@ TEST_CASE("bad input does not create the default output directory either", "[cli
 }
 
 TEST_CASE("with checkpoints the output estimate counts run.h5 twice, as it is built at the end", "[cli][bad-input]") {
-  // 75 million frames of two spheres (and 3 million event frames, counted at the densest rate),
-  // run.h5 only: 12 GB, under the 20 GB limit; with checkpoints 25 GB. The scene is never run:
+  // 75 million frames of two spheres (and 300,000 event frames, as the estimate counts them),
+  // run.h5 only: 12 GB, under the 20 GB limit; with checkpoints 24 GB. The scene is never run:
   // without checkpoints it would write those 12 GB.
   TempDir tmp;
   const fs::path scene = sourceDir / "tests" / "scenes" / "checkpointed_output.json";
@@ -90,7 +90,7 @@ TEST_CASE("with checkpoints the output estimate counts run.h5 twice, as it is bu
     const Outcome o = fracviz({scene.string(), flag, "1", "-o", (tmp.path() / "out").string(), "-q"}, tmp.path());
     INFO(flag << " stderr: " << o.err);
     CHECK(o.exitCode == 2);
-    CHECK(o.err.find("the outputs would take about 25 GB (base: 7.8e+07 frames (3e+06 at collision events: "
+    CHECK(o.err.find("the outputs would take about 24 GB (base: 7.53e+07 frames (3e+05 at collision events: "
                      "output.events false leaves them out) of 2 spheres, VTK frames 0 B, run.h5 12 GB, CSV 0 B; with "
                      "checkpoints a run.h5 is held twice while it is built: 12 GB more)") != std::string::npos);
     CHECK_FALSE(fs::exists(tmp.path() / "out"));

@@ -39,8 +39,8 @@ std::string crowdScene(double duration, bool events) {
 TEST_CASE("the output estimate counts event frames: a colliding crowd with output.every at its maximum is refused",
           "[safety][output-size]") {
   TempDir tmp;
-  // One simulated second: a million steps. With event frames it would write far more than 20 GB;
-  // the regular frames are two. --until keeps the run short wherever one is let through.
+  // One simulated second: a million steps. The estimate counts 512,000 event frames, 47 GB; the
+  // regular frames are two. --until keeps the run short wherever one is let through.
   writeFile(tmp.path() / "events.json", crowdScene(1.0, true));
   writeFile(tmp.path() / "no_events.json", crowdScene(1.0, false));
   const fs::path out = tmp.path() / "out";
