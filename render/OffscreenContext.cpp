@@ -9,6 +9,7 @@
 #include <vtkImageData.h>
 #include <vtkOutputWindow.h>
 #include <vtkPNGWriter.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkWindowToImageFilter.h>
 
 #include <stdexcept>
@@ -119,17 +120,18 @@ vtkSmartPointer<vtkImageData> OffscreenContext::capture() {
 
 void OffscreenContext::writePng(const std::filesystem::path& file) {
   auto image = capture();
-  const auto partial = temporaryPath(file);
+  // The PNG is encoded in memory and written by AtomicFile: vtkPNGWriter opens a file by name,
+  // through whatever link is there.
   auto writer = vtkSmartPointer<vtkPNGWriter>::New();
-  writer->SetFileName(partial.string().c_str());
+  writer->WriteToMemoryOn();
   writer->SetInputData(image);
   writer->Write();
-  if (writer->GetErrorCode() != 0) {
-    std::error_code ignored;
-    std::filesystem::remove(partial, ignored);
-    throw std::runtime_error("cannot write " + file.string());
-  }
-  commitTemporary(file);
+  vtkUnsignedCharArray* png = writer->GetResult();
+  if (writer->GetErrorCode() != 0 || png == nullptr)
+    throw std::runtime_error("cannot write " + file.string() + ": vtkPNGWriter could not encode the image");
+  AtomicFile out(file);
+  out.stream().write(reinterpret_cast<const char*>(png->GetPointer(0)), static_cast<std::streamsize>(png->GetNumberOfValues()));
+  out.commit();
 }
 
 }  // namespace fracviz::render

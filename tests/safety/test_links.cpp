@@ -135,3 +135,27 @@ TEST_CASE("calibrate --csv writes regular files only and replaces only a CSV it 
     CHECK(fs::is_regular_file(table));
   }
 }
+
+TEST_CASE("figures are drawn through no symbolic link either", "[safety][links][figures]") {
+  TempDir tmp;
+  const fs::path user = tmp.path() / "user";
+  const fs::path precious = preciousFile(user);
+  const std::string content = slurp(precious);
+  const fs::path out = tmp.path() / "out", scene = sourceDir / "scenes" / "two_particle.json";
+  std::vector<std::string> run{scene.string(), "-q", "-o", out.string(), "--no-figures"};
+  for (const char* v : {"table1_linear1", "table1_linear2", "table1_nonlinear", "table1_hysteretic", "table1_fractional"})
+    run.insert(run.end(), {"--variant", v});
+  REQUIRE(fracviz(run, tmp.path()).exitCode == 0);
+  fs::create_directories(out / "figures");
+  const fs::path link = out / "figures" / "fig4_laws.png.partial";
+  fs::create_symlink(precious, link);
+
+  const Outcome o = fracviz({scene.string(), "-o", out.string(), "--draw-only"}, tmp.path());
+  INFO("exit " << o.exitCode << ", stdout: " << o.out << ", stderr: " << o.err);
+  CHECK(o.exitCode == 1);
+  CHECK((o.err + o.out).find("fig4_laws.png.partial") != std::string::npos);
+  CHECK((o.err + o.out).find("symbolic link") != std::string::npos);
+  CHECK(slurp(precious) == content);
+  CHECK(fs::is_symlink(link));
+  CHECK_FALSE(fs::exists(out / "figures" / "fig4_laws.png"));
+}
