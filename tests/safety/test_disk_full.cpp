@@ -81,7 +81,9 @@ TEST_CASE("a full disk with checkpoints keeps what the checkpoint needs: the run
   REQUIRE(run(reference, {}).exitCode == 0);
 
   int restarted = 0;
-  for (const std::uintmax_t fill : fillLevels(960 * kB, 64 * kB)) {
+  // Nine levels, from the disk filling up as run.h5 is built at the end to its filling up at the
+  // first checkpoint: some full at a frame, some at a checkpoint (the one before is then restarted).
+  for (std::uintmax_t fill = 112 * kB; fill + 64 * kB <= 960 * kB; fill += 96 * kB) {
     const fs::path filler = disk.path() / "filler", out = disk.path() / "out";
     if (fill > 0) fillFile(filler, fill);
     const Outcome full = run(out, {});
