@@ -69,7 +69,7 @@ int openRegular(const std::filesystem::path& file, int flags, const char* verb) 
 
 int createOwnFile(const std::filesystem::path& file) {
   for (int attempt = 0;; ++attempt) {
-    const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (fd >= 0) return fd;
     const int error = errno;
     if (error != EEXIST || attempt > 0) {

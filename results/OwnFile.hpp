@@ -14,9 +14,10 @@
 
 namespace fracviz {
 
-// Creates `file` for writing and returns its descriptor. A regular file already there is what a
-// fracviz killed while writing it left (its name is removed and the file created anew, so nothing
-// is written through it); anything else there is refused.
+// Creates `file` for writing (mode 0666 less the umask, as std::ofstream) and returns its
+// descriptor. A regular file already there is what a fracviz killed while writing it left (its
+// name is removed and the file created anew, so nothing is written through it); anything else
+// there is refused.
 int createOwnFile(const std::filesystem::path& file);
 
 // Opens `file`, which fracviz wrote before (a restart), for writing at its first `size` bytes: what
