@@ -133,8 +133,10 @@ RunFolder reopenOutputDirectory(const fs::path& dir, const Checkpoint& checkpoin
     const fs::path file = fs::exists(fs::symlink_status(partial, ec)) ? partial : target;
     const fs::file_status status = fs::symlink_status(file, ec);
     if (!fs::is_regular_file(status))
-      throw OutputDirectoryError(named(dir) + ": " + recorded.path +
-                                     (fs::exists(status) ? " is not a regular file" : " is not there any more"),
+      throw OutputDirectoryError(named(dir) + ": " + file.lexically_relative(folder->path()).string() +
+                                     (fs::is_symlink(status) ? " is a symbolic link, not a file fracviz wrote"
+                                      : fs::exists(status)   ? " is not a regular file"
+                                                             : " is not there any more"),
                                  true);
     const std::uintmax_t length = fs::file_size(file, ec);
     if (ec || length < recorded.length)
