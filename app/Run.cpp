@@ -4,6 +4,7 @@
 #include "engine/core/StateArchive.hpp"
 #include "results/AtomicFile.hpp"
 #include "results/BuildInfo.hpp"
+#include "results/OwnFile.hpp"
 #include "results/RunRecorder.hpp"
 #include "results/SummaryWriter.hpp"
 #include "scene/WorldBuilder.hpp"
@@ -193,8 +194,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
     }
   }
   if (result.complete) {
-    std::error_code ignored;  // every run is complete: nothing is left to restart
-    std::filesystem::remove(checkpointFile, ignored);
+    removeOwnFile(checkpointFile);  // every run is complete: nothing is left to restart
   }
   if (result.complete && !scene.runs.empty()) bar.finish("variant " + scene.runs.back().name, lastTime);
   bar.clear();

@@ -2,6 +2,7 @@
 
 #include "results/AtomicFile.hpp"
 #include "results/Hdf5Objects.hpp"
+#include "results/OwnFile.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -80,8 +81,7 @@ void writeCheckpoint(const std::filesystem::path& file, const Checkpoint& c) {
       if (!f.reset()) fail("close");
     } catch (...) {
       f.reset();
-      std::error_code ignored;
-      std::filesystem::remove(temporary, ignored);
+      removeOwnFile(temporary);
       throw;
     }
   }

@@ -108,10 +108,7 @@ std::string reason(const DescriptorStream& file) {
   return file.error() != 0 ? std::string(": ") + std::strerror(file.error()) : std::string();
 }
 
-void removeFile(const std::filesystem::path& file) {
-  std::error_code ignored;
-  std::filesystem::remove(file, ignored);
-}
+void removeFile(const std::filesystem::path& file) { removeOwnFile(file); }
 
 }  // namespace
 

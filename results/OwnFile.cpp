@@ -103,6 +103,11 @@ int readOwnFile(const std::filesystem::path& file) { return openRegular(file, O_
 
 void freeNameFor(const std::filesystem::path& file) { removeLeftover(file); }
 
+bool removeOwnFile(const std::filesystem::path& file) noexcept {
+  struct stat st {};
+  return ::lstat(file.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::unlink(file.c_str()) == 0;
+}
+
 void expectFileOrNothing(const std::filesystem::path& file) {
   struct stat st {};
   if (lookAt(file, st) && !S_ISREG(st.st_mode)) refuseKind(file, st.st_mode);

@@ -31,6 +31,11 @@ int readOwnFile(const std::filesystem::path& file);
 // killed run's regular file is removed and anything else refused, so that the name is free.
 void freeNameFor(const std::filesystem::path& file);
 
+// Removes `file` if it is a regular file, as one fracviz wrote and no longer needs; a link or
+// anything else found there is left alone (what it points to is never touched). Returns whether a
+// file was removed; never throws, for use in cleanups.
+bool removeOwnFile(const std::filesystem::path& file) noexcept;
+
 // Refuses anything but a regular file or nothing at `file`, before a file is renamed to it.
 void expectFileOrNothing(const std::filesystem::path& file);
 

@@ -1,6 +1,7 @@
 #include "results/VtkFrameWriter.hpp"
 
 #include "results/AtomicFile.hpp"
+#include "results/OwnFile.hpp"
 #include "results/PvdCollection.hpp"
 #include "results/WallQuad.hpp"
 
@@ -204,9 +205,8 @@ VtkFrameWriter::VtkFrameWriter(const std::filesystem::path& framesDir, const Sim
     bool found = false;
     for (const char* stem : {"particles", "contacts"}) {
       const std::filesystem::path frame = framesDir / frameFileName(stem, index);
-      std::error_code ignored;
-      found = std::filesystem::remove(frame, ignored) || found;
-      found = std::filesystem::remove(temporaryPath(frame), ignored) || found;
+      found = removeOwnFile(frame) || found;
+      found = removeOwnFile(temporaryPath(frame)) || found;
     }
     if (!found) break;
   }

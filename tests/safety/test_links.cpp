@@ -59,6 +59,31 @@ TEST_CASE("a restart refuses a symbolic link planted in the output folder and le
   CHECK(fs::is_symlink(link));  // the user's link is not removed either
 }
 
+TEST_CASE("a restart leaves a link at a frame it writes again in place, and refuses it", "[safety][links]") {
+  TempDir tmp;
+  writeFile(tmp.path() / "scene.json", pairScene("pair", 0.004));
+  const fs::path out = tmp.path() / "out", frames = out / "base" / "frames";
+  REQUIRE(fracviz({"scene.json", "-q", "-o", out.string(), "--until", "0.002"}, tmp.path()).exitCode == 0);
+  // The stopped run's last frame came after its checkpoint: the restart writes that frame again.
+  std::size_t count = 0;
+  for (const auto& entry : fs::directory_iterator(frames)) count += entry.path().filename().string().starts_with("particles_");
+  REQUIRE(count > 1);
+  char name[32];
+  std::snprintf(name, sizeof name, "particles_%06zu.vtp", count - 1);
+  const fs::path link = frames / name;
+  REQUIRE(fs::is_regular_file(link));
+  const fs::path precious = preciousFile(tmp.path() / "user");
+  const std::string content = slurp(precious);
+  fs::remove(link);
+  fs::create_symlink(precious, link);
+  const Outcome restart = fracviz({"--restart", (out / "checkpoint.h5").string(), "-q"}, tmp.path());
+  INFO("restart: exit " << restart.exitCode << ", stderr: " << restart.err);
+  CHECK(restart.exitCode == 1);
+  CHECK(restart.err.find(name) != std::string::npos);
+  CHECK(fs::is_symlink(link));
+  CHECK(slurp(precious) == content);
+}
+
 TEST_CASE("a fresh run refuses a symbolic link planted where a frame will be written", "[safety][links]") {
   TempDir tmp;
   std::string scene = pairScene("pair", 0.03);  // 30,000 steps: the link is there long before frame 250
