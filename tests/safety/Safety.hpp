@@ -65,8 +65,11 @@ inline std::map<std::string, std::string> fingerprint(const fs::path& dir) {
   return tree;
 }
 
-// fracviz `args` as a child process in `cwd`, stdout and stderr into files there, stdin from /dev/null.
-inline pid_t start(const std::vector<std::string>& args, const fs::path& cwd) {
+// fracviz `args` as a child process in `cwd`: stdin from /dev/null, stderr into cwd/stderr.txt,
+// stdout on `stdoutFd`, or into cwd/stdout.txt if it is -1. `defaultBrokenPipe`: SIGPIPE back to
+// its default action, as a shell leaves it.
+inline pid_t spawn(const std::vector<std::string>& args, const fs::path& cwd, int stdoutFd = -1,
+                   bool defaultBrokenPipe = false) {
   std::vector<std::string> all{FRACVIZ_EXE};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -75,9 +78,10 @@ inline pid_t start(const std::vector<std::string>& args, const fs::path& cwd) {
   const std::string dir = cwd.string();
   const pid_t pid = fork();
   if (pid == 0) {  // only async-signal-safe calls until exec
+    if (defaultBrokenPipe) signal(SIGPIPE, SIG_DFL);
     if (chdir(dir.c_str()) != 0) _exit(126);
     const int in = open("/dev/null", O_RDONLY);
-    const int o = open("stdout.txt", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int o = stdoutFd >= 0 ? stdoutFd : open("stdout.txt", O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int e = open("stderr.txt", O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (in < 0 || o < 0 || e < 0 || dup2(in, 0) < 0 || dup2(o, 1) < 0 || dup2(e, 2) < 0) _exit(126);
     execv(argv[0], argv.data());
@@ -85,6 +89,9 @@ inline pid_t start(const std::vector<std::string>& args, const fs::path& cwd) {
   }
   return pid;
 }
+
+// fracviz `args` as a child process in `cwd`, stdout and stderr into files there, stdin from /dev/null.
+inline pid_t start(const std::vector<std::string>& args, const fs::path& cwd) { return spawn(args, cwd); }
 
 // The exit code of a child started above: its status, or 128 + the signal that ended it.
 inline int waitExit(pid_t pid) {
@@ -104,23 +111,7 @@ inline int waitStatus(pid_t pid) {
 // fracviz `args` in `cwd` with its stdout on `stdoutFd` (stderr into cwd/stderr.txt), SIGPIPE back
 // to its default as a shell leaves it; returns the raw wait status.
 inline int runWithStdout(const std::vector<std::string>& args, const fs::path& cwd, int stdoutFd) {
-  std::vector<std::string> all{FRACVIZ_EXE};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const std::string dir = cwd.string();
-  const pid_t pid = fork();
-  if (pid == 0) {  // only async-signal-safe calls until exec
-    signal(SIGPIPE, SIG_DFL);
-    if (chdir(dir.c_str()) != 0) _exit(126);
-    const int in = open("/dev/null", O_RDONLY);
-    const int e = open("stderr.txt", O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (in < 0 || e < 0 || dup2(in, 0) < 0 || dup2(stdoutFd, 1) < 0 || dup2(e, 2) < 0) _exit(126);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return waitStatus(pid);
+  return waitStatus(spawn(args, cwd, stdoutFd, true));
 }
 
 // Every file below `dir` whose name ends in .partial.

@@ -29,6 +29,19 @@ TEST_CASE("a folder fracviz did not write is refused by --force, its content nam
 
 namespace {
 
+// `command` run by a shell that first enters `dir`/gone and removes it, so that the current
+// directory no longer exists; its exit code (or -1 if it did not exit) and stderr.
+std::pair<int, std::string> inDeletedDirectory(const fs::path& dir, const std::string& command) {
+  fs::create_directory(dir / "gone");
+  const fs::path err = dir / "err.txt";
+  const std::string line = "cd " + fracviz_test::quoted((dir / "gone").string()) + " && rmdir ../gone && exec " + command +
+                           " 2>" + fracviz_test::quoted(err.string());
+  const int status = std::system(line.c_str());
+  std::pair<int, std::string> result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(err)};
+  fs::remove(err);
+  return result;
+}
+
 // The scene file `name`.json in `dir`, `duration` seconds of the pair scene.
 fs::path sceneIn(const fs::path& dir, const std::string& name, double duration = 0.002) {
   const fs::path file = dir / (name + ".json");
@@ -46,23 +59,15 @@ TEST_CASE("the root folder with --force with the current directory deleted is re
   TempDir tmp;
   const fs::path scene = sceneIn(tmp.path(), "pair");
   fs::permissions(tmp.path(), fs::perms::owner_all | fs::perms::others_read | fs::perms::others_exec);
-  fs::create_directory(tmp.path() / "gone");
   const auto before = fingerprint(tmp.path());
-  // The shell enters the folder, removes it, and becomes fracviz as nobody there.
-  const std::string command = "cd " + fracviz_test::quoted((tmp.path() / "gone").string()) + " && rmdir ../gone && " +
-                              "exec setpriv --reuid=65534 --regid=65534 --clear-groups " + FRACVIZ_EXE + " " +
-                              fracviz_test::quoted(scene.string()) + " -q -o / --force 2>" +
-                              fracviz_test::quoted((tmp.path() / "err.txt").string());
-  const int status = std::system(command.c_str());
-  const std::string err = slurp(tmp.path() / "err.txt");
+  // fracviz as nobody there, so that a failure of the guards could delete nothing.
+  const auto [code, err] = inDeletedDirectory(tmp.path(), std::string("setpriv --reuid=65534 --regid=65534 --clear-groups ") +
+                                                              FRACVIZ_EXE + " " + fracviz_test::quoted(scene.string()) +
+                                                              " -q -o / --force");
   INFO("stderr: " << err);
-  REQUIRE(WIFEXITED(status));
-  CHECK(WEXITSTATUS(status) == 2);
+  CHECK(code == 2);
   CHECK(err.find("--force: refusing to clear output directory /:") != std::string::npos);
-  fs::remove(tmp.path() / "err.txt");
-  auto after = before;
-  after.erase("gone/");
-  CHECK(fingerprint(tmp.path()) == after);
+  CHECK(fingerprint(tmp.path()) == before);
 }
 
 TEST_CASE("with the current directory deleted, --force refuses even a folder fracviz wrote", "[safety][force]") {
@@ -70,16 +75,10 @@ TEST_CASE("with the current directory deleted, --force refuses even a folder fra
   const fs::path scene = sceneIn(tmp.path(), "pair"), output = tmp.path() / "out";
   REQUIRE(fracviz({scene.string(), "-q", "-o", output.string()}, tmp.path()).exitCode == 0);
   const auto before = fingerprint(output);
-  fs::create_directory(tmp.path() / "gone");
-  const std::string command = "cd " + fracviz_test::quoted((tmp.path() / "gone").string()) + " && rmdir ../gone && exec " +
-                              FRACVIZ_EXE + " " + fracviz_test::quoted(scene.string()) + " -q -o " +
-                              fracviz_test::quoted(output.string()) + " --force 2>" +
-                              fracviz_test::quoted((tmp.path() / "err.txt").string());
-  const int status = std::system(command.c_str());
-  const std::string err = slurp(tmp.path() / "err.txt");
+  const auto [code, err] = inDeletedDirectory(tmp.path(), std::string(FRACVIZ_EXE) + " " + fracviz_test::quoted(scene.string()) +
+                                                              " -q -o " + fracviz_test::quoted(output.string()) + " --force");
   INFO("stderr: " << err);
-  REQUIRE(WIFEXITED(status));
-  CHECK(WEXITSTATUS(status) == 2);
+  CHECK(code == 2);
   CHECK(err.find("the current directory cannot be resolved") != std::string::npos);
   CHECK(fingerprint(output) == before);
 }
