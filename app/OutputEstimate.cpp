@@ -58,7 +58,8 @@ OutputEstimate estimateOutput(const SceneSpec& scene, bool checkpoints) {
       largest = bytes;
       char count[128];
       if (events > 0)
-        std::snprintf(count, sizeof count, "%.3g frames (%.3g at collision events: output.events false leaves them out)", frames, events);
+        std::snprintf(count, sizeof count, "%.3g frames (%.3g at collision events: output.events false leaves them out)",
+                      frames, events);
       else
         std::snprintf(count, sizeof count, "%.3g frames", frames);
       total.largest = run.name + ": " + count + " of " + std::to_string(run.spheres.size()) +

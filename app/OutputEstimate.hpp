@@ -4,10 +4,10 @@
 // regular frames (output.every / everyTime), the event frames (output.events, event engine) at the
 // rate of events of a crowd colliding from the start, since their number depends on the run, and
 // the measured bytes per frame and per sphere of each output: right to within a factor of about
-// two for the regular frames, more than most scenes write at events. With checkpoints, each run.h5 is built at its run's end
-// from run.h5.partial and the pieces written after each checkpoint, which are removed only then
-// (docs/output-format.md): for that moment the disk holds the run's run.h5 twice, so the largest
-// run.h5 counts once more.
+// two for the regular frames, and more than most scenes write at events. With checkpoints, each
+// run.h5 is built at its run's end from run.h5.partial and the pieces written after each
+// checkpoint, which are removed only then (docs/output-format.md): for that moment the disk holds
+// the run's run.h5 twice, so the largest run.h5 counts once more.
 #include "scene/Scene.hpp"
 
 #include <cstdint>
@@ -20,7 +20,9 @@ struct OutputEstimate {
   double bytes = 0;     // the most the disk holds at once: all runs, and with checkpoints `rebuilt`
   double frames = 0;    // all runs
   double rebuilt = 0;   // with checkpoints: the largest run.h5, held twice while it is built; else 0
-  std::string largest;  // the run writing most, and what of it: "base: 2.1e6 frames (1e6 at collision events) of 256 spheres, VTK frames 17 GB, ..."
+  // The run writing most, and what of it:
+  // "base: 2.1e6 frames (1e6 at collision events ...) of 256 spheres, VTK frames 17 GB, ...".
+  std::string largest;
 };
 
 OutputEstimate estimateOutput(const SceneSpec& scene, bool checkpoints);

@@ -338,7 +338,8 @@ int main(int argc, char** argv) {
       folder = fracviz::prepareOutputDirectory(options.outputDir, force, scenePath, names, FRACVIZ_VERSION);
     }
   } catch (const fracviz::OutputDirectoryError& e) {
-    return fail(e.badInput() ? exitBadInput : exitRuntime, (restarting ? "cannot restart from " + restartFile + ": " : std::string()) + e.what());
+    const std::string context = restarting ? "cannot restart from " + restartFile + ": " : std::string();
+    return fail(e.badInput() ? exitBadInput : exitRuntime, context + e.what());
   }
   options.folder = &*folder;
   fracviz::installStopHandlers();

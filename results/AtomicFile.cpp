@@ -59,8 +59,7 @@ AtomicFile::~AtomicFile() {
   if (committed_) return;
   file_->close();
   if (kept_) return;
-  std::error_code ignored;
-  std::filesystem::remove(temporary_, ignored);  // created by this, never a link (createOwnFile)
+  removeOwnFile(temporary_);
 }
 
 void AtomicFile::commit() {

@@ -468,7 +468,8 @@ struct Hdf5RunWriter::Impl {
     for (hsize_t first = 0; first < n; first += block) {
       const hsize_t length = std::min(block, n - first);
       const hsize_t fromSpill = first < spilled ? std::min(length, spilled - first) : 0;
-      if (fromSpill > 0 && !in->in().read(reinterpret_cast<char*>(rows.data()), static_cast<std::streamsize>(fromSpill * sizeof(CollisionRow))))
+      const auto spilledBytes = static_cast<std::streamsize>(fromSpill * sizeof(CollisionRow));
+      if (fromSpill > 0 && !in->in().read(reinterpret_cast<char*>(rows.data()), spilledBytes))
         throw std::runtime_error("cannot read " + spillPath(target).string() + ": it is shorter than its rows");
       for (hsize_t k = fromSpill; k < length; ++k) rows[k] = rowOf(log[static_cast<std::size_t>(first + k - spilled)]);
       fail.check(H5Sselect_hyperslab(space, H5S_SELECT_SET, &first, nullptr, &length, nullptr), "/collisions");

@@ -446,7 +446,8 @@ class DuplicateKeyCheck {
     // 1e-400 reads as 0: say what the file wrote, or a check would report "got 0".
     const std::string digits = text.substr(0, text.find_first_of("eE"));
     if (value == 0 && digits.find_first_of("123456789") != std::string::npos)
-      throw SceneError(where() + ": " + text + " is too small for a double (it underflows to 0; the smallest is about 4.9e-324)");
+      throw SceneError(where() + ": " + text +
+                       " is too small for a double (it underflows to 0; the smallest is about 4.9e-324)");
     return true;
   }
   bool string(std::string&) { return element(); }
@@ -602,7 +603,8 @@ std::string readSceneText(const std::filesystem::path& file) {
     if (n < 0) throw SceneError(source + ": cannot be read: " + std::strerror(errno));
     if (n == 0) break;
     text.append(buffer, static_cast<std::size_t>(n));
-    if (text.size() > maxSceneFileBytes) throw SceneError(tooLarge(source, "no end after " + std::to_string(maxSceneFileBytes) + " bytes read"));
+    if (text.size() > maxSceneFileBytes)
+      throw SceneError(tooLarge(source, "no end after " + std::to_string(maxSceneFileBytes) + " bytes read"));
   }
   return text;
 }
