@@ -38,6 +38,8 @@ constexpr int exitOk = 0, exitRuntime = 1, exitBadInput = 2;
 
 const char* const footer = R"(
 Writes, under DIR (default: output/<scene name>/ in the current directory):
+  .fracviz-run               the folder's marker: the run id, the variants and the process
+                             holding the folder (what --force and --restart check first)
   summary.json               per variant: steps, events and every collision's collisional
                              time, restitution, residual overlap, peak force, end criterion
   <variant>/timeseries.csv   time,pair,overlap,normal_velocity,normal_force,in_collision

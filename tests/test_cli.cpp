@@ -134,6 +134,7 @@ TEST_CASE("the help explains the outputs and the exit codes", "[cli]") {
   CHECK(o.out.find("1  runtime failure") != std::string::npos);
   CHECK(o.out.find("2  bad input") != std::string::npos);
   CHECK(o.out.find("--force") != std::string::npos);
+  CHECK(o.out.find(".fracviz-run") != std::string::npos);
   CHECK(o.out.find("run.h5") != std::string::npos);
   CHECK(o.out.find("particles_NNNNNN.vtp") != std::string::npos);
   CHECK(o.out.find("130, 143, 129  stopped by SIGINT (Ctrl-C), SIGTERM or SIGHUP") != std::string::npos);
