@@ -56,14 +56,18 @@ TEST_CASE("the root folder with --force with the current directory deleted is re
     WARN("skipped: needs root, to run fracviz as the unprivileged user nobody (so a failure could delete nothing)");
     return;
   }
+  const std::string asNobody = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
+  if (std::system((asNobody + FRACVIZ_EXE + " --version >/dev/null 2>&1").c_str()) != 0) {
+    WARN("skipped: the user nobody cannot run " FRACVIZ_EXE " (a folder on its path is closed to others)");
+    return;
+  }
   TempDir tmp;
   const fs::path scene = sceneIn(tmp.path(), "pair");
   fs::permissions(tmp.path(), fs::perms::owner_all | fs::perms::others_read | fs::perms::others_exec);
   const auto before = fingerprint(tmp.path());
   // fracviz as nobody there, so that a failure of the guards could delete nothing.
-  const auto [code, err] = inDeletedDirectory(tmp.path(), std::string("setpriv --reuid=65534 --regid=65534 --clear-groups ") +
-                                                              FRACVIZ_EXE + " " + fracviz_test::quoted(scene.string()) +
-                                                              " -q -o / --force");
+  const auto [code, err] = inDeletedDirectory(tmp.path(), asNobody + FRACVIZ_EXE + " " +
+                                                              fracviz_test::quoted(scene.string()) + " -q -o / --force");
   INFO("stderr: " << err);
   CHECK(code == 2);
   CHECK(err.find("--force: refusing to clear output directory /:") != std::string::npos);
