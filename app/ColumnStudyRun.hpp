@@ -11,8 +11,9 @@
 
 namespace fracviz {
 
-// Calibrates every law, then runs np = from..to for each. Stops between two columns when
-// *options.stop becomes non-zero; the files then hold the columns done and complete = false.
+// Calibrates every law, then runs np = from..to for each. Stops inside the column being run when
+// *options.stop becomes non-zero; the files then hold the columns finished before it and
+// complete = false, and the result names the law as `variant` and its np as `time`.
 RunResult runColumnStudy(const std::string& sceneName, const ColumnStudySpec& study, const RunOptions& options,
                          std::ostream& report);
 

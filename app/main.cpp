@@ -373,8 +373,13 @@ int main(int argc, char** argv) {
   if (!result.complete) {
     const int signal = fracviz::stopSignal;
     std::ostringstream message;
-    message << "stopped by " << fracviz::signalName(signal) << ": variant " << result.variant << " at t = "
-            << result.time << " s; every file is complete up to there and marked complete = false" << continuation;
+    message << "stopped by " << fracviz::signalName(signal) << ": ";
+    if (scene.column)  // a column study's runs are its laws and sphere counts, not variants in time
+      message << "law " << result.variant << " at np = " << result.time
+              << "; energy_lost.csv holds the columns finished before it, and summary.json says complete = false";
+    else
+      message << "variant " << result.variant << " at t = " << result.time
+              << " s; every file is complete up to there and marked complete = false" << continuation;
     return checkStdout(fail(fracviz::exitCodeFor(signal), message.str()));
   }
   return checkStdout(exitOk);

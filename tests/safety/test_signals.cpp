@@ -190,7 +190,8 @@ TEST_CASE("signals: a column study of 1000 spheres stops on SIGINT inside its co
   REQUIRE(status != -1);
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 130);
-  CHECK(err.find("stopped by SIGINT") != std::string::npos);
+  CHECK(err == "fracviz: stopped by SIGINT: law linear at np = 1000; energy_lost.csv holds the columns finished before "
+               "it, and summary.json says complete = false\n");
   const json summary = readJson(tmp.path() / "out" / "summary.json");
   REQUIRE(summary.is_object());
   CHECK(summary["complete"] == false);
