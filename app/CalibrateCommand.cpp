@@ -1,12 +1,15 @@
 #include "app/CalibrateCommand.hpp"
 
+#include "engine/core/NumberText.hpp"
 #include "engine/studies/Calibration.hpp"
 #include "results/AtomicFile.hpp"
 #include "results/CsvNumber.hpp"
 #include "results/OwnFile.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <istream>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -39,24 +42,52 @@ std::string csvTargetProblem(const std::filesystem::path& file) {
 
 }  // namespace
 
+// A number in (low, high), or above `low` if high is infinite: else the message names the range
+// and the value as given (CLI11's own range check prints the largest double in full).
+CLI::Validator within(double low, double high, const std::string& unit) {
+  const bool open = std::isinf(high);
+  const std::string range = open ? "> " + formatNumber(low) : "in (" + formatNumber(low) + ", " + formatNumber(high) + ")";
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double value = 0;
+        std::size_t used = 0;
+        try {
+          value = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == text.size() && used > 0 && std::isfinite(value) && value > low && value < high) return {};
+        return "must be " + range + (unit.empty() ? "" : " " + unit) + ", got " + text;
+      },
+      open ? "X>" + formatNumber(low) : "X in (" + formatNumber(low) + "," + formatNumber(high) + ")");
+}
+
 CLI::App* addCalibrateCommand(CLI::App& app, CalibrateOptions& o) {
   CLI::App* cmd = app.add_subcommand(
       "calibrate",
       "Coefficients of every normal law from a target collisional time and restitution (the paper's Table 1),\n"
       "solved on this engine's own head-on collision and re-simulated. Defaults: Table 1's experiment.");
+  constexpr double unbounded = std::numeric_limits<double>::infinity();
+  // Checked as given, before anything is calibrated: each flag names its own range.
   cmd->add_option("--mass", o.mass, "effective mass m_eff [kg] (two spheres: m/2; with --wall: the sphere's mass)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--speed", o.speed, "impact speed [m/s]")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--time", o.time, "target collisional time t_c [s]")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--restitution", o.restitution, "target restitution e, in (0, 1)")->capture_default_str();
+      ->capture_default_str()->check(within(0, unbounded, "kg"));
+  cmd->add_option("--speed", o.speed, "impact speed [m/s]")->capture_default_str()->check(within(0, unbounded, "m/s"));
+  cmd->add_option("--time", o.time, "target collisional time t_c [s]")->capture_default_str()->check(within(0, unbounded, "s"));
+  cmd->add_option("--restitution", o.restitution, "target restitution e, in (0, 1)")
+      ->capture_default_str()->check(within(0, 1, ""));
   cmd->add_flag("--wall", o.wall, "a sphere against a wall (infinite mass) instead of two spheres");
   cmd->add_option("--k", o.stiffness, "the fractional law's k [kg/s^2] (default: linear2's k, as the paper)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--a", o.conversionDegree, "the fractional law's a, given: only c is fitted (to t_c)");
+      ->check(within(0, unbounded, "kg/s^2"));
+  cmd->add_option("--a", o.conversionDegree, "the fractional law's a, in (0, 1), given: only c is fitted (to t_c)")
+      ->check(within(0, 1, ""));
   cmd->add_option("--csv", o.csv,
                   "also write the table as CSV to this file: a new file, or one fracviz calibrate wrote (its first\n"
                   "line is the CSV header), which is replaced; a link, FIFO, device, directory or other file is refused")
       ->check(CLI::Validator([](std::string& file) { return csvTargetProblem(file); }, "FILE"));
+  // Its own footer, not the run's (which a subcommand inherits): what it writes and its exit codes.
+  cmd->footer("\nWrites only stdout, and FILE with --csv. docs/scenes.md, \"Calibration on the command line\".\n"
+              "Exit codes: 0 success; 1 the CSV could not be written; 2 a bad value (the flag is named) or a\n"
+              "target no law reaches.");
   return cmd;
 }
 

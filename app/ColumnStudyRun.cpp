@@ -152,7 +152,7 @@ RunResult runColumnStudy(const std::string& sceneName, const ColumnStudySpec& st
   AtomicFile json(options.outputDir / "summary.json");
   json.stream() << summary.dump(2) << '\n';
   json.commit();
-  if (result.complete) bar.finish("column study", std::nan(""));
+  bar.clear();
   return result;
 }
 

@@ -77,7 +77,8 @@ double outputLimit(const std::filesystem::path& outputDir) {
   std::filesystem::path probe = std::filesystem::absolute(outputDir, ec);
   while (!probe.empty() && !std::filesystem::exists(probe, ec) && probe != probe.parent_path()) probe = probe.parent_path();
   const auto space = std::filesystem::space(probe, ec);
-  if (ec) return defaultLimit;
+  // A filesystem of no capacity (/proc, /sys) holds no files at all: creating the folder will say so.
+  if (ec || space.capacity == 0) return defaultLimit;
   return std::min(defaultLimit, static_cast<double>(space.available));
 }
 

@@ -82,7 +82,6 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
   double total = 0;
   for (const RunSpec& run : scene.runs) total += run.duration;
   double done = 0;
-  double lastTime = 0;
   RunResult result;
 
   for (std::size_t index = 0; index < scene.runs.size(); ++index) {
@@ -177,7 +176,6 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
       throw std::runtime_error("variant " + run.name + " failed" + when + ": " + e.what() + restart);
     }
     done += run.duration;
-    lastTime = world->time();
     if (!options.quiet) {
       bar.clear();
       const std::size_t n = recorder->collisions().rows();
@@ -196,8 +194,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
   if (result.complete) {
     removeOwnFile(checkpointFile);  // every run is complete: nothing is left to restart
   }
-  if (result.complete && !scene.runs.empty()) bar.finish("variant " + scene.runs.back().name, lastTime);
-  bar.clear();
+  bar.clear();  // the per-variant lines and "results in" say the rest
   return result;
 }
 

@@ -170,6 +170,48 @@ TEST_CASE("an output directory that cannot be created is a runtime failure (exit
   CHECK(o.err.rfind("fracviz: ", 0) == 0);
 }
 
+TEST_CASE("an output directory on a filesystem that holds no files says it cannot be created", "[cli]") {
+  TempDir tmp;
+  if (!fs::is_directory("/proc/self")) {
+    WARN("skipped: no /proc here");
+    return;
+  }
+  const Outcome o = fracviz({goodScene.string(), "--variant", "fig2_a=0.3", "-q", "-o", "/proc/fracviz-out"}, tmp.path());
+  CHECK(o.exitCode == 1);
+  CHECK(o.err.rfind("fracviz: cannot create output directory /proc/fracviz-out: ", 0) == 0);
+}
+
+TEST_CASE("calibrate names the flag and its range for a value out of it, before calibrating anything", "[cli][calibrate]") {
+  TempDir tmp;
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
+      {{"--mass", "-1"}, "fracviz: --mass: must be > 0 kg, got -1 (see fracviz --help)\n"},
+      {{"--mass", "inf"}, "fracviz: --mass: must be > 0 kg, got inf (see fracviz --help)\n"},
+      {{"--speed", "nan"}, "fracviz: --speed: must be > 0 m/s, got nan (see fracviz --help)\n"},
+      {{"--time", "0"}, "fracviz: --time: must be > 0 s, got 0 (see fracviz --help)\n"},
+      {{"--restitution", "2"}, "fracviz: --restitution: must be in (0, 1), got 2 (see fracviz --help)\n"},
+      {{"--a", "5"}, "fracviz: --a: must be in (0, 1), got 5 (see fracviz --help)\n"},
+      {{"--k", "-3"}, "fracviz: --k: must be > 0 kg/s^2, got -3 (see fracviz --help)\n"}};
+  for (const auto& [flags, message] : cases) {
+    std::vector<std::string> args{"calibrate"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const Outcome o = fracviz(args, tmp.path());
+    CHECK(o.exitCode == 2);
+    CHECK(o.err == message);
+    CHECK(o.out.empty());
+  }
+}
+
+TEST_CASE("calibrate --help is its own: its options, what it writes and its exit codes, not the run's", "[cli][calibrate]") {
+  TempDir tmp;
+  const Outcome o = fracviz({"calibrate", "--help"}, tmp.path());
+  CHECK(o.exitCode == 0);
+  CHECK(o.out.find("--restitution") != std::string::npos);
+  CHECK(o.out.find("Writes only stdout, and FILE with --csv.") != std::string::npos);
+  CHECK(o.out.find("2 a bad value (the flag is named) or a") != std::string::npos);
+  CHECK(o.out.find("Checkpoint and restart") == std::string::npos);  // the run's footer
+  CHECK(o.out.find("<variant>/timeseries.csv") == std::string::npos);
+}
+
 TEST_CASE("two variants of the two-particle scene: files and the linear1 closed form", "[cli][run]") {
   TempDir tmp;
   const fs::path output = tmp.path() / "results";
