@@ -30,6 +30,8 @@ struct RunSpec {
   EngineKind engine = EngineKind::Event;
   double skin = 0;          // engine.skin (packing): the neighbour list's skin in m; 0: a tenth of the smallest diameter
   double duration = 0;
+  // Without an "output" block: about this many frames at uniform simulated time, no event frames.
+  static constexpr int defaultFrameCount = 200;
   int every = 1;                             // output.every: a frame every N steps
   double everyTime = 0;                      // output.everyTime: a frame every T seconds instead (0: not given)
   bool eventFrames = true;                   // output.events: a frame at every collision begin and end

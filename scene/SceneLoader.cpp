@@ -365,6 +365,11 @@ RunSpec parseRun(const json& document, Header& header) {
     }
     if (const auto listed = output->optional("summaryCollisions")) run.summaryCollisions = listed->boolean();
     output->finish();
+  } else {
+    // No output block: a scene written without thinking of its files gets a movie's worth of frames,
+    // not one per step (a 0.01 s scene at 1e-6 s would write ten thousand frames of each kind).
+    run.everyTime = run.duration / RunSpec::defaultFrameCount;
+    run.eventFrames = false;
   }
   root.finish();
 

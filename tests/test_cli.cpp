@@ -212,6 +212,26 @@ TEST_CASE("calibrate --help is its own: its options, what it writes and its exit
   CHECK(o.out.find("<variant>/timeseries.csv") == std::string::npos);
 }
 
+TEST_CASE("a scene without an output block writes about 200 frames, not one per step", "[cli][run]") {
+  TempDir tmp;
+  // 10,000 steps of two spheres colliding: one frame per step would be 10,001 of each kind.
+  std::ofstream(tmp.path() / "pair.json") << R"({"name": "pair", "time": {"step": 1e-06, "duration": 0.01},
+  "laws": {"spheres": {"type": "linear", "k": 5000, "c": 0.05}},
+  "particles": [
+    {"id": 1, "radius": 0.003, "mass": 1.4e-05, "position": [0, 0, 0], "velocity": [0.25, 0, 0]},
+    {"id": 2, "radius": 0.003, "mass": 1.4e-05, "position": [0.0061, 0, 0], "velocity": [-0.25, 0, 0]}]})";
+  const Outcome o = fracviz({"pair.json", "-q", "-o", "out"}, tmp.path());
+  INFO("stderr: " << o.err);
+  REQUIRE(o.exitCode == 0);
+  std::size_t frames = 0;
+  for (const auto& entry : fs::directory_iterator(tmp.path() / "out" / "base" / "frames"))
+    frames += entry.path().filename().string().rfind("particles_", 0) == 0;
+  CHECK(frames >= 200);  // t = 0 and every 5e-5 s up to 0.01 s, and the last state if it is not one
+  CHECK(frames <= 202);
+  const auto summary = nlohmann::json::parse(slurp(tmp.path() / "out" / "summary.json"));
+  CHECK(summary["variants"][0]["collisions"].size() == 1);  // the collision is logged all the same
+}
+
 TEST_CASE("two variants of the two-particle scene: files and the linear1 closed form", "[cli][run]") {
   TempDir tmp;
   const fs::path output = tmp.path() / "results";

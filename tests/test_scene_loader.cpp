@@ -39,6 +39,15 @@ std::string errorOf(const json& scene) {
 
 }  // namespace
 
+TEST_CASE("an output block, even empty, keeps a frame every step and the event frames", "[scene]") {
+  json scene = minimalScene();
+  scene["output"] = json::object();
+  const fracviz::RunSpec run = parseScene(scene, "inline").runs.at(0);
+  CHECK(run.every == 1);
+  CHECK(run.everyTime == 0);
+  CHECK(run.eventFrames);
+}
+
 TEST_CASE("defaults are applied to a minimal scene", "[scene]") {
   const fracviz::SceneSpec scene = parseScene(minimalScene(), "inline");
   CHECK(scene.name == "unit");
@@ -59,9 +68,10 @@ TEST_CASE("defaults are applied to a minimal scene", "[scene]") {
   CHECK(run.settings.decayThreshold == 1e-6);
   CHECK(run.settings.touchTolerance == 1e-9);
   CHECK(run.duration == 1e-4);
+  // No output block: 200 frames at uniform time, no event frames.
   CHECK(run.every == 1);
-  CHECK(run.everyTime == 0);
-  CHECK(run.eventFrames);
+  CHECK(run.everyTime == Approx(1e-4 / 200).epsilon(1e-15));
+  CHECK_FALSE(run.eventFrames);
   CHECK(run.vtk);
   CHECK(run.hdf5);
   CHECK(run.flushEvery == 100);
