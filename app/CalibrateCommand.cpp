@@ -40,8 +40,6 @@ std::string csvTargetProblem(const std::filesystem::path& file) {
   }
 }
 
-}  // namespace
-
 // A number in (low, high), or above `low` if high is infinite: else the message names the range
 // and the value as given (CLI11's own range check prints the largest double in full).
 CLI::Validator within(double low, double high, const std::string& unit) {
@@ -61,6 +59,8 @@ CLI::Validator within(double low, double high, const std::string& unit) {
       },
       open ? "X>" + formatNumber(low) : "X in (" + formatNumber(low) + "," + formatNumber(high) + ")");
 }
+
+}  // namespace
 
 CLI::App* addCalibrateCommand(CLI::App& app, CalibrateOptions& o) {
   CLI::App* cmd = app.add_subcommand(
