@@ -1,17 +1,9 @@
 #include "results/AtomicFile.hpp"
 
-#include <cerrno>
-#include <cstring>
 #include <stdexcept>
 #include <system_error>
 
 namespace fracviz {
-
-namespace {
-std::string reason(const DescriptorStream& file) {
-  return file.error() != 0 ? std::string(": ") + std::strerror(file.error()) : std::string();
-}
-}  // namespace
 
 std::filesystem::path temporaryPath(const std::filesystem::path& target) { return target.string() + ".partial"; }
 
@@ -51,7 +43,7 @@ AtomicFile::AtomicFile(std::filesystem::path target, std::uintmax_t size)
 std::uintmax_t AtomicFile::flushedSize() {
   const bool written = file_->flush();
   const auto position = file_->out().tellp();
-  if (!written || position < 0) throw std::runtime_error("cannot write " + temporary_.string() + reason(*file_));
+  if (!written || position < 0) throw std::runtime_error("cannot write " + temporary_.string() + file_->reason());
   return static_cast<std::uintmax_t>(position);
 }
 
@@ -64,7 +56,7 @@ AtomicFile::~AtomicFile() {
 
 void AtomicFile::commit() {
   if (committed_) return;
-  if (!file_->close()) throw std::runtime_error("cannot write " + temporary_.string() + reason(*file_));
+  if (!file_->close()) throw std::runtime_error("cannot write " + temporary_.string() + file_->reason());
   commitTemporary(target_);
   committed_ = true;
 }

@@ -103,11 +103,6 @@ std::filesystem::path spillPath(const std::filesystem::path& target) { return ta
 
 constexpr std::size_t spillBlockRows = 4096;  // rows gathered before they go to the spill file
 
-// ": <the system's reason>" for a failed write of `file`, if it gave one.
-std::string reason(const DescriptorStream& file) {
-  return file.error() != 0 ? std::string(": ") + std::strerror(file.error()) : std::string();
-}
-
 void removeFile(const std::filesystem::path& file) { removeOwnFile(file); }
 
 }  // namespace
@@ -389,7 +384,7 @@ struct Hdf5RunWriter::Impl {
   }
 
   void closeSpill() {
-    if (spill && !spill->close()) throw std::runtime_error("cannot write " + spillPath(target).string() + reason(*spill));
+    if (spill && !spill->close()) throw std::runtime_error("cannot write " + spillPath(target).string() + spill->reason());
     spill.reset();
   }
 
@@ -404,7 +399,7 @@ struct Hdf5RunWriter::Impl {
     if (!spill) openSpill(false, 0);
     spill->out().write(reinterpret_cast<const char*>(spillBlock.data()),
                        static_cast<std::streamsize>(spillBlock.size() * sizeof(CollisionRow)));
-    if (!spill->out()) throw std::runtime_error("cannot write " + spillPath(target).string() + reason(*spill));
+    if (!spill->out()) throw std::runtime_error("cannot write " + spillPath(target).string() + spill->reason());
     spilled += spillBlock.size();
     spillBlock.clear();
   }
@@ -439,7 +434,7 @@ struct Hdf5RunWriter::Impl {
       fail.check(H5Dread(d, memType, memory, space, H5P_DEFAULT, block.data()), "read /collisions");
       spill->out().write(reinterpret_cast<const char*>(block.data()), static_cast<std::streamsize>(length * sizeof(CollisionRow)));
     }
-    if (!spill->flush()) throw std::runtime_error("cannot write " + path.string() + reason(*spill));
+    if (!spill->flush()) throw std::runtime_error("cannot write " + path.string() + spill->reason());
   }
 
   // /collisions: the spilled rows, then `log` (in order of id, Simulation::finish), whole chunks at
@@ -636,7 +631,7 @@ void Hdf5RunWriter::save(StateWriter& out) {
   m.startPiece();
   out.putCount(m.count);
   m.flushSpill();
-  if (m.spill && !m.spill->flush()) throw std::runtime_error("cannot write " + spillPath(m.target).string() + reason(*m.spill));
+  if (m.spill && !m.spill->flush()) throw std::runtime_error("cannot write " + spillPath(m.target).string() + m.spill->reason());
   out.putCount(m.spilled);
   m.spillNeeded = m.spilled > 0;
 }

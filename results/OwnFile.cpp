@@ -169,6 +169,10 @@ int DescriptorStream::Buffer::sync() {
   return result;
 }
 
+std::string DescriptorStream::reason() const {
+  return error() != 0 ? std::string(": ") + reasonOf(error()) : std::string();
+}
+
 DescriptorStream::DescriptorStream(int fd, std::ios::openmode mode)
     : buffer_(fd, mode | std::ios::binary), out_(&buffer_), in_(&buffer_) {}
 

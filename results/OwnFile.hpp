@@ -11,6 +11,7 @@
 #include <iosfwd>
 #include <memory>
 #include <ostream>
+#include <string>
 
 namespace fracviz {
 
@@ -58,6 +59,8 @@ class DescriptorStream {
   bool flush();
   // The errno of the first write that failed, else 0.
   int error() const { return buffer_.error; }
+  // ": <the system's reason>" for that write, for a message naming the file; "" if none failed.
+  std::string reason() const;
 
  private:
   struct Buffer : __gnu_cxx::stdio_filebuf<char> {
