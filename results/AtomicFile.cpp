@@ -7,8 +7,9 @@ namespace fracviz {
 
 std::filesystem::path temporaryPath(const std::filesystem::path& target) { return target.string() + ".partial"; }
 
-void commitTemporary(const std::filesystem::path& target) {
-  const std::filesystem::path temporary = temporaryPath(target);
+void commitTemporary(const std::filesystem::path& target) { commitFile(temporaryPath(target), target); }
+
+void commitFile(const std::filesystem::path& temporary, const std::filesystem::path& target) {
   expectFileOrNothing(target);
   std::error_code ec;
   std::filesystem::rename(temporary, target, ec);

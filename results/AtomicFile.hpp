@@ -14,9 +14,11 @@ namespace fracviz {
 
 // The same rule for files that a library writes by name (VTK, HDF5): write to temporaryPath(target),
 // then commitTemporary() renames it to `target` (throws std::runtime_error naming both; refuses a
-// link or anything but a regular file at `target`).
+// link or anything but a regular file at `target`). commitFile() does the same from another
+// temporary name (run.h5 built beside its pieces).
 std::filesystem::path temporaryPath(const std::filesystem::path& target);
 void commitTemporary(const std::filesystem::path& target);
+void commitFile(const std::filesystem::path& temporary, const std::filesystem::path& target);
 
 // A restart continues a file written before (app/Checkpointing): `<name>.partial` if it is still
 // there (the run was killed), else `<name>` (the run was stopped and completed its files), which

@@ -103,8 +103,6 @@ std::filesystem::path spillPath(const std::filesystem::path& target) { return ta
 
 constexpr std::size_t spillBlockRows = 4096;  // rows gathered before they go to the spill file
 
-void removeFile(const std::filesystem::path& file) { removeOwnFile(file); }
-
 }  // namespace
 
 struct Hdf5RunWriter::Impl {
@@ -519,9 +517,9 @@ struct Hdf5RunWriter::Impl {
 
   // Once the whole file is run.h5: the main file and every piece.
   void removePieces() const {
-    removeFile(mainPath());  // first: without it a restart takes run.h5, which holds every frame
-    for (hsize_t first : closedPieces) removeFile(piecePath(target, first));
-    if (!writingMain) removeFile(piecePath(target, pieceFirst));
+    removeOwnFile(mainPath());  // first: without it a restart takes run.h5, which holds every frame
+    for (hsize_t first : closedPieces) removeOwnFile(piecePath(target, first));
+    if (!writingMain) removeOwnFile(piecePath(target, pieceFirst));
   }
 };
 
@@ -586,7 +584,7 @@ Hdf5RunWriter::Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& r
     m.fail.check(H5Fflush(m.file, H5F_SCOPE_LOCAL), "flush");
   } catch (...) {
     m.closeAll();
-    removeFile(temporary);
+    removeOwnFile(temporary);
     throw;
   }
 }
@@ -619,8 +617,8 @@ Hdf5RunWriter::Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& r
     const hsize_t first = k == 0 ? 0 : pieces[k - 1];
     m.checkFrames(k == 0 ? m.mainPath() : piecePath(file, first), m.framesBefore(k) - first, k == 0);
   }
-  for (hsize_t first : stale) removeFile(piecePath(file, first));
-  removeFile(mergedPath(file));
+  for (hsize_t first : stale) removeOwnFile(piecePath(file, first));
+  removeOwnFile(mergedPath(file));
   m.resumeSpill();
   m.fail.verb = "cannot write";
   m.createPiece();
@@ -643,11 +641,11 @@ Hdf5RunWriter::~Hdf5RunWriter() {
   if (m.closed) return;
   m.closeAll();
   // What a checkpoint may still need stays: the main file once a piece was begun, and the closed pieces.
-  removeFile(m.writingPath());
-  removeFile(mergedPath(m.target));
+  removeOwnFile(m.writingPath());
+  removeOwnFile(mergedPath(m.target));
   if (discarded_) m.removePieces();
   if (m.spill) m.spill->close();
-  if ((discarded_ || !m.spillNeeded) && m.spillCreated) removeFile(spillPath(m.target));
+  if ((discarded_ || !m.spillNeeded) && m.spillCreated) removeOwnFile(spillPath(m.target));
 }
 
 std::size_t Hdf5RunWriter::frames() const { return static_cast<std::size_t>(impl_->count); }
@@ -708,13 +706,10 @@ void Hdf5RunWriter::close(const Simulation& world, bool complete) {
   if (m.writingMain) {
     commitTemporary(m.target);
   } else {
-    expectFileOrNothing(m.target);
-    std::error_code ec;
-    std::filesystem::rename(mergedPath(m.target), m.target, ec);
-    if (ec) throw std::runtime_error("cannot rename " + mergedPath(m.target).string() + " to " + m.target.string() + ": " + ec.message());
+    commitFile(mergedPath(m.target), m.target);
     m.removePieces();
   }
-  removeFile(spillPath(m.target));  // its rows are in /collisions
+  removeOwnFile(spillPath(m.target));  // its rows are in /collisions
   m.closed = true;
 }
 
