@@ -138,8 +138,14 @@ std::vector<fs::path> RunFolder::entries(std::size_t limit) const {
   return found;
 }
 
-std::vector<fs::path> RunFolder::foreignEntries(std::size_t limit) const {
+std::vector<fs::path> RunFolder::foreignEntries(std::size_t limit, const fs::path& under) const {
   std::vector<fs::path> foreign;
+  if (!under.empty()) {  // the entry itself first, as its folder's walk would see it
+    std::error_code ec;
+    const fs::file_status status = fs::symlink_status(dir_ / under, ec);
+    if (!fs::exists(status)) return foreign;
+    if (!fs::is_directory(status) || !inRunLayout(under, true, variants_)) return {under};
+  }
   // Depth first; a folder outside the layout is one foreign entry, not searched further.
   auto visit = [&](auto& self, const fs::path& relative) -> void {
     std::error_code ec;
@@ -157,7 +163,7 @@ std::vector<fs::path> RunFolder::foreignEntries(std::size_t limit) const {
     }
     if (ec) throw RunFolderError("cannot read " + (dir_ / relative).string() + ": " + ec.message(), false);
   };
-  visit(visit, fs::path());
+  visit(visit, under);
   return foreign;
 }
 
@@ -197,11 +203,10 @@ void RunFolder::clear() {
 }
 
 void RunFolder::clearVariant(const std::string& variant) {
-  for (const fs::path& entry : foreignEntries(0))
-    if (*entry.begin() == variant)
-      throw RunFolderError("cannot run variant " + variant + " afresh: " + (dir_ / entry).string() +
-                               " is not a file fracviz wrote",
-                           true);
+  if (const std::vector<fs::path> foreign = foreignEntries(1, variant); !foreign.empty())
+    throw RunFolderError("cannot run variant " + variant + " afresh: " + (dir_ / foreign.front()).string() +
+                             " is not a file fracviz wrote",
+                         true);
   removeRunTree(dir_, variant, variants_);
 }
 

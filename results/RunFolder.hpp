@@ -49,8 +49,9 @@ class RunFolder {
   // directory order.
   std::vector<std::filesystem::path> entries(std::size_t limit) const;
   // The entries, at any depth, that are not in the run layout of the marker's variants (RunLayout),
-  // symbolic links and other non-regular files included, at most `limit`.
-  std::vector<std::filesystem::path> foreignEntries(std::size_t limit) const;
+  // symbolic links and other non-regular files included, at most `limit`; only `under` and what it
+  // holds if that is given (a relative path; nothing if it is not there).
+  std::vector<std::filesystem::path> foreignEntries(std::size_t limit, const std::filesystem::path& under = {}) const;
   // Removes the run's files: first the checkpoint and the summary, so that a folder cleared only
   // in part is never taken for a run that can be continued or is complete, then everything else
   // in the layout, deepest first. Only what foreignEntries() accepts is removed; throws
