@@ -438,12 +438,25 @@ TEST_CASE("the five-particle scene ends every collision and writes its particle 
   const fs::path dir = output / "a=0.01";
   const std::string log = slurp(dir / "collisions.csv");
   CHECK(log.find("unfinished") == std::string::npos);
-  CHECK(log.find(",1,5,0,") != std::string::npos);  // particles 1 and 5 collide
+  double begin15 = -1;  // particles 1 and 5 collide: the t_begin of their row
+  std::istringstream rows(log);
+  for (std::string row; std::getline(rows, row);) {
+    std::vector<std::string> field;
+    std::istringstream cells(row);
+    for (std::string cell; std::getline(cells, cell, ',');) field.push_back(cell);
+    if (field.size() > 4 && field[1] == "1" && field[2] == "5") begin15 = std::stod(field[4]);
+  }
+  REQUIRE(begin15 > 0);
   const std::string particles = slurp(dir / "particles.csv");
   CHECK(particles.rfind("time,id,x,y,z,vx,vy,vz,wx,wy,wz\n", 0) == 0);
   CHECK((std::count(particles.begin(), particles.end(), '\n') - 1) % 5 == 0);  // five spheres per frame
   const std::string local = slurp(dir / "local_frame.csv");
-  CHECK(local.rfind("time,pair,w_xi,w_eta,w_zeta\n0.00426", 0) == 0);  // from the 1-5 begin on
+  const std::string header = "time,pair,w_xi,w_eta,w_zeta\n";
+  REQUIRE(local.rfind(header, 0) == 0);
+  // From the 1-5 begin on: its first row is the first frame (every 1e-4 s) at or after t_b.
+  const double first = std::stod(local.substr(header.size()));
+  CHECK(first >= begin15);
+  CHECK(first - begin15 < 1e-4);
   CHECK(std::count(local.begin(), local.end(), '\n') > 10);
 }
 

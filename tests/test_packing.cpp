@@ -433,6 +433,9 @@ TEST_CASE("packing: a sphere sliding on a floor rolls at 5/7 of its speed when a
           "[packing][friction]") {
   const Slide slide;
   const double g = 9.81, rollsAt = 2 * slideSpeed / (7 * slideMu * g);  // 9.7 ms
+  // The slip v - w r falls at (7/2) mu g; the contact rolls once it is inside eq47's ramp (eps2),
+  // and its held force, still mu N, takes the rest of the slip away.
+  const double entersRamp = rollsAt - slide.laws.wallFriction.eps2 / (3.5 * slideMu * g);
   PackingSettings s;
   s.timeStep = slideStep;
   s.gravity = Vec3(0, 0, -g);
@@ -453,11 +456,11 @@ TEST_CASE("packing: a sphere sliding on a floor rolls at 5/7 of its speed when a
   }
   world.advanceTo(packing.time());
   const double v = packing.state().velocity(0, 0), spin = packing.state().omega(1, 0);
-  CAPTURE(rolled, rollsAt, v, spin * slideRadius, world.state().velocity(0, 0));
-  // Measured: the switch within a step of t*, v 8e-7 below 5/7 v0 (the slip fades inside eq47's
-  // ramp, eps2 = 1e-4 m/s, before it rolls), and the same v and w as World to 1e-10.
-  CHECK(std::abs(rolled - rollsAt) <= 2 * slideStep);
-  CHECK(std::abs(static_cast<double>(sliding) * slideStep - rollsAt) <= 2 * slideStep);
+  CAPTURE(rolled, entersRamp, rollsAt, v, spin * slideRadius, world.state().velocity(0, 0));
+  // Measured: the switch within a step of the ramp's entry, v 8e-7 below 5/7 v0 (the slip fades
+  // inside eq47's ramp, eps2 = 1e-4 m/s, before it rolls), and the same v and w as World to 1e-10.
+  CHECK(std::abs(rolled - entersRamp) <= 2 * slideStep);
+  CHECK(std::abs(static_cast<double>(sliding) * slideStep - entersRamp) <= 2 * slideStep);
   CHECK(v == Approx(5.0 / 7.0 * slideSpeed).epsilon(5e-6));
   CHECK(std::abs(v - spin * slideRadius) < 1e-6);  // rolling: the contact point is at rest
   CHECK(std::abs(packing.state().velocity(1, 0)) < 1e-15);

@@ -2,6 +2,7 @@
 
 #include "engine/friction/TorsionSlidingFunctions.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -34,12 +35,34 @@ TangentialKinematics tangentialKinematics(const ContactGeometry& g, const Relati
   return k;
 }
 
-Vec3 torsionTorque(const FrictionParameters& p, const ContactGeometry& g, const TangentialKinematics& k,
-                   double normalForce, double mu) {
-  // eq42: M = -1/2 T(lambda) |eta| mu N sgn(w_i,zeta - w_j,zeta); the sign smoothed by eq47 on the
-  // torsion speed (w/2) |spin|, the velocity scale eq47's eps are given in.
+namespace {
+// eq42 while sliding: M = -1/2 T(lambda) |eta| mu N sgn(w_i,zeta - w_j,zeta). T falls as lambda^-3
+// when the spin stops under a slip, so the sign needs no more than eq47's ramp on the torsion speed.
+Vec3 slidingTorsionTorque(const FrictionParameters& p, const ContactGeometry& g, const TangentialKinematics& k,
+                          double normalForce, double mu) {
   const double sign = smoothedSign(0.5 * g.width * k.spin, p.eps1, p.eps2);
   return -0.5 * torsionFraction(k.lambda) * g.width * mu * normalForce * sign * g.normal;
+}
+
+double maximumTorsion(const FrictionParameters& p, const ContactGeometry& g, double normalForce) {
+  return g.width * p.coefficient(0.0) * normalForce / 3;  // eq42 at lambda = 0: 1/2 T(0) = 1/3
+}
+
+double maximumRollingResistance(const FrictionParameters& p, const ContactGeometry& g, double normalForce) {
+  return p.rollingLever * g.width * normalForce;
+}
+}  // namespace
+
+RotationalStop rotationalStop(double inertiaI, double inertiaJ, double timeStep) {
+  return RotationalStop{inertiaJ > 0 ? inertiaI * inertiaJ / (inertiaI + inertiaJ) : inertiaI, timeStep};
+}
+
+Vec3 heldTorsionTorque(const FrictionParameters& p, const ContactGeometry& g, const TangentialKinematics& k,
+                       double normalForce, const RotationalStop& stop) {
+  const double rate = std::abs(k.spin);
+  if (rate == 0) return Vec3::Zero();
+  const double magnitude = std::min(maximumTorsion(p, g, normalForce), stop.torqueToStop(rate));
+  return -std::copysign(magnitude, k.spin) * g.normal;
 }
 
 TangentialLoad torsionSliding(const FrictionParameters& p, const ContactGeometry& g, const ContactFrame& frame,
@@ -54,18 +77,29 @@ TangentialLoad torsionSliding(const FrictionParameters& p, const ContactGeometry
     const double ux = k.slip.dot(frame.xi), uy = k.slip.dot(frame.eta);
     load.force = -magnitude * (smoothedSign(ux, p.eps1, p.eps2) * frame.xi + smoothedSign(uy, p.eps1, p.eps2) * frame.eta);
   }
-  const Vec3 torsion = torsionTorque(p, g, k, normalForce, mu);
+  const Vec3 torsion = slidingTorsionTorque(p, g, k, normalForce, mu);
   load.torqueI = g.branchI.cross(load.force) + torsion;  // eq41 (physical branch vector) + eq42
   load.torqueJ = g.branchJ.cross(-load.force) - torsion;
   return load;
 }
 
 Vec3 rollingResistance(const FrictionParameters& p, const ContactGeometry& g, const TangentialKinematics& k,
-                       double normalForce, double effectiveRadius) {
+                       double normalForce, const RotationalStop& stop) {
   const double rate = k.rolling.norm();
   if (rate == 0) return Vec3::Zero();
-  const double sign = smoothedSign(rate * effectiveRadius, p.eps1, p.eps2);
-  return -p.rollingLever * g.width * normalForce * sign * k.rolling / rate;
+  const double magnitude = std::min(maximumRollingResistance(p, g, normalForce), stop.torqueToStop(rate));
+  return -magnitude * k.rolling / rate;
+}
+
+bool rotationHeld(const FrictionParameters& p, const ContactGeometry& g, const Vec3& relativeOmega, double normalForce,
+                  const RotationalStop& stop) {
+  const double spin = relativeOmega.dot(g.normal);
+  // At rest: the patch's edge moves by at most eq47's dead zone.
+  auto held = [&](double rate, double maximum) {
+    return 0.5 * g.width * rate <= p.eps1 || stop.torqueToStop(rate) <= maximum;
+  };
+  return held((relativeOmega - spin * g.normal).norm(), maximumRollingResistance(p, g, normalForce)) &&
+         held(std::abs(spin), maximumTorsion(p, g, normalForce));
 }
 
 }  // namespace fracviz

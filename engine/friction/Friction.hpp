@@ -26,7 +26,7 @@ struct FrictionParameters {
   double eps1 = 1e-6;             // eq47 dead zone [m/s]
   double eps2 = 1e-4;             // eq47 end of the ramp [m/s]
   FrictionDirection direction = FrictionDirection::Vector;
-  double rollingLever = 1.0;      // eq44: the pressure offset as a fraction of the width (1: the paper's |eta|)
+  double rollingLever = 0.5;      // eq44: the pressure offset as a fraction of the width, at most 1/2 on the patch
   bool enabled() const { return staticCoefficient > 0; }
   double coefficient(double slipSpeed) const;  // eq361
 };
@@ -52,13 +52,31 @@ struct TangentialLoad {
 TangentialLoad torsionSliding(const FrictionParameters& p, const ContactGeometry& g, const ContactFrame& frame,
                               const TangentialKinematics& k, double normalForce);
 
-// The torsion torque alone (eq42), on i, for a contact that does not slide (rolling, eq40).
-Vec3 torsionTorque(const FrictionParameters& p, const ContactGeometry& g, const TangentialKinematics& k,
-                   double normalForce, double coefficient);
+// The relative rotation of a contact that does not slide, and what one step can stop of it. The
+// resisting torques of such a contact (torsion, rolling resistance) are at most what brings the
+// relative rotation to rest within one step, so that they never reverse it: this stands in for
+// eq47's ramp, whose velocity scale would give these torques time constants far below any step.
+struct RotationalStop {
+  double inertia = 0;   // of the relative rotation: 1 / (1/J_i + 1/J_j), or J_i against a wall
+  double timeStep = 0;
+  double torqueToStop(double rate) const { return inertia * rate / timeStep; }
+};
+RotationalStop rotationalStop(double inertiaI, double inertiaJ, double timeStep);  // inertiaJ 0: a wall
 
-// Rolling resistance (eq44's ss x N) on i: opposite to the relative rolling, lever * width * N,
-// ramped by eq47 on the rolling speed |rolling| * r_eff so it never flips a rotation's sign.
+// The torsion torque (eq42) on i of a contact that does not slide (eq40, lambda = 0, so T = 2/3):
+// w/3 mu_s N against the spin, at most the torque that stops the spin within one step.
+Vec3 heldTorsionTorque(const FrictionParameters& p, const ContactGeometry& g, const TangentialKinematics& k,
+                       double normalForce, const RotationalStop& stop);
+
+// Rolling resistance (eq44's ss x N) on i: opposite to the relative rolling, lever * width * N, at
+// most the torque that stops the rolling within one step.
 Vec3 rollingResistance(const FrictionParameters& p, const ContactGeometry& g, const TangentialKinematics& k,
-                       double normalForce, double effectiveRadius);
+                       double normalForce, const RotationalStop& stop);
+
+// Whether the two torques above hold the relative rotation at rest (each below its maximum, or the
+// rotation inside eq47's dead zone): the contact is then static rather than rolling.
+// relativeOmega: w_i - w_j.
+bool rotationHeld(const FrictionParameters& p, const ContactGeometry& g, const Vec3& relativeOmega, double normalForce,
+                  const RotationalStop& stop);
 
 }  // namespace fracviz

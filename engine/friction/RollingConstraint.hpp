@@ -5,9 +5,6 @@
 #include "engine/core/ContactGeometry.hpp"
 #include "engine/friction/Friction.hpp"
 
-#include <algorithm>
-#include <cmath>
-
 namespace fracviz {
 
 // A body's response at the contact point: its acceleration and angular acceleration so far (every
@@ -20,11 +17,14 @@ struct BodyResponse {
 
 struct HeldTangential {
   Vec3 force = Vec3::Zero();  // on i, tangential, at most mu_s N
-  double required = 0;        // its size before the mu_s N bound
+  double required = 0;        // the size of eq37's force alone, before the bound: what decides a slide
 };
 
 // eq37, eq371: the force that keeps the slip's acceleration zero given every other force on both
-// bodies, and undoes the slip left over one step; bounded by mu_s N (beyond it the contact slides).
+// bodies, plus the force that undoes the slip left over one step (what a stick inside eq47's ramp
+// and the integration leave); bounded by mu_s N (beyond it the contact slides). The
+// undoing part is left out of `required`: it grows as the step shrinks, and would make the slide
+// depend on the step.
 // j: null against a wall.
 inline HeldTangential holdRolling(const ContactGeometry& g, const BodyResponse& i, const BodyResponse* j,
                                   const Vec3& slip, double timeStep, double bound) {
@@ -34,11 +34,12 @@ inline HeldTangential holdRolling(const ContactGeometry& g, const BodyResponse& 
     accel -= j->acceleration + j->angularAcceleration.cross(g.branchJ);
     mobility += 1 / j->mass + g.branchJ.squaredNorm() / j->inertia;
   }
-  const Vec3 wanted = accel + slip / timeStep;
+  auto tangential = [&](const Vec3& v) -> Vec3 { return v - v.dot(g.normal) * g.normal; };
+  const Vec3 constraint = -tangential(accel) / mobility;
   HeldTangential out;
-  out.force = -(wanted - wanted.dot(g.normal) * g.normal) / mobility;
-  out.required = out.force.norm();
-  if (out.required > bound) out.force *= bound / out.required;
+  out.required = constraint.norm();
+  out.force = constraint - tangential(slip) / (timeStep * mobility);
+  if (const double size = out.force.norm(); size > bound) out.force *= bound / size;
   return out;
 }
 
@@ -48,19 +49,12 @@ inline FrictionState frictionStateAtBegin(double slipSpeed, const FrictionParame
 }
 
 // A rolling or static contact's state from here on: it slides once its constraint needs more than
-// mu_s N (`bound`); else it is static while its relative rolling and spin are inside eq47's ramp,
-// where the resistance fades (the two apply the same loads: the switch needs no restart), and rolls
-// otherwise. relativeOmega: w_i - w_j.
-inline FrictionState heldFrictionState(double required, double bound, const Vec3& relativeOmega, const Vec3& normal,
-                                       double width, double effectiveRadius, const FrictionParameters& p) {
+// mu_s N (`bound`); else it is static while its torsion and rolling resistance hold the relative
+// rotation at rest (rotationHeld), and rolls otherwise. Both apply the same loads: the switch needs
+// no restart.
+inline FrictionState heldFrictionState(double required, double bound, bool rotationIsHeld) {
   if (required > bound) return FrictionState::Sliding;
-  const double spin = relativeOmega.dot(normal);
-  const double rollingSpeed = (relativeOmega - spin * normal).norm() * effectiveRadius;
-  const double torsionSpeed = 0.5 * width * std::abs(spin);
-  return std::max(rollingSpeed, torsionSpeed) < p.eps2 ? FrictionState::Static : FrictionState::Rolling;
+  return rotationIsHeld ? FrictionState::Static : FrictionState::Rolling;
 }
-
-// The effective radius of a contact for rolling: r_i r_j / (r_i + r_j), or r_i against a wall (rj = 0).
-inline double rollingRadius(double ri, double rj) { return rj > 0 ? ri * rj / (ri + rj) : ri; }
 
 }  // namespace fracviz

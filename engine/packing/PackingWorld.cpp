@@ -271,7 +271,7 @@ double advance(std::uint8_t& status, PackingContact& c, PackingHistory& history,
 // inside eq47's ramp, or one that reversed since the last step, rolls from this step on (World
 // locates that inside the step: its Stick event).
 bool tangentialLoads(PackingFriction& f, const FrictionParameters& p, const ContactGeometry& g, const Vec3& vi,
-                     const Vec3& wi, const Vec3& vj, const Vec3& wj, double R, double effectiveRadius,
+                     const Vec3& wi, const Vec3& vj, const Vec3& wj, double R, const RotationalStop& stop,
                      TangentialLoad& load) {
   const TangentialKinematics k = tangentialKinematics(g, relativeVelocity(g, vi, wi, vj, wj), wi, wj);
   const double slip = k.slip.norm();
@@ -284,12 +284,15 @@ bool tangentialLoads(PackingFriction& f, const FrictionParameters& p, const Cont
       f.state = FrictionState::Rolling;
   }
   f.slip = k.slip;
+  const Vec3 resistance = rollingResistance(p, g, k, R, stop);  // in every state
   if (f.state == FrictionState::Sliding) {
     load = torsionSliding(p, g, f.frame, k, R);
+    load.torqueI += resistance;
+    load.torqueJ -= resistance;
     f.force = load.force;
     return true;
   }
-  const Vec3 torque = torsionTorque(p, g, k, R, p.coefficient(0.0)) + rollingResistance(p, g, k, R, effectiveRadius);
+  const Vec3 torque = heldTorsionTorque(p, g, k, R, stop) + resistance;
   load = TangentialLoad{Vec3::Zero(), torque, -torque};
   f.force = Vec3::Zero();  // until its constraint force
   return false;
@@ -475,7 +478,8 @@ bool PackingWorld::computeAccelerations(bool kick) {
             f = PackingFriction{};  // ended, or no collision: the next one starts afresh
           } else if (R > 0) {
             const ContactGeometry g = sphereSphere(xi, ri, x.col(jj), radius_[j]);
-            if (tangentialLoads(f, laws_.sphereFriction, g, vi, w.col(ii), v.col(jj), w.col(jj), R, ri * radius_[j] / reach, load))
+            const RotationalStop stop = rotationalStop(spheres_[i].inertia, spheres_[j].inertia, settings_.timeStep);
+            if (tangentialLoads(f, laws_.sphereFriction, g, vi, w.col(ii), v.col(jj), w.col(jj), R, stop, load))
               force += load.force;
             else
               constraints->pairs.push_back(PackingConstraint{static_cast<int>(i), jj, e, g, R});
@@ -558,7 +562,8 @@ bool PackingWorld::computeAccelerations(bool kick) {
           } else if (R > 0) {
             const ContactGeometry g = sphereWall(xi, ri, wall);
             TangentialLoad load;
-            if (tangentialLoads(f, laws_.wallFriction, g, vi, w.col(ii), Vec3::Zero(), Vec3::Zero(), R, ri, load))
+            const RotationalStop stop = rotationalStop(spheres_[i].inertia, 0.0, settings_.timeStep);
+            if (tangentialLoads(f, laws_.wallFriction, g, vi, w.col(ii), Vec3::Zero(), Vec3::Zero(), R, stop, load))
               force += load.force;
             else
               constraints->walls.push_back(PackingConstraint{static_cast<int>(i), wi, e, g, R});
@@ -647,9 +652,8 @@ void PackingWorld::holdRollingContacts() {
     }
     f.force = held.force;
     f.required = held.required;
-    const double rj = wall ? 0.0 : radius_[static_cast<std::size_t>(k.j)];
-    f.state = heldFrictionState(held.required, bound, spin, k.g.normal, k.g.width,
-                                rollingRadius(radius_[static_cast<std::size_t>(k.i)], rj), p);
+    const RotationalStop stop = rotationalStop(bi.inertia, wall ? 0.0 : bj.inertia, settings_.timeStep);
+    f.state = heldFrictionState(held.required, bound, rotationHeld(p, k.g, spin, k.normalForce, stop));
   };
   // Chunk by chunk: by sphere and entry, for any thread count and schedule.
   for (PackingConstraints& lists : constraintsByChunk_) {

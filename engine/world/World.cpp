@@ -125,15 +125,16 @@ void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& ou
     const Vec3 vj = wall ? Vec3::Zero() : Vec3(s.velocity.col(c.j));
     const TangentialKinematics kin = tangentialKinematics(g, relativeVelocity(g, s.velocity.col(c.i), wi, vj, wj), wi, wj);
     const FrictionParameters& p = *c.frictionLaw;
+    const RotationalStop stop = rotationalStopOf(c);
+    const Vec3 resistance = rollingResistance(p, g, kin, R, stop);
     if (c.friction == FrictionState::Sliding) {
       const TangentialLoad load = torsionSliding(p, g, c.frame.transported(g.normal), kin, R);
-      apply(c, load.force, load.torqueI, load.torqueJ);
+      apply(c, load.force, load.torqueI + resistance, load.torqueJ - resistance);
       if (loads) (*loads)[k].force = load.force;
       continue;
     }
-    {  // rolling and static: eq40's torsion and eq44's resistance, both faded by eq47 near rest
-      const Vec3 torque = torsionTorque(p, g, kin, R, p.coefficient(0.0)) +
-                          rollingResistance(p, g, kin, R, effectiveRadius(c));
+    {  // rolling and static: eq40's torsion, neither it nor the resistance beyond what stops the rotation
+      const Vec3 torque = heldTorsionTorque(p, g, kin, R, stop) + resistance;
       apply(c, Vec3::Zero(), torque, -torque);
     }
     constraints.push_back(Constraint{k, g, kin.slip, R});
@@ -157,14 +158,14 @@ void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& ou
   }
 }
 
-double World::effectiveRadius(const ActiveCollision& c) const {
-  return rollingRadius(radius_[c.i], c.record.withWall ? 0.0 : radius_[c.j]);
+RotationalStop World::rotationalStopOf(const ActiveCollision& c) const {
+  return rotationalStop(spheres_[c.i].inertia, c.record.withWall ? 0.0 : spheres_[c.j].inertia, settings_.timeStep);
 }
 
 // Friction state changes at a committed point (eq28, eq38). Sliding -> rolling and rolling -> sliding
 // are located inside the step as events (Stick, Slide); here what remains: a slip already inside
-// eq47's ramp rolls, a constraint above mu_s N slides, and rolling <-> static when the relative
-// rolling and spin fall into eq47's ramp or leave it.
+// eq47's ramp rolls, a constraint above mu_s N slides, and rolling <-> static when the torsion and
+// rolling resistance come to hold the relative rotation or no longer do.
 bool World::updateFrictionStates() {
   bool changed = false;
   for (ActiveCollision& c : active_) {
@@ -179,9 +180,10 @@ bool World::updateFrictionStates() {
     }
     const bool wall = c.record.withWall;
     const Vec3 w = Vec3(state_.omega.col(c.i)) - (wall ? Vec3::Zero() : Vec3(state_.omega.col(c.j)));
+    const double normal = std::max(0.0, c.force);
     const double required = c.force > 0 ? c.requiredTangential : 0.0;
-    const FrictionState next = heldFrictionState(required, std::max(0.0, p.staticCoefficient * c.force), w,
-                                                 c.geometry.normal, c.geometry.width, effectiveRadius(c), p);
+    const FrictionState next = heldFrictionState(required, p.staticCoefficient * normal,
+                                                 rotationHeld(p, c.geometry, w, normal, rotationalStopOf(c)));
     changed = changed || next == FrictionState::Sliding;  // the tangential force jumps
     c.friction = next;
   }

@@ -134,7 +134,7 @@ class World final : public Simulation {
                 std::vector<ContactLoad>* loads = nullptr) const;
   bool updateFrictionStates();  // true if a state changed
   Vec3 slipOf(const MotionState& s, const ActiveCollision& c) const;
-  double effectiveRadius(const ActiveCollision& c) const;
+  RotationalStop rotationalStopOf(const ActiveCollision& c) const;
   void commit(const MotionState& s, const StepSpan& span);
   void refreshCommitted(const StepSpan& span);
   void notify(CommitKind kind);
