@@ -53,7 +53,7 @@ TEST_CASE("at the begin of a contact the point is eq07's weighted mean and the w
   CHECK((g.point - eq07).norm() < 1e-15);
 }
 
-TEST_CASE("sphere-wall: eq16 overlap, eq17 width as the chord of the cut, eq18 point at r - 5/8 zeta") {
+TEST_CASE("sphere-wall: eq16 overlap, eq17 width as the chord of the cut, the point on the wall plane as eq12's limit") {
   Wall wall;
   wall.point = Vec3(0, 0, 0.1);
   wall.normal = Vec3(0, 0, 1);
@@ -62,7 +62,14 @@ TEST_CASE("sphere-wall: eq16 overlap, eq17 width as the chord of the cut, eq18 p
   CHECK(g.overlap == Approx(r - dist));
   CHECK(g.width == Approx(2 * std::sqrt(r * r - dist * dist)));
   CHECK((g.normal - Vec3(0, 0, -1)).norm() < 1e-15);
-  CHECK(g.point.z() == Approx(0.1 + dist - (r - 0.625 * (r - dist))));
+  CHECK(g.point.z() == Approx(0.1).margin(1e-15));  // on the wall, where the chord of eq17 is
+  // The sphere-sphere point (eq12) against ever larger spheres tends to it.
+  for (const double big : {1.0, 1e3, 1e6}) {
+    const Vec3 xi(0.2, 0.3, 0.1 + dist), xj = xi - (r + big - (r - dist)) * Vec3::UnitZ();
+    const ContactGeometry s = sphereSphere(xi, r, xj, big);
+    CHECK(s.overlap == Approx(g.overlap));
+    CHECK(std::abs(s.point.z() - g.point.z()) <= (r - dist) * r / big);  // zeta (r_i - zeta/2) / (r_i + r_j - zeta)
+  }
 }
 
 TEST_CASE("any rigid motion of a touching pair gives zero relative velocity at the contact point") {

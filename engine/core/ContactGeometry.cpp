@@ -30,7 +30,9 @@ ContactGeometry sphereWall(const Vec3& xi, double ri, const Wall& wall) {
   g.overlap = ri - dist;                  // eq16
   const double zeta = g.overlap;
   g.width = zeta > 0 ? 2.0 * std::sqrt(std::max(0.0, zeta * (2.0 * ri - zeta))) : 0.0;  // eq17
-  const double branch = ri - 0.625 * std::max(zeta, 0.0);  // eq18/eq20 (5/8 as written)
+  // eq18 with the wall plane, r_i - zeta, in place of r_i - 5/8 zeta: where eq17's chord lies, and
+  // the limit of eq12 (the sphere-sphere rule) as r_j grows without bound (docs/physics.md).
+  const double branch = ri - std::max(zeta, 0.0);
   g.point = xi + branch * g.normal;
   g.branchI = branch * g.normal;
   g.branchJ = Vec3::Zero();

@@ -17,7 +17,7 @@ struct ContactGeometry {
 // spheres (eq12/eq13), not at eq06's r_j - zeta: see docs/physics.md.
 ContactGeometry sphereSphere(const Vec3& xi, double ri, const Vec3& xj, double rj);
 
-// Sphere against an infinite plane wall (eq16-eq20): contact point at r_i - 5/8 zeta along the normal.
+// Sphere against an infinite plane wall (eq16-eq20): contact point on the wall plane, r_i - zeta along the normal.
 ContactGeometry sphereWall(const Vec3& xi, double ri, const Wall& wall);
 
 // Relative velocity of i with respect to j at the contact point (eq10 with the physical sign of
