@@ -4,6 +4,7 @@
 #include "TwoBody.hpp"
 
 #include "engine/laws/HertzLaw.hpp"
+#include "engine/laws/fractional/FractionalLaw.hpp"
 #include "engine/laws/LawRegistry.hpp"
 #include "engine/packing/PackingWorld.hpp"
 #include "engine/studies/Calibration.hpp"
@@ -237,4 +238,37 @@ TEST_CASE("friction: an oblique impact with topspin goes the same way through bo
       }
     }
   }
+}
+
+TEST_CASE("a = 1: Def. 3 ends the collision once, with the pair stopped, on both engines and against a wall",
+          "[laws][packing][fractional]") {
+  // R = c zeta' fades as the approach does, exponentially: at R = 1e-6 of its peak the pair still
+  // closes in at 1e-6 of its impact speed. Without the stick it went on without a force and began a
+  // second collision at the same instant, unfinished at the end of the run.
+  const bool wall = GENERATE(false, true);
+  const Engine engine = GENERATE(Engine::World, Engine::Packing);
+  CAPTURE(wall, engine == Engine::World ? "World" : "PackingWorld");
+  testing::TwoBody setup;
+  setup.timeStep = 2e-6;
+  setup.withWall = wall;
+  setup.gap = 1e-8;
+  const auto law = std::make_shared<FractionalLaw>(5000, 0.1, 1.0);
+  std::unique_ptr<Simulation> sim = testing::makeTwoBody(setup, law);
+  if (engine == Engine::Packing) {
+    PackingSettings s;
+    s.timeStep = setup.timeStep;
+    sim = std::make_unique<PackingWorld>(sim->spheres(), sim->walls(), sim->state(), Interactions{law, law}, s);
+  }
+  while (sim->time() < 3e-3) sim->step();
+  const Vec3 v = sim->state().velocity.col(0) - (wall ? Vec3::Zero() : Vec3(sim->state().velocity.col(1)));
+  const double approach = wall ? v.dot(-sim->walls().front().normal) : v.dot(sim->pairGeometry(0, 1).normal);
+  sim->finish();
+  REQUIRE(sim->log().size() == 1);
+  const CollisionRecord& r = sim->log().front();
+  CHECK(r.end == EndCriterion::ForceDecayed);
+  CHECK(r.collisionalTime() == Approx(1e-3).epsilon(0.05));  // about 14 m_eff / c: R falls as exp(-c t / m_eff)
+  CHECK(r.normalVelocityEnd == 0);
+  CHECK(r.restitution() == 0);
+  CHECK(!std::signbit(r.restitution()));
+  CHECK(std::abs(approach) < 1e-15);  // and it stays stopped
 }

@@ -7,7 +7,7 @@ namespace fracviz {
 Outcome classifyOutcome(EndCriterion criterion, const ContactGeometry& g, const RelativeVelocity& u, const Vec3& wi,
                         const Vec3& wj, double radiusI, double normalVelocityBegin) {
   if (criterion == EndCriterion::ForceDecayed) return Outcome::Adhesion;  // Def. 6
-  const double tolerance = 1e-6 * std::abs(normalVelocityBegin);
+  const double tolerance = restTolerance * std::abs(normalVelocityBegin);
   const Vec3& n = g.normal;
   if (std::abs(u.normal) > tolerance && u.normal * normalVelocityBegin < 0) return Outcome::Rebound;
   if (std::abs((wi - wj).dot(n)) * radiusI > tolerance) return Outcome::Torsion;

@@ -38,7 +38,7 @@ struct CollisionRecord {
   double residualOverlap = nan;  // geometric overlap at t_e
   double normalVelocityBegin = nan;  // u_zeta^lin at t_b (> 0 approaching)
   double normalVelocityEnd = nan;    // u_zeta^lin at t_e
-  double restitution() const { return -normalVelocityEnd / normalVelocityBegin; }
+  double restitution() const { return 0.0 - normalVelocityEnd / normalVelocityBegin; }  // 0, not -0, for a stick
 };
 
 }  // namespace fracviz

@@ -3,7 +3,9 @@
 // applied force (eq31's clip), Def. 3's decay end (eq26), the peaks it records, how it closes its
 // record (Defs. 2-3) and what it leaves for a re-contact. The engines keep the integration, the
 // contact search and the storage, and call these on their own layout; each rule is written here once.
+#include "engine/contact/CollisionOutcome.hpp"
 #include "engine/contact/CollisionRecord.hpp"
+#include "engine/core/Body.hpp"
 
 #include <algorithm>
 #include <string>
@@ -32,9 +34,22 @@ inline double appliedForce(bool tension, double overlap, double raw) {
 }
 
 // eq26 (Def. 3): R -> 0+ below `threshold` times the collision's peak without crossing zero, and
-// still falling (the next step, extrapolated, stays above zero).
-inline bool forceDecayed(double raw, double previousRaw, double peakForce, double threshold) {
-  return raw > 0 && raw < threshold * peakForce && 2 * raw - previousRaw > 0;
+// still falling (the next step, extrapolated, stays above zero), with the pair no longer closing in:
+// its normal velocity `rate` at most restTolerance of the one at t_b. A force that fades while the
+// pair still approaches (1 < a < 2) does not end the collision. At a = 1 (R = c zeta') the pair is
+// then still approaching at up to that tolerance; the engine stops it (stickImpulse), else it would
+// close in without a force and begin a second collision at once.
+inline bool forceDecayed(double raw, double previousRaw, double peakForce, double threshold, double rate,
+                         double rateAtBegin) {
+  return raw > 0 && raw < threshold * peakForce && 2 * raw - previousRaw > 0 &&
+         rate <= restTolerance * std::abs(rateAtBegin);
+}
+
+// The impulse on body i (j takes the opposite one) that stops the pair's remaining approach `rate`
+// along the normal n (from i to j) at a Def. 3 end: what the law's tail would have done over the
+// rest of time. effectiveMass: m_i m_j / (m_i + m_j), or m_i against a wall.
+inline Vec3 stickImpulse(const Vec3& n, double rate, double effectiveMass) {
+  return rate > 0 ? Vec3(-rate * effectiveMass * n) : Vec3::Zero();
 }
 
 // The peaks a collision's record keeps at each committed point: the applied force, the most

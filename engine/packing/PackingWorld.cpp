@@ -254,7 +254,7 @@ double advance(std::uint8_t& status, PackingContact& c, PackingHistory& history,
                  rate, raw, onEnd);
     return 0;
   }
-  if (forceDecayed(raw, c.raw, c.peakForce, decayThreshold)) [[unlikely]] {  // eq26
+  if (forceDecayed(raw, c.raw, c.peakForce, decayThreshold, rate, history.normalVelocityBegin)) [[unlikely]] {  // eq26
     endCollision(status, c, history, EndCriterion::ForceDecayed, t, overlap, rate, raw, onEnd);
     return 0;
   }
@@ -680,11 +680,32 @@ void PackingWorld::collectEnded() {
   });
   for (PackingEnded& e : all) {
     CollisionRecord& r = e.record;
+    if (r.end == EndCriterion::ForceDecayed && r.normalVelocityEnd > 0) stick(e);
     r.first = spheres_[static_cast<std::size_t>(e.i)].id;
     r.second = e.wall ? walls_[static_cast<std::size_t>(e.j)].id : spheres_[static_cast<std::size_t>(e.j)].id;
     logRecord(r);
   }
   all.clear();
+}
+
+// A Def. 3 end with the pair still closing in (at most restTolerance of its speed at t_b): the
+// remaining approach is stopped, in the order collectEnded gives, as World does at the end.
+void PackingWorld::stick(PackingEnded& e) {
+  const auto i = static_cast<Eigen::Index>(e.i), j = static_cast<Eigen::Index>(e.j);
+  const double mi = spheres_[static_cast<std::size_t>(e.i)].mass;
+  if (e.wall) {
+    const Wall& wall = walls_[static_cast<std::size_t>(e.j)];
+    const Vec3 impulse = stickImpulse(-wall.normal, e.record.normalVelocityEnd, mi);
+    state_.velocity.col(i) += impulse / mi;
+  } else {
+    const double mj = spheres_[static_cast<std::size_t>(e.j)].mass;
+    const ContactGeometry g = sphereSphere(state_.position.col(i), radius_[static_cast<std::size_t>(e.i)],
+                                           state_.position.col(j), radius_[static_cast<std::size_t>(e.j)]);
+    const Vec3 impulse = stickImpulse(g.normal, e.record.normalVelocityEnd, mi * mj / (mi + mj));
+    state_.velocity.col(i) += impulse / mi;
+    state_.velocity.col(j) -= impulse / mj;
+  }
+  e.record.normalVelocityEnd = 0;
 }
 
 void PackingWorld::logRecord(CollisionRecord& r) {

@@ -136,6 +136,7 @@ class PackingWorld final : public Simulation {
   void saveSlots(StateWriter& out, bool wall) const;
   void restoreSlots(StateReader& in, bool wall);
   void collectEnded();
+  void stick(PackingEnded& e);
   void logRecord(CollisionRecord& r);  // every record logged: numbered, then to log_ or the sink
 
   std::vector<Sphere> spheres_;

@@ -478,7 +478,8 @@ void World::completeRegularStep(const MotionState& s, double from) {
   bool ended = false;
   for (std::size_t k = active_.size(); k-- > 0;) {
     const ActiveCollision& c = active_[k];
-    if (forceDecayed(c.rawForce, c.previousRawForce, c.record.peakForce, settings_.decayThreshold)) {
+    if (forceDecayed(c.rawForce, c.previousRawForce, c.record.peakForce, settings_.decayThreshold, c.normalVelocity,
+                     c.record.normalVelocityBegin)) {
       end(k, EndCriterion::ForceDecayed);
       ++events_;
       ended = true;
@@ -567,7 +568,14 @@ void World::end(std::size_t index, EndCriterion criterion) {
   ActiveCollision& c = active_[index];
   CollisionRecord rec = c.record;
   ContactGeometry g;
-  const NormalSample sample = sampleOf(state_, c, g);
+  NormalSample sample = sampleOf(state_, c, g);
+  if (criterion == EndCriterion::ForceDecayed && sample.rate > 0) {  // the pair sticks (forceDecayed)
+    const double mi = spheres_[c.i].mass, mj = rec.withWall ? 0.0 : spheres_[c.j].mass;
+    const Vec3 impulse = stickImpulse(g.normal, sample.rate, rec.withWall ? mi : mi * mj / (mi + mj));
+    state_.velocity.col(c.i) += impulse / mi;
+    if (!rec.withWall) state_.velocity.col(c.j) -= impulse / mj;
+    sample = sampleOf(state_, c, g);
+  }
   closeRecord(rec, criterion, state_.t, g.overlap, sample.rate);
   rec.outcome = classify(c, criterion);
   const Key key{c.i, c.j, rec.withWall};
