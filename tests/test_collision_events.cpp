@@ -124,9 +124,13 @@ TEST_CASE("Table 1: each calibrated law gives t_c = 1e-4 s and e = 0.5 within 1 
   CHECK(got["linear2"].residualOverlap > 0);
 }
 
-TEST_CASE("re-contact: after an eq25 end the pair collides again only once the overlap passes the residual") {
-  // A sphere dropped slowly on a wall under gravity with the hysteretic law: each collision ends
-  // at R = 0 with the sphere still indented; gravity brings it back before it leaves the wall.
+TEST_CASE("re-contact: after an eq25 end the pair collides again only once the overlap passes the residual, "
+          "and Walton-Braun reloads on k2") {
+  // A sphere dropped slowly on a wall under gravity with the hysteretic law: the first collision
+  // ends at R = 0 with the sphere indented by zeta0 = zeta_max (1 - k1/k2); gravity brings it back
+  // before it leaves the wall. The re-contacts reload elastically on k2 from that plastic state, below
+  // the first peak, and unload along the same line: they end where they began, force and overlap
+  // vanishing together (eq24), and leave no further indentation.
   std::vector<Sphere> s{Sphere::solid(1, 3e-3, 1.41e-5)};
   MotionState st;
   st.position.setZero(3, 1);
@@ -137,7 +141,8 @@ TEST_CASE("re-contact: after an eq25 end the pair collides again only once the o
   WorldSettings settings;
   settings.timeStep = 2e-6;
   settings.gravity = Vec3(0, 0, -9.81);
-  auto law = std::make_shared<WaltonBraunLaw>(3924, 15697);
+  const double k2 = 15697;
+  auto law = std::make_shared<WaltonBraunLaw>(3924, k2);
   World world(s, {Wall{}}, st, Interactions{law, law}, settings);
   double lowest = 1;
   world.setObserver([&](const World& w, CommitKind) {
@@ -147,11 +152,18 @@ TEST_CASE("re-contact: after an eq25 end the pair collides again only once the o
   const auto& log = world.log();
   REQUIRE(log.size() >= 3);
   CHECK(log[0].referenceOverlap == 0);
+  CHECK(log[0].end == EndCriterion::ForceVanished);
+  CHECK(log[0].residualOverlap == Approx(log[0].peakOverlap * (1 - 3924 / k2)).epsilon(1e-6));
   for (std::size_t k = 1; k < log.size(); ++k) {
-    CHECK(log[k - 1].end == EndCriterion::ForceVanished);
+    CAPTURE(k);
     CHECK(log[k].referenceOverlap == log[k - 1].residualOverlap);  // never separated in between
     CHECK(log[k].beginTime > log[k - 1].endTime);
     CHECK(log[k].peakOverlap > log[k].referenceOverlap);
+    CHECK(log[k].peakOverlap < log[0].peakOverlap);
+    // On k2 from the plastic state (on k1 it would be 3924 times the same overlap).
+    CHECK(log[k].peakForce == Approx(k2 * (log[k].peakOverlap - log[k].referenceOverlap)).epsilon(1e-9));
+    CHECK(log[k].end == EndCriterion::OverlapClosed);
+    CHECK(log[k].residualOverlap == Approx(log[0].residualOverlap).epsilon(1e-6));
   }
   CHECK(lowest < 3e-3);  // the sphere stayed indented throughout
 }

@@ -62,6 +62,27 @@ TEST_CASE("Walton-Braun: loading on k1, unloading on k2 from zeta0 = zeta_max (1
   CHECK(state->force(NormalSample{0, 5e-6, 1}, kPoint) == Approx(k1 * 5e-6));
 }
 
+TEST_CASE("Walton-Braun: a re-contact from the residual zeta0 reloads on k2 up to the earlier peak, then on k1") {
+  // The first collision peaked at 4e-6 m and ended by eq25 at zeta0: the next one starts there
+  // (its samples measured from zeta0) and carries on from the same plastic state.
+  const double k1 = 3924, k2 = 15697, peak = 4e-6, zeta0 = peak * (1 - k1 / k2);
+  auto state = WaltonBraunLaw(k1, k2).begin(NormalSample{}, CollisionContext{2, zeta0});
+  CHECK(state->force(NormalSample{0, 0, 1}, kPoint) == Approx(0.0).margin(1e-15));
+  CHECK(state->force(NormalSample{0, 0.5e-6, 1}, kPoint) == Approx(k2 * 0.5e-6));  // not k1 * 0.5e-6
+  CHECK(state->branchIndicator(NormalSample{0, 0.5e-6, 1}) > 0);
+  CHECK(state->branchIndicator(NormalSample{0, peak - zeta0, 1}) <= 0);  // the kink onto k1, located
+  state->commit(NormalSample{0, peak - zeta0, 1});
+  CHECK(state->force(NormalSample{0, 4e-6, 1}, kPoint) == Approx(k1 * (4e-6 + zeta0)));  // past the peak: k1
+  state->commit(NormalSample{0, 4e-6, 1});
+  CHECK(state->branchIndicator(NormalSample{0, 4e-6, -1e-3}) < 0);  // and it turns there
+  state->commit(NormalSample{0, 4e-6, 0});
+  const double newZeta0 = (4e-6 + zeta0) * (1 - k1 / k2);  // from the new peak, in the pair's overlap
+  CHECK(state->force(NormalSample{0, newZeta0 - zeta0, -1}, kPoint) == Approx(0.0).margin(1e-15));
+  // A pair that separated starts afresh on k1.
+  auto fresh = WaltonBraunLaw(k1, k2).begin(NormalSample{}, CollisionContext{2, 0.0});
+  CHECK(fresh->force(NormalSample{0, 1e-6, 1}, kPoint) == Approx(k1 * 1e-6));
+}
+
 TEST_CASE("L1 Caputo derivative (0 < a < 1) is exact for a linear overlap on any step distribution") {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(0.2, 1.0);

@@ -6,6 +6,7 @@
 #include "engine/laws/HertzLaw.hpp"
 #include "engine/laws/fractional/FractionalLaw.hpp"
 #include "engine/laws/LawRegistry.hpp"
+#include "engine/laws/WaltonBraunLaw.hpp"
 #include "engine/packing/PackingWorld.hpp"
 #include "engine/studies/Calibration.hpp"
 
@@ -271,4 +272,50 @@ TEST_CASE("a = 1: Def. 3 ends the collision once, with the pair stopped, on both
   CHECK(r.restitution() == 0);
   CHECK(!std::signbit(r.restitution()));
   CHECK(std::abs(approach) < 1e-15);  // and it stays stopped
+}
+
+TEST_CASE("Walton-Braun: a re-contact reloads on k2 from the pair's plastic state, on both engines",
+          "[laws][packing]") {
+  // A sphere let down slowly on a wall under gravity: the first collision indents it plastically and
+  // ends by eq25; gravity brings it back before it leaves the wall, and each re-contact reloads on k2
+  // from the residual overlap (docs/physics.md, re-contact rule).
+  const double k1 = 3924, k2 = 15697;
+  const auto law = std::make_shared<WaltonBraunLaw>(k1, k2);
+  const std::vector<Sphere> spheres{Sphere::solid(1, 3e-3, 1.41e-5)};
+  MotionState start;
+  start.position = Vec3(0, 0, 3e-3 + 1e-8);
+  start.velocity = Vec3(0, 0, -2.5e-3);
+  start.omega.setZero(3, 1);
+  const Vec3 gravity(0, 0, -9.81);
+  WorldSettings ws;
+  ws.timeStep = 2e-6;
+  ws.gravity = gravity;
+  World world(spheres, {Wall{}}, start, Interactions{law, law}, ws);
+  PackingSettings ps;
+  ps.timeStep = 2e-7;  // its ends are found at a step: a finer one, to compare with World's located ones
+  ps.gravity = gravity;
+  PackingWorld packing(spheres, {Wall{}}, start, Interactions{law, law}, ps);
+  for (Simulation* sim : {static_cast<Simulation*>(&world), static_cast<Simulation*>(&packing)}) {
+    while (sim->time() < 1.5e-3) sim->step();
+    sim->finish();
+  }
+  for (const Simulation* sim : {static_cast<const Simulation*>(&world), static_cast<const Simulation*>(&packing)}) {
+    const CollisionLog& log = sim->log();
+    CAPTURE(sim == &world ? "World" : "PackingWorld", log.size());
+    REQUIRE(log.size() >= 3);
+    CHECK(log[0].end == EndCriterion::ForceVanished);
+    CHECK(log[0].peakForce == Approx(k1 * log[0].peakOverlap).epsilon(1e-9));  // loading on k1
+    for (std::size_t k = 1; k + 1 < log.size(); ++k) {
+      CAPTURE(k);
+      CHECK(log[k].referenceOverlap == Approx(log[k - 1].residualOverlap).epsilon(1e-3));
+      CHECK(log[k].peakOverlap < log[0].peakOverlap);
+      // On k2 (on k1 it would be a quarter of that). The packing engine's peaks are taken at its
+      // steps, the force and the overlap of one step apart: 3e-4.
+      CHECK(log[k].peakForce == Approx(k2 * (log[k].peakOverlap - log[k].referenceOverlap)).epsilon(1e-3));
+    }
+  }
+  // The same collisions on both engines.
+  CHECK(packing.log()[0].residualOverlap == Approx(world.log()[0].residualOverlap).epsilon(5e-3));
+  CHECK(packing.log()[1].peakForce == Approx(world.log()[1].peakForce).epsilon(1e-3));
+  CHECK(packing.log()[1].beginTime == Approx(world.log()[1].beginTime).epsilon(1e-3));
 }

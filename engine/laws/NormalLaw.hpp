@@ -58,6 +58,10 @@ struct CollisionContext {
   // Bodies (spheres and walls) in the connected cluster of collisions going on at t_b, this one
   // included: 2 for a binary collision.
   int clusterSize = 2;
+  // The overlap the collision starts from: the residual of the pair's last collision (re-contact
+  // rule, docs/physics.md), 0 for a first contact. The samples' overlaps are measured from it; a law
+  // with a plastic state reads that state's history from it (Walton-Braun).
+  double referenceOverlap = 0;
 };
 
 // A law whose force is R = k zeta + c zeta' with no history: an engine may evaluate it inline.

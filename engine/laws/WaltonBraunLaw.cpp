@@ -7,42 +7,57 @@
 
 namespace fracviz {
 namespace {
+// Works on the pair's overlap from first contact, zeta = sample + reference, so that a re-contact
+// goes on from the plastic state the pair's last collision left: that collision ended by eq25 at
+// zeta0 = zeta_max (1 - k1/k2), its residual overlap and this one's reference, so the peak it
+// reached is zeta0 k2 / (k2 - k1). The reload then follows k2 up to that peak and k1 beyond it.
 class WaltonBraunState final : public NormalLawState {
  public:
-  WaltonBraunState(double k1, double k2) : k1_(k1), k2_(k2) {}
+  WaltonBraunState(double k1, double k2, double reference)
+      : k1_(k1), k2_(k2), reference_(reference), peak_(k2 > k1 ? reference * k2 / (k2 - k1) : reference),
+        onLoadingLine_(peak_ <= reference) {}
   double force(const NormalSample& s, const StepSpan&) const override {
-    const double peak = std::max(maxOverlap_, s.overlap);
-    if (s.overlap >= peak) return k1_ * s.overlap;                 // loading
-    const double unloadedAt = peak * (1.0 - k1_ / k2_);            // zeta0
-    return std::min(k1_ * s.overlap, k2_ * (s.overlap - unloadedAt));  // unloading / reloading
+    const double zeta = s.overlap + reference_;
+    const double peak = std::max(peak_, zeta);
+    if (zeta >= peak) return k1_ * zeta;                       // loading
+    const double unloadedAt = peak * (1.0 - k1_ / k2_);        // zeta0
+    return std::min(k1_ * zeta, k2_ * (zeta - unloadedAt));    // unloading / reloading
   }
   void commit(const NormalSample& s) override {
-    maxOverlap_ = std::max(maxOverlap_, s.overlap);
-    loading_ = loading_ && s.rate > 0;
+    const double zeta = s.overlap + reference_;
+    if (onLoadingLine_) {
+      if (s.rate <= 0) onLoadingLine_ = false;  // turned at the peak
+    } else if (s.rate > 0 && zeta >= peak_) {
+      onLoadingLine_ = true;  // a reload met the loading line
+    }
+    peak_ = std::max(peak_, zeta);
   }
-  // The peak overlap (zeta' = 0) ends the loading branch.
-  double branchIndicator(const NormalSample& s) const override { return loading_ ? s.rate : 1.0; }
+  // Where the slope jumps: at the turn on the loading line (zeta' = 0), and where a reload on k2
+  // meets it (zeta = peak).
+  double branchIndicator(const NormalSample& s) const override {
+    return onLoadingLine_ ? s.rate : peak_ - (s.overlap + reference_);
+  }
   void save(StateWriter& out) const override {
-    out.putDouble(maxOverlap_);
-    out.putBool(loading_);
+    out.putDouble(peak_ - reference_);  // from the collision's reference, as the samples are
+    out.putBool(onLoadingLine_);
   }
   void restore(StateReader& in) override {
-    maxOverlap_ = in.getDouble();
-    loading_ = in.getBool();
+    peak_ = in.getDouble() + reference_;
+    onLoadingLine_ = in.getBool();
   }
 
  private:
-  double k1_, k2_;
-  double maxOverlap_ = 0;
-  bool loading_ = true;
+  double k1_, k2_, reference_;
+  double peak_;          // the largest overlap of the pair since it last separated
+  bool onLoadingLine_;   // on R = k1 zeta, going up
 };
 }  // namespace
 
 WaltonBraunLaw::WaltonBraunLaw(double loadingStiffness, double unloadingStiffness)
     : k1_(loadingStiffness), k2_(unloadingStiffness) {}
 
-std::unique_ptr<NormalLawState> WaltonBraunLaw::start(const NormalSample&, const CollisionContext&) const {
-  return std::make_unique<WaltonBraunState>(k1_, k2_);
+std::unique_ptr<NormalLawState> WaltonBraunLaw::start(const NormalSample&, const CollisionContext& context) const {
+  return std::make_unique<WaltonBraunState>(k1_, k2_, context.referenceOverlap);
 }
 
 LawFit fitWaltonBraun(const CalibrationTarget& t) {

@@ -129,8 +129,9 @@ struct alignas(64) PackingConstraints {
 namespace {
 
 // The law's state of a collision that began at beginTime with normal rate `rate` (clusters count as binary).
-void startLawState(PackingHistory& history, const PackingLawKernel& law, double beginTime, double rate) {
-  history.law = law.law->begin(NormalSample{beginTime, 0.0, rate}, CollisionContext{2});
+void startLawState(PackingHistory& history, const PackingLawKernel& law, double beginTime, double rate,
+                   double reference) {
+  history.law = law.law->begin(NormalSample{beginTime, 0.0, rate}, CollisionContext{2, reference});
   history.lawHotBytes = history.law->hotBytes();
 }
 
@@ -163,7 +164,7 @@ const FixedStepMemory::Record* memoryRecord(const std::vector<PackingMemoryLine>
     if (record)
       law.fixedStep->begin(*record, NormalSample{beginTime, 0.0, rate});
     else
-      startLawState(history, law, beginTime, rate);
+      startLawState(history, law, beginTime, rate, c.reference);
   }
 }
 
@@ -953,7 +954,7 @@ void PackingWorld::restoreSlots(StateReader& in, bool wall) {
     if (FixedStepMemory::Record* record = status[e] == Active ? memoryRecord(memory, law, e) : nullptr) {
       law.fixedStep->restore(*record, in);
     } else if (status[e] == Active && !law.linear) {  // as beginCollision, then its history
-      startLawState(h, law, h.beginTime, h.normalVelocityBegin);
+      startLawState(h, law, h.beginTime, h.normalVelocityBegin, c.reference);
       h.law->restore(in);
     }
     if (frictions.empty()) continue;

@@ -545,7 +545,7 @@ void World::begin(const Candidate& cand) {
   const NormalSample sample = sampleOf(state_, c, g);
   c.record.normalVelocityBegin = sample.rate;
   c.record.clusterSize = clusterSize(cand);
-  c.law = c.lawType->begin(sample, CollisionContext{c.record.clusterSize});
+  c.law = c.lawType->begin(sample, CollisionContext{c.record.clusterSize, c.record.referenceOverlap});
   c.frame = ContactFrame::atBegin(g.normal);
   c.geometry = g;
   c.normalVelocity = sample.rate;
@@ -755,7 +755,7 @@ void World::restore(StateReader& in) {
     c.frictionLaw = c.record.withWall ? &laws_.wallFriction : &laws_.sphereFriction;
     // The law's own state class for this collision (its a may depend on the cluster), then its history.
     c.law = c.lawType->begin(NormalSample{c.record.beginTime, 0.0, c.record.normalVelocityBegin},
-                             CollisionContext{c.record.clusterSize});
+                             CollisionContext{c.record.clusterSize, c.record.referenceOverlap});
     c.law->restore(in);
   }
   in.expectTag(endTag, "the end of the saved world");
