@@ -11,14 +11,18 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 #include <memory>
+#include <set>
 #include <stdexcept>
 #include <string_view>
+#include <tuple>
 
 namespace fracviz {
 
 namespace {
-std::string seconds(double t) {
+// A number in six significant digits, for messages.
+std::string shortNumber(double t) {
   char text[32];
   std::snprintf(text, sizeof text, "%.6g", t);
   return text;
@@ -40,6 +44,25 @@ std::vector<RecordedFile> continuedFiles(const std::filesystem::path& outputDir,
     files.push_back({variant + "/" + name.substr(0, name.size() - std::string_view(".partial").size()), entry.file_size()});
   }
   return files;
+}
+
+// The collisions whose overlap passed a radius in the last step (collision.overlapBeyondRadius):
+// "error" stops the variant there (exit 1); else each pair of bodies is named once, on stderr.
+void reportOverlapsBeyondRadius(const RunSpec& run, Simulation& world, std::set<std::tuple<int, int, bool>>& warned,
+                                ProgressBar& bar) {
+  for (const OverlapBeyondRadius& o : world.takeOverlapsBeyondRadius()) {
+    const std::string pair = o.withWall ? "sphere " + std::to_string(o.first) + " and wall " + std::to_string(o.second)
+                                        : "spheres " + std::to_string(o.first) + " and " + std::to_string(o.second);
+    const std::string what = pair + " overlap by " + shortNumber(o.overlap) + " m at t = " + shortNumber(o.time) +
+                             " s, more than the radius " + shortNumber(o.radius) + " m of sphere " +
+                             std::to_string(o.smaller) + ": their contact plane lies beyond its centre";
+    if (run.overlapBeyondRadiusFails) throw std::runtime_error(what + " (collision.overlapBeyondRadius: error)");
+    if (!warned.insert({o.first, o.second, o.withWall}).second) continue;
+    bar.clear();
+    std::cerr << "fracviz: warning: variant " << run.name << ": " << what
+              << "; the law is too soft or the impact too fast for these spheres (summary.json counts such "
+                 "collisions: collisions_beyond_radius)\n";
+  }
 }
 }  // namespace
 
@@ -100,6 +123,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
     std::unique_ptr<Simulation> world;
     std::unique_ptr<RunRecorder> recorder;
     bool complete = true, untilReached = false;
+    std::set<std::tuple<int, int, bool>> warnedPairs;  // named once each (reportOverlapsBeyondRadius)
     // A checkpoint of this variant is on disk: a failure keeps what it needs, so that it restarts.
     bool restartable = continued;
     try {
@@ -134,6 +158,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
           break;
         }
         world->step();
+        reportOverlapsBeyondRadius(run, *world, warnedPairs, bar);
         if (world->time() >= nextCheckpoint - timeSlack * options.checkpointEvery &&
             world->time() < run.duration - tolerance) {
           checkpoint(index, world.get(), recorder.get());
@@ -162,7 +187,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
       if (world) world->observeCommits(nullptr);
       if (recorder) recorder->abandon(*world, restartable);
       if (world) world->streamCollisions(nullptr);
-      const std::string when = world ? " at t = " + seconds(world->time()) + " s" : std::string();
+      const std::string when = world ? " at t = " + shortNumber(world->time()) + " s" : std::string();
       try {  // summary.json says which run failed, where and why; the runs before it stay listed
         summary.addFailed(run, world ? world->time() : 0.0, e.what());
         summary.write();
@@ -181,7 +206,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
       const std::size_t n = recorder->collisions().rows();
       report << run.name << ": " << n << (n == 1 ? " collision, " : " collisions, ") << world->stepCount()
              << " steps, " << world->eventCount() << " events, " << recorder->frames() << " frames"
-             << (complete ? "" : " (stopped at t = " + seconds(world->time()) + " s)") << std::endl;
+             << (complete ? "" : " (stopped at t = " + shortNumber(world->time()) + " s)") << std::endl;
     }
     if (!complete) {
       result.complete = false;

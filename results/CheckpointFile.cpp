@@ -14,8 +14,9 @@ namespace {
 // 2: the fast fractional memory holds 6 window points and the trapezoidal kernel (format 1: 16 and
 // 116 exponentials), so a format-1 engine state would not restore. 3: the kernel is the balanced
 // truncation of the trapezoidal one (fewer exponentials, other rates), so neither would a format 2.
-// 4: it names the run it belongs to and the lengths of the files it continues.
-constexpr int formatVersion = 4;
+// 4: it names the run it belongs to and the lengths of the files it continues. 5: every collision
+// record says whether its overlap passed a radius, and the summary counts them.
+constexpr int formatVersion = 5;
 constexpr const char* kind = "checkpoint";
 
 // A 1-D dataset of bytes, chunked so that HDF5 checksums it (Fletcher-32) and finds damage.

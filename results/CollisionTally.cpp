@@ -40,6 +40,7 @@ std::vector<std::pair<Name, std::size_t>> getCounts(StateReader& in, Name last, 
 
 void CollisionTally::add(const CollisionRecord& r) {
   ++count_;
+  if (r.beyondRadius) ++beyondRadius_;
   if (listed_) {
     records_.push_back(r);
     return;
@@ -51,6 +52,7 @@ void CollisionTally::add(const CollisionRecord& r) {
 void CollisionTally::save(StateWriter& out) const {
   out.putTag(tallyTag);
   out.putCount(count_);
+  out.putCount(beyondRadius_);
   out.putSize(records_.size());
   for (const CollisionRecord& r : records_) putRecord(out, r);
   putCounts(out, ends_);
@@ -59,7 +61,7 @@ void CollisionTally::save(StateWriter& out) const {
 
 void CollisionTally::restore(StateReader& in) {
   in.expectTag(tallyTag, "the summary's collisions");
-  const std::uintmax_t total = in.getCount();
+  const std::uintmax_t total = in.getCount(), beyondRadius = in.getCount();
   std::vector<CollisionRecord> records(in.getSize());
   for (CollisionRecord& r : records) r = getRecord(in);
   auto ends = getCounts(in, EndCriterion::Unfinished, "an end criterion");
@@ -67,6 +69,7 @@ void CollisionTally::restore(StateReader& in) {
   if (records.empty() != !listed_ && total > 0)
     throw StateArchiveError("the checkpoint's summary collisions do not fit the scene's output.summaryCollisions");
   count_ = static_cast<std::size_t>(total);
+  beyondRadius_ = static_cast<std::size_t>(beyondRadius);
   records_ = std::move(records);
   ends_ = std::move(ends);
   outcomes_ = std::move(outcomes);

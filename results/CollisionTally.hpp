@@ -20,6 +20,7 @@ class CollisionTally {
 
   bool listing() const { return listed_; }
   std::size_t count() const { return count_; }
+  std::size_t beyondRadius() const { return beyondRadius_; }  // records with beyondRadius
   const std::vector<CollisionRecord>& records() const { return records_; }  // empty unless listing()
   const std::vector<std::pair<EndCriterion, std::size_t>>& endCriteria() const { return ends_; }
   const std::vector<std::pair<Outcome, std::size_t>>& outcomes() const { return outcomes_; }
@@ -30,7 +31,7 @@ class CollisionTally {
 
  private:
   bool listed_;
-  std::size_t count_ = 0;
+  std::size_t count_ = 0, beyondRadius_ = 0;
   std::vector<CollisionRecord> records_;
   std::vector<std::pair<EndCriterion, std::size_t>> ends_;
   std::vector<std::pair<Outcome, std::size_t>> outcomes_;

@@ -44,7 +44,8 @@ void SummaryWriter::add(const RunSpec& run, const Simulation& world, const Colli
                 {"complete", complete},
                 {"time_reached", world.time()},
                 {"steps", world.stepCount()},
-                {"events", world.eventCount()}};
+                {"events", world.eventCount()},
+                {"collisions_beyond_radius", tally.beyondRadius()}};
   if (tally.listing()) {
     Json collisions = Json::array();
     for (const CollisionRecord& r : tally.records()) {
@@ -57,6 +58,7 @@ void SummaryWriter::add(const RunSpec& run, const Simulation& world, const Colli
                             {"restitution", finished ? number(r.restitution()) : Json(nullptr)},
                             {"residual_overlap", number(r.residualOverlap)},
                             {"peak_force", number(r.peakForce)},
+                            {"beyond_radius", r.beyondRadius},
                             {"end_criterion", std::string(toString(r.end))},
                             {"outcome", std::string(toString(r.outcome))}});
     }

@@ -30,6 +30,9 @@ struct RunSpec {
   EngineKind engine = EngineKind::Event;
   double skin = 0;          // engine.skin (packing): the neighbour list's skin in m; 0: a tenth of the smallest diameter
   double duration = 0;
+  // collision.overlapBeyondRadius: "error" stops the run (exit 1) at the first collision whose overlap
+  // passes a radius; "warn" (default) says so once per pair and counts them in summary.json.
+  bool overlapBeyondRadiusFails = false;
   // Without an "output" block: about this many frames at uniform simulated time, no event frames.
   static constexpr int defaultFrameCount = 200;
   int every = 1;                             // output.every: a frame every N steps

@@ -306,6 +306,11 @@ RunSpec parseRun(const json& document, Header& header) {
     if (const auto x = collision->optional("locateTolerance")) run.settings.locateTolerance = x->inInterval(0, false, 1e-3, true);
     if (const auto x = collision->optional("decayThreshold")) run.settings.decayThreshold = x->inInterval(0, false, 1, false);
     if (const auto x = collision->optional("touchTolerance")) run.settings.touchTolerance = x->inInterval(0, true, 1e-3, true);
+    if (const auto x = collision->optional("overlapBeyondRadius")) {
+      const json& v = x->value();
+      if (!v.is_string() || (v != "warn" && v != "error")) x->fail("must be one of warn, error");
+      run.overlapBeyondRadiusFails = v == "error";
+    }
     collision->finish();
   }
 

@@ -532,3 +532,48 @@ TEST_CASE("a time step coarser than a tenth of the collisional time is warned ab
   CHECK(fine.exitCode == 0);
   CHECK(fine.err.empty());
 }
+
+TEST_CASE("an overlap past a radius: warned once per pair and counted in summary.json, or an error that names the pair",
+          "[cli][run]") {
+  // At a = 0.97 the five-particle scene's pairs 1-3 and 1-5 overlap by more than the radii of
+  // spheres 3 (7 mm) and 5 (9 mm).
+  TempDir tmp;
+  SECTION("warn (the default)") {
+    const fs::path output = tmp.path() / "warned";
+    const Outcome o = fracviz({(sourceDir / "scenes" / "five_particle.json").string(), "--variant", "a=0.97", "-q",
+                               "--no-figures", "-o", output.string()},
+                              tmp.path());
+    INFO("stderr: " << o.err);
+    REQUIRE(o.exitCode == 0);
+    auto count = [&](const std::string& what) {
+      std::size_t n = 0;
+      for (std::size_t at = o.err.find(what); at != std::string::npos; at = o.err.find(what, at + 1)) ++n;
+      return n;
+    };
+    CHECK(count("fracviz: warning: variant a=0.97: spheres 1 and 3 overlap by") == 1);
+    CHECK(count("more than the radius 0.007 m of sphere 3") == 1);
+    CHECK(count("fracviz: warning: variant a=0.97: spheres 1 and 5 overlap by") == 1);
+    CHECK(count("fracviz: warning:") == 2);
+    const auto summary = nlohmann::json::parse(slurp(output / "summary.json"));
+    const auto& variant = summary.at("variants").at(0);
+    CHECK(variant.at("collisions_beyond_radius") == 2);
+    std::vector<std::string> beyond;
+    for (const auto& c : variant.at("collisions"))
+      if (c.at("beyond_radius") == true) beyond.push_back(c.at("pair").get<std::string>());
+    CHECK(beyond == std::vector<std::string>{"1-3", "1-5"});
+  }
+  SECTION("error") {
+    auto scene = nlohmann::json::parse(slurp(sourceDir / "scenes" / "five_particle.json"));
+    scene["collision"] = {{"overlapBeyondRadius", "error"}};
+    const fs::path file = tmp.path() / "strict.json";
+    std::ofstream(file) << scene.dump();
+    const Outcome o = fracviz({file.string(), "--variant", "a=0.97", "-q", "--no-figures", "-o",
+                               (tmp.path() / "strict").string()},
+                              tmp.path());
+    INFO("stderr: " << o.err);
+    CHECK(o.exitCode == 1);
+    CHECK(o.err.find("variant a=0.97 failed at t = ") != std::string::npos);
+    CHECK(o.err.find("spheres 1 and 3 overlap by") != std::string::npos);
+    CHECK(o.err.find("(collision.overlapBeyondRadius: error)") != std::string::npos);
+  }
+}

@@ -6,6 +6,7 @@
 #include "engine/laws/HertzLaw.hpp"
 #include "engine/laws/fractional/FractionalLaw.hpp"
 #include "engine/laws/LawRegistry.hpp"
+#include "engine/laws/LinearLaw.hpp"
 #include "engine/laws/WaltonBraunLaw.hpp"
 #include "engine/packing/PackingWorld.hpp"
 #include "engine/studies/Calibration.hpp"
@@ -318,4 +319,49 @@ TEST_CASE("Walton-Braun: a re-contact reloads on k2 from the pair's plastic stat
   CHECK(packing.log()[0].residualOverlap == Approx(world.log()[0].residualOverlap).epsilon(5e-3));
   CHECK(packing.log()[1].peakForce == Approx(world.log()[1].peakForce).epsilon(1e-3));
   CHECK(packing.log()[1].beginTime == Approx(world.log()[1].beginTime).epsilon(1e-3));
+}
+
+TEST_CASE("an overlap past a radius is reported once, when it happens, and marked in the record, on both engines",
+          "[laws][packing]") {
+  // Equal spheres of radius 3 mm at 0.5 m/s on a linear spring soft enough to reach
+  // v0 sqrt(m_eff / k) = 5.9 mm: past the radius, so the contact plane lies beyond both centres.
+  const bool wall = GENERATE(false, true);
+  const Engine engine = GENERATE(Engine::World, Engine::Packing);
+  CAPTURE(wall, engine == Engine::World ? "World" : "PackingWorld");
+  testing::TwoBody setup;
+  setup.timeStep = 1e-5;
+  setup.withWall = wall;
+  if (wall) setup.effectiveMass = 2 * setup.effectiveMass;
+  const double k = wall ? 0.1 : 0.05, peak = setup.impactSpeed * std::sqrt(setup.effectiveMass / k);
+  const auto law = std::make_shared<LinearLaw>(k, 0.0, false);
+  std::unique_ptr<Simulation> sim = testing::makeTwoBody(setup, law);
+  if (engine == Engine::Packing) {
+    PackingSettings s;
+    s.timeStep = setup.timeStep;
+    sim = std::make_unique<PackingWorld>(sim->spheres(), sim->walls(), sim->state(), Interactions{law, law}, s);
+  }
+  std::vector<OverlapBeyondRadius> found;
+  double passedAt = -1;  // the first step at which the overlap is past the radius
+  while (sim->time() < 0.08) {
+    sim->step();
+    const auto now = sim->takeOverlapsBeyondRadius();
+    found.insert(found.end(), now.begin(), now.end());
+    const double overlap =
+        wall ? setup.radius - sim->walls().front().distance(sim->state().position.col(0)) : sim->pairGeometry(0, 1).overlap;
+    if (passedAt < 0 && overlap > setup.radius) passedAt = sim->time();
+  }
+  sim->finish();
+  REQUIRE(found.size() == 1);
+  CHECK(found[0].first == 1);
+  CHECK(found[0].second == (wall ? sim->walls().front().id : 2));
+  CHECK(found[0].withWall == wall);
+  CHECK(found[0].radius == setup.radius);
+  CHECK(found[0].overlap > setup.radius);
+  CHECK(found[0].time == passedAt);
+  REQUIRE(sim->log().size() == 1);
+  CHECK(sim->log().front().beyondRadius);
+  CHECK(sim->log().front().peakOverlap == Approx(peak).epsilon(1e-3));
+  // A collision that stays inside the radius is not marked.
+  const CollisionRecord stiff = collide(engine, std::make_shared<LinearLaw>(5000, 0.0, false), 2e-6, 0.5, wall);
+  CHECK_FALSE(stiff.beyondRadius);
 }

@@ -35,6 +35,9 @@ struct CollisionRecord {
   double peakForce = 0;
   double minForce = 0;        // most negative raw force seen (< 0: the law turned attractive)
   double peakOverlap = 0;
+  // The overlap passed the smaller radius of the two (a wall's partner: its radius): the contact
+  // plane then lies beyond that sphere's centre, and its branch vector points the wrong way.
+  bool beyondRadius = false;
   double residualOverlap = nan;  // geometric overlap at t_e
   double normalVelocityBegin = nan;  // u_zeta^lin at t_b (> 0 approaching)
   double normalVelocityEnd = nan;    // u_zeta^lin at t_e

@@ -38,6 +38,7 @@ void putRecord(StateWriter& out, const CollisionRecord& r) {
   out.putInt(static_cast<int>(r.end));
   out.putInt(static_cast<int>(r.outcome));
   out.putBool(r.deformed);
+  out.putBool(r.beyondRadius);
   out.putDouble(r.referenceOverlap);
   out.putInt(r.clusterSize);
   for (double v : {r.peakForce, r.minForce, r.peakOverlap, r.residualOverlap, r.normalVelocityBegin, r.normalVelocityEnd})
@@ -67,6 +68,7 @@ CollisionRecord getRecord(StateReader& in) {
   r.end = static_cast<EndCriterion>(in.getInt(0, static_cast<int>(EndCriterion::Unfinished), "an end criterion"));
   r.outcome = static_cast<Outcome>(in.getInt(0, static_cast<int>(Outcome::Unfinished), "an outcome"));
   r.deformed = in.getBool();
+  r.beyondRadius = in.getBool();
   r.referenceOverlap = in.getDouble();
   r.clusterSize = in.getInt(2, INT32_MAX, "a cluster size");
   for (double* v : {&r.peakForce, &r.minForce, &r.peakOverlap, &r.residualOverlap, &r.normalVelocityBegin,

@@ -21,6 +21,7 @@
 #include <stdexcept>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 
 namespace fracviz {
 
@@ -228,10 +229,11 @@ template <class OnEnd>
 // reference), its force, its end (eq24, eq25, eq26). lead(reference) is the time before t at which
 // the overlap crossed the reference inside the drift (engine/events/DriftCrossing.hpp). Returns the applied
 // normal force (0 once the collision has ended).
-template <class Lead, class OnEnd>
+// beyond: the smaller radius of the two; onBeyond(overlap) when the collision's overlap first passes it.
+template <class Lead, class OnEnd, class OnBeyond>
 double advance(std::uint8_t& status, PackingContact& c, PackingHistory& history, FixedStepMemory::Record* record,
                const PackingLawKernel& law, double overlap, double rate, double t, double h, double decayThreshold,
-               Lead&& lead, OnEnd&& onEnd) {
+               double beyond, Lead&& lead, OnEnd&& onEnd, OnBeyond&& onBeyond) {
   if (status == Apart) c.reference = 0;
   const double zeta = overlap - c.reference;
   if (status != Active) {
@@ -262,6 +264,7 @@ double advance(std::uint8_t& status, PackingContact& c, PackingHistory& history,
   if (law.keepsStates()) history.law->commit(sample);
   const double applied = clippedForce(law.tension, raw);  // eq31 (zeta > 0 here)
   c.raw = raw;
+  if (overlap > beyond && c.peakOverlap <= beyond) [[unlikely]] onBeyond(overlap);
   trackPeaks(c.peakForce, history.minForce, c.peakOverlap, applied, raw, overlap);
   return applied;
 }
@@ -355,6 +358,7 @@ PackingWorld::PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls,
   sphereLaw_ = std::make_unique<PackingLawKernel>(*laws_.spheres, settings_.timeStep);
   wallLaw_ = std::make_unique<PackingLawKernel>(*laws_.walls, settings_.timeStep);
   endedByThread_.resize(static_cast<std::size_t>(threads_));
+  beyondRadiusByThread_.resize(static_cast<std::size_t>(threads_));
   sphereFriction_ = laws_.sphereFriction.enabled();
   wallFriction_ = laws_.wallFriction.enabled();
   if (sphereFriction_ || wallFriction_) constraintsByChunk_.resize(static_cast<std::size_t>((n + frictionChunk - 1) / frictionChunk));
@@ -429,6 +433,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
   {
     const auto thread = static_cast<std::size_t>(currentThread());
     std::vector<PackingEnded>& ended = endedByThread_[thread];
+    std::vector<OverlapBeyondRadius>& beyondRadius = beyondRadiusByThread_[thread];
     PackingConstraints* constraints = nullptr;  // with friction: the lists of the chunk being computed
     std::size_t unlogged = 0;  // ends counted, not recorded (no collision log)
 
@@ -458,7 +463,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
         const double rate = -u.dot(normal);  // d overlap / dt, > 0 approaching
         const double R = advance(
             status, pairContacts_[e], pairHistories_[e], memoryRecord(pairMemory_, sphereLaw, e), sphereLaw,
-            reach - distance, rate, t, h, decay,
+            reach - distance, rate, t, h, decay, std::min(ri, radius_[j]),
             [&](double reference) { return pairCrossing(d, u, reach - reference, h); },
             [&](CollisionRecord& record) {
               if (!logging) {
@@ -469,7 +474,13 @@ bool PackingWorld::computeAccelerations(bool kick) {
               const ContactGeometry g = sphereSphere(xi, ri, x.col(jj), radius_[j]);
               record.outcome = classifyOutcome(record.end, g, relativeVelocity(g, vi, wi, v.col(jj), wj), wi, wj, ri,
                                                record.normalVelocityBegin);
+              record.beyondRadius = record.peakOverlap > std::min(ri, radius_[j]);
               ended.push_back(PackingEnded{static_cast<int>(i), jj, false, record});
+            },
+            [&](double deepest) {
+              const bool iSmaller = ri <= radius_[j];
+              beyondRadius.push_back(OverlapBeyondRadius{spheres_[i].id, spheres_[j].id, false, t, deepest,
+                                                         std::min(ri, radius_[j]), iSmaller ? spheres_[i].id : spheres_[j].id});
             });
         Vec3 force = -R * normal;  // on i (eq30: -R_zeta); zero unless Active
         if (sphereFriction_) {
@@ -541,7 +552,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
         const double rate = -vi.dot(wall.normal);
         const double R = advance(
             status, wallContacts_[e], wallHistories_[e], memoryRecord(wallMemory_, wallLaw, e), wallLaw, overlap, rate,
-            t, h, decay,
+            t, h, decay, ri,
             [&](double reference) { return wallCrossing(overlap - reference, rate, h); },
             [&](CollisionRecord& record) {
               if (!logging) {
@@ -553,7 +564,11 @@ bool PackingWorld::computeAccelerations(bool kick) {
               record.outcome = classifyOutcome(record.end, g, relativeVelocity(g, vi, omega, Vec3::Zero(), Vec3::Zero()),
                                                omega, Vec3::Zero(), ri, record.normalVelocityBegin);
               record.withWall = true;
+              record.beyondRadius = record.peakOverlap > ri;
               ended.push_back(PackingEnded{static_cast<int>(i), wi, true, record});
+            },
+            [&](double deepest) {
+              beyondRadius.push_back(OverlapBeyondRadius{spheres_[i].id, wall.id, true, t, deepest, ri, spheres_[i].id});
             });
         force += R * wall.normal;  // the wall's normal points into free space
         if (wallFriction_) {
@@ -668,6 +683,14 @@ void PackingWorld::holdRollingContacts() {
 }
 
 void PackingWorld::collectEnded() {
+  for (std::vector<OverlapBeyondRadius>& found : beyondRadiusByThread_) {
+    beyondRadius_.insert(beyondRadius_.end(), found.begin(), found.end());
+    found.clear();
+  }
+  // In the same order for any thread count, as the log.
+  std::sort(beyondRadius_.begin(), beyondRadius_.end(), [](const OverlapBeyondRadius& a, const OverlapBeyondRadius& b) {
+    return std::tie(a.time, a.first, a.withWall, a.second) < std::tie(b.time, b.first, b.withWall, b.second);
+  });
   std::vector<PackingEnded>& all = endedByThread_.front();
   for (std::size_t k = 1; k < endedByThread_.size(); ++k) {
     std::move(endedByThread_[k].begin(), endedByThread_[k].end(), std::back_inserter(all));
@@ -811,9 +834,12 @@ void PackingWorld::forEachCollision(Visit&& visit) const {
 }
 
 // The record of a collision in progress so far (no id, no end).
+std::vector<OverlapBeyondRadius> PackingWorld::takeOverlapsBeyondRadius() { return std::exchange(beyondRadius_, {}); }
+
 CollisionRecord PackingWorld::recordSoFar(std::size_t i, std::size_t e, int partner, bool wall) const {
   CollisionRecord r = recordOf(wall ? wallContacts_[e] : pairContacts_[e], wall ? wallHistories_[e] : pairHistories_[e]);
   r.withWall = wall;
+  r.beyondRadius = r.peakOverlap > (wall ? radius_[i] : std::min(radius_[i], radius_[static_cast<std::size_t>(partner)]));
   r.first = spheres_[i].id;
   r.second = wall ? walls_[static_cast<std::size_t>(partner)].id : spheres_[static_cast<std::size_t>(partner)].id;
   return r;

@@ -91,6 +91,7 @@ class PackingWorld final : public Simulation {
   // By sphere, then partner (walls after the spheres). A collision gets its id when it ends, so
   // record.id is 0 here. The frame is the carried one with friction, else eq02's at the current normal.
   std::vector<ContactView> contacts() const override;
+  std::vector<OverlapBeyondRadius> takeOverlapsBeyondRadius() override;
   ContactGeometry pairGeometry(int i, int j) const override;
   double pairNormalVelocity(int i, int j) const override;
   std::size_t contactCount() const;      // sphere-sphere collisions in progress
@@ -162,6 +163,8 @@ class PackingWorld final : public Simulation {
   std::vector<std::uint8_t> pairStatus_, wallStatus_;         // PackingStatus, per neighbour entry
   std::unique_ptr<PackingLawKernel> sphereLaw_, wallLaw_;
   std::vector<std::vector<PackingEnded>> endedByThread_;
+  std::vector<std::vector<OverlapBeyondRadius>> beyondRadiusByThread_;  // this step's, by thread
+  std::vector<OverlapBeyondRadius> beyondRadius_;  // found since takeOverlapsBeyondRadius()
   CollisionLog log_;
   CollisionSink* sink_ = nullptr;
   std::size_t logged_ = 0;  // records logged, to log_ or the sink: the last id given

@@ -35,6 +35,17 @@ struct ContactView {
   ContactFrame frame;         // the local frame (eq02), carried along the contact (PackingWorld without friction: eq02 now)
 };
 
+// A collision whose overlap passed the smaller radius of its two bodies (CollisionRecord::beyondRadius),
+// when it first did.
+struct OverlapBeyondRadius {
+  int first = 0, second = 0;  // sphere ids; second: the wall's id if withWall
+  bool withWall = false;
+  double time = 0;
+  double overlap = 0;
+  double radius = 0;          // the smaller radius it passed
+  int smaller = 0;            // the id of the sphere with that radius
+};
+
 class Simulation {
  public:
   virtual ~Simulation() = default;
@@ -60,6 +71,9 @@ class Simulation {
   virtual std::size_t eventCount() const = 0;  // steps split at a collision event (0 for PackingWorld)
 
   virtual std::vector<ContactView> contacts() const = 0;  // the collisions in progress
+  // The collisions whose overlap passed a radius since the last call, in a fixed order; each is
+  // reported once, at the first step it did (not again after a restore).
+  virtual std::vector<OverlapBeyondRadius> takeOverlapsBeyondRadius() = 0;
   // Geometry and normal kinematics of any sphere pair at the current state (in contact or not).
   virtual ContactGeometry pairGeometry(int i, int j) const = 0;
   virtual double pairNormalVelocity(int i, int j) const = 0;

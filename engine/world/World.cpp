@@ -15,6 +15,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace fracviz {
 
@@ -213,8 +214,18 @@ void World::refreshCommitted(const StepSpan& span) {
     c.tangentialForce = load.force;
     c.requiredTangential = load.required;
     trackPeaks(c.record.peakForce, c.record.minForce, c.record.peakOverlap, c.force, c.rawForce, c.geometry.overlap);
+    const bool wall = c.record.withWall;
+    const double smaller = wall ? radius_[c.i] : std::min(radius_[c.i], radius_[c.j]);
+    if (c.record.peakOverlap > smaller && !c.record.beyondRadius) [[unlikely]] {
+      c.record.beyondRadius = true;
+      const int smallest = wall || radius_[c.i] <= radius_[c.j] ? c.i : c.j;
+      beyondRadius_.push_back(OverlapBeyondRadius{c.record.first, c.record.second, wall, state_.t, c.geometry.overlap,
+                                                  smaller, spheres_[smallest].id});
+    }
   }
 }
+
+std::vector<OverlapBeyondRadius> World::takeOverlapsBeyondRadius() { return std::exchange(beyondRadius_, {}); }
 
 std::string World::nonFiniteReport(const MotionState& s) const {
   std::ostringstream msg;

@@ -87,6 +87,7 @@ class World final : public Simulation {
   const WorldSettings& settings() const { return settings_; }
   const std::vector<ActiveCollision>& active() const { return active_; }
   std::vector<ContactView> contacts() const override;  // active(), as the outputs read it
+  std::vector<OverlapBeyondRadius> takeOverlapsBeyondRadius() override;
   const CollisionLog& log() const override { return log_; }
   void streamCollisions(CollisionSink* sink) override;
   std::size_t stepCount() const override { return steps_; }
@@ -163,6 +164,7 @@ class World final : public Simulation {
   LinkedCells cells_;
   std::vector<ActiveCollision> active_;
   std::map<Key, double> residual_;  // overlap left by a collision that ended with the pair overlapping
+  std::vector<OverlapBeyondRadius> beyondRadius_;  // found since takeOverlapsBeyondRadius()
   CollisionLog log_;  // with a sink: the records held until every lower id has ended (IdOrderRelease)
   CollisionSink* sink_ = nullptr;
   Observer observer_;
