@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <vector>
 #include <map>
 
 using namespace fracviz;
@@ -89,6 +90,7 @@ TEST_CASE("column: a(nc) by the derivative reading lies closer to event-driven t
   const ConversionDegreeRule constant = ConversionDegreeRule::constant(base);
   const ConversionDegreeRule derivative{ConversionDegreeRule::Kind::Derivative, base, base, 0.95};
   const ConversionDegreeRule scale{ConversionDegreeRule::Kind::Scale, base, 0, 0.95};
+  std::vector<double> hardByNp, derivativeByNp, fixedByNp;
   for (int np : {10, 20}) {
     const double hard = eventDriven(np);
     const double fixed = lost(np, c.fractional(false, constant), c.fractional(true, constant));
@@ -99,5 +101,13 @@ TEST_CASE("column: a(nc) by the derivative reading lies closer to event-driven t
     CHECK(std::abs(byDerivative - hard) < std::abs(fixed - hard));
     CHECK(std::abs(byDerivative - hard) < 0.5 * std::abs(fixed - hard));
     CHECK(std::abs(byScale - hard) > std::abs(fixed - hard) - 0.02);  // no better than constant a
+    hardByNp.push_back(hard);
+    derivativeByNp.push_back(byDerivative);
+    fixedByNp.push_back(fixed);
   }
+  // Fig. 5's curve rises towards event-driven: from np = 10 to 20 by as much as event-driven's
+  // (measured 0.244 against 0.228), where constant a hardly rises (0.010).
+  const double hardRise = hardByNp[1] - hardByNp[0];
+  CHECK(derivativeByNp[1] - derivativeByNp[0] > 0.9 * hardRise);
+  CHECK(fixedByNp[1] - fixedByNp[0] < 0.1 * hardRise);
 }

@@ -1,0 +1,115 @@
+// The words of the paper about Figs. 6-8, asserted on the numbers behind the figures (the scenes'
+// trajectories, velocities and collision log), on scenes/five_particle.json (the paper's k = 1000)
+// and scenes/five_particle_stiff.json (k = 1e6). docs/figures.md gives the measured values; the
+// Fig. 5 claim is in tests/test_column.cpp.
+#include "scene/SceneLoader.hpp"
+#include "scene/WorldBuilder.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <numeric>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using fracviz::Vec3;
+
+namespace {
+
+struct Measured {
+  double largestBend = 0;      // Fig. 6: the largest distance of a path from its chord, over the path's length
+  double jumpShare = 0;        // Fig. 7: the share of particle 1's velocity change in its 8 busiest 0.25 ms windows
+  int overlappingPairs = 0;    // Fig. 8: pairs of collisions whose [t_b, t_e] overlap
+  std::size_t collisions = 0;
+};
+
+constexpr double window = 2.5e-4;  // s: longer than the stiff scene's collisions (0.1-0.2 ms)
+constexpr std::size_t busiest = 8;  // particle 1's four collisions, each over at most two windows
+
+Measured measure(const std::string& sceneFile, const std::string& variant) {
+  fracviz::SceneSpec spec = fracviz::loadScene(fs::path(FRACVIZ_SOURCE_DIR) / "scenes" / sceneFile);
+  auto run = std::find_if(spec.runs.begin(), spec.runs.end(), [&](const fracviz::RunSpec& r) { return r.name == variant; });
+  REQUIRE(run != spec.runs.end());
+  const std::unique_ptr<fracviz::Simulation> sim = fracviz::buildSimulation(*run, 1);
+  const auto n = static_cast<std::size_t>(sim->state().position.cols());
+  std::vector<std::vector<Vec3>> paths(n);
+  std::vector<Vec3> windowStart;  // particle 1's velocity at each window's start
+  auto sample = [&] {
+    for (std::size_t i = 0; i < n; ++i) paths[i].push_back(sim->state().position.col(static_cast<Eigen::Index>(i)));
+    if (sim->time() >= static_cast<double>(windowStart.size()) * window) windowStart.push_back(sim->state().velocity.col(0));
+  };
+  sample();
+  while (sim->time() < run->duration) {
+    sim->step();
+    sample();
+  }
+  windowStart.push_back(sim->state().velocity.col(0));
+  sim->finish();
+
+  Measured m;
+  for (const std::vector<Vec3>& path : paths) {
+    double length = 0, farthest = 0;
+    const Vec3 chord = path.back() - path.front();
+    for (std::size_t k = 1; k < path.size(); ++k) length += (path[k] - path[k - 1]).norm();
+    if (length < 0.01) continue;  // a particle that hardly moved has no path to bend
+    for (const Vec3& x : path) {
+      const Vec3 r = x - path.front();
+      farthest = std::max(farthest, (r - r.dot(chord) / chord.squaredNorm() * chord).norm());
+    }
+    m.largestBend = std::max(m.largestBend, farthest / length);
+  }
+  std::vector<double> changes;
+  for (std::size_t k = 1; k < windowStart.size(); ++k) changes.push_back((windowStart[k] - windowStart[k - 1]).norm());
+  std::sort(changes.begin(), changes.end(), std::greater<>());
+  const double total = std::accumulate(changes.begin(), changes.end(), 0.0);
+  m.jumpShare = std::accumulate(changes.begin(), changes.begin() + std::min(busiest, changes.size()), 0.0) / total;
+  const fracviz::CollisionLog& log = sim->log();
+  m.collisions = log.size();
+  for (std::size_t a = 0; a < log.size(); ++a)
+    for (std::size_t b = a + 1; b < log.size(); ++b)
+      if (log[a].beginTime < log[b].endTime && log[b].beginTime < log[a].endTime) ++m.overlappingPairs;
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("Fig. 6: at strong repulsion (a = 0.01) the particles fly apart on straight paths", "[paper][friction]") {
+  // The paper: "linear" paths at a = 0.01, "different" at 0.97. Measured: 2.4 % at the paper's k,
+  // 2.9 % at k = 1e6 (particle 1's path, turned a little at each of its collisions).
+  for (const char* scene : {"five_particle.json", "five_particle_stiff.json"}) {
+    const Measured strong = measure(scene, "a=0.01");
+    CAPTURE(scene, strong.largestBend);
+    CHECK(strong.largestBend < 0.04);
+  }
+}
+
+TEST_CASE("Fig. 7 at k = 1e6: particle 1's velocity jumps at a = 0.01 and changes continuously at a = 0.97",
+          "[paper][friction]") {
+  // Measured: 1.00 and 0.43 (at the paper's k, a = 0.01: 0.34, no jumps).
+  const Measured strong = measure("five_particle_stiff.json", "a=0.01"), weak = measure("five_particle_stiff.json", "a=0.97");
+  CAPTURE(strong.jumpShare, weak.jumpShare);
+  CHECK(strong.jumpShare > 0.95);
+  CHECK(weak.jumpShare < 0.6);
+}
+
+TEST_CASE("Fig. 8 at k = 1e6: binary collisions at a = 0.01, overlapping ones at a = 0.97", "[paper][friction]") {
+  const Measured strong = measure("five_particle_stiff.json", "a=0.01"), weak = measure("five_particle_stiff.json", "a=0.97");
+  CAPTURE(strong.overlappingPairs, weak.overlappingPairs, strong.collisions, weak.collisions);  // measured: 0 and 8
+  CHECK(strong.collisions == 5);
+  CHECK(strong.overlappingPairs == 0);
+  CHECK(weak.overlappingPairs >= 3);
+}
+
+TEST_CASE("Figs. 7-8 at the paper's k = 1000: the collisions at a = 0.01 overlap, so its binary collisions need a stiffer k",
+          "[paper][friction]") {
+  // What the stiff scene is for: with the paper's own k the a = 0.01 collisions last about 4 ms,
+  // while particle 1 reaches spheres 3 and 2 within 0.3 ms.
+  const Measured strong = measure("five_particle.json", "a=0.01");
+  CAPTURE(strong.overlappingPairs, strong.jumpShare);  // measured: 8 overlapping pairs, jump share 0.34
+  CHECK(strong.overlappingPairs > 0);
+  CHECK(strong.jumpShare < 0.6);
+}
