@@ -123,6 +123,8 @@ FrictionParameters parseFriction(JsonReader r) {
   if (const auto d = r.optional("direction"))
     p.direction = d->oneOf({"vector", "per-component"}) == 0 ? FrictionDirection::Vector : FrictionDirection::PerComponent;
   if (const auto lever = r.optional("rollingLever")) p.rollingLever = lever->nonNegative();
+  if (const auto torque = r.optional("rollingTorque"))
+    p.rollingTorque = torque->oneOf({"opposing", "eq3711"}) == 0 ? RollingTorque::Opposing : RollingTorque::Eq3711;
   r.finish();
   return p;
 }

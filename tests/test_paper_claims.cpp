@@ -2,16 +2,23 @@
 // trajectories, velocities and collision log), on scenes/five_particle.json (the paper's k = 1000)
 // and scenes/five_particle_stiff.json (k = 1e6). docs/figures.md gives the measured values; the
 // Fig. 5 claim is in tests/test_column.cpp.
+#include "RunFracviz.hpp"
+#include "TempDir.hpp"
+
 #include "scene/SceneLoader.hpp"
 #include "scene/WorldBuilder.hpp"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <functional>
+#include <map>
 #include <numeric>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -112,4 +119,51 @@ TEST_CASE("Figs. 7-8 at the paper's k = 1000: the collisions at a = 0.01 overlap
   CAPTURE(strong.overlappingPairs, strong.jumpShare);  // measured: 8 overlapping pairs, jump share 0.34
   CHECK(strong.overlappingPairs > 0);
   CHECK(strong.jumpShare < 0.6);
+}
+
+namespace {
+
+// The largest |(w_xi, w_eta)| of particle 1 in the frame of its contact with particle 5
+// (local_frame.csv), per variant, from a run of `scene` with friction.spheres.rollingTorque set.
+std::map<std::string, double> tangentialSpinIn15Frame(const std::string& scene, const std::string& rollingTorque) {
+  TempDir tmp;
+  auto json = nlohmann::json::parse(fracviz_test::slurp(fs::path(FRACVIZ_SOURCE_DIR) / "scenes" / scene));
+  json["friction"]["spheres"]["rollingTorque"] = rollingTorque;
+  const fs::path file = tmp.path() / "scene.json", output = tmp.path() / "out";
+  std::ofstream(file) << json.dump();
+  const fracviz_test::Outcome o = fracviz_test::fracviz({file.string(), "-q", "--no-figures", "-o", output.string()}, tmp.path());
+  INFO("stderr: " << o.err);
+  REQUIRE(o.exitCode == 0);
+  std::map<std::string, double> largest;
+  for (const char* variant : {"a=0.01", "a=0.97"}) {
+    std::istringstream rows(fracviz_test::slurp(output / variant / "local_frame.csv"));
+    std::string row;
+    std::getline(rows, row);  // time,pair,w_xi,w_eta,w_zeta
+    double most = 0;
+    while (std::getline(rows, row)) {
+      std::vector<std::string> field;
+      std::istringstream cells(row);
+      for (std::string cell; std::getline(cells, cell, ',');) field.push_back(cell);
+      REQUIRE(field.size() == 5);
+      most = std::max(most, std::hypot(std::stod(field[2]), std::stod(field[3])));
+    }
+    largest[variant] = most;
+  }
+  return largest;
+}
+
+}  // namespace
+
+TEST_CASE("Fig. 7's local frame: eq3711 as printed gives the paper's smaller w_xi, w_eta at a = 0.01 (at k = 1e6), "
+          "the opposing torque the reverse",
+          "[paper][friction][cli]") {
+  // The paper: particle 1's w_xi and w_eta in the 1-5 frame are smaller at a = 0.01 than at 0.97.
+  // Measured at k = 1e6: 6.0 against 9.3 rad/s with eq3711 as printed, 12.1 against 4.2 with the
+  // default torque opposing the rolling; at the paper's k = 1000 neither (31.8 against 6.6, 15.7
+  // against 3.6). docs/physics.md says why the default stays.
+  const auto printed = tangentialSpinIn15Frame("five_particle_stiff.json", "eq3711");
+  const auto opposing = tangentialSpinIn15Frame("five_particle_stiff.json", "opposing");
+  CAPTURE(printed.at("a=0.01"), printed.at("a=0.97"), opposing.at("a=0.01"), opposing.at("a=0.97"));
+  CHECK(printed.at("a=0.01") < printed.at("a=0.97"));
+  CHECK(opposing.at("a=0.01") > 2 * opposing.at("a=0.97"));
 }

@@ -30,6 +30,7 @@ TangentialKinematics tangentialKinematics(const ContactGeometry& g, const Relati
   const Vec3 w = wi - wj;
   k.spin = w.dot(n);
   k.rolling = w - k.spin * n;
+  k.rotational = u.rotational - u.rotational.dot(n) * n;
   const double torsionSpeed = 0.5 * g.width * std::abs(k.spin);
   k.lambda = torsionSpeed > 0 ? k.slip.norm() / torsionSpeed : std::numeric_limits<double>::infinity();
   return k;
@@ -83,8 +84,16 @@ TangentialLoad torsionSliding(const FrictionParameters& p, const ContactGeometry
   return load;
 }
 
-Vec3 rollingResistance(const FrictionParameters& p, const ContactGeometry& g, const TangentialKinematics& k,
-                       double normalForce, const RotationalStop& stop) {
+Vec3 rollingResistance(const FrictionParameters& p, const ContactGeometry& g, const ContactFrame& frame,
+                       const TangentialKinematics& k, double normalForce, const RotationalStop& stop) {
+  if (p.rollingTorque == RollingTorque::Eq3711) {
+    // ss' = |eta| [sgn u_eta^rot, sgn u_xi^rot, 0] and N' = [0, 0, -R] (the normal force on i points
+    // from j to i), so ss' x N' = |eta| R [-sgn u_xi^rot, sgn u_eta^rot, 0].
+    const double lever = p.rollingLever * g.width * normalForce;
+    const double xi = smoothedSign(k.rotational.dot(frame.xi), p.eps1, p.eps2);
+    const double eta = smoothedSign(k.rotational.dot(frame.eta), p.eps1, p.eps2);
+    return lever * (-xi * frame.xi + eta * frame.eta);
+  }
   const double rate = k.rolling.norm();
   if (rate == 0) return Vec3::Zero();
   const double magnitude = std::min(maximumRollingResistance(p, g, normalForce), stop.torqueToStop(rate));

@@ -19,6 +19,13 @@ enum class FrictionDirection {
   PerComponent,  // eq36 as written: sgn~ of each tangent component; up to sqrt(2) mu N, frame-dependent
 };
 
+// Which way eq44's rolling-resistance torque ss x N acts.
+enum class RollingTorque {
+  Opposing,  // against the relative rolling, the offset along the rolling direction (default)
+  Eq3711,    // eq3711 as printed: the xi offset from sgn u_eta^rot, the eta offset from sgn u_xi^rot, so
+             // the torque about xi follows the rolling about eta: perpendicular to the rotation
+};
+
 struct FrictionParameters {
   double staticCoefficient = 0;   // mu_s; 0: frictionless
   double dynamicCoefficient = 0;  // mu_d
@@ -27,6 +34,7 @@ struct FrictionParameters {
   double eps2 = 1e-4;             // eq47 end of the ramp [m/s]
   FrictionDirection direction = FrictionDirection::Vector;
   double rollingLever = 0.5;      // eq44: the pressure offset as a fraction of the width, at most 1/2 on the patch
+  RollingTorque rollingTorque = RollingTorque::Opposing;
   bool enabled() const { return staticCoefficient > 0; }
   double coefficient(double slipSpeed) const;  // eq361
 };
@@ -36,6 +44,7 @@ struct TangentialKinematics {
   Vec3 slip = Vec3::Zero();     // tangential part of the contact-point relative velocity (eq28's u_lin - u_rot)
   double spin = 0;              // (w_i - w_j) . n: relative rotation about the normal (torsion)
   Vec3 rolling = Vec3::Zero();  // tangential part of w_i - w_j: relative rolling
+  Vec3 rotational = Vec3::Zero();  // tangential part of u_rot, the contact point's velocity from the rotations
   double lambda = 0;            // eq363: |slip| / (w/2 |spin|) (infinite without spin or width)
 };
 TangentialKinematics tangentialKinematics(const ContactGeometry& g, const RelativeVelocity& u, const Vec3& wi,
@@ -69,9 +78,11 @@ Vec3 heldTorsionTorque(const FrictionParameters& p, const ContactGeometry& g, co
                        double normalForce, const RotationalStop& stop);
 
 // Rolling resistance (eq44's ss x N) on i: opposite to the relative rolling, lever * width * N, at
-// most the torque that stops the rolling within one step.
-Vec3 rollingResistance(const FrictionParameters& p, const ContactGeometry& g, const TangentialKinematics& k,
-                       double normalForce, const RotationalStop& stop);
+// most the torque that stops the rolling within one step. With RollingTorque::Eq3711, eq3711 as
+// printed instead, in the contact's frame: lever * width * N on each tangent axis, signed by eq47 on
+// the other axis's component of u_rot, and no stop (it does not oppose the rotation).
+Vec3 rollingResistance(const FrictionParameters& p, const ContactGeometry& g, const ContactFrame& frame,
+                       const TangentialKinematics& k, double normalForce, const RotationalStop& stop);
 
 // Whether the two torques above hold the relative rotation at rest (each below its maximum, or the
 // rotation inside eq47's dead zone): the contact is then static rather than rolling.

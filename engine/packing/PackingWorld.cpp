@@ -288,7 +288,7 @@ bool tangentialLoads(PackingFriction& f, const FrictionParameters& p, const Cont
       f.state = FrictionState::Rolling;
   }
   f.slip = k.slip;
-  const Vec3 resistance = rollingResistance(p, g, k, R, stop);  // in every state
+  const Vec3 resistance = rollingResistance(p, g, f.frame, k, R, stop);  // in every state
   if (f.state == FrictionState::Sliding) {
     load = torsionSliding(p, g, f.frame, k, R);
     load.torqueI += resistance;

@@ -127,9 +127,10 @@ void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& ou
     const TangentialKinematics kin = tangentialKinematics(g, relativeVelocity(g, s.velocity.col(c.i), wi, vj, wj), wi, wj);
     const FrictionParameters& p = *c.frictionLaw;
     const RotationalStop stop = rotationalStopOf(c);
-    const Vec3 resistance = rollingResistance(p, g, kin, R, stop);
+    const ContactFrame frame = c.frame.transported(g.normal);
+    const Vec3 resistance = rollingResistance(p, g, frame, kin, R, stop);
     if (c.friction == FrictionState::Sliding) {
-      const TangentialLoad load = torsionSliding(p, g, c.frame.transported(g.normal), kin, R);
+      const TangentialLoad load = torsionSliding(p, g, frame, kin, R);
       apply(c, load.force, load.torqueI + resistance, load.torqueJ - resistance);
       if (loads) (*loads)[k].force = load.force;
       continue;
