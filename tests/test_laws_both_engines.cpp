@@ -249,22 +249,35 @@ TEST_CASE("a = 1: Def. 3 ends the collision once, with the pair stopped, on both
   // second collision at the same instant, unfinished at the end of the run.
   const bool wall = GENERATE(false, true);
   const Engine engine = GENERATE(Engine::World, Engine::Packing);
-  CAPTURE(wall, engine == Engine::World ? "World" : "PackingWorld");
+  // The packing engine without a collision log too: the physics may not depend on the log.
+  const bool logged = engine == Engine::World ? true : GENERATE(true, false);
+  CAPTURE(wall, engine == Engine::World ? "World" : "PackingWorld", logged);
   testing::TwoBody setup;
   setup.timeStep = 2e-6;
   setup.withWall = wall;
   setup.gap = 1e-8;
   const auto law = std::make_shared<FractionalLaw>(5000, 0.1, 1.0);
   std::unique_ptr<Simulation> sim = testing::makeTwoBody(setup, law);
+  PackingWorld* packing = nullptr;
   if (engine == Engine::Packing) {
     PackingSettings s;
     s.timeStep = setup.timeStep;
-    sim = std::make_unique<PackingWorld>(sim->spheres(), sim->walls(), sim->state(), Interactions{law, law}, s);
+    s.collisionLog = logged;
+    auto made = std::make_unique<PackingWorld>(sim->spheres(), sim->walls(), sim->state(), Interactions{law, law}, s);
+    packing = made.get();
+    sim = std::move(made);
   }
   while (sim->time() < 3e-3) sim->step();
   const Vec3 v = sim->state().velocity.col(0) - (wall ? Vec3::Zero() : Vec3(sim->state().velocity.col(1)));
   const double approach = wall ? v.dot(-sim->walls().front().normal) : v.dot(sim->pairGeometry(0, 1).normal);
+  CHECK(std::abs(approach) < 1e-15);  // stopped, and it stays stopped
+  CHECK(sim->contacts().empty());  // no second collision going on
+  if (packing) CHECK(packing->endedCount() == 1);
   sim->finish();
+  if (!logged) {
+    CHECK(sim->log().empty());
+    return;
+  }
   REQUIRE(sim->log().size() == 1);
   const CollisionRecord& r = sim->log().front();
   CHECK(r.end == EndCriterion::ForceDecayed);
@@ -272,7 +285,6 @@ TEST_CASE("a = 1: Def. 3 ends the collision once, with the pair stopped, on both
   CHECK(r.normalVelocityEnd == 0);
   CHECK(r.restitution() == 0);
   CHECK(!std::signbit(r.restitution()));
-  CHECK(std::abs(approach) < 1e-15);  // and it stays stopped
 }
 
 TEST_CASE("Walton-Braun: a re-contact reloads on k2 from the pair's plastic state, on both engines",

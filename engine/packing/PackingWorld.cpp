@@ -102,7 +102,13 @@ struct PackingEnded {
   int i = 0, j = 0;
   bool wall = false;
   CollisionRecord record;
+  bool logged = true;  // false: without a collision log, kept only for its stick (stillClosing)
 };
+
+namespace {
+// A Def. 3 end with the pair still closing in (within restTolerance): PackingWorld::stick stops it.
+bool stillClosing(const CollisionRecord& r) { return r.end == EndCriterion::ForceDecayed && r.normalVelocityEnd > 0; }
+}  // namespace
 
 // The friction of a collision in progress (World's ActiveCollision has the same), at the last step.
 struct PackingFriction {
@@ -468,6 +474,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
             [&](CollisionRecord& record) {
               if (!logging) {
                 ++unlogged;
+                if (stillClosing(record)) ended.push_back(PackingEnded{static_cast<int>(i), jj, false, record, false});
                 return;
               }
               const Vec3 wi = w.col(ii), wj = w.col(jj);
@@ -557,6 +564,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
             [&](CollisionRecord& record) {
               if (!logging) {
                 ++unlogged;
+                if (stillClosing(record)) ended.push_back(PackingEnded{static_cast<int>(i), wi, true, record, false});
                 return;
               }
               const Vec3 omega = w.col(ii);
@@ -697,14 +705,15 @@ void PackingWorld::collectEnded() {
     endedByThread_[k].clear();
   }
   if (all.empty()) return;
-  ended_ += all.size();
+  ended_ += static_cast<std::size_t>(std::count_if(all.begin(), all.end(), [](const PackingEnded& e) { return e.logged; }));
   // The thread count must not change the log: order by sphere, then pairs before walls, then partner.
   std::sort(all.begin(), all.end(), [](const PackingEnded& a, const PackingEnded& b) {
     return std::tie(a.i, a.wall, a.j) < std::tie(b.i, b.wall, b.j);
   });
   for (PackingEnded& e : all) {
     CollisionRecord& r = e.record;
-    if (r.end == EndCriterion::ForceDecayed && r.normalVelocityEnd > 0) stick(e);
+    if (stillClosing(r)) stick(e);
+    if (!e.logged) continue;
     r.first = spheres_[static_cast<std::size_t>(e.i)].id;
     r.second = e.wall ? walls_[static_cast<std::size_t>(e.j)].id : spheres_[static_cast<std::size_t>(e.j)].id;
     logRecord(r);
