@@ -86,7 +86,7 @@ Measured measure(const std::string& sceneFile, const std::string& variant) {
 
 TEST_CASE("Fig. 6: at strong repulsion (a = 0.01) the particles fly apart on straight paths", "[paper][friction]") {
   // The paper: "linear" paths at a = 0.01, "different" at 0.97. Measured: 2.4 % at the paper's k,
-  // 2.9 % at k = 1e6 (particle 1's path, turned a little at each of its collisions).
+  // 2.9 % at k = 1e6 (a path turns a little at each collision).
   for (const char* scene : {"five_particle.json", "five_particle_stiff.json"}) {
     const Measured strong = measure(scene, "a=0.01");
     CAPTURE(scene, strong.largestBend);
