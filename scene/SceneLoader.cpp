@@ -308,11 +308,7 @@ RunSpec parseRun(const json& document, Header& header) {
     if (const auto x = collision->optional("locateTolerance")) run.settings.locateTolerance = x->inInterval(0, false, 1e-3, true);
     if (const auto x = collision->optional("decayThreshold")) run.settings.decayThreshold = x->inInterval(0, false, 1, false);
     if (const auto x = collision->optional("touchTolerance")) run.settings.touchTolerance = x->inInterval(0, true, 1e-3, true);
-    if (const auto x = collision->optional("overlapBeyondRadius")) {
-      const json& v = x->value();
-      if (!v.is_string() || (v != "warn" && v != "error")) x->fail("must be one of warn, error");
-      run.overlapBeyondRadiusFails = v == "error";
-    }
+    if (const auto x = collision->optional("overlapBeyondRadius")) run.overlapBeyondRadiusFails = x->oneOf({"warn", "error"}) == 1;
     collision->finish();
   }
 
