@@ -57,11 +57,12 @@ Writes, under DIR (default: output/<scene name>/ in the current directory):
                              finished: the whole state, to continue with --restart
                              (removed once every variant is complete)
 Each file is written as <name>.partial and renamed when complete. A scene without
-"variants" runs once as the variant "base". The scene format is docs/scenes.md, the
-VTK and HDF5 layout docs/output-format.md. DIR must be new or empty, or --force given:
-it clears only a folder a fracviz run wrote (its .fracviz-run marker), and only that run's
-files; a folder in use by another fracviz is refused (docs/scenes.md, "What fracviz
-promises about your files").
+"variants" runs once as the variant "base". The scene format, with the unit of every
+key (SI: m, s, kg, and each law's k and c), is docs/scenes.md; the VTK and HDF5 layout,
+with the unit of every field, docs/output-format.md. DIR must be new or empty, or
+--force given: it clears only a folder a fracviz run wrote (its .fracviz-run marker),
+and only that run's files; a folder in use by another fracviz is refused
+(docs/scenes.md, "What fracviz promises about your files").
 
 Exit codes:
   0  success

@@ -43,6 +43,36 @@ struct CollisionRow {
       normalVelocityEnd, restitution;
 };
 
+// The columns of /collisions: name, place in CollisionRow, kind, and the unit each one's
+// `units.<name>` attribute gives ("1": a number without unit, "": an id or a name).
+enum class ColumnKind { Int, Double, Criterion, Outcome };
+struct CollisionColumn {
+  const char* name;
+  std::size_t offset;
+  ColumnKind kind;
+  const char* unit;
+};
+constexpr CollisionColumn collisionColumns[] = {
+    {"id", offsetof(CollisionRow, id), ColumnKind::Int, ""},
+    {"first", offsetof(CollisionRow, first), ColumnKind::Int, ""},
+    {"second", offsetof(CollisionRow, second), ColumnKind::Int, ""},
+    {"with_wall", offsetof(CollisionRow, withWall), ColumnKind::Int, "1"},
+    {"t_begin", offsetof(CollisionRow, beginTime), ColumnKind::Double, "s"},
+    {"t_end", offsetof(CollisionRow, endTime), ColumnKind::Double, "s"},
+    {"collisional_time", offsetof(CollisionRow, collisionalTime), ColumnKind::Double, "s"},
+    {"end_criterion", offsetof(CollisionRow, endCriterion), ColumnKind::Criterion, ""},
+    {"outcome", offsetof(CollisionRow, outcome), ColumnKind::Outcome, ""},
+    {"deformed", offsetof(CollisionRow, deformed), ColumnKind::Int, "1"},
+    {"peak_force", offsetof(CollisionRow, peakForce), ColumnKind::Double, "N"},
+    {"min_force", offsetof(CollisionRow, minForce), ColumnKind::Double, "N"},
+    {"peak_overlap", offsetof(CollisionRow, peakOverlap), ColumnKind::Double, "m"},
+    {"residual_overlap", offsetof(CollisionRow, residualOverlap), ColumnKind::Double, "m"},
+    {"reference_overlap", offsetof(CollisionRow, referenceOverlap), ColumnKind::Double, "m"},
+    {"u_normal_begin", offsetof(CollisionRow, normalVelocityBegin), ColumnKind::Double, "m/s"},
+    {"u_normal_end", offsetof(CollisionRow, normalVelocityEnd), ColumnKind::Double, "m/s"},
+    {"restitution", offsetof(CollisionRow, restitution), ColumnKind::Double, "1"},
+};
+
 void copyText(char* to, std::size_t size, std::string_view text) {
   std::memset(to, 0, size);
   std::memcpy(to, text.data(), std::min(size - 1, text.size()));
@@ -343,32 +373,13 @@ struct Hdf5RunWriter::Impl {
     fail.check(H5Tset_size(criterionType, sizeof(CollisionRow::endCriterion)), "collision type");
     Id outcomeType = fail.check(H5Tcopy(H5T_C_S1), H5Tclose, "collision type");
     fail.check(H5Tset_size(outcomeType, sizeof(CollisionRow::outcome)), "collision type");
-    struct Column {
-      const char* name;
-      std::size_t offset;
-      hid_t type;
-    };
-    const Column columns[] = {
-        {"id", HOFFSET(CollisionRow, id), H5T_NATIVE_INT},
-        {"first", HOFFSET(CollisionRow, first), H5T_NATIVE_INT},
-        {"second", HOFFSET(CollisionRow, second), H5T_NATIVE_INT},
-        {"with_wall", HOFFSET(CollisionRow, withWall), H5T_NATIVE_INT},
-        {"t_begin", HOFFSET(CollisionRow, beginTime), H5T_NATIVE_DOUBLE},
-        {"t_end", HOFFSET(CollisionRow, endTime), H5T_NATIVE_DOUBLE},
-        {"collisional_time", HOFFSET(CollisionRow, collisionalTime), H5T_NATIVE_DOUBLE},
-        {"end_criterion", HOFFSET(CollisionRow, endCriterion), criterionType},
-        {"outcome", HOFFSET(CollisionRow, outcome), outcomeType},
-        {"deformed", HOFFSET(CollisionRow, deformed), H5T_NATIVE_INT},
-        {"peak_force", HOFFSET(CollisionRow, peakForce), H5T_NATIVE_DOUBLE},
-        {"min_force", HOFFSET(CollisionRow, minForce), H5T_NATIVE_DOUBLE},
-        {"peak_overlap", HOFFSET(CollisionRow, peakOverlap), H5T_NATIVE_DOUBLE},
-        {"residual_overlap", HOFFSET(CollisionRow, residualOverlap), H5T_NATIVE_DOUBLE},
-        {"reference_overlap", HOFFSET(CollisionRow, referenceOverlap), H5T_NATIVE_DOUBLE},
-        {"u_normal_begin", HOFFSET(CollisionRow, normalVelocityBegin), H5T_NATIVE_DOUBLE},
-        {"u_normal_end", HOFFSET(CollisionRow, normalVelocityEnd), H5T_NATIVE_DOUBLE},
-        {"restitution", HOFFSET(CollisionRow, restitution), H5T_NATIVE_DOUBLE},
-    };
-    for (const Column& c : columns) fail.check(H5Tinsert(memType, c.name, c.offset, c.type), "collision type");
+    for (const CollisionColumn& c : collisionColumns) {
+      const hid_t type = c.kind == ColumnKind::Int         ? H5T_NATIVE_INT
+                         : c.kind == ColumnKind::Double    ? H5T_NATIVE_DOUBLE
+                         : c.kind == ColumnKind::Criterion ? static_cast<hid_t>(criterionType)
+                                                           : static_cast<hid_t>(outcomeType);
+      fail.check(H5Tinsert(memType, c.name, c.offset, type), "collision type");
+    }
     return memType;
   }
 
@@ -443,6 +454,8 @@ struct Hdf5RunWriter::Impl {
     fail.check(H5Tpack(fileType), "collision type");
 
     Id d = extendible(file, "collisions", {}, fileType, sizeof(CollisionRow), nullptr, 1024);
+    for (const CollisionColumn& c : collisionColumns)
+      if (*c.unit) setText(d, ("units." + std::string(c.name)).c_str(), c.unit);
     flushSpill();
     closeSpill();
     const hsize_t n = spilled + log.size();

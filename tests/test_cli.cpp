@@ -141,6 +141,7 @@ TEST_CASE("the help explains the outputs and the exit codes", "[cli]") {
   CHECK(o.out.find("figures/<name>.png") != std::string::npos);
   CHECK(o.out.find("--draw-only") != std::string::npos);
   CHECK(o.out.find("--frames") != std::string::npos);
+  CHECK(o.out.find("The scene format, with the unit of every\nkey") != std::string::npos);  // where the units are
 }
 
 TEST_CASE("the version flag prints the project version", "[cli]") {

@@ -539,6 +539,15 @@ TEST_CASE("a short 3D run: the VTK frames, the collections and run.h5 hold the e
     CHECK(H5Tget_nmembers(fileType) == 18);
     CHECK(H5Tget_member_index(fileType, "collisional_time") == 6);
     CHECK(H5Tget_member_index(fileType, "restitution") == 17);
+    // Each column with a unit says it (docs/output-format.md).
+    CHECK(readTextAttribute(table, "units.t_begin") == "s");
+    CHECK(readTextAttribute(table, "units.collisional_time") == "s");
+    CHECK(readTextAttribute(table, "units.peak_force") == "N");
+    CHECK(readTextAttribute(table, "units.min_force") == "N");
+    CHECK(readTextAttribute(table, "units.peak_overlap") == "m");
+    CHECK(readTextAttribute(table, "units.u_normal_end") == "m/s");
+    CHECK(readTextAttribute(table, "units.restitution") == "1");
+    CHECK(H5Aexists(table, "units.id") == 0);  // an id has no unit
     const hid_t text = H5Tcopy(H5T_C_S1);
     H5Tset_size(text, 32);
     const hid_t rowType = H5Tcreate(H5T_COMPOUND, sizeof(Row));
