@@ -43,34 +43,54 @@ struct CollisionRow {
       normalVelocityEnd, restitution;
 };
 
-// The columns of /collisions: name, place in CollisionRow, kind, and the unit each one's
-// `units.<name>` attribute gives ("1": a number without unit, "": an id or a name).
+// The columns of /collisions: name, place in CollisionRow, kind, the unit each one's
+// `units.<name>` attribute gives ("1": a number without unit, "": an id or a name, no attribute)
+// and its `description.<name>`.
 enum class ColumnKind { Int, Double, Criterion, Outcome };
 struct CollisionColumn {
   const char* name;
   std::size_t offset;
   ColumnKind kind;
   const char* unit;
+  const char* description;
 };
 constexpr CollisionColumn collisionColumns[] = {
-    {"id", offsetof(CollisionRow, id), ColumnKind::Int, ""},
-    {"first", offsetof(CollisionRow, first), ColumnKind::Int, ""},
-    {"second", offsetof(CollisionRow, second), ColumnKind::Int, ""},
-    {"with_wall", offsetof(CollisionRow, withWall), ColumnKind::Int, "1"},
-    {"t_begin", offsetof(CollisionRow, beginTime), ColumnKind::Double, "s"},
-    {"t_end", offsetof(CollisionRow, endTime), ColumnKind::Double, "s"},
-    {"collisional_time", offsetof(CollisionRow, collisionalTime), ColumnKind::Double, "s"},
-    {"end_criterion", offsetof(CollisionRow, endCriterion), ColumnKind::Criterion, ""},
-    {"outcome", offsetof(CollisionRow, outcome), ColumnKind::Outcome, ""},
-    {"deformed", offsetof(CollisionRow, deformed), ColumnKind::Int, "1"},
-    {"peak_force", offsetof(CollisionRow, peakForce), ColumnKind::Double, "N"},
-    {"min_force", offsetof(CollisionRow, minForce), ColumnKind::Double, "N"},
-    {"peak_overlap", offsetof(CollisionRow, peakOverlap), ColumnKind::Double, "m"},
-    {"residual_overlap", offsetof(CollisionRow, residualOverlap), ColumnKind::Double, "m"},
-    {"reference_overlap", offsetof(CollisionRow, referenceOverlap), ColumnKind::Double, "m"},
-    {"u_normal_begin", offsetof(CollisionRow, normalVelocityBegin), ColumnKind::Double, "m/s"},
-    {"u_normal_end", offsetof(CollisionRow, normalVelocityEnd), ColumnKind::Double, "m/s"},
-    {"restitution", offsetof(CollisionRow, restitution), ColumnKind::Double, "1"},
+    {"id", offsetof(CollisionRow, id), ColumnKind::Int, "",
+     "the collision's number (collisions.csv's id)"},
+    {"first", offsetof(CollisionRow, first), ColumnKind::Int, "",
+     "the first body's sphere id"},
+    {"second", offsetof(CollisionRow, second), ColumnKind::Int, "",
+     "the second body's sphere id, or the wall's id if with_wall"},
+    {"with_wall", offsetof(CollisionRow, withWall), ColumnKind::Int, "1",
+     "1 for a sphere-wall collision"},
+    {"t_begin", offsetof(CollisionRow, beginTime), ColumnKind::Double, "s",
+     "begin time t_b (Def. 1)"},
+    {"t_end", offsetof(CollisionRow, endTime), ColumnKind::Double, "s",
+     "end time t_e (Defs. 2-3), NaN if unfinished"},
+    {"collisional_time", offsetof(CollisionRow, collisionalTime), ColumnKind::Double, "s",
+     "t_e - t_b"},
+    {"end_criterion", offsetof(CollisionRow, endCriterion), ColumnKind::Criterion, "",
+     "how it ended: eq24, eq25, eq26 or unfinished"},
+    {"outcome", offsetof(CollisionRow, outcome), ColumnKind::Outcome, "",
+     "what it did at t_e (Defs. 4-6)"},
+    {"deformed", offsetof(CollisionRow, deformed), ColumnKind::Int, "1",
+     "1 if it ended with the bodies still overlapping (Def. 5)"},
+    {"peak_force", offsetof(CollisionRow, peakForce), ColumnKind::Double, "N",
+     "the largest normal force applied"},
+    {"min_force", offsetof(CollisionRow, minForce), ColumnKind::Double, "N",
+     "the most negative raw force of the law (below 0: it turned attractive)"},
+    {"peak_overlap", offsetof(CollisionRow, peakOverlap), ColumnKind::Double, "m",
+     "the largest overlap"},
+    {"residual_overlap", offsetof(CollisionRow, residualOverlap), ColumnKind::Double, "m",
+     "the overlap at t_e"},
+    {"reference_overlap", offsetof(CollisionRow, referenceOverlap), ColumnKind::Double, "m",
+     "the overlap it began from (re-contact rule)"},
+    {"u_normal_begin", offsetof(CollisionRow, normalVelocityBegin), ColumnKind::Double, "m/s",
+     "normal relative velocity at t_b, > 0 approaching"},
+    {"u_normal_end", offsetof(CollisionRow, normalVelocityEnd), ColumnKind::Double, "m/s",
+     "normal relative velocity at t_e"},
+    {"restitution", offsetof(CollisionRow, restitution), ColumnKind::Double, "1",
+     "-u_normal_end / u_normal_begin"},
 };
 
 void copyText(char* to, std::size_t size, std::string_view text) {
@@ -140,6 +160,7 @@ struct Hdf5RunWriter::Impl {
   struct Series {
     const char* name = "";
     const char* unit = "";
+    const char* description = "";
     Id dataset;
     int rank = 1;
     std::array<hsize_t, 3> dims{0, 0, 0};
@@ -178,13 +199,14 @@ struct Hdf5RunWriter::Impl {
 
   // A fixed-size dataset written at once (`data` may be null when it has no elements).
   void fixed(hid_t parent, const char* name, std::vector<hsize_t> dims, hid_t fileType, hid_t memType,
-             const void* data, const char* unit) const {
+             const void* data, const char* unit, const char* description) const {
     Id space = fail.check(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose, name);
     Id d = fail.check(H5Dcreate2(parent, name, fileType, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose, name);
     hsize_t elements = 1;
     for (hsize_t n : dims) elements *= n;
     if (elements > 0) fail.check(H5Dwrite(d, memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), name);
     if (unit) setText(d, "units", unit);
+    setText(d, "description", description);
   }
 
   // A dataset with an unlimited first axis, chunked and compressed.
@@ -227,18 +249,21 @@ struct Hdf5RunWriter::Impl {
       const char* name;
       const char* unit;
       bool perSphere;
+      const char* description;
     };
-    const Named named[] = {{&time, "time", "s", false},
-                           {&position, "position", "m", true},
-                           {&velocity, "velocity", "m/s", true},
-                           {&omega, "omega", "rad/s", true},
-                           {&force, "force", "N", true},
-                           {&torque, "torque", "N m", true},
-                           {&energyTranslation, "kinetic_energy_translational", "J", false},
-                           {&energyRotation, "kinetic_energy_rotational", "J", false}};
+    const Named named[] = {
+        {&time, "time", "s", false, "the frame's simulated time"},
+        {&position, "position", "m", true, "centre of each sphere"},
+        {&velocity, "velocity", "m/s", true, "velocity of each sphere"},
+        {&omega, "omega", "rad/s", true, "angular velocity of each sphere"},
+        {&force, "force", "N", true, "sum of the contact forces on each sphere"},
+        {&torque, "torque", "N m", true, "sum of the contact torques on each sphere"},
+        {&energyTranslation, "kinetic_energy_translational", "J", false, "sum of 1/2 m v^2"},
+        {&energyRotation, "kinetic_energy_rotational", "J", false, "sum of 1/2 J omega^2"}};
     for (const Named& n : named) {
       n.series->name = n.name;
       n.series->unit = n.unit;
+      n.series->description = n.description;
       n.series->rank = n.perSphere ? 3 : 1;
       n.series->dims = {0, n.perSphere ? spheres : 0, n.perSphere ? hsize_t{3} : 0};
       all.push_back(n.series);
@@ -255,6 +280,7 @@ struct Hdf5RunWriter::Impl {
   void createSeries() {
     for (Series* s : all) {
       s->dataset = extendible(frames, s->name, innerOf(*s), H5T_IEEE_F64LE, sizeof(double), s->unit, 1024);
+      setText(s->dataset, "description", s->description);
       s->dims[0] = 0;
       frameMemory(*s);
     }
@@ -454,8 +480,11 @@ struct Hdf5RunWriter::Impl {
     fail.check(H5Tpack(fileType), "collision type");
 
     Id d = extendible(file, "collisions", {}, fileType, sizeof(CollisionRow), nullptr, 1024);
-    for (const CollisionColumn& c : collisionColumns)
+    setText(d, "description", "the collision log, one row per collision in order of id (collisions.csv)");
+    for (const CollisionColumn& c : collisionColumns) {
       if (*c.unit) setText(d, ("units." + std::string(c.name)).c_str(), c.unit);
+      setText(d, ("description." + std::string(c.name)).c_str(), c.description);
+    }
     flushSpill();
     closeSpill();
     const hsize_t n = spilled + log.size();
@@ -571,10 +600,10 @@ Hdf5RunWriter::Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& r
       mass.push_back(s.mass);
       inertia.push_back(s.inertia);
     }
-    m.fixed(m.particles, "id", {n}, H5T_STD_I32LE, H5T_NATIVE_INT, ids.data(), nullptr);
-    m.fixed(m.particles, "radius", {n}, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, radius.data(), "m");
-    m.fixed(m.particles, "mass", {n}, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, mass.data(), "kg");
-    m.fixed(m.particles, "inertia", {n}, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, inertia.data(), "kg m^2");
+    m.fixed(m.particles, "id", {n}, H5T_STD_I32LE, H5T_NATIVE_INT, ids.data(), nullptr, "the spheres' ids in the scene");
+    m.fixed(m.particles, "radius", {n}, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, radius.data(), "m", "radius");
+    m.fixed(m.particles, "mass", {n}, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, mass.data(), "kg", "mass");
+    m.fixed(m.particles, "inertia", {n}, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, inertia.data(), "kg m^2", "moment of inertia, 2/5 m r^2");
 
     const std::vector<Wall>& walls = world.walls();
     const auto w = static_cast<hsize_t>(walls.size());
@@ -586,9 +615,9 @@ Hdf5RunWriter::Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& r
       points.insert(points.end(), wall.point.data(), wall.point.data() + 3);
       normals.insert(normals.end(), wall.normal.data(), wall.normal.data() + 3);
     }
-    m.fixed(m.walls, "id", {w}, H5T_STD_I32LE, H5T_NATIVE_INT, wallIds.data(), nullptr);
-    m.fixed(m.walls, "point", {w, 3}, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, points.data(), "m");
-    m.fixed(m.walls, "normal", {w, 3}, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, normals.data(), nullptr);
+    m.fixed(m.walls, "id", {w}, H5T_STD_I32LE, H5T_NATIVE_INT, wallIds.data(), nullptr, "the walls' ids in the scene");
+    m.fixed(m.walls, "point", {w, 3}, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, points.data(), "m", "a point of the plane");
+    m.fixed(m.walls, "normal", {w, 3}, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, normals.data(), nullptr, "unit normal, towards the free side");
 
     m.frames = m.group("frames");
     m.spheres = n;

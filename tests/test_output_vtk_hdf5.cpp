@@ -491,6 +491,8 @@ TEST_CASE("a short 3D run: the VTK frames, the collections and run.h5 hold the e
 
     // Chunked, compressed, extendible.
     const hid_t position = H5Dopen2(file, "/frames/position", H5P_DEFAULT);
+    CHECK(readTextAttribute(position, "units") == "m");
+    CHECK(readTextAttribute(position, "description") == "centre of each sphere");
     const hid_t plist = H5Dget_create_plist(position);
     CHECK(H5Pget_layout(plist) == H5D_CHUNKED);
     bool deflate = false;
@@ -548,6 +550,8 @@ TEST_CASE("a short 3D run: the VTK frames, the collections and run.h5 hold the e
     CHECK(readTextAttribute(table, "units.u_normal_end") == "m/s");
     CHECK(readTextAttribute(table, "units.restitution") == "1");
     CHECK(H5Aexists(table, "units.id") == 0);  // an id has no unit
+    CHECK(readTextAttribute(table, "description.t_begin") == "begin time t_b (Def. 1)");
+    CHECK(!readTextAttribute(table, "description.restitution").empty());
     const hid_t text = H5Tcopy(H5T_C_S1);
     H5Tset_size(text, 32);
     const hid_t rowType = H5Tcreate(H5T_COMPOUND, sizeof(Row));
