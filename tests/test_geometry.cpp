@@ -1,4 +1,4 @@
-// Contact geometry (PAPER_NOTES section 1): lens geometry, the contact point, the local frame,
+// Contact geometry (docs/physics.md, "Geometry of a contact"): lens geometry, the contact point, the local frame,
 // the relative velocity at the contact point, and the linked-cell search.
 #include "engine/core/ContactFrame.hpp"
 #include "engine/core/ContactGeometry.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// Geometry of one contact as a pure function of the two bodies (PAPER_NOTES section 1).
+// Geometry of one contact as a pure function of the two bodies (docs/physics.md, "Geometry of a contact").
 #include "engine/core/Body.hpp"
 
 namespace fracviz {

@@ -1,5 +1,5 @@
 #pragma once
-// Tangential contact mechanics (PAPER_NOTES section 4): the friction state of a contact
+// Tangential contact mechanics (docs/physics.md, "Friction"): the friction state of a contact
 // (eq28, eq38), coupled torsion-sliding (eq36, eq361-eq363, eq41-eq43, after Farkas et al.), and the
 // rolling-resistance torque (eq44). The rolling state's tangential force is a constraint that needs
 // the other forces on both bodies; World computes it (eq37, eq371).

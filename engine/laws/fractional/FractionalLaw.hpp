@@ -43,7 +43,7 @@ class FractionalLaw final : public NormalLaw {
   // The fast memory on the engine's step, where its constants fit that step (FixedStepMemory::fits).
   std::optional<FixedStepForm> fixedStepForm(double step) const override;
 
-  // K = c^a k^(1-a): the only dimensional group of m zeta'' = -K D^a zeta (PAPER_NOTES section 3).
+  // K = c^a k^(1-a): the only dimensional group of m zeta'' = -K D^a zeta (docs/physics.md, "Normal force laws").
   double coefficient() const { return coefficientFor(rule_.base); }
   double coefficientFor(double a) const;
   double conversionDegree() const { return rule_.base; }
