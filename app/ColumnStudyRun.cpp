@@ -96,7 +96,7 @@ RunResult runColumnStudy(const std::string& sceneName, const ColumnStudySpec& st
   const double total = static_cast<double>(perLaw) * static_cast<double>(laws.size());
   int done = 0;
   RunResult result;
-  const StopRequest stopRequested = [&options] { return options.stop != nullptr && *options.stop != 0; };
+  const StopRequest stopRequested = [&options] { return options.stopRequested(); };
   for (const PreparedLaw& law : laws) {
     nlohmann::json entry{{"name", law.spec->name}, {"type", law.spec->type}};
     if (!law.spec->eventDriven()) {

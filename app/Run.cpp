@@ -75,7 +75,6 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
   // still to come as pending, never one that reads as complete.
   summary.write();
   ProgressBar bar(ProgressBar::wanted(options.quiet));
-  auto stopRequested = [&] { return options.stop != nullptr && *options.stop != 0; };
   const std::filesystem::path checkpointFile = options.outputDir / "checkpoint.h5";
   const bool checkpointing = options.checkpointEvery > 0 || options.checkpointOnStop;
   auto checkpoint = [&](std::size_t index, const Simulation* world, RunRecorder* recorder) {
@@ -114,7 +113,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
       continue;
     }
     const bool continued = resume && index == resume->variantIndex && !resume->engine.empty();
-    if (stopRequested()) {  // between two runs: the next one does not start
+    if (options.stopRequested()) {  // between two runs: the next one does not start
       result = RunResult{false, run.name, 0.0, false, checkpointing};  // the checkpoint after the run before
       summary.write();  // the runs not started stay listed as pending
       break;
@@ -153,7 +152,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
       const double tolerance = run.settings.locateTolerance * run.settings.timeStep;  // as World::advanceTo
       while (world->time() < run.duration - tolerance) {
         untilReached = world->time() >= options.until - timeSlack * std::abs(options.until);
-        if (stopRequested() || untilReached) {
+        if (options.stopRequested() || untilReached) {
           complete = false;
           break;
         }
@@ -210,7 +209,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
     }
     if (!complete) {
       result.complete = false;
-      result.untilReached = untilReached && !stopRequested();
+      result.untilReached = untilReached && !options.stopRequested();
       result.variant = run.name;
       result.time = world->time();
       break;

@@ -24,6 +24,7 @@ struct RunOptions {
   std::string version;     // written into summary.json and run.h5
   // Checked between steps: non-zero stops the run cleanly (StopSignal.hpp). May be null.
   const volatile std::sig_atomic_t* stop = nullptr;
+  bool stopRequested() const { return stop != nullptr && *stop != 0; }
   int threads = 0;         // the packing engine's threads (0: OpenMP's default); the event engine has one
 
   // Checkpoints (docs/scenes.md, "Checkpoint and restart"), written to outputDir/checkpoint.h5:
