@@ -207,13 +207,15 @@ constexpr std::size_t prefetchAhead = 4;
   for (std::size_t l = 3; l < lines; ++l) __builtin_prefetch(record + l);
 }
 
-// A collision's record from its slot so far: t_b and the rate there, the reference and the peaks.
-CollisionRecord recordOf(const PackingContact& c, const PackingHistory& history) {
+// A collision's record from its slot so far: t_b and the rate there, the reference and the peaks,
+// and whether the overlap passed `beyond`, the smaller radius of the two.
+CollisionRecord recordOf(const PackingContact& c, const PackingHistory& history, double beyond) {
   return CollisionRecord{.beginTime = history.beginTime,
                          .referenceOverlap = c.reference,
                          .peakForce = c.peakForce,
                          .minForce = history.minForce,
                          .peakOverlap = c.peakOverlap,
+                         .beyondRadius = c.peakOverlap > beyond,
                          .normalVelocityBegin = history.normalVelocityBegin};
 }
 
@@ -221,8 +223,8 @@ CollisionRecord recordOf(const PackingContact& c, const PackingHistory& history)
 // the bodies and the outcome), and the slot keeps the residual overlap (re-contact rule).
 template <class OnEnd>
 [[gnu::noinline]] void endCollision(std::uint8_t& status, PackingContact& c, PackingHistory& history, EndCriterion why,
-                                    double endTime, double overlap, double rate, double raw, OnEnd& onEnd) {
-  CollisionRecord record = recordOf(c, history);
+                                    double endTime, double overlap, double rate, double raw, double beyond, OnEnd& onEnd) {
+  CollisionRecord record = recordOf(c, history, beyond);
   closeRecord(record, why, endTime, overlap, rate);
   record.minForce = std::min(history.minForce, raw);
   history.law.reset();
@@ -255,16 +257,17 @@ double advance(std::uint8_t& status, PackingContact& c, PackingHistory& history,
                      : record   ? law.coefficient * law.fixedStep->advance(*record, sample, StepSpan{t - h, t})
                                 : history.law->force(sample, StepSpan{t - h, t});
   if (zeta <= 0) [[unlikely]] {  // eq24
-    endCollision(status, c, history, EndCriterion::OverlapClosed, t - lead(c.reference), overlap, rate, raw, onEnd);
+    endCollision(status, c, history, EndCriterion::OverlapClosed, t - lead(c.reference), overlap, rate, raw, beyond,
+                 onEnd);
     return 0;
   }
   if (!law.tension && raw <= 0) [[unlikely]] {  // eq25
     endCollision(status, c, history, EndCriterion::ForceVanished, t - interpolatedCrossing(c.raw, raw, h), overlap,
-                 rate, raw, onEnd);
+                 rate, raw, beyond, onEnd);
     return 0;
   }
   if (forceDecayed(raw, c.raw, c.peakForce, decayThreshold, rate, history.normalVelocityBegin)) [[unlikely]] {  // eq26
-    endCollision(status, c, history, EndCriterion::ForceDecayed, t, overlap, rate, raw, onEnd);
+    endCollision(status, c, history, EndCriterion::ForceDecayed, t, overlap, rate, raw, beyond, onEnd);
     return 0;
   }
   if (law.keepsStates()) history.law->commit(sample);
@@ -467,9 +470,10 @@ bool PackingWorld::computeAccelerations(bool kick) {
         const Vec3 normal = d * (1 / distance);  // from i towards j
         const Vec3 u = Vec3(v.col(jj)) - vi;
         const double rate = -u.dot(normal);  // d overlap / dt, > 0 approaching
+        const double smaller = std::min(ri, radius_[j]);
         const double R = advance(
             status, pairContacts_[e], pairHistories_[e], memoryRecord(pairMemory_, sphereLaw, e), sphereLaw,
-            reach - distance, rate, t, h, decay, std::min(ri, radius_[j]),
+            reach - distance, rate, t, h, decay, smaller,
             [&](double reference) { return pairCrossing(d, u, reach - reference, h); },
             [&](CollisionRecord& record) {
               if (!logging) {
@@ -481,13 +485,11 @@ bool PackingWorld::computeAccelerations(bool kick) {
               const ContactGeometry g = sphereSphere(xi, ri, x.col(jj), radius_[j]);
               record.outcome = classifyOutcome(record.end, g, relativeVelocity(g, vi, wi, v.col(jj), wj), wi, wj, ri,
                                                record.normalVelocityBegin);
-              record.beyondRadius = record.peakOverlap > std::min(ri, radius_[j]);
               ended.push_back(PackingEnded{static_cast<int>(i), jj, false, record});
             },
             [&](double deepest) {
-              const bool iSmaller = ri <= radius_[j];
-              beyondRadius.push_back(OverlapBeyondRadius{spheres_[i].id, spheres_[j].id, false, t, deepest,
-                                                         std::min(ri, radius_[j]), iSmaller ? spheres_[i].id : spheres_[j].id});
+              beyondRadius.push_back(OverlapBeyondRadius{spheres_[i].id, spheres_[j].id, false, t, deepest, smaller,
+                                                         ri <= radius_[j] ? spheres_[i].id : spheres_[j].id});
             });
         Vec3 force = -R * normal;  // on i (eq30: -R_zeta); zero unless Active
         if (sphereFriction_) {
@@ -572,7 +574,6 @@ bool PackingWorld::computeAccelerations(bool kick) {
               record.outcome = classifyOutcome(record.end, g, relativeVelocity(g, vi, omega, Vec3::Zero(), Vec3::Zero()),
                                                omega, Vec3::Zero(), ri, record.normalVelocityBegin);
               record.withWall = true;
-              record.beyondRadius = record.peakOverlap > ri;
               ended.push_back(PackingEnded{static_cast<int>(i), wi, true, record});
             },
             [&](double deepest) {
@@ -842,13 +843,14 @@ void PackingWorld::forEachCollision(Visit&& visit) const {
   }
 }
 
-// The record of a collision in progress so far (no id, no end).
 std::vector<OverlapBeyondRadius> PackingWorld::takeOverlapsBeyondRadius() { return std::exchange(beyondRadius_, {}); }
 
+// The record of a collision in progress so far (no id, no end).
 CollisionRecord PackingWorld::recordSoFar(std::size_t i, std::size_t e, int partner, bool wall) const {
-  CollisionRecord r = recordOf(wall ? wallContacts_[e] : pairContacts_[e], wall ? wallHistories_[e] : pairHistories_[e]);
+  const double smaller = wall ? radius_[i] : std::min(radius_[i], radius_[static_cast<std::size_t>(partner)]);
+  CollisionRecord r =
+      recordOf(wall ? wallContacts_[e] : pairContacts_[e], wall ? wallHistories_[e] : pairHistories_[e], smaller);
   r.withWall = wall;
-  r.beyondRadius = r.peakOverlap > (wall ? radius_[i] : std::min(radius_[i], radius_[static_cast<std::size_t>(partner)]));
   r.first = spheres_[i].id;
   r.second = wall ? walls_[static_cast<std::size_t>(partner)].id : spheres_[static_cast<std::size_t>(partner)].id;
   return r;
