@@ -37,7 +37,7 @@ inline double appliedForce(bool tension, double overlap, double raw) {
 // still falling (the next step, extrapolated, stays above zero), with the pair no longer closing in:
 // its normal velocity `rate` at most restTolerance of the one at t_b. A force that fades while the
 // pair still approaches (1 < a < 2) does not end the collision. At a = 1 (R = c zeta') the pair is
-// then still approaching at up to that tolerance; the engine stops it (stickImpulse), else it would
+// then still approaching at up to that tolerance; the engine stops it (stopApproach), else it would
 // close in without a force and begin a second collision at once.
 inline bool forceDecayed(double raw, double previousRaw, double peakForce, double threshold, double rate,
                          double rateAtBegin) {
@@ -45,11 +45,16 @@ inline bool forceDecayed(double raw, double previousRaw, double peakForce, doubl
          rate <= restTolerance * std::abs(rateAtBegin);
 }
 
-// The impulse on body i (j takes the opposite one) that stops the pair's remaining approach `rate`
-// along the normal n (from i to j) at a Def. 3 end: what the law's tail would have done over the
-// rest of time. effectiveMass: m_i m_j / (m_i + m_j), or m_i against a wall.
-inline Vec3 stickImpulse(const Vec3& n, double rate, double effectiveMass) {
-  return rate > 0 ? Vec3(-rate * effectiveMass * n) : Vec3::Zero();
+// Stops the pair's remaining approach `rate` (> 0) along the normal n (from i to j) at a Def. 3 end,
+// by equal and opposite impulses on the two velocities: what the law's tail would have done over
+// the rest of time. j < 0: a wall (massJ unused).
+inline void stopApproach(Eigen::Matrix3Xd& velocity, Eigen::Index i, Eigen::Index j, const Vec3& n, double rate,
+                         double massI, double massJ) {
+  if (!(rate > 0)) return;
+  const double effectiveMass = j < 0 ? massI : massI * massJ / (massI + massJ);
+  const Vec3 impulse = -rate * effectiveMass * n;  // on i
+  velocity.col(i) += impulse / massI;
+  if (j >= 0) velocity.col(j) -= impulse / massJ;
 }
 
 // The peaks a collision's record keeps at each committed point: the applied force, the most

@@ -728,16 +728,12 @@ void PackingWorld::stick(PackingEnded& e) {
   const auto i = static_cast<Eigen::Index>(e.i), j = static_cast<Eigen::Index>(e.j);
   const double mi = spheres_[static_cast<std::size_t>(e.i)].mass;
   if (e.wall) {
-    const Wall& wall = walls_[static_cast<std::size_t>(e.j)];
-    const Vec3 impulse = stickImpulse(-wall.normal, e.record.normalVelocityEnd, mi);
-    state_.velocity.col(i) += impulse / mi;
+    stopApproach(state_.velocity, i, -1, -walls_[static_cast<std::size_t>(e.j)].normal, e.record.normalVelocityEnd, mi,
+                 0.0);
   } else {
-    const double mj = spheres_[static_cast<std::size_t>(e.j)].mass;
     const ContactGeometry g = sphereSphere(state_.position.col(i), radius_[static_cast<std::size_t>(e.i)],
                                            state_.position.col(j), radius_[static_cast<std::size_t>(e.j)]);
-    const Vec3 impulse = stickImpulse(g.normal, e.record.normalVelocityEnd, mi * mj / (mi + mj));
-    state_.velocity.col(i) += impulse / mi;
-    state_.velocity.col(j) -= impulse / mj;
+    stopApproach(state_.velocity, i, j, g.normal, e.record.normalVelocityEnd, mi, spheres_[static_cast<std::size_t>(e.j)].mass);
   }
   e.record.normalVelocityEnd = 0;
 }

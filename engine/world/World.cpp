@@ -582,10 +582,8 @@ void World::end(std::size_t index, EndCriterion criterion) {
   ContactGeometry g;
   NormalSample sample = sampleOf(state_, c, g);
   if (criterion == EndCriterion::ForceDecayed && sample.rate > 0) {  // the pair sticks (forceDecayed)
-    const double mi = spheres_[c.i].mass, mj = rec.withWall ? 0.0 : spheres_[c.j].mass;
-    const Vec3 impulse = stickImpulse(g.normal, sample.rate, rec.withWall ? mi : mi * mj / (mi + mj));
-    state_.velocity.col(c.i) += impulse / mi;
-    if (!rec.withWall) state_.velocity.col(c.j) -= impulse / mj;
+    stopApproach(state_.velocity, c.i, rec.withWall ? -1 : c.j, g.normal, sample.rate, spheres_[c.i].mass,
+                 rec.withWall ? 0.0 : spheres_[c.j].mass);
     sample = sampleOf(state_, c, g);
   }
   closeRecord(rec, criterion, state_.t, g.overlap, sample.rate);
