@@ -37,12 +37,26 @@ std::string readAll(int fd) {
   return text;
 }
 
-// The value of the first line "key value" in `text`, or "".
-std::string field(const std::string& text, const std::string& key) {
+// The values of the lines "key value" in `text`, in order.
+std::vector<std::string> fields(const std::string& text, const std::string& key) {
+  std::vector<std::string> values;
   std::istringstream lines(text);
   for (std::string line; std::getline(lines, line);)
-    if (line.rfind(key + ' ', 0) == 0) return line.substr(key.size() + 1);
-  return {};
+    if (line.rfind(key + ' ', 0) == 0) values.push_back(line.substr(key.size() + 1));
+  return values;
+}
+
+// The value of the first such line, or "".
+std::string field(const std::string& text, const std::string& key) {
+  const std::vector<std::string> values = fields(text, key);
+  return values.empty() ? std::string() : values.front();
+}
+
+// An entry fracviz may have written: a folder or a regular file (never a link) that the run layout
+// of `variants` names.
+bool runEntry(const fs::file_status& status, const fs::path& relative, const std::vector<std::string>& variants) {
+  const bool isDirectory = fs::is_directory(status);
+  return (isDirectory || fs::is_regular_file(status)) && inRunLayout(relative, isDirectory, variants);
 }
 
 }  // namespace
@@ -119,11 +133,8 @@ void RunFolder::readMarker() {
   if (text.rfind(std::string(header) + '\n', 0) != 0)
     throw RunFolderError((dir_ / markerName).string() + " is not the marker fracviz writes: refusing to use " + dir_.string(),
                          true);
-  std::istringstream lines(text);
-  for (std::string line; std::getline(lines, line);) {
-    if (line.rfind("run ", 0) == 0) runId_ = line.substr(4);
-    if (line.rfind("variant ", 0) == 0) variants_.push_back(line.substr(8));
-  }
+  if (const std::vector<std::string> runs = fields(text, "run"); !runs.empty()) runId_ = runs.back();
+  variants_ = fields(text, "variant");
 }
 
 std::vector<fs::path> RunFolder::entries(std::size_t limit) const {
@@ -144,7 +155,7 @@ std::vector<fs::path> RunFolder::foreignEntries(std::size_t limit, const fs::pat
     std::error_code ec;
     const fs::file_status status = fs::symlink_status(dir_ / under, ec);
     if (!fs::exists(status)) return foreign;
-    if (!fs::is_directory(status) || !inRunLayout(under, true, variants_)) return {under};
+    if (!fs::is_directory(status) || !runEntry(status, under, variants_)) return {under};
   }
   // Depth first; a folder outside the layout is one foreign entry, not searched further.
   auto visit = [&](auto& self, const fs::path& relative) -> void {
@@ -155,10 +166,9 @@ std::vector<fs::path> RunFolder::foreignEntries(std::size_t limit, const fs::pat
       if (child == markerName) continue;
       const fs::file_status status = it->symlink_status(ec);
       if (ec) throw RunFolderError("cannot read " + it->path().string() + ": " + ec.message(), false);
-      const bool isDirectory = fs::is_directory(status);
-      if (!(isDirectory || fs::is_regular_file(status)) || !inRunLayout(child, isDirectory, variants_))
+      if (!runEntry(status, child, variants_))
         foreign.push_back(child);
-      else if (isDirectory)
+      else if (fs::is_directory(status))
         self(self, child);
     }
     if (ec) throw RunFolderError("cannot read " + (dir_ / relative).string() + ": " + ec.message(), false);
@@ -176,7 +186,7 @@ void removeRunTree(const fs::path& dir, const fs::path& relative, const std::vec
   const fs::file_status status = fs::symlink_status(dir / relative, ec);
   if (ec) return;  // gone already
   const bool isDirectory = fs::is_directory(status);
-  if (!(isDirectory || fs::is_regular_file(status)) || !inRunLayout(relative, isDirectory, variants))
+  if (!runEntry(status, relative, variants))
     throw RunFolderError("cannot clear output directory " + dir.string() + ": " + relative.string() +
                              " appeared while it was cleared, and fracviz did not write it",
                          true);

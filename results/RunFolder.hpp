@@ -4,6 +4,8 @@
 // (its run id and variants), and names the process that holds it: every run and restart holds an
 // advisory lock (flock) on the marker from the moment it claims the folder until it exits, so a
 // second fracviz on the same folder is refused before it changes anything.
+#include "results/RunLayout.hpp"
+
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -24,7 +26,7 @@ class RunFolderError : public std::runtime_error {
 
 class RunFolder {
  public:
-  static constexpr const char* markerName = ".fracviz-run";
+  static constexpr const char* markerName = runMarkerName;
 
   // The folder `dir` (an existing, resolved directory) with its marker locked, or nothing if it
   // has no marker. Throws RunFolderError: the marker is not a regular file (a link, say), or

@@ -65,7 +65,7 @@ bool inRunLayout(const std::filesystem::path& relative, bool isDirectory, const 
   const bool isVariant = std::find(variants.begin(), variants.end(), parts[0]) != variants.end();
   if (parts.size() == 1) {
     if (isDirectory) return top == "figures" || isVariant;
-    return top == ".fracviz-run" ||
+    return top == runMarkerName ||
            oneOf(written(top), {"summary.json", "checkpoint.h5", "energy_lost.csv", "calibration.csv"});
   }
   if (top == "figures") return parts.size() == 2 && !isDirectory && figureFile(written(parts[1]));

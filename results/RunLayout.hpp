@@ -8,6 +8,9 @@
 
 namespace fracviz {
 
+// The output folder's marker (RunFolder), part of every run's layout.
+inline constexpr const char* runMarkerName = ".fracviz-run";
+
 // True if `relative` is a file (isDirectory false) or folder that fracviz writes there.
 bool inRunLayout(const std::filesystem::path& relative, bool isDirectory, const std::vector<std::string>& variants);
 
