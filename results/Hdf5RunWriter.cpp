@@ -211,7 +211,7 @@ struct Hdf5RunWriter::Impl {
 
   // A dataset with an unlimited first axis, chunked and compressed.
   Id extendible(hid_t parent, const char* name, std::vector<hsize_t> inner, hid_t fileType, std::size_t elementBytes,
-                const char* unit, hsize_t rowsHint) const {
+                const char* unit, const char* description, hsize_t rowsHint) const {
     std::vector<hsize_t> dims{0}, maxDims{H5S_UNLIMITED}, chunk;
     hsize_t frameBytes = elementBytes;
     for (hsize_t n : inner) {
@@ -235,6 +235,7 @@ struct Hdf5RunWriter::Impl {
     fail.check(H5Pset_deflate(plist, deflateLevel), name);
     Id d = fail.check(H5Dcreate2(parent, name, fileType, space, H5P_DEFAULT, plist, H5P_DEFAULT), H5Dclose, name);
     if (unit) setText(d, "units", unit);
+    setText(d, "description", description);
     return d;
   }
 
@@ -279,8 +280,7 @@ struct Hdf5RunWriter::Impl {
   // Every series created empty in `frames` (a new main file or piece).
   void createSeries() {
     for (Series* s : all) {
-      s->dataset = extendible(frames, s->name, innerOf(*s), H5T_IEEE_F64LE, sizeof(double), s->unit, 1024);
-      setText(s->dataset, "description", s->description);
+      s->dataset = extendible(frames, s->name, innerOf(*s), H5T_IEEE_F64LE, sizeof(double), s->unit, s->description, 1024);
       s->dims[0] = 0;
       frameMemory(*s);
     }
@@ -479,8 +479,8 @@ struct Hdf5RunWriter::Impl {
     Id fileType = fail.check(H5Tcopy(memType), H5Tclose, "collision type");
     fail.check(H5Tpack(fileType), "collision type");
 
-    Id d = extendible(file, "collisions", {}, fileType, sizeof(CollisionRow), nullptr, 1024);
-    setText(d, "description", "the collision log, one row per collision in order of id (collisions.csv)");
+    Id d = extendible(file, "collisions", {}, fileType, sizeof(CollisionRow), nullptr,
+                      "the collision log, one row per collision in order of id (collisions.csv)", 1024);
     for (const CollisionColumn& c : collisionColumns) {
       if (*c.unit) setText(d, ("units." + std::string(c.name)).c_str(), c.unit);
       setText(d, ("description." + std::string(c.name)).c_str(), c.description);
