@@ -1,9 +1,9 @@
 #pragma once
 // summary.json (docs/output-format.md, "summary.json"):
 // {"scene", "version", "build", "complete", "variants": [{"name", "description", "complete",
-//  "time_reached", "steps", "events", "collisions": [{"id", "pair", "t_begin", "t_end",
-//  "collisional_time", "restitution", "residual_overlap", "peak_force", "end_criterion",
-//  "outcome"}]}]} with keys in this order; NaN is written null. An unfinished collision (still going
+//  "time_reached", "steps", "events", "collisions_beyond_radius", "collisions": [{"id", "pair",
+//  "t_begin", "t_end", "collisional_time", "restitution", "residual_overlap", "peak_force",
+//  "beyond_radius", "end_criterion", "outcome"}]}]} with keys in this order; NaN is written null. An unfinished collision (still going
 // when the run ended) has no t_end, collisional_time or restitution (null). Every selected variant
 // is listed from the start, in order: one whose results are not in yet is {"name", "description",
 // "complete": false, "pending": true}, so that a file left by a process killed outright (SIGKILL,
