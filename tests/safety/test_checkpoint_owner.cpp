@@ -5,6 +5,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <initializer_list>
+#include <string>
+
 using namespace safety;
 
 namespace {
@@ -19,6 +22,19 @@ void stoppedRun(const fs::path& dir, const std::string& name, const fs::path& ou
   REQUIRE(fs::is_regular_file(output / "checkpoint.h5"));
 }
 
+// --restart from the checkpoint in `output`: refused with exit 2 and a message holding each of
+// `expected`, and nothing in `output` changed, its summary included.
+void expectRefusedRestart(const fs::path& dir, const fs::path& output, std::initializer_list<std::string> expected) {
+  const auto before = fingerprint(output);
+  const std::string summary = slurp(output / "summary.json");
+  const Outcome o = fracviz({"--restart", (output / "checkpoint.h5").string(), "-q"}, dir);
+  INFO("stderr: " << o.err);
+  CHECK(o.exitCode == 2);
+  for (const std::string& text : expected) CHECK(o.err.find(text) != std::string::npos);
+  CHECK(fingerprint(output) == before);
+  CHECK(slurp(output / "summary.json") == summary);
+}
+
 }  // namespace
 
 TEST_CASE("a checkpoint copied into another run's folder is refused, and nothing there changes", "[safety][restart]") {
@@ -27,14 +43,7 @@ TEST_CASE("a checkpoint copied into another run's folder is refused, and nothing
   stoppedRun(tmp.path(), "first", one);
   stoppedRun(tmp.path(), "second", two, 0.003);  // another scene, the same variant name "base"
   fs::copy_file(one / "checkpoint.h5", two / "checkpoint.h5", fs::copy_options::overwrite_existing);
-  const auto before = fingerprint(two);
-  const std::string summary = slurp(two / "summary.json");
-  const Outcome o = fracviz({"--restart", (two / "checkpoint.h5").string(), "-q"}, tmp.path());
-  INFO("stderr: " << o.err);
-  CHECK(o.exitCode == 2);
-  CHECK(o.err.find("it was copied from another run's folder") != std::string::npos);
-  CHECK(fingerprint(two) == before);
-  CHECK(slurp(two / "summary.json") == summary);
+  expectRefusedRestart(tmp.path(), two, {"it was copied from another run's folder"});
 }
 
 TEST_CASE("a restart whose files are shorter than the checkpoint recorded is refused before it touches them",
@@ -45,15 +54,7 @@ TEST_CASE("a restart whose files are shorter than the checkpoint recorded is ref
   const fs::path series = output / "base" / "timeseries.csv";
   REQUIRE(fs::is_regular_file(series));
   fs::resize_file(series, fs::file_size(series) / 2);
-  const auto before = fingerprint(output);
-  const std::string summary = slurp(output / "summary.json");
-  const Outcome o = fracviz({"--restart", (output / "checkpoint.h5").string(), "-q"}, tmp.path());
-  INFO("stderr: " << o.err);
-  CHECK(o.exitCode == 2);
-  CHECK(o.err.find("base/timeseries.csv has ") != std::string::npos);
-  CHECK(o.err.find("the folder's files are not the checkpoint's") != std::string::npos);
-  CHECK(fingerprint(output) == before);
-  CHECK(slurp(output / "summary.json") == summary);
+  expectRefusedRestart(tmp.path(), output, {"base/timeseries.csv has ", "the folder's files are not the checkpoint's"});
 }
 
 TEST_CASE("a restart in a folder without its marker is refused", "[safety][restart]") {
@@ -61,11 +62,7 @@ TEST_CASE("a restart in a folder without its marker is refused", "[safety][resta
   const fs::path output = tmp.path() / "out";
   stoppedRun(tmp.path(), "pair", output);
   fs::remove(output / ".fracviz-run");
-  const auto before = fingerprint(output);
-  const Outcome o = fracviz({"--restart", (output / "checkpoint.h5").string(), "-q"}, tmp.path());
-  CHECK(o.exitCode == 2);
-  CHECK(o.err.find("has no .fracviz-run file") != std::string::npos);
-  CHECK(fingerprint(output) == before);
+  expectRefusedRestart(tmp.path(), output, {"has no .fracviz-run file"});
 }
 
 TEST_CASE("two restarts of one checkpoint at once: the second is refused naming the first, which completes",
