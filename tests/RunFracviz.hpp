@@ -33,6 +33,14 @@ inline std::string slurp(const fs::path& file) {
   return text.str();
 }
 
+// The comma-separated cells of one CSV row (fracviz's CSV files quote nothing).
+inline std::vector<std::string> csvFields(const std::string& row) {
+  std::vector<std::string> fields;
+  std::istringstream cells(row);
+  for (std::string cell; std::getline(cells, cell, ',');) fields.push_back(cell);
+  return fields;
+}
+
 struct Outcome {
   int exitCode = -1;
   std::string out, err;

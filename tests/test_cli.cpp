@@ -442,9 +442,7 @@ TEST_CASE("the five-particle scene ends every collision and writes its particle 
   double begin15 = -1;  // particles 1 and 5 collide: the t_begin of their row
   std::istringstream rows(log);
   for (std::string row; std::getline(rows, row);) {
-    std::vector<std::string> field;
-    std::istringstream cells(row);
-    for (std::string cell; std::getline(cells, cell, ',');) field.push_back(cell);
+    const std::vector<std::string> field = fracviz_test::csvFields(row);
     if (field.size() > 4 && field[1] == "1" && field[2] == "5") begin15 = std::stod(field[4]);
   }
   REQUIRE(begin15 > 0);

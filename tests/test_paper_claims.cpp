@@ -141,9 +141,7 @@ std::map<std::string, double> tangentialSpinIn15Frame(const std::string& scene, 
     std::getline(rows, row);  // time,pair,w_xi,w_eta,w_zeta
     double most = 0;
     while (std::getline(rows, row)) {
-      std::vector<std::string> field;
-      std::istringstream cells(row);
-      for (std::string cell; std::getline(cells, cell, ',');) field.push_back(cell);
+      const std::vector<std::string> field = fracviz_test::csvFields(row);
       REQUIRE(field.size() == 5);
       most = std::max(most, std::hypot(std::stod(field[2]), std::stod(field[3])));
     }
