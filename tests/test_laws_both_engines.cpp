@@ -45,6 +45,18 @@ std::shared_ptr<const NormalLaw> table1Law(const std::string& type, bool wall) {
 
 enum class Engine { World, Packing };
 
+// The head-on experiment `setup` with `law` on `engine`, at setup.timeStep; collisionLog: the
+// packing engine's (PackingSettings).
+std::unique_ptr<Simulation> twoBodyOn(Engine engine, const testing::TwoBody& setup, std::shared_ptr<const NormalLaw> law,
+                                      bool collisionLog = true) {
+  std::unique_ptr<World> world = testing::makeTwoBody(setup, law);
+  if (engine == Engine::World) return world;
+  PackingSettings s;
+  s.timeStep = setup.timeStep;
+  s.collisionLog = collisionLog;
+  return std::make_unique<PackingWorld>(world->spheres(), world->walls(), world->state(), Interactions{law, law}, s);
+}
+
 // The first collision of the head-on experiment, on `engine` at step `step`.
 // The gap closes at t_b = 1.23e-8 s, inside the first step of either engine.
 CollisionRecord collide(Engine engine, std::shared_ptr<const NormalLaw> law, double step, double speed = 0.5,
@@ -55,12 +67,7 @@ CollisionRecord collide(Engine engine, std::shared_ptr<const NormalLaw> law, dou
   setup.withWall = wall;
   if (wall) setup.effectiveMass = 2 * setup.effectiveMass;
   setup.gap = 1.23e-8 * speed;
-  const auto world = testing::makeTwoBody(setup, law);
-  if (engine == Engine::World) return testing::firstCollision(*world, 1e-2);
-  PackingSettings s;
-  s.timeStep = step;
-  PackingWorld packing(world->spheres(), world->walls(), world->state(), Interactions{law, law}, s);
-  return testing::firstCollision(packing, 1e-2);
+  return testing::firstCollision(*twoBodyOn(engine, setup, std::move(law)), 1e-2);
 }
 
 }  // namespace
@@ -257,16 +264,8 @@ TEST_CASE("a = 1: Def. 3 ends the collision once, with the pair stopped, on both
   setup.withWall = wall;
   setup.gap = 1e-8;
   const auto law = std::make_shared<FractionalLaw>(5000, 0.1, 1.0);
-  std::unique_ptr<Simulation> sim = testing::makeTwoBody(setup, law);
-  PackingWorld* packing = nullptr;
-  if (engine == Engine::Packing) {
-    PackingSettings s;
-    s.timeStep = setup.timeStep;
-    s.collisionLog = logged;
-    auto made = std::make_unique<PackingWorld>(sim->spheres(), sim->walls(), sim->state(), Interactions{law, law}, s);
-    packing = made.get();
-    sim = std::move(made);
-  }
+  const std::unique_ptr<Simulation> sim = twoBodyOn(engine, setup, law, logged);
+  const auto* packing = dynamic_cast<const PackingWorld*>(sim.get());
   while (sim->time() < 3e-3) sim->step();
   const Vec3 v = sim->state().velocity.col(0) - (wall ? Vec3::Zero() : Vec3(sim->state().velocity.col(1)));
   const double approach = wall ? v.dot(-sim->walls().front().normal) : v.dot(sim->pairGeometry(0, 1).normal);
@@ -346,12 +345,7 @@ TEST_CASE("an overlap past a radius is reported once, when it happens, and marke
   if (wall) setup.effectiveMass = 2 * setup.effectiveMass;
   const double k = wall ? 0.1 : 0.05, peak = setup.impactSpeed * std::sqrt(setup.effectiveMass / k);
   const auto law = std::make_shared<LinearLaw>(k, 0.0, false);
-  std::unique_ptr<Simulation> sim = testing::makeTwoBody(setup, law);
-  if (engine == Engine::Packing) {
-    PackingSettings s;
-    s.timeStep = setup.timeStep;
-    sim = std::make_unique<PackingWorld>(sim->spheres(), sim->walls(), sim->state(), Interactions{law, law}, s);
-  }
+  const std::unique_ptr<Simulation> sim = twoBodyOn(engine, setup, law);
   std::vector<OverlapBeyondRadius> found;
   double passedAt = -1;  // the first step at which the overlap is past the radius
   while (sim->time() < 0.08) {
