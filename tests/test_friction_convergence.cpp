@@ -2,6 +2,7 @@
 // coupled torsion-sliding, rolling and static friction in five overlapping collisions) at dt = 1e-6,
 // 5e-7 and 2.5e-7 s on both engines. docs/physics.md ("Friction that converges") has the numbers.
 #include "scene/SceneLoader.hpp"
+#include "scene/SelectVariants.hpp"
 #include "scene/WorldBuilder.hpp"
 
 #include <catch2/catch.hpp>
@@ -24,13 +25,12 @@ struct Collision {
 
 // The scene's collisions in the order they began.
 std::vector<Collision> collisionsOf(const std::string& variant, fracviz::EngineKind engine, double timeStep) {
-  fracviz::SceneSpec spec = fracviz::loadScene(fs::path(FRACVIZ_SOURCE_DIR) / "scenes" / "five_particle.json");
-  auto run = std::find_if(spec.runs.begin(), spec.runs.end(), [&](const fracviz::RunSpec& r) { return r.name == variant; });
-  REQUIRE(run != spec.runs.end());
-  run->engine = engine;
-  run->settings.timeStep = timeStep;
-  const std::unique_ptr<fracviz::Simulation> sim = fracviz::buildSimulation(*run, 1);
-  while (sim->time() < run->duration) sim->step();
+  fracviz::RunSpec run = fracviz::selectVariants(
+      fracviz::loadScene(fs::path(FRACVIZ_SOURCE_DIR) / "scenes" / "five_particle.json"), {variant}).runs.front();
+  run.engine = engine;
+  run.settings.timeStep = timeStep;
+  const std::unique_ptr<fracviz::Simulation> sim = fracviz::buildSimulation(run, 1);
+  while (sim->time() < run.duration) sim->step();
   sim->finish();
   std::vector<Collision> out;
   for (const fracviz::CollisionRecord& r : sim->log()) {

@@ -6,6 +6,7 @@
 #include "TempDir.hpp"
 
 #include "scene/SceneLoader.hpp"
+#include "scene/SelectVariants.hpp"
 #include "scene/WorldBuilder.hpp"
 
 #include <catch2/catch.hpp>
@@ -38,10 +39,9 @@ constexpr double window = 2.5e-4;  // s: longer than the stiff scene's collision
 constexpr std::size_t busiest = 8;  // particle 1's four collisions, each over at most two windows
 
 Measured measure(const std::string& sceneFile, const std::string& variant) {
-  fracviz::SceneSpec spec = fracviz::loadScene(fs::path(FRACVIZ_SOURCE_DIR) / "scenes" / sceneFile);
-  auto run = std::find_if(spec.runs.begin(), spec.runs.end(), [&](const fracviz::RunSpec& r) { return r.name == variant; });
-  REQUIRE(run != spec.runs.end());
-  const std::unique_ptr<fracviz::Simulation> sim = fracviz::buildSimulation(*run, 1);
+  const fracviz::RunSpec run =
+      fracviz::selectVariants(fracviz::loadScene(fs::path(FRACVIZ_SOURCE_DIR) / "scenes" / sceneFile), {variant}).runs.front();
+  const std::unique_ptr<fracviz::Simulation> sim = fracviz::buildSimulation(run, 1);
   const auto n = static_cast<std::size_t>(sim->state().position.cols());
   std::vector<std::vector<Vec3>> paths(n);
   std::vector<Vec3> windowStart;  // particle 1's velocity at each window's start
@@ -50,7 +50,7 @@ Measured measure(const std::string& sceneFile, const std::string& variant) {
     if (sim->time() >= static_cast<double>(windowStart.size()) * window) windowStart.push_back(sim->state().velocity.col(0));
   };
   sample();
-  while (sim->time() < run->duration) {
+  while (sim->time() < run.duration) {
     sim->step();
     sample();
   }
