@@ -40,11 +40,12 @@ fracviz_engine_library(fracviz_events
   SOURCES events/EventLocator.cpp events/DriftCrossing.cpp
   LINKS fracviz_core GSL::gsl)
 
-# The contact model both engines drive: its lifecycle, the collision record and log, the outcome.
+# The contact model both engines drive: its lifecycle, the collision record and log, the outcome,
+# and a contact stepped at a fixed step (the packing engine's and the LAMMPS styles').
 fracviz_engine_library(fracviz_contact
   SOURCES contact/CollisionRecord.cpp contact/CollisionOutcome.cpp contact/EngineArchive.cpp
-          contact/LargePageAllocator.cpp contact/ContactLifecycle.cpp contact/IdOrderRelease.cpp
-  LINKS fracviz_laws fracviz_friction)
+          contact/LargePageAllocator.cpp contact/ContactLifecycle.cpp contact/IdOrderRelease.cpp contact/FixedStepContact.cpp
+  LINKS fracviz_laws fracviz_friction fracviz_events)
 
 # What a run drives, whichever engine computes it.
 add_library(fracviz_simulation INTERFACE)

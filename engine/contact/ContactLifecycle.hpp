@@ -48,13 +48,23 @@ inline bool forceDecayed(double raw, double previousRaw, double peakForce, doubl
 // Stops the pair's remaining approach `rate` (> 0) along the normal n (from i to j) at a Def. 3 end,
 // by equal and opposite impulses on the two velocities: what the law's tail would have done over
 // the rest of time. j < 0: a wall (massJ unused).
+// approachImpulse: that impulse on i (massJ 0: a wall), zero unless rate > 0.
+inline Vec3 approachImpulse(const Vec3& n, double rate, double massI, double massJ) {
+  if (!(rate > 0)) return Vec3::Zero();
+  const double effectiveMass = massJ == 0 ? massI : massI * massJ / (massI + massJ);
+  return -rate * effectiveMass * n;
+}
 inline void stopApproach(Eigen::Matrix3Xd& velocity, Eigen::Index i, Eigen::Index j, const Vec3& n, double rate,
                          double massI, double massJ) {
   if (!(rate > 0)) return;
-  const double effectiveMass = j < 0 ? massI : massI * massJ / (massI + massJ);
-  const Vec3 impulse = -rate * effectiveMass * n;  // on i
+  const Vec3 impulse = approachImpulse(n, rate, massI, j < 0 ? 0.0 : massJ);
   velocity.col(i) += impulse / massI;
   if (j >= 0) velocity.col(j) -= impulse / massJ;
+}
+
+// A Def. 3 end with the pair still closing in (within restTolerance): the engine stops it.
+inline bool stillClosing(const CollisionRecord& r) {
+  return r.end == EndCriterion::ForceDecayed && r.normalVelocityEnd > 0;
 }
 
 // The peaks a collision's record keeps at each committed point: the applied force, the most

@@ -2,6 +2,7 @@
 
 #include "engine/contact/CollisionOutcome.hpp"
 #include "engine/contact/ContactLifecycle.hpp"
+#include "engine/contact/FixedStepContact.hpp"
 #include "engine/friction/RollingConstraint.hpp"
 #include "engine/core/ContactGeometry.hpp"
 #include "engine/events/DriftCrossing.hpp"
@@ -25,12 +26,6 @@
 
 namespace fracviz {
 
-// The storage of the fixed-step memories' records (engine/laws/fractional/FixedStepMemory.hpp): memoryLines per
-// neighbour entry, in the entries' order, so that the sweep streams through the ones in use.
-struct alignas(64) PackingMemoryLine {
-  std::byte bytes[64];
-};
-
 // The fixed-step memories' records are prefetched by entry, recordAhead entries ahead of the one
 // the sweep is at (about four spheres' worth), whether that entry is in use or not: the records are
 // then read as one stream, in the entries' order. Choosing the entries in use costs more than the
@@ -41,62 +36,15 @@ struct alignas(64) PackingMemoryLine {
 // record stream").
 constexpr std::size_t recordAhead = 12;
 
-struct PackingLawKernel {
-  const NormalLaw* law = nullptr;
-  bool linear = false, tension = false;
-  double k = 0, c = 0;  // the linear law's, evaluated inline (no virtual call, no state)
-  // The fractional law with the fast memory: its collisions' memories on the engine's fixed step,
-  // held in the engine's own records (PackingMemoryLine), times eq31's coefficient.
-  std::shared_ptr<const FixedStepMemory> fixedStep;
-  double coefficient = 0;
-  std::size_t memoryLines = 0;  // a record's cache lines (0: no records)
-  // The lines of the records' array for `entries` neighbour entries: theirs, then room for the
-  // sweep's prefetch to run recordAhead records past the last one (and prefetchRecord's 2 lines
-  // past a record shorter than 3 lines), so that it needs no bound (never in use).
-  std::size_t memoryLinesFor(std::size_t entries) const {
-    return memoryLines == 0 ? 0 : (entries + recordAhead) * memoryLines + 2;
-  }
-  // The law's own forms, where it offers one (NormalLaw::linearForm, fixedStepForm); else its states.
-  PackingLawKernel(const NormalLaw& l, double step) : law(&l), tension(l.allowsTension()) {
-    if (const auto form = l.linearForm()) {
-      linear = true;
-      k = form->stiffness;
-      c = form->damping;
-    } else if (auto memory = l.fixedStepForm(step)) {
-      fixedStep = std::move(memory->memory);
-      coefficient = memory->coefficient;
-      memoryLines = fixedStep->recordBytes() / sizeof(PackingMemoryLine);
-    }
-  }
-  // True if its collisions keep a NormalLawState (on the heap, prefetched by the sweep).
-  bool keepsStates() const { return !linear && !fixedStep; }
-};
-
-// A neighbour entry's status, kept apart from its state (PackingContact) so that the hot loop reads
-// one byte for the common case, a pair that is apart.
-enum PackingStatus : std::uint8_t {
-  Apart = 0,     // no collision and no residual overlap: the slot's state is unused
-  Active = 1,    // a collision in progress
-  Residual = 2,  // no collision, but the last one left the pair overlapping (the re-contact rule)
-};
-
-// What every step of a collision reads and writes (32 bytes: two slots per cache line).
-struct PackingContact {
-  // Active: the overlap this collision started from (re-contact rule, docs/physics.md). Residual:
-  // the overlap the last collision of the pair left.
-  double reference = 0;
-  double raw = 0;  // the law's value at the last step (eq25's interpolation, eq26's trend)
-  double peakForce = 0, peakOverlap = 0;
-};
-
-// What only its begin and end read, and the laws' states on the heap (not the linear law, nor the
-// fixed-step memory: PackingMemoryLine).
-struct PackingHistory {
-  double beginTime = 0, normalVelocityBegin = 0;
-  double minForce = 0;  // written only when the law turns attractive
-  std::size_t lawHotBytes = 0;  // law->hotBytes(), here so that a prefetch need not read the state first
-  std::unique_ptr<NormalLawState> law;
-};
+// The lines of the records' array for `entries` neighbour entries (MemoryLine, in the entries'
+// order, so that the sweep streams through the ones in use): theirs, then room for the sweep's
+// prefetch to run recordAhead records past the last one (and prefetchRecord's 2 lines past a
+// record shorter than 3 lines), so that it needs no bound (never in use).
+namespace {
+std::size_t memoryLinesFor(const FixedStepLaw& law, std::size_t entries) {
+  return law.memoryLines == 0 ? 0 : (entries + recordAhead) * law.memoryLines + 2;
+}
+}  // namespace
 
 struct PackingEnded {
   int i = 0, j = 0;
@@ -104,11 +52,6 @@ struct PackingEnded {
   CollisionRecord record;
   bool logged = true;  // false: without a collision log, kept only for its stick (stillClosing)
 };
-
-namespace {
-// A Def. 3 end with the pair still closing in (within restTolerance): PackingWorld::stick stops it.
-bool stillClosing(const CollisionRecord& r) { return r.end == EndCriterion::ForceDecayed && r.normalVelocityEnd > 0; }
-}  // namespace
 
 // The friction of a collision in progress (World's ActiveCollision has the same), at the last step.
 struct PackingFriction {
@@ -135,44 +78,15 @@ struct alignas(64) PackingConstraints {
 
 namespace {
 
-// The law's state of a collision that began at beginTime with normal rate `rate` (clusters count as binary).
-void startLawState(PackingHistory& history, const PackingLawKernel& law, double beginTime, double rate,
-                   double reference) {
-  history.law = law.law->begin(NormalSample{beginTime, 0.0, rate}, CollisionContext{2, reference});
-  history.lawHotBytes = history.law->hotBytes();
-}
-
 // Entry e's record of the fixed-step memory, or null if the law keeps none.
-FixedStepMemory::Record* memoryRecord(std::vector<PackingMemoryLine>& memory, const PackingLawKernel& law, std::size_t e) {
+FixedStepMemory::Record* memoryRecord(std::vector<MemoryLine>& memory, const FixedStepLaw& law, std::size_t e) {
   if (!law.fixedStep) return nullptr;
   return std::launder(reinterpret_cast<FixedStepMemory::Record*>(memory[e * law.memoryLines].bytes));
 }
-const FixedStepMemory::Record* memoryRecord(const std::vector<PackingMemoryLine>& memory, const PackingLawKernel& law,
+const FixedStepMemory::Record* memoryRecord(const std::vector<MemoryLine>& memory, const FixedStepLaw& law,
                                             std::size_t e) {
   if (!law.fixedStep) return nullptr;
   return std::launder(reinterpret_cast<const FixedStepMemory::Record*>(memory[e * law.memoryLines].bytes));
-}
-
-// A collision begins at t_b (Def. 1), located inside the step. Out of line: the hot loop stays small.
-// record: its fixed-step memory (law.fixedStep), else null.
-[[gnu::noinline]] void beginCollision(std::uint8_t& status, PackingContact& c, PackingHistory& history,
-                                      FixedStepMemory::Record* record, const PackingLawKernel& law, double beginTime,
-                                      double rate) {
-  // During the drift the relative velocity is constant, so the rate at t is the rate at t_b too.
-  status = Active;
-  history.beginTime = beginTime;
-  history.normalVelocityBegin = rate;
-  history.minForce = 0;
-  c.peakForce = c.peakOverlap = 0;
-  if (law.linear) {
-    c.raw = law.c * rate;
-  } else {
-    c.raw = 0;
-    if (record)
-      law.fixedStep->begin(*record, NormalSample{beginTime, 0.0, rate});
-    else
-      startLawState(history, law, beginTime, rate, c.reference);
-  }
 }
 
 // The law states of sphere i's collisions (the pairs it owns, or its walls) towards the cache: they sit
@@ -182,7 +96,7 @@ const FixedStepMemory::Record* memoryRecord(const std::vector<PackingMemoryLine>
 // are prefetches for one without side effects and deletes its calls (docs/performance.md, "The
 // record prefetch").
 constexpr std::size_t prefetchAhead = 4;
-[[gnu::always_inline]] inline void prefetchLawStates(const std::vector<PackingHistory>& histories,
+[[gnu::always_inline]] inline void prefetchLawStates(const std::vector<StepHistory>& histories,
                                                      const std::uint8_t* status, std::size_t first, std::size_t last) {
   for (std::size_t e = first; e < last; ++e) {
     if (status[e] != Active || histories[e].lawHotBytes == 0) continue;
@@ -196,86 +110,15 @@ constexpr std::size_t prefetchAhead = 4;
 // The sweep at `entry` prefetches the record recordAhead entries on, of `lines` > 0 (the caller
 // tests it, or has a version without records: pairsOf). Its first three lines without a loop (the
 // dense scene's law has 3-line records), and no bound: the array runs on past the last entry
-// (PackingLawKernel::memoryLinesFor). A loop over the lines, with the bound, took 26 instructions per
+// (memoryLinesFor). A loop over the lines, with the bound, took 26 instructions per
 // entry (docs/performance.md, "The record prefetch").
-[[gnu::always_inline]] inline void prefetchRecord(const std::vector<PackingMemoryLine>& memory, std::size_t lines,
+[[gnu::always_inline]] inline void prefetchRecord(const std::vector<MemoryLine>& memory, std::size_t lines,
                                                   std::size_t entry) {
-  const PackingMemoryLine* record = memory.data() + (entry + recordAhead) * lines;
+  const MemoryLine* record = memory.data() + (entry + recordAhead) * lines;
   __builtin_prefetch(record);
   __builtin_prefetch(record + 1);
   __builtin_prefetch(record + 2);
   for (std::size_t l = 3; l < lines; ++l) __builtin_prefetch(record + l);
-}
-
-// A collision's record from its slot so far: t_b and the rate there, the reference and the peaks,
-// and whether the overlap passed `beyond`, the smaller radius of the two.
-CollisionRecord recordOf(const PackingContact& c, const PackingHistory& history, double beyond) {
-  return CollisionRecord{.beginTime = history.beginTime,
-                         .referenceOverlap = c.reference,
-                         .peakForce = c.peakForce,
-                         .minForce = history.minForce,
-                         .peakOverlap = c.peakOverlap,
-                         .beyondRadius = c.peakOverlap > beyond,
-                         .normalVelocityBegin = history.normalVelocityBegin};
-}
-
-// A collision ends at endTime by `why`: its record (times, criterion, history; the caller's onEnd adds
-// the bodies and the outcome), and the slot keeps the residual overlap (re-contact rule).
-template <class OnEnd>
-[[gnu::noinline]] void endCollision(std::uint8_t& status, PackingContact& c, PackingHistory& history, EndCriterion why,
-                                    double endTime, double overlap, double rate, double raw, double beyond, OnEnd& onEnd) {
-  CollisionRecord record = recordOf(c, history, beyond);
-  closeRecord(record, why, endTime, overlap, rate);
-  record.minForce = std::min(history.minForce, raw);
-  history.law.reset();
-  c.reference = residualAfter(overlap);
-  status = overlap > 0 ? Residual : Apart;
-  onEnd(record);
-}
-
-// One contact's step at time t (the end of the step [t - h, t]): its begin (Def. 1, past the
-// reference), its force, its end (eq24, eq25, eq26). lead(reference) is the time before t at which
-// the overlap crossed the reference inside the drift (engine/events/DriftCrossing.hpp). Returns the applied
-// normal force (0 once the collision has ended).
-// beyond: the smaller radius of the two; onBeyond(overlap) when the collision's overlap first passes it.
-template <class Lead, class OnEnd, class OnBeyond>
-double advance(std::uint8_t& status, PackingContact& c, PackingHistory& history, FixedStepMemory::Record* record,
-               const PackingLawKernel& law, double overlap, double rate, double t, double h, double decayThreshold,
-               double beyond, Lead&& lead, OnEnd&& onEnd, OnBeyond&& onBeyond) {
-  if (status == Apart) c.reference = 0;
-  const double zeta = overlap - c.reference;
-  if (status != Active) {
-    if (zeta <= 0) {
-      if (overlap <= 0) status = Apart;  // separated: the residual is forgotten
-      return 0;
-    }
-    beginCollision(status, c, history, record, law, t - lead(c.reference), rate);
-  }
-  const NormalSample sample{t, zeta, rate};
-  // The fixed-step memory commits the sample as it evaluates: a collision that ends here drops it.
-  const double raw = law.linear ? law.k * zeta + law.c * rate
-                     : record   ? law.coefficient * law.fixedStep->advance(*record, sample, StepSpan{t - h, t})
-                                : history.law->force(sample, StepSpan{t - h, t});
-  if (zeta <= 0) [[unlikely]] {  // eq24
-    endCollision(status, c, history, EndCriterion::OverlapClosed, t - lead(c.reference), overlap, rate, raw, beyond,
-                 onEnd);
-    return 0;
-  }
-  if (!law.tension && raw <= 0) [[unlikely]] {  // eq25
-    endCollision(status, c, history, EndCriterion::ForceVanished, t - interpolatedCrossing(c.raw, raw, h), overlap,
-                 rate, raw, beyond, onEnd);
-    return 0;
-  }
-  if (forceDecayed(raw, c.raw, c.peakForce, decayThreshold, rate, history.normalVelocityBegin)) [[unlikely]] {  // eq26
-    endCollision(status, c, history, EndCriterion::ForceDecayed, t, overlap, rate, raw, beyond, onEnd);
-    return 0;
-  }
-  if (law.keepsStates()) history.law->commit(sample);
-  const double applied = clippedForce(law.tension, raw);  // eq31 (zeta > 0 here)
-  c.raw = raw;
-  if (overlap > beyond && c.peakOverlap <= beyond) [[unlikely]] onBeyond(overlap);
-  trackPeaks(c.peakForce, history.minForce, c.peakOverlap, applied, raw, overlap);
-  return applied;
 }
 
 // The tangential loads of a collision with friction at the normal force R > 0, as World::evaluate:
@@ -314,10 +157,10 @@ bool tangentialLoads(PackingFriction& f, const FrictionParameters& p, const Cont
 // Moves the slots of the old rows that hold a state to the same pair in the new rows (both sorted).
 struct Slots {
   std::vector<std::uint8_t>& status;
-  std::vector<PackingContact>& contacts;
-  std::vector<PackingHistory>& histories;
+  std::vector<StepContact>& contacts;
+  std::vector<StepHistory>& histories;
   std::vector<PackingFriction>& frictions;  // empty when that friction is off
-  std::vector<PackingMemoryLine>& memory;   // memoryLines per entry (empty without a fixed-step memory)
+  std::vector<MemoryLine>& memory;   // memoryLines per entry (empty without a fixed-step memory)
   std::size_t memoryLines;
 };
 template <class PartnerOld, class PartnerNew>
@@ -364,8 +207,8 @@ PackingWorld::PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls,
   }
   if (settings_.skin == 0 && n > 0) settings_.skin = 0.2 * *std::min_element(radius_.begin(), radius_.end());
   neighbours_ = NeighbourList(settings_.skin > 0 ? settings_.skin : 1.0, threads_);
-  sphereLaw_ = std::make_unique<PackingLawKernel>(*laws_.spheres, settings_.timeStep);
-  wallLaw_ = std::make_unique<PackingLawKernel>(*laws_.walls, settings_.timeStep);
+  sphereLaw_ = std::make_unique<FixedStepLaw>(*laws_.spheres, settings_.timeStep);
+  wallLaw_ = std::make_unique<FixedStepLaw>(*laws_.walls, settings_.timeStep);
   endedByThread_.resize(static_cast<std::size_t>(threads_));
   beyondRadiusByThread_.resize(static_cast<std::size_t>(threads_));
   sphereFriction_ = laws_.sphereFriction.enabled();
@@ -380,8 +223,8 @@ PackingWorld::PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls,
   wallContacts_.resize(neighbours_.wallPairCount());
   pairHistories_.resize(neighbours_.pairCount());
   wallHistories_.resize(neighbours_.wallPairCount());
-  pairMemory_.resize(sphereLaw_->memoryLinesFor(neighbours_.pairCount()));
-  wallMemory_.resize(wallLaw_->memoryLinesFor(neighbours_.wallPairCount()));
+  pairMemory_.resize(memoryLinesFor(*sphereLaw_, neighbours_.pairCount()));
+  wallMemory_.resize(memoryLinesFor(*wallLaw_, neighbours_.wallPairCount()));
   pairStatus_.assign(neighbours_.pairCount(), Apart);
   wallStatus_.assign(neighbours_.wallPairCount(), Apart);
   if (sphereFriction_) pairFrictions_.assign(neighbours_.pairCount(), PackingFriction{});
@@ -389,7 +232,7 @@ PackingWorld::PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls,
   sizeForces();
   // Bodies touching at t = 0 (as World: within the tolerance times the smaller radius) start from
   // that overlap; deeper overlaps are errors.
-  auto admit = [&](std::uint8_t& status, PackingContact& c, double overlap, double smaller, auto&& what) {
+  auto admit = [&](std::uint8_t& status, StepContact& c, double overlap, double smaller, auto&& what) {
     if (const double start = admitTouching(overlap, smaller, settings_.touchTolerance, state_.t, what); start > 0) {
       c.reference = start;
       status = Residual;
@@ -433,8 +276,8 @@ bool PackingWorld::computeAccelerations(bool kick) {
   const Eigen::Matrix3Xd& x = state_.position;
   Eigen::Matrix3Xd& v = state_.velocity;
   const Eigen::Matrix3Xd& w = state_.omega;
-  const PackingLawKernel& sphereLaw = *sphereLaw_;
-  const PackingLawKernel& wallLaw = *wallLaw_;
+  const FixedStepLaw& sphereLaw = *sphereLaw_;
+  const FixedStepLaw& wallLaw = *wallLaw_;
   const bool logging = settings_.collisionLog;
   const bool friction = sphereFriction_ || wallFriction_;
   bool finite = true;
@@ -471,7 +314,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
         const Vec3 u = Vec3(v.col(jj)) - vi;
         const double rate = -u.dot(normal);  // d overlap / dt, > 0 approaching
         const double smaller = std::min(ri, radius_[j]);
-        const double R = advance(
+        const double R = stepContact(
             status, pairContacts_[e], pairHistories_[e], memoryRecord(pairMemory_, sphereLaw, e), sphereLaw,
             reach - distance, rate, t, h, decay, smaller,
             [&](double reference) { return pairCrossing(d, u, reach - reference, h); },
@@ -559,7 +402,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
           continue;
         }
         const double rate = -vi.dot(wall.normal);
-        const double R = advance(
+        const double R = stepContact(
             status, wallContacts_[e], wallHistories_[e], memoryRecord(wallMemory_, wallLaw, e), wallLaw, overlap, rate,
             t, h, decay, ri,
             [&](double reference) { return wallCrossing(overlap - reference, rate, h); },
@@ -749,14 +592,14 @@ void PackingWorld::logRecord(CollisionRecord& r) {
 void PackingWorld::rebuildNeighbours() {
   NeighbourList before = neighbours_;
   neighbours_.build(state_.position, radius_, walls_);
-  std::vector<PackingContact> pairs(neighbours_.pairCount()), walls(neighbours_.wallPairCount());
-  std::vector<PackingHistory> pairHistories(neighbours_.pairCount()), wallHistories(neighbours_.wallPairCount());
+  std::vector<StepContact> pairs(neighbours_.pairCount()), walls(neighbours_.wallPairCount());
+  std::vector<StepHistory> pairHistories(neighbours_.pairCount()), wallHistories(neighbours_.wallPairCount());
   std::vector<std::uint8_t> pairStatus(neighbours_.pairCount(), Apart), wallStatus(neighbours_.wallPairCount(), Apart);
   std::vector<PackingFriction> pairFrictions(sphereFriction_ ? neighbours_.pairCount() : 0),
       wallFrictions(wallFriction_ ? neighbours_.wallPairCount() : 0);
   const std::size_t pairLines = sphereLaw_->memoryLines, wallLines = wallLaw_->memoryLines;
-  std::vector<PackingMemoryLine> pairMemory(sphereLaw_->memoryLinesFor(neighbours_.pairCount())),
-      wallMemory(wallLaw_->memoryLinesFor(neighbours_.wallPairCount()));
+  std::vector<MemoryLine> pairMemory(memoryLinesFor(*sphereLaw_, neighbours_.pairCount())),
+      wallMemory(memoryLinesFor(*wallLaw_, neighbours_.wallPairCount()));
   const auto n = static_cast<Eigen::Index>(spheres_.size());
   FRACVIZ_OMP(omp parallel for schedule(static) num_threads(threads_))
   for (Eigen::Index ii = 0; ii < n; ++ii) {
@@ -892,7 +735,7 @@ double PackingWorld::pairNormalVelocity(int i, int j) const {
 std::vector<ContactView> PackingWorld::contacts() const {
   std::vector<ContactView> out;
   forEachCollision([&](std::size_t i, std::size_t e, int partner, bool wall, const ContactGeometry& g, double rate) {
-    const PackingContact& c = wall ? wallContacts_[e] : pairContacts_[e];
+    const StepContact& c = wall ? wallContacts_[e] : pairContacts_[e];
     ContactView v;
     v.i = static_cast<int>(i);
     v.j = partner;
@@ -926,11 +769,11 @@ constexpr std::int64_t packingFormat = 4;
 // restore() can check that the list it builds is the saved one.
 void PackingWorld::saveSlots(StateWriter& out, bool wall) const {
   const std::vector<std::uint8_t>& status = wall ? wallStatus_ : pairStatus_;
-  const std::vector<PackingContact>& contacts = wall ? wallContacts_ : pairContacts_;
-  const std::vector<PackingHistory>& histories = wall ? wallHistories_ : pairHistories_;
+  const std::vector<StepContact>& contacts = wall ? wallContacts_ : pairContacts_;
+  const std::vector<StepHistory>& histories = wall ? wallHistories_ : pairHistories_;
   const std::vector<PackingFriction>& frictions = wall ? wallFrictions_ : pairFrictions_;
-  const PackingLawKernel& law = wall ? *wallLaw_ : *sphereLaw_;
-  const std::vector<PackingMemoryLine>& memory = wall ? wallMemory_ : pairMemory_;
+  const FixedStepLaw& law = wall ? *wallLaw_ : *sphereLaw_;
+  const std::vector<MemoryLine>& memory = wall ? wallMemory_ : pairMemory_;
   out.putTag(slotsTag);
   out.putSize(status.size());
   out.putSize(status.size() - static_cast<std::size_t>(std::count(status.begin(), status.end(), Apart)));
@@ -938,15 +781,7 @@ void PackingWorld::saveSlots(StateWriter& out, bool wall) const {
     if (status[e] == Apart) continue;
     out.putSize(e);
     out.putInt(wall ? neighbours_.wall(e) : neighbours_.partner(e));
-    out.putInt(status[e]);
-    const PackingContact& c = contacts[e];
-    for (double v : {c.reference, c.raw, c.peakForce, c.peakOverlap}) out.putDouble(v);
-    const PackingHistory& h = histories[e];
-    for (double v : {h.beginTime, h.normalVelocityBegin, h.minForce}) out.putDouble(v);
-    const FixedStepMemory::Record* record = status[e] == Active ? memoryRecord(memory, law, e) : nullptr;
-    out.putBool(h.law != nullptr || record != nullptr);
-    if (record) law.fixedStep->save(*record, out);
-    if (h.law) h.law->save(out);
+    saveStepContact(out, status[e], contacts[e], histories[e], law, status[e] == Active ? memoryRecord(memory, law, e) : nullptr);
     if (frictions.empty()) continue;
     const PackingFriction& f = frictions[e];
     putFriction(out, f.state, f.frame, f.force, f.required);
@@ -956,40 +791,28 @@ void PackingWorld::saveSlots(StateWriter& out, bool wall) const {
 
 void PackingWorld::restoreSlots(StateReader& in, bool wall) {
   std::vector<std::uint8_t>& status = wall ? wallStatus_ : pairStatus_;
-  std::vector<PackingContact>& contacts = wall ? wallContacts_ : pairContacts_;
-  std::vector<PackingHistory>& histories = wall ? wallHistories_ : pairHistories_;
+  std::vector<StepContact>& contacts = wall ? wallContacts_ : pairContacts_;
+  std::vector<StepHistory>& histories = wall ? wallHistories_ : pairHistories_;
   std::vector<PackingFriction>& frictions = wall ? wallFrictions_ : pairFrictions_;
-  std::vector<PackingMemoryLine>& memory = wall ? wallMemory_ : pairMemory_;
-  const PackingLawKernel& law = wall ? *wallLaw_ : *sphereLaw_;
+  std::vector<MemoryLine>& memory = wall ? wallMemory_ : pairMemory_;
+  const FixedStepLaw& law = wall ? *wallLaw_ : *sphereLaw_;
   const std::size_t entries = wall ? neighbours_.wallPairCount() : neighbours_.pairCount();
   in.expectTag(slotsTag, wall ? "the sphere-wall contacts" : "the sphere-sphere contacts");
   // The table's size, not a length of what follows: most of its entries are apart and not saved.
   if (in.getCount() != entries)
     throw StateArchiveError("the neighbour list built from the checkpoint's positions differs from the saved one");
   status.assign(entries, Apart);
-  contacts.assign(entries, PackingContact{});
+  contacts.assign(entries, StepContact{});
   histories.clear();
   histories.resize(entries);
   if (wall ? wallFriction_ : sphereFriction_) frictions.assign(entries, PackingFriction{});
-  memory.assign(law.memoryLinesFor(entries), PackingMemoryLine{});
+  memory.assign(memoryLinesFor(law, entries), MemoryLine{});
   for (std::size_t k = in.getSize(); k-- > 0;) {
     const std::size_t e = in.getIndex(entries, wall ? "a sphere-wall contact slot" : "a sphere-sphere contact slot");
     const std::int64_t partner = in.getInt();
     if (partner != (wall ? neighbours_.wall(e) : neighbours_.partner(e)))
       throw StateArchiveError("the neighbour list built from the checkpoint's positions differs from the saved one");
-    status[e] = static_cast<std::uint8_t>(in.getInt(Active, Residual, "a contact status"));
-    PackingContact& c = contacts[e];
-    for (double* v : {&c.reference, &c.raw, &c.peakForce, &c.peakOverlap}) *v = in.getDouble();
-    PackingHistory& h = histories[e];
-    for (double* v : {&h.beginTime, &h.normalVelocityBegin, &h.minForce}) *v = in.getDouble();
-    if (in.getBool() != (status[e] == Active && !law.linear))
-      throw StateArchiveError("the engine state's contact histories do not fit the scene's laws");
-    if (FixedStepMemory::Record* record = status[e] == Active ? memoryRecord(memory, law, e) : nullptr) {
-      law.fixedStep->restore(*record, in);
-    } else if (status[e] == Active && !law.linear) {  // as beginCollision, then its history
-      startLawState(h, law, h.beginTime, h.normalVelocityBegin, c.reference);
-      h.law->restore(in);
-    }
+    restoreStepContact(in, status[e], contacts[e], histories[e], law, memoryRecord(memory, law, e));
     if (frictions.empty()) continue;
     PackingFriction& f = frictions[e];
     getFriction(in, f.state, f.frame, f.force, f.required);

@@ -41,14 +41,14 @@
 
 namespace fracviz {
 
-struct PackingContact;    // one neighbour entry's collision state, what every step touches (PackingWorld.cpp)
-struct PackingHistory;    // the rest of it: what only its begin and end touch, and the law's own state
-struct PackingLawKernel;  // a normal law, with the linear law's coefficients inline
+struct StepContact;       // one neighbour entry's collision state, what every step touches (engine/contact/FixedStepContact.hpp)
+struct StepHistory;       // the rest of it: what only its begin and end touch, and the law's own state
+struct FixedStepLaw;      // a normal law, with the linear law's coefficients inline
 struct PackingEnded;      // a collision that ended in the current step, before it is logged
 struct PackingFriction;   // a neighbour entry's friction state (when its friction is on)
 struct PackingConstraints; // a chunk's rolling and static contacts waiting for their tangential force (eq37)
 class FixedStepMemory;
-struct PackingMemoryLine;  // storage of the fixed-step fractional memories (engine/laws/fractional/FixedStepMemory.hpp)
+struct MemoryLine;        // storage of the fixed-step fractional memories (engine/contact/FixedStepContact.hpp)
 
 struct PackingSettings {
   double timeStep = 1e-6;
@@ -157,11 +157,11 @@ class PackingWorld final : public Simulation {
   std::vector<PackingFriction> pairFrictions_, wallFrictions_;
   std::vector<PackingConstraints> constraintsByChunk_;  // per chunk of spheres (friction's dynamic schedule)
   NeighbourList neighbours_;
-  std::vector<PackingContact> pairContacts_, wallContacts_;  // per neighbour entry
-  std::vector<PackingHistory> pairHistories_, wallHistories_;
-  std::vector<PackingMemoryLine> pairMemory_, wallMemory_;  // per neighbour entry, PackingLawKernel::memoryLines each
-  std::vector<std::uint8_t> pairStatus_, wallStatus_;         // PackingStatus, per neighbour entry
-  std::unique_ptr<PackingLawKernel> sphereLaw_, wallLaw_;
+  std::vector<StepContact> pairContacts_, wallContacts_;  // per neighbour entry
+  std::vector<StepHistory> pairHistories_, wallHistories_;
+  std::vector<MemoryLine> pairMemory_, wallMemory_;  // per neighbour entry, FixedStepLaw::memoryLines each
+  std::vector<std::uint8_t> pairStatus_, wallStatus_;         // ContactStatus, per neighbour entry
+  std::unique_ptr<FixedStepLaw> sphereLaw_, wallLaw_;
   std::vector<std::vector<PackingEnded>> endedByThread_;
   std::vector<std::vector<OverlapBeyondRadius>> beyondRadiusByThread_;  // this step's, by thread
   std::vector<OverlapBeyondRadius> beyondRadius_;  // found since takeOverlapsBeyondRadius()
