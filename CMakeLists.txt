@@ -35,6 +35,7 @@ else()
   add_subdirectory(render)  # drawing off-screen (OSMesa + VTK): figures, frames
   add_subdirectory(app)     # the fracviz command line
   add_subdirectory(bench)   # benchmark helpers: the dense-scene generator; not in fuzz builds
+  add_subdirectory(lammps)  # fracviz-lammps: the contact model as LAMMPS styles, where liblammps is installed
 endif()
 
 if(FRACVIZ_BUILD_TESTS)

@@ -1,6 +1,8 @@
 // fracviz: run a scene file (docs/scenes.md) and write its results. Wiring only: the command line,
 // then load -> select -> run, and the mapping of errors to exit codes (0 ok, 1 runtime, 2 bad input).
 #include "app/CalibrateCommand.hpp"
+#include "app/ExportLammpsCommand.hpp"
+#include "results/LammpsInput.hpp"
 #include "app/ColumnStudyRun.hpp"
 #include "app/DrawFigures.hpp"
 #include "app/OutputEstimate.hpp"
@@ -171,6 +173,8 @@ int main(int argc, char** argv) {
   app.footer(footer);
   fracviz::CalibrateOptions calibration;
   CLI::App* calibrate = fracviz::addCalibrateCommand(app, calibration);
+  fracviz::ExportLammpsOptions exportLammps;
+  CLI::App* exportCommand = fracviz::addExportLammpsCommand(app, exportLammps);
   app.require_subcommand(0, 1);
 
   try {
@@ -192,6 +196,20 @@ int main(int argc, char** argv) {
       return fail(exitBadInput, std::string("calibrate: ") + e.what());
     } catch (const std::exception& e) {
       return fail(exitRuntime, std::string("calibrate: ") + e.what());
+    }
+  }
+  if (exportCommand->parsed()) {
+    try {
+      fracviz::runExportLammps(exportLammps);
+      return exitOk;
+    } catch (const fracviz::LammpsExportRefused& e) {
+      return fail(exitBadInput, std::string("export-lammps: ") + e.what());
+    } catch (const fracviz::SceneError& e) {
+      return fail(exitBadInput, std::string("export-lammps: ") + e.what());
+    } catch (const std::invalid_argument& e) {
+      return fail(exitBadInput, std::string("export-lammps: ") + e.what());
+    } catch (const std::exception& e) {
+      return fail(exitRuntime, std::string("export-lammps: ") + e.what());
     }
   }
   if (checkpointOption->count() > 0 && !(checkpointEvery > 0 && std::isfinite(checkpointEvery)))

@@ -1,0 +1,43 @@
+#pragma once
+// The contacts an atom holds in the LAMMPS styles: one slot per partner that is in collision or
+// left a residual overlap (the re-contact rule), with the contact model's own state
+// (engine/contact/FixedStepContact.hpp), found by the partner's tag.
+//
+// Who holds a pair's slot: the styles run with `newton off`, so a pair whose atoms live on two
+// ranks is computed on both, each rank for its own atom; each keeps its own copy, held by its own
+// atom, and both copies evolve the same, bit for bit (same inputs, same order). A pair of two atoms
+// on one rank is computed once, and its slot is held by the atom of the lower tag.
+#include "engine/contact/FixedStepContact.hpp"
+
+#include <lmptype.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace fracviz::lammps {
+
+struct ContactSlot {
+  LAMMPS_NS::tagint partner = 0;
+  int law = 0;  // the pair style's law of this pair (PairFractional::lawIndex)
+  std::uint8_t status = Apart;
+  StepContact contact;
+  StepHistory history;
+  std::vector<MemoryLine> memory;  // the fixed-step memory's record, FixedStepLaw::memoryLines long
+  // The overlap and its rate at the last step: an unfinished collision's end values in the log.
+  double overlap = 0, rate = 0;
+
+  FixedStepMemory::Record* record() {
+    return memory.empty() ? nullptr : std::launder(reinterpret_cast<FixedStepMemory::Record*>(memory.front().bytes));
+  }
+};
+
+// The slots of one atom, few (its contacts): a linear search is the fastest lookup.
+using AtomContacts = std::vector<ContactSlot>;
+
+inline ContactSlot* findSlot(AtomContacts& slots, LAMMPS_NS::tagint partner) {
+  for (ContactSlot& s : slots)
+    if (s.partner == partner) return &s;
+  return nullptr;
+}
+
+}  // namespace fracviz::lammps

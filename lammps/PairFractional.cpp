@@ -1,0 +1,443 @@
+#include "lammps/PairFractional.hpp"
+
+#include "engine/contact/CollisionOutcome.hpp"
+#include "engine/contact/ContactLifecycle.hpp"
+#include "engine/core/ContactGeometry.hpp"
+#include "engine/core/NumberText.hpp"
+#include "lammps/FixContactHistory.hpp"
+#include "lammps/LammpsMessages.hpp"
+#include "results/CollisionLogWriter.hpp"
+
+#include <atom.h>
+#include <comm.h>
+#include <domain.h>
+#include <force.h>
+#include <memory.h>
+#include <modify.h>
+#include <neigh_list.h>
+#include <neighbor.h>
+#include <update.h>
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <tuple>
+
+namespace fracviz::lammps {
+
+using LAMMPS_NS::bigint;
+using LAMMPS_NS::tagint;
+
+namespace {
+
+// A number of a keyword or a law parameter, or an error naming it and what was given.
+double number(LAMMPS_NS::Error* error, const std::string& what, const char* text) {
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+    failAll(error, what + " must be a finite number (\"" + text + "\" given)");
+  return v;
+}
+
+std::string intervalText(const LawParameter& p) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  if (p.high == inf) return std::string(p.lowClosed ? ">= " : "> ") + formatNumber(p.low);
+  if (p.low == -inf) return std::string(p.highClosed ? "<= " : "< ") + formatNumber(p.high);
+  return std::string("in ") + (p.lowClosed ? "[" : "(") + formatNumber(p.low) + ", " + formatNumber(p.high) +
+         (p.highClosed ? "]" : ")");
+}
+
+bool inInterval(const LawParameter& p, double v) {
+  return (p.lowClosed ? v >= p.low : v > p.low) && (p.highClosed ? v <= p.high : v < p.high);
+}
+
+// A parameter's value as the registry keeps it: a number, a flag as 0/1, a choice as its index.
+double lawValue(LAMMPS_NS::Error* error, const std::string& law, const LawParameter& p, const char* text) {
+  const std::string what = "pair_coeff " + law + " " + p.name;
+  switch (p.kind) {
+    case LawParameter::Kind::Number: {
+      const double v = number(error, what, text);
+      if (!inInterval(p, v)) failAll(error, what + " must be " + intervalText(p) + " (" + text + " given)");
+      return v;
+    }
+    case LawParameter::Kind::Flag: {
+      const std::string s = text;
+      if (s == "yes" || s == "true" || s == "1") return 1;
+      if (s == "no" || s == "false" || s == "0") return 0;
+      failAll(error, what + " must be yes or no (\"" + s + "\" given)");
+    }
+    case LawParameter::Kind::Choice: break;
+  }
+  std::string choices;
+  for (std::size_t k = 0; k < p.choices.size(); ++k) {
+    if (p.choices[k] == text) return static_cast<double>(k);
+    choices += (k ? ", " : "") + p.choices[k];
+  }
+  failAll(error, what + " must be one of " + choices + " (\"" + text + "\" given)");
+}
+
+Vec3 vec(const double* p) { return Vec3(p[0], p[1], p[2]); }
+
+// The records as doubles, for the gather to rank 0 (every field collisions.csv writes).
+constexpr int recordValues = 19;
+void putRecord(std::vector<double>& out, bigint step, const CollisionRecord& r) {
+  const double v[recordValues] = {static_cast<double>(step), static_cast<double>(r.withWall), static_cast<double>(r.first),
+                                  static_cast<double>(r.second), r.beginTime, r.endTime,
+                                  static_cast<double>(r.end), static_cast<double>(r.outcome),
+                                  static_cast<double>(r.deformed), r.referenceOverlap, static_cast<double>(r.clusterSize),
+                                  r.peakForce, r.minForce, r.peakOverlap, static_cast<double>(r.beyondRadius),
+                                  r.residualOverlap, r.normalVelocityBegin, r.normalVelocityEnd, 0.0};
+  out.insert(out.end(), v, v + recordValues);
+}
+std::pair<bigint, CollisionRecord> getRecord(const double* v) {
+  CollisionRecord r;
+  r.withWall = v[1] != 0;
+  r.first = static_cast<int>(v[2]);
+  r.second = static_cast<int>(v[3]);
+  r.beginTime = v[4];
+  r.endTime = v[5];
+  r.end = static_cast<EndCriterion>(static_cast<int>(v[6]));
+  r.outcome = static_cast<Outcome>(static_cast<int>(v[7]));
+  r.deformed = v[8] != 0;
+  r.referenceOverlap = v[9];
+  r.clusterSize = static_cast<int>(v[10]);
+  r.peakForce = v[11];
+  r.minForce = v[12];
+  r.peakOverlap = v[13];
+  r.beyondRadius = v[14] != 0;
+  r.residualOverlap = v[15];
+  r.normalVelocityBegin = v[16];
+  r.normalVelocityEnd = v[17];
+  return {static_cast<bigint>(v[0]), r};
+}
+
+}  // namespace
+
+PairFractional::PairFractional(LAMMPS_NS::LAMMPS* instance) : Pair(instance) {
+  single_enable = 0;
+  restartinfo = 0;  // after read_restart the input script gives pair_style and pair_coeff again
+  no_virial_fdotr_compute = 1;
+  finitecutflag = 1;
+}
+
+PairFractional::~PairFractional() {
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+  }
+  if (modify && modify->find_fix(FixContactHistory::id) >= 0) modify->delete_fix(FixContactHistory::id);
+}
+
+void PairFractional::settings(int narg, char** arg) {
+  for (int k = 0; k < narg; k += 2) {
+    const std::string key = arg[k];
+    if (k + 1 >= narg) failAll(error, "pair_style fractional " + key + " needs a value");
+    const char* value = arg[k + 1];
+    if (key == "horizon") {
+      horizon_ = number(error, "pair_style fractional horizon", value);
+      if (!(horizon_ > 0)) failAll(error, "pair_style fractional horizon must be > 0 (" + std::string(value) + " given)");
+    } else if (key == "decay") {
+      decay_ = number(error, "pair_style fractional decay", value);
+      if (!(decay_ > 0 && decay_ < 1))
+        failAll(error, "pair_style fractional decay must be in (0, 1) (" + std::string(value) + " given)");
+    } else if (key == "touch") {
+      touch_ = number(error, "pair_style fractional touch", value);
+      if (!(touch_ >= 0)) failAll(error, "pair_style fractional touch must be >= 0 (" + std::string(value) + " given)");
+    } else if (key == "log") {
+      logFile_ = value;
+      // A user's file is never replaced: the log goes to a new file, which later runs then rewrite.
+      std::error_code ec;
+      if (!logWritten_ && std::filesystem::symlink_status(logFile_, ec).type() != std::filesystem::file_type::not_found)
+        failAll(error, "pair_style fractional log " + logFile_ +
+                           ": the file exists, and fracviz-lammps writes its collision log only to a new file "
+                           "(remove it, or name another)");
+    } else {
+      failAll(error, "pair_style fractional: unknown keyword " + key + " (it takes horizon, decay, touch, log)");
+    }
+  }
+}
+
+void PairFractional::coeff(int narg, char** arg) {
+  if (narg < 3) failAll(error, "pair_coeff I J LAW name value ...: a law is needed (" + lawTypeList() + ")");
+  if (!allocated) {
+    allocated = 1;
+    const int n = atom->ntypes;
+    memory->create(setflag, n + 1, n + 1, "pair:setflag");
+    memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j <= n; ++j) setflag[i][j] = 0;
+    lawOfTypes_.assign(static_cast<std::size_t>((n + 1) * (n + 1)), -1);
+  }
+  int ilo = 0, ihi = 0, jlo = 0, jhi = 0;
+  LAMMPS_NS::utils::bounds(__FILE__, __LINE__, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  LAMMPS_NS::utils::bounds(__FILE__, __LINE__, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  if (!laws_.empty() && laws_.front().kernel)
+    failAll(error, "pair_coeff fractional: the laws are fixed once a run has begun (the contacts' histories use them)");
+
+  PairLaw law;
+  law.spec = findLaw(arg[2]);
+  if (!law.spec) failAll(error, "pair_coeff: unknown law \"" + std::string(arg[2]) + "\" (one of " + lawTypeList() + ")");
+  law.text = arg[2];
+  for (int k = 3; k < narg; k += 2) {
+    const std::string name = arg[k];
+    const auto p = std::find_if(law.spec->parameters.begin(), law.spec->parameters.end(),
+                                [&](const LawParameter& q) { return q.name == name; });
+    if (p == law.spec->parameters.end()) {
+      std::string names;
+      for (const LawParameter& q : law.spec->parameters) names += (names.empty() ? "" : ", ") + q.name;
+      failAll(error, "pair_coeff " + law.text + ": unknown parameter " + name + " (it takes " + names + ")");
+    }
+    if (k + 1 >= narg) failAll(error, "pair_coeff " + law.text + " " + name + " needs a value");
+    law.values.set(name, lawValue(error, law.text, *p, arg[k + 1]));
+    law.text += " " + name + " " + arg[k + 1];
+  }
+  for (const LawParameter& p : law.spec->parameters) {
+    if (law.values.given(p.name)) continue;
+    if (p.required) failAll(error, "pair_coeff " + std::string(arg[2]) + " needs " + p.name + " (" + p.meaning + ")");
+    if (p.fallback) law.values.set(p.name, *p.fallback);
+  }
+  if (law.spec->rules)
+    if (const auto broken = law.spec->rules(law.values))
+      failAll(error, "pair_coeff " + std::string(arg[2]) + " " + broken->parameter + " " + broken->expected);
+
+  laws_.push_back(std::move(law));
+  const int index = static_cast<int>(laws_.size()) - 1;
+  const int n = atom->ntypes;
+  for (int i = ilo; i <= ihi; ++i)
+    for (int j = std::max(jlo, i); j <= jhi; ++j) {
+      setflag[i][j] = 1;
+      lawOfTypes_[static_cast<std::size_t>(i * (n + 1) + j)] = index;
+      lawOfTypes_[static_cast<std::size_t>(j * (n + 1) + i)] = index;
+    }
+}
+
+int PairFractional::lawIndex(int itype, int jtype) const {
+  return lawOfTypes_[static_cast<std::size_t>(itype * (atom->ntypes + 1) + jtype)];
+}
+
+// The laws at the run's step: the fixed-step memory is laid out for one step, so the step may not
+// change once they are built.
+void PairFractional::buildLaws() {
+  if (!laws_.empty() && laws_.front().kernel) {
+    if (update->dt != builtStep_)
+      failAll(error, "pair_style fractional: the time step changed from " + formatNumber(builtStep_) + " to " +
+                         formatNumber(update->dt) + " s; its fractional memories are laid out for one step");
+    return;
+  }
+  const double horizon =
+      horizon_ > 0 ? horizon_ : static_cast<double>(update->endstep - update->beginstep) * update->dt;
+  if (!(horizon > 0)) failAll(error, "pair_style fractional: give horizon T (s), the age the law's memory covers");
+  for (PairLaw& l : laws_) {
+    try {
+      l.law = l.spec->make(l.values, LawContext{horizon});
+    } catch (const std::exception& e) {
+      failAll(error, "pair_coeff " + l.text + ": " + e.what());
+    }
+    l.kernel = std::make_unique<FixedStepLaw>(*l.law, update->dt);
+  }
+  builtStep_ = update->dt;
+}
+
+void PairFractional::init_style() {
+  if (!atom->sphere_flag) failAll(error, "pair_style fractional needs atom_style sphere");
+  if (force->newton_pair)
+    failAll(error, "pair_style fractional needs `newton off`: a pair across two ranks is computed on both");
+  if (!comm->ghost_velocity) failAll(error, "pair_style fractional needs `comm_modify vel yes`");
+  if (atom->map_style == 0) failAll(error, "pair_style fractional needs `atom_modify map array` (or hash)");
+  if (domain->xperiodic || domain->yperiodic || domain->zperiodic)
+    failAll(error, "pair_style fractional does not run in a periodic box yet (boundary f or m only)");
+  if (laws_.empty()) failAll(error, "pair_style fractional: no pair_coeff given");
+  const int n = atom->ntypes;
+  for (int i = 1; i <= n; ++i)
+    for (int j = i; j <= n; ++j)
+      if (lawIndex(i, j) < 0)
+        failAll(error, "pair_coeff for types " + std::to_string(i) + " " + std::to_string(j) + " is missing");
+  buildLaws();
+  neighbor->request(this, instance_me);
+
+  if (modify->find_fix(FixContactHistory::id) < 0)
+    modify->add_fix(std::string(FixContactHistory::id) + " all " + FixContactHistory::style);
+  history_ = static_cast<FixContactHistory*>(modify->fix[modify->find_fix(FixContactHistory::id)]);
+
+  double local = 0;
+  for (int i = 0; i < atom->nlocal; ++i) local = std::max(local, atom->radius[i]);
+  MPI_Allreduce(&local, &maxRadius_, 1, MPI_DOUBLE, MPI_MAX, world);
+}
+
+// Any two spheres that touch are within twice the largest radius.
+double PairFractional::init_one(int, int) { return 2 * maxRadius_; }
+
+void PairFractional::compute(int eflag, int vflag) {
+  ev_init(eflag, vflag);
+  double** x = atom->x;
+  double** v = atom->v;
+  double** f = atom->f;
+  double** omega = atom->omega;
+  const double* radius = atom->radius;
+  const double* mass = atom->rmass;
+  const tagint* tag = atom->tag;
+  const int* type = atom->type;
+  const int nlocal = atom->nlocal;
+  const double h = update->dt;
+  const double t = update->atime + static_cast<double>(update->ntimestep - update->atimestep) * h;
+  const bool admitting = !admitted_;
+  admitted_ = true;
+
+  for (int ii = 0; ii < list->inum; ++ii) {
+    const int i = list->ilist[ii];
+    const int* jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; ++jj) {
+      const int j = jlist[jj] & NEIGHMASK;
+      // The pair is oriented by tag, so that both ranks of a pair across two compute the same.
+      const int a = tag[i] < tag[j] ? i : j, b = a == i ? j : i;
+      const int holder = j < nlocal ? a : i;
+      const tagint partner = holder == a ? tag[b] : tag[a];
+      AtomContacts& slots = history_->of(holder);
+      ContactSlot* slot = slots.empty() ? nullptr : findSlot(slots, partner);
+      const Vec3 xa = vec(x[a]), d = vec(x[b]) - xa;
+      const double ra = radius[a], rb = radius[b], reach = ra + rb, distance2 = d.squaredNorm();
+      if (distance2 >= reach * reach && (!slot || slot->status != Active)) {  // apart
+        if (slot && slot->status == Residual) slot->status = Apart;
+        continue;
+      }
+      const double distance = std::sqrt(distance2), overlap = reach - distance, smaller = std::min(ra, rb);
+      if (!slot) {
+        slot = &slots.emplace_back();
+        slot->partner = partner;
+        slot->law = lawIndex(type[a], type[b]);
+        slot->memory.resize(law(slot->law).memoryLines);
+        if (admitting) {  // touching at t = 0: the collision starts past that overlap
+          const double start = admitTouching(overlap, smaller, touch_, t, [&] {
+            return "spheres " + std::to_string(tag[a]) + " and " + std::to_string(tag[b]);
+          });
+          if (start > 0) {
+            slot->contact.reference = start;
+            slot->status = Residual;
+          }
+        }
+      }
+      const Vec3 normal = d * (1 / distance);  // from a towards b
+      const Vec3 va = vec(v[a]), u = vec(v[b]) - va;
+      const double rate = -u.dot(normal);
+      const double R = stepContact(
+          slot->status, slot->contact, slot->history, slot->record(), law(slot->law), overlap, rate, t, h, decay_,
+          smaller, [&](double reference) { return pairCrossing(d, u, reach - reference, h); },
+          [&](CollisionRecord& record) {
+            record.first = static_cast<int>(tag[a]);
+            record.second = static_cast<int>(tag[b]);
+            if (stillClosing(record)) {
+              sticks_.push_back(Stick{a < nlocal ? a : -1, b < nlocal ? b : -1,
+                                      approachImpulse(normal, record.normalVelocityEnd, mass[a], mass[b])});
+              record.normalVelocityEnd = 0;
+            }
+            if (a >= nlocal) return;  // the rank of the lower tag logs it
+            const ContactGeometry g = sphereSphere(xa, ra, vec(x[b]), rb);
+            const Vec3 wa = vec(omega[a]), wb = vec(omega[b]);
+            record.outcome = classifyOutcome(record.end, g, relativeVelocity(g, va, wa, vec(v[b]), wb), wa, wb, ra,
+                                             record.normalVelocityBegin);
+            ended_.push_back(Ended{update->ntimestep, record});
+          },
+          [&](double deepest) {
+            if (a < nlocal)
+              warn(error, "spheres " + std::to_string(tag[a]) + " and " + std::to_string(tag[b]) + " overlap by " +
+                              formatNumber(deepest) + " m at t = " + formatNumber(t) + " s, past the radius of sphere " +
+                              std::to_string(ra <= rb ? tag[a] : tag[b]));
+          });
+      slot->overlap = overlap;
+      slot->rate = rate;
+      if (R == 0) continue;
+      const Vec3 onFirst = -R * normal;  // eq30
+      for (int k = 0; k < 3; ++k) {
+        if (a < nlocal) f[a][k] += onFirst[k];
+        if (b < nlocal) f[b][k] -= onFirst[k];
+      }
+    }
+  }
+}
+
+void PairFractional::applySticks() {
+  double** v = atom->v;
+  const double* mass = atom->rmass;
+  for (const Stick& s : sticks_)
+    for (int k = 0; k < 3; ++k) {
+      if (s.a >= 0) v[s.a][k] += s.impulse[k] / mass[s.a];
+      if (s.b >= 0) v[s.b][k] -= s.impulse[k] / mass[s.b];
+    }
+  sticks_.clear();
+}
+
+std::vector<PairFractional::Ended> PairFractional::unfinished() {
+  std::vector<Ended> out;
+  for (int i = 0; i < atom->nlocal; ++i)
+    for (const ContactSlot& s : history_->of(i)) {
+      if (s.status != Active || s.partner < atom->tag[i]) continue;  // the lower tag's copy is logged
+      const int j = atom->map(s.partner);
+      const double smaller = j >= 0 ? std::min(atom->radius[i], atom->radius[j]) : atom->radius[i];
+      CollisionRecord r = recordOf(s.contact, s.history, smaller);
+      closeUnfinished(r, s.overlap, s.rate);
+      r.first = static_cast<int>(atom->tag[i]);
+      r.second = static_cast<int>(s.partner);
+      out.push_back(Ended{update->ntimestep, r});
+    }
+  return out;
+}
+
+void PairFractional::writeCollisionLog() {
+  if (logFile_.empty()) return;
+  std::vector<double> mine;
+  for (const Ended& e : ended_) putRecord(mine, e.step, e.record);
+  const std::vector<Ended> going = unfinished();
+  const int endedCount = static_cast<int>(ended_.size());
+  for (const Ended& e : going) putRecord(mine, e.step, e.record);
+  // Each rank's values, with its number of ended records in front.
+  std::vector<double> sent{static_cast<double>(endedCount)};
+  sent.insert(sent.end(), mine.begin(), mine.end());
+  int count = static_cast<int>(sent.size());
+  std::vector<int> counts(static_cast<std::size_t>(comm->nprocs)), offsets(counts.size());
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
+  std::vector<double> all;
+  if (comm->me == 0) {
+    int total = 0;
+    for (std::size_t r = 0; r < counts.size(); ++r) {
+      offsets[r] = total;
+      total += counts[r];
+    }
+    all.resize(static_cast<std::size_t>(total));
+  }
+  MPI_Gatherv(sent.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, world);
+  if (comm->me != 0) return;
+
+  std::vector<std::pair<bigint, CollisionRecord>> done, open;
+  for (std::size_t r = 0; r < counts.size(); ++r) {
+    const double* at = all.data() + offsets[r];
+    const int records = (counts[r] - 1) / recordValues, endedHere = static_cast<int>(at[0]);
+    for (int k = 0; k < records; ++k) (k < endedHere ? done : open).push_back(getRecord(at + 1 + k * recordValues));
+  }
+  // fracviz's order: by the step each ended in, then first sphere, pairs before walls, partner;
+  // the unfinished after them, by first sphere and partner.
+  auto order = [](const std::pair<bigint, CollisionRecord>& x, const std::pair<bigint, CollisionRecord>& y) {
+    return std::tuple(x.first, x.second.first, x.second.withWall, x.second.second) <
+           std::tuple(y.first, y.second.first, y.second.withWall, y.second.second);
+  };
+  std::sort(done.begin(), done.end(), order);
+  std::sort(open.begin(), open.end(), order);
+  std::vector<CollisionRecord> log;
+  for (auto* part : {&done, &open})
+    for (auto& [step, r] : *part) {
+      r.id = static_cast<int>(log.size()) + 1;
+      log.push_back(r);
+    }
+  try {
+    fracviz::writeCollisionLog(logFile_, log);
+    logWritten_ = true;
+  } catch (const std::exception& e) {
+    failOne(error, std::string("pair_style fractional log: ") + e.what());
+  }
+}
+
+}  // namespace fracviz::lammps

@@ -1,0 +1,84 @@
+#pragma once
+// pair_style fractional: fracviz's contact model as a LAMMPS pair style for atom_style sphere
+// (docs/lammps.md). Each contact is stepped by the packing engine's own code
+// (engine/contact/FixedStepContact.hpp): its begin and end located inside the step from the pair's
+// drift, the normal law from the registry (engine/laws/LawRegistry.hpp) by name, eq24-eq26 ends,
+// the re-contact rule and Def. 3's stick. Friction is not part of it yet (pair_coeff refuses it).
+//
+//   pair_style fractional [horizon T] [decay X] [touch X] [log FILE]
+//   pair_coeff I J LAW name value ...      (the law's registered parameters, by name)
+//
+// It needs `newton off` (a pair across two ranks is computed on both, each for its own atom:
+// lammps/ContactSlots.hpp), `comm_modify vel yes`, `atom_modify map array|hash` and a box that is
+// not periodic.
+#include "engine/contact/CollisionRecord.hpp"
+#include "engine/contact/FixedStepContact.hpp"
+#include "engine/core/Body.hpp"
+#include "engine/laws/LawRegistry.hpp"
+
+#include <pair.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace fracviz::lammps {
+
+class FixContactHistory;
+
+class PairFractional : public LAMMPS_NS::Pair {
+ public:
+  static constexpr const char* style = "fractional";
+
+  explicit PairFractional(LAMMPS_NS::LAMMPS* instance);
+  ~PairFractional() override;
+  void compute(int eflag, int vflag) override;
+  void settings(int narg, char** arg) override;
+  void coeff(int narg, char** arg) override;
+  void init_style() override;
+  double init_one(int i, int j) override;
+
+  // The history fix's view: the law of a slot (ContactSlot::law), built at the first run.
+  const FixedStepLaw& law(int index) const { return *laws_.at(static_cast<std::size_t>(index)).kernel; }
+  // end_of_step: the stick impulses of this step's Def. 3 ends on this rank's atoms.
+  void applySticks();
+  // post_run: every rank's collisions, ended and unfinished, in collisions.csv's order (log FILE).
+  void writeCollisionLog();
+
+ private:
+  struct PairLaw {
+    const LawSpec* spec = nullptr;
+    LawValues values;
+    std::string text;  // as given, for messages
+    std::shared_ptr<const NormalLaw> law;
+    std::unique_ptr<FixedStepLaw> kernel;
+  };
+  struct Ended {
+    LAMMPS_NS::bigint step = 0;
+    CollisionRecord record;
+  };
+  struct Stick {
+    int a = -1, b = -1;  // local indices of the first and second atom, -1 where not on this rank
+    Vec3 impulse = Vec3::Zero();  // on a
+  };
+
+  int lawIndex(int itype, int jtype) const;
+  void buildLaws();
+  std::vector<Ended> unfinished();  // this rank's collisions in progress, as unfinished records
+
+  double horizon_ = 0;  // the fractional memory's horizon, s; 0: the first run's length
+  double decay_ = 1e-6;
+  double touch_ = 1e-9;
+  std::string logFile_;
+  bool logWritten_ = false;
+  std::vector<PairLaw> laws_;
+  std::vector<int> lawOfTypes_;  // (ntypes + 1)^2, an index into laws_, -1 unset
+  double builtStep_ = 0;         // the step the laws' fixed-step forms are for
+  double maxRadius_ = 0;
+  bool admitted_ = false;  // the touching pairs of t = 0 are admitted at the first force evaluation
+  FixContactHistory* history_ = nullptr;
+  std::vector<Ended> ended_;
+  std::vector<Stick> sticks_;
+};
+
+}  // namespace fracviz::lammps

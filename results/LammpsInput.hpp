@@ -1,0 +1,28 @@
+#pragma once
+// A run scene as LAMMPS input for fracviz-lammps (docs/lammps.md): `in.lmp`, the commands, and
+// `data.lmp`, the atoms. The spheres keep their ids as atom tags and their masses exactly; the
+// normal law goes to pair_style fractional by its registered parameters; gravity, the time step,
+// the duration (the fractional memory's horizon too), the neighbour skin and the frame interval
+// follow the scene. What LAMMPS's styles cannot run yet is refused by LammpsExportRefused, naming
+// the scene's key.
+#include "scene/Scene.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace fracviz {
+
+class LammpsExportRefused : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct LammpsInput {
+  std::string input;  // in.lmp
+  std::string data;   // data.lmp
+};
+
+// `scene` names the scene in the files' headers. Throws LammpsExportRefused.
+LammpsInput lammpsInputFor(const RunSpec& run, const std::string& scene);
+
+}  // namespace fracviz
