@@ -25,6 +25,11 @@ struct ContactSlot {
   std::vector<MemoryLine> memory;  // the fixed-step memory's record, FixedStepLaw::memoryLines long
   // The overlap and its rate at the last step: an unfinished collision's end values in the log.
   double overlap = 0, rate = 0;
+  // The step it was last stepped at, and the normal force it applied then. LAMMPS evaluates the
+  // forces of the current step again at each run's setup (a second run, a restart): the contact
+  // then applies that force again instead of stepping its history twice.
+  LAMMPS_NS::bigint steppedAt = -1;
+  double appliedForce = 0;
 
   FixedStepMemory::Record* record() {
     return memory.empty() ? nullptr : std::launder(reinterpret_cast<FixedStepMemory::Record*>(memory.front().bytes));

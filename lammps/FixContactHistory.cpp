@@ -5,6 +5,8 @@
 #include "lammps/PairFractional.hpp"
 
 #include <atom.h>
+#include <comm.h>
+#include <update.h>
 #include <force.h>
 
 #include <algorithm>
@@ -17,6 +19,7 @@ using LAMMPS_NS::tagint;
 FixContactHistory::FixContactHistory(LAMMPS_NS::LAMMPS* instance, int narg, char** arg) : Fix(instance, narg, arg) {
   if (narg != 3) failAll(error, std::string("fix ") + style + " takes no arguments");
   restart_peratom = 1;
+  restart_global = 1;
   create_attribute = 1;
   maxexchange_dynamic = 1;
   grow_arrays(atom->nmax);
@@ -48,6 +51,8 @@ void putSlot(StateWriter& out, const ContactSlot& s, const FixedStepLaw& law) {
   out.putInt(s.law);
   out.putDouble(s.overlap);
   out.putDouble(s.rate);
+  out.putInt(s.steppedAt);
+  out.putDouble(s.appliedForce);
   const FixedStepMemory::Record* record =
       s.memory.empty() ? nullptr : std::launder(reinterpret_cast<const FixedStepMemory::Record*>(s.memory.front().bytes));
   saveStepContact(out, s.status, s.contact, s.history, law, record);
@@ -92,6 +97,8 @@ AtomContacts FixContactHistory::unpacked(const double* buf) const {
       s.law = static_cast<int>(in.getInt());
       s.overlap = in.getDouble();
       s.rate = in.getDouble();
+      s.steppedAt = in.getInt();
+      s.appliedForce = in.getDouble();
       const FixedStepLaw& law = pair().law(s.law);
       s.memory.resize(law.memoryLines);
       restoreStepContact(in, s.status, s.contact, s.history, law, s.record());
@@ -165,6 +172,20 @@ void FixContactHistory::post_neighbor() {
       }
     }
   }
+}
+
+void FixContactHistory::write_restart(FILE* fp) {
+  if (comm->me != 0) return;
+  const double clock[2] = {static_cast<double>(update->ntimestep), pair().timeAt(update->ntimestep)};
+  const int size = sizeof clock;
+  std::fwrite(&size, sizeof size, 1, fp);
+  std::fwrite(clock, sizeof clock, 1, fp);
+}
+
+void FixContactHistory::restart(char* buf) {
+  double clock[2];
+  std::memcpy(clock, buf, sizeof clock);
+  pair().setClock(static_cast<LAMMPS_NS::bigint>(clock[0]), clock[1]);
 }
 
 void FixContactHistory::end_of_step() { pair().applySticks(); }

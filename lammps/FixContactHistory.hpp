@@ -14,6 +14,7 @@
 
 #include <fix.h>
 
+#include <cstdio>
 #include <vector>
 
 namespace fracviz::lammps {
@@ -35,6 +36,8 @@ class FixContactHistory : public LAMMPS_NS::Fix {
   void post_neighbor() override;
   void end_of_step() override;
   void post_run() override;
+  void write_restart(FILE* fp) override;  // the pair style's clock (PairFractional::timeAt)
+  void restart(char* buf) override;
 
   void grow_arrays(int nmax) override;
   void copy_arrays(int i, int j, int delflag) override;

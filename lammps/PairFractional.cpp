@@ -276,7 +276,6 @@ void PairFractional::compute(int eflag, int vflag) {
   ev_init(eflag, vflag);
   double** x = atom->x;
   double** v = atom->v;
-  double** f = atom->f;
   double** omega = atom->omega;
   const double* radius = atom->radius;
   const double* mass = atom->rmass;
@@ -284,7 +283,7 @@ void PairFractional::compute(int eflag, int vflag) {
   const int* type = atom->type;
   const int nlocal = atom->nlocal;
   const double h = update->dt;
-  const double t = update->atime + static_cast<double>(update->ntimestep - update->atimestep) * h;
+  const double t = timeAt(update->ntimestep);
   const bool admitting = !admitted_;
   admitted_ = true;
 
@@ -322,6 +321,10 @@ void PairFractional::compute(int eflag, int vflag) {
         }
       }
       const Vec3 normal = d * (1 / distance);  // from a towards b
+      if (slot->steppedAt == update->ntimestep) {  // a run's setup at a step already taken
+        applyNormal(slot->appliedForce, normal, a, b);
+        continue;
+      }
       const Vec3 va = vec(v[a]), u = vec(v[b]) - va;
       const double rate = -u.dot(normal);
       const double R = stepContact(
@@ -350,14 +353,27 @@ void PairFractional::compute(int eflag, int vflag) {
           });
       slot->overlap = overlap;
       slot->rate = rate;
-      if (R == 0) continue;
-      const Vec3 onFirst = -R * normal;  // eq30
-      for (int k = 0; k < 3; ++k) {
-        if (a < nlocal) f[a][k] += onFirst[k];
-        if (b < nlocal) f[b][k] -= onFirst[k];
-      }
+      slot->steppedAt = update->ntimestep;
+      slot->appliedForce = R;
+      applyNormal(R, normal, a, b);
     }
   }
+}
+
+// eq30: -R along the normal on the first atom, +R on the second, on those this rank owns.
+void PairFractional::applyNormal(double R, const Vec3& normal, int a, int b) {
+  if (R == 0) return;
+  double** f = atom->f;
+  const Vec3 onFirst = -R * normal;
+  for (int k = 0; k < 3; ++k) {
+    if (a < atom->nlocal) f[a][k] += onFirst[k];
+    if (b < atom->nlocal) f[b][k] -= onFirst[k];
+  }
+}
+
+double PairFractional::timeAt(bigint step) const {
+  if (clockSet_) return clockTime_ + static_cast<double>(step - clockStep_) * update->dt;
+  return update->atime + static_cast<double>(step - update->atimestep) * update->dt;
 }
 
 void PairFractional::applySticks() {

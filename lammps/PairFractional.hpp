@@ -40,6 +40,14 @@ class PairFractional : public LAMMPS_NS::Pair {
 
   // The history fix's view: the law of a slot (ContactSlot::law), built at the first run.
   const FixedStepLaw& law(int index) const { return *laws_.at(static_cast<std::size_t>(index)).kernel; }
+  // The simulated time at `step`. LAMMPS's own clock restarts at 0 after read_restart (this
+  // version does not save it), so the history fix saves this one and sets it back (setClock).
+  double timeAt(LAMMPS_NS::bigint step) const;
+  void setClock(LAMMPS_NS::bigint step, double time) {
+    clockStep_ = step;
+    clockTime_ = time;
+    clockSet_ = true;
+  }
   // end_of_step: the stick impulses of this step's Def. 3 ends on this rank's atoms.
   void applySticks();
   // post_run: every rank's collisions, ended and unfinished, in collisions.csv's order (log FILE).
@@ -63,6 +71,7 @@ class PairFractional : public LAMMPS_NS::Pair {
   };
 
   int lawIndex(int itype, int jtype) const;
+  void applyNormal(double R, const Vec3& normal, int a, int b);
   void buildLaws();
   std::vector<Ended> unfinished();  // this rank's collisions in progress, as unfinished records
 
@@ -75,7 +84,10 @@ class PairFractional : public LAMMPS_NS::Pair {
   std::vector<int> lawOfTypes_;  // (ntypes + 1)^2, an index into laws_, -1 unset
   double builtStep_ = 0;         // the step the laws' fixed-step forms are for
   double maxRadius_ = 0;
-  bool admitted_ = false;  // the touching pairs of t = 0 are admitted at the first force evaluation
+  bool admitted_ = false;
+  bool clockSet_ = false;
+  LAMMPS_NS::bigint clockStep_ = 0;
+  double clockTime_ = 0;  // the touching pairs of t = 0 are admitted at the first force evaluation
   FixContactHistory* history_ = nullptr;
   std::vector<Ended> ended_;
   std::vector<Stick> sticks_;

@@ -107,3 +107,8 @@ if(FRACVIZ_H5DIFF)
                      ${CMAKE_CURRENT_BINARY_DIR}/restart/${folder} ${FRACVIZ_H5DIFF} ${every} ${mode} ${fields})
   endforeach()
 endif()
+
+# fracviz-lammps: the contact model inside LAMMPS, where it is built.
+if(FRACVIZ_LAMMPS)
+  add_subdirectory(lammps)
+endif()

@@ -1,0 +1,240 @@
+// fracviz-lammps against fracviz: the same scenes through pair_style fractional, on 1 and 2 MPI
+// ranks, give the packing engine's collisions; a contact keeps its memory when an atom changes rank
+// mid-collision and across a restart.
+#include "tests/RunFracviz.hpp"
+#include "tests/TempDir.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+using namespace fracviz_test;
+
+// Runs fracviz-lammps on `ranks` MPI ranks with `args`, in `cwd`.
+Outcome lammps(int ranks, const std::vector<std::string>& args, const fs::path& cwd) {
+  std::ostringstream command;
+  command << "cd " << quoted(cwd.string()) << " && " << quoted(FRACVIZ_MPIEXEC)
+          << " --allow-run-as-root --oversubscribe -np " << ranks << ' ' << quoted(FRACVIZ_LAMMPS_EXE);
+  for (const std::string& a : args) command << ' ' << quoted(a);
+  command << " >stdout.txt 2>stderr.txt </dev/null";
+  const int status = std::system(command.str().c_str());
+  Outcome o;
+  o.exitCode = status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  o.out = slurp(cwd / "stdout.txt");
+  o.err = slurp(cwd / "stderr.txt");
+  return o;
+}
+
+// collisions.csv as rows of named cells.
+std::vector<std::map<std::string, std::string>> collisions(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = csvFields(line);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> cells = csvFields(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t k = 0; k < header.size() && k < cells.size(); ++k) row[header[k]] = cells[k];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+double number(const std::map<std::string, std::string>& row, const std::string& key) { return std::stod(row.at(key)); }
+
+double relative(double a, double b) { return std::abs(a - b) / std::max(std::abs(a), std::abs(b)); }
+
+// The two-particle scene on the packing engine (the event engine steps differently).
+fs::path packingScene(const fs::path& dir) {
+  std::ifstream in(fs::path(FRACVIZ_SOURCE_DIR) / "scenes/two_particle.json");
+  nlohmann::json scene = nlohmann::json::parse(in);
+  scene["engine"] = {{"type", "packing"}};
+  scene.erase("figures");
+  const fs::path file = dir / "two_particle_packing.json";
+  std::ofstream(file) << scene.dump();
+  return file;
+}
+
+}  // namespace
+
+TEST_CASE("Table 1's collisions through LAMMPS on 1 and 2 ranks are the packing engine's, to 1e-9 in t_c and e",
+          "[lammps]") {
+  TempDir tmp;
+  const fs::path scene = packingScene(tmp.path());
+  for (const std::string variant :
+       {"table1_linear1", "table1_linear2", "table1_nonlinear", "table1_hysteretic", "table1_fractional"}) {
+    INFO(variant);
+    const fs::path packing = tmp.path() / ("packing_" + variant);
+    REQUIRE(fracviz({scene.string(), "--variant", variant, "-o", packing.string(), "--quiet"}, tmp.path()).exitCode == 0);
+    const auto expected = collisions(packing / variant / "collisions.csv");
+    REQUIRE(expected.size() == 1);
+    for (int ranks : {1, 2}) {
+      INFO("ranks " << ranks);
+      const fs::path dir = tmp.path() / (variant + "_" + std::to_string(ranks));
+      const Outcome exported =
+          fracviz({"export-lammps", (fs::path(FRACVIZ_SOURCE_DIR) / "scenes/two_particle.json").string(), "--variant",
+                   variant, "-o", dir.string()},
+                  tmp.path());
+      REQUIRE(exported.exitCode == 0);
+      const Outcome run = lammps(ranks, {"-in", "in.lmp", "-log", "none"}, dir);
+      INFO(run.err);
+      REQUIRE(run.exitCode == 0);
+      const auto got = collisions(dir / "collisions.csv");
+      REQUIRE(got.size() == 1);
+      CHECK(got[0].at("end_criterion") == expected[0].at("end_criterion"));
+      CHECK(relative(number(got[0], "collisional_time"), number(expected[0], "collisional_time")) <= 1e-9);
+      CHECK(relative(number(got[0], "restitution"), number(expected[0], "restitution")) <= 1e-9);
+      CHECK(relative(number(got[0], "peak_force"), number(expected[0], "peak_force")) <= 1e-9);
+    }
+  }
+}
+
+namespace {
+
+// Two spheres of the two-particle scene colliding head on while both drift at 1 m/s along x, in a
+// fixed box split into two ranks at x = 0: sphere 1 starts at x = -60 um and crosses to the other
+// rank about 60 us in, in the middle of its 100 us collision. The list is rebuilt every step, so
+// the atom moves at the step it crosses. The fractional law's memory: a lost history would change
+// the force at once.
+void writeDriftingPair(const fs::path& dir, const std::string& extra) {
+  const double r = 0.003, m = 1.413716e-5, density = m / (4.0 / 3.0 * M_PI * r * r * r);
+  std::ofstream data(dir / "data.lmp");
+  data.precision(17);
+  data << "drifting pair\n\n2 atoms\n1 atom types\n\n-0.02 0.02 xlo xhi\n-0.01 0.01 ylo yhi\n-0.01 0.01 zlo zhi\n\n"
+       << "Atoms # sphere\n\n1 1 " << 2 * r << " " << density << " -0.00006 0 0\n2 1 " << 2 * r << " " << density
+       << " " << -0.00006 + 0.00600615 << " 0 0\n\nVelocities\n\n1 1.25 0 0 0 0 0\n2 0.75 0 0 0 0 0\n";
+  std::ofstream in(dir / "in.lmp");
+  in << "units si\natom_style sphere\natom_modify map array\nboundary f f f\nnewton off\ncomm_modify vel yes\n"
+     << "processors * 1 1\nread_data data.lmp\n"
+     << "pair_style fractional horizon 4e-4 log collisions.csv\npair_coeff * * fractional k 5225 c 0.297 a 0.3197\n"
+     << "neighbor 0.0006 bin\nneigh_modify delay 0 every 1 check no\nfix integrate all nve/sphere\ntimestep 2e-6\n"
+     << "dump forces all custom 1 forces.txt id x fx\ndump_modify forces sort id format float %.17g\n"
+     << extra;
+}
+
+// The x force on sphere 1 and its position at every dumped step.
+std::vector<std::pair<double, double>> forceOnFirst(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::pair<double, double>> out;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream cells(line);
+    int id = 0;
+    double x = 0, fx = 0;
+    if (line.rfind("ITEM", 0) == 0 || !(cells >> id >> x >> fx)) continue;
+    if (id == 1) out.emplace_back(x, fx);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("A contact whose atom changes rank mid-collision keeps its memory: the force history is the one-rank one",
+          "[lammps]") {
+  TempDir tmp;
+  std::vector<std::pair<double, double>> histories[2];
+  std::vector<std::map<std::string, std::string>> logs[2];
+  for (int ranks : {1, 2}) {
+    const fs::path dir = tmp.path() / std::to_string(ranks);
+    fs::create_directory(dir);
+    writeDriftingPair(dir, "run 100\n");
+    const Outcome run = lammps(ranks, {"-in", "in.lmp", "-log", "none"}, dir);
+    INFO(run.err);
+    REQUIRE(run.exitCode == 0);
+    histories[ranks - 1] = forceOnFirst(dir / "forces.txt");
+    logs[ranks - 1] = collisions(dir / "collisions.csv");
+  }
+  REQUIRE(histories[0].size() == 101);
+  REQUIRE(histories[1].size() == 101);
+  // Sphere 1 crosses x = 0 (the ranks' border) while the force is on.
+  std::size_t crossing = 0;
+  while (crossing < histories[1].size() && histories[1][crossing].first < 0) ++crossing;
+  REQUIRE(crossing > 10);
+  REQUIRE(crossing < 40);
+  CHECK(histories[1][crossing].second < -0.01);
+  CHECK(histories[1][crossing - 1].second < -0.01);
+  // The same force at every step, bit for bit, on both sides of the crossing.
+  for (std::size_t k = 0; k < histories[0].size(); ++k) {
+    INFO("step " << k);
+    CHECK(histories[1][k].second == histories[0][k].second);
+  }
+  REQUIRE(logs[0].size() == 1);
+  REQUIRE(logs[1].size() == 1);
+  CHECK(logs[1][0] == logs[0][0]);
+}
+
+TEST_CASE("A run restarted from write_restart in mid-collision, on 2 ranks, logs the uninterrupted run's collision to the bit",
+          "[lammps]") {
+  TempDir tmp;
+  const fs::path whole = tmp.path() / "whole", parts = tmp.path() / "parts";
+  fs::create_directories(whole);
+  fs::create_directories(parts);
+  writeDriftingPair(whole, "run 100\n");
+  REQUIRE(lammps(1, {"-in", "in.lmp", "-log", "none"}, whole).exitCode == 0);
+  // 20 steps: the collision began at step 7; the rest on 2 ranks from the restart file.
+  writeDriftingPair(parts, "run 20\nwrite_restart mid.restart\n");
+  REQUIRE(lammps(1, {"-in", "in.lmp", "-log", "none"}, parts).exitCode == 0);
+  std::ofstream(parts / "in.continue")
+      << "newton off\nread_restart mid.restart\ncomm_modify vel yes\n"
+      << "pair_style fractional horizon 4e-4 log continued.csv\npair_coeff * * fractional k 5225 c 0.297 a 0.3197\n"
+      << "neighbor 0.0006 bin\nneigh_modify delay 0 every 1 check no\nfix integrate all nve/sphere\ntimestep 2e-6\n"
+      << "run 80\n";
+  const Outcome continued = lammps(2, {"-in", "in.continue", "-log", "none"}, parts);
+  INFO(continued.err << continued.out);
+  REQUIRE(continued.exitCode == 0);
+  const auto expected = collisions(whole / "collisions.csv");
+  const auto got = collisions(parts / "continued.csv");
+  REQUIRE(expected.size() == 1);
+  REQUIRE(got.size() == 1);
+  // Every field of the row, to the bit: times (LAMMPS's clock restarts at 0; the style's does not),
+  // peaks, outcome.
+  CHECK(got[0] == expected[0]);
+}
+
+TEST_CASE("export-lammps refuses what pair_style fractional cannot run yet, naming the scene key, and writes nothing",
+          "[lammps]") {
+  TempDir tmp;
+  const Outcome walls = fracviz(
+      {"export-lammps", (fs::path(FRACVIZ_SOURCE_DIR) / "scenes/box3d.json").string(), "-o", "box"}, tmp.path());
+  CHECK(walls.exitCode == 2);
+  CHECK_THAT(walls.err, Catch::Contains("walls:"));
+  const Outcome friction = fracviz({"export-lammps", (fs::path(FRACVIZ_SOURCE_DIR) / "scenes/five_particle.json").string(),
+                                    "--variant", "a=0.97", "-o", "five"},
+                                   tmp.path());
+  CHECK(friction.exitCode == 2);
+  CHECK_THAT(friction.err, Catch::Contains("friction:"));
+  CHECK(!fs::exists(tmp.path() / "box"));
+  CHECK(!fs::exists(tmp.path() / "five"));
+  // A folder with something of the user's in it is not written into.
+  fs::create_directory(tmp.path() / "mine");
+  std::ofstream(tmp.path() / "mine" / "in.lmp") << "the user's\n";
+  const Outcome occupied = fracviz({"export-lammps", (fs::path(FRACVIZ_SOURCE_DIR) / "scenes/two_particle.json").string(),
+                                    "--variant", "table1_linear2", "-o", "mine"},
+                                   tmp.path());
+  CHECK(occupied.exitCode == 2);
+  CHECK(slurp(tmp.path() / "mine" / "in.lmp") == "the user's\n");
+}
+
+TEST_CASE("pair_style fractional refuses newton on and an existing collision log, by name", "[lammps]") {
+  TempDir tmp;
+  writeDriftingPair(tmp.path(), "run 10\n");
+  {
+    std::string script = slurp(tmp.path() / "in.lmp");
+    script.replace(script.find("newton off"), 10, "newton on");
+    std::ofstream(tmp.path() / "in.lmp") << script;
+  }
+  const Outcome newton = lammps(1, {"-in", "in.lmp", "-log", "none"}, tmp.path());
+  CHECK(newton.exitCode != 0);
+  CHECK_THAT(newton.out + newton.err, Catch::Contains("newton off"));
+  writeDriftingPair(tmp.path(), "run 10\n");
+  std::ofstream(tmp.path() / "collisions.csv") << "the user's\n";
+  const Outcome existing = lammps(1, {"-in", "in.lmp", "-log", "none"}, tmp.path());
+  CHECK(existing.exitCode != 0);
+  CHECK_THAT(existing.out + existing.err, Catch::Contains("collisions.csv: the file exists"));
+  CHECK(slurp(tmp.path() / "collisions.csv") == "the user's\n");
+}
