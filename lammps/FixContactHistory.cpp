@@ -6,8 +6,8 @@
 
 #include <atom.h>
 #include <comm.h>
-#include <update.h>
 #include <force.h>
+#include <update.h>
 
 #include <algorithm>
 #include <cstring>
@@ -78,11 +78,18 @@ ContactSlot FixContactHistory::copyOf(const ContactSlot& s) const {
 }
 
 std::vector<double> FixContactHistory::packed(const AtomContacts& slots, const AtomContacts* extra) const {
+  // A slot that is apart (its pair separated since the last list) holds nothing to keep.
+  auto kept = [](const AtomContacts* part) {
+    return part ? static_cast<std::size_t>(std::count_if(part->begin(), part->end(),
+                                                         [](const ContactSlot& s) { return s.status != Apart; }))
+                : 0;
+  };
   StateWriter out;
-  out.putSize(slots.size() + (extra ? extra->size() : 0));
+  out.putSize(kept(&slots) + kept(extra));
   for (const AtomContacts* part : {&slots, extra})
     if (part)
-      for (const ContactSlot& s : *part) putSlot(out, s, pair().law(s.law));
+      for (const ContactSlot& s : *part)
+        if (s.status != Apart) putSlot(out, s, pair().law(s.law));
   return asDoubles(out);
 }
 

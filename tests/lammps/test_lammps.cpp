@@ -238,3 +238,65 @@ TEST_CASE("pair_style fractional refuses newton on and an existing collision log
   CHECK_THAT(existing.out + existing.err, Catch::Contains("collisions.csv: the file exists"));
   CHECK(slurp(tmp.path() / "collisions.csv") == "the user's\n");
 }
+
+TEST_CASE("8000 spheres of a fractional gas on 1 and 2 ranks: the same collisions and kinetic energy after 500 steps",
+          "[lammps]") {
+  // A 20^3 lattice of 3 mm spheres, 6.6 mm apart, with velocities of up to 0.5 m/s per axis from a
+  // fixed sequence: about a tenth of them collide in 500 steps of 2 us. The two runs differ only
+  // in the order each atom's pair forces are summed, a rounding of 1e-16 relative per step.
+  TempDir tmp;
+  const int side = 20;
+  const double r = 0.003, m = 1.413716e-5, spacing = 0.0066, density = m / (4.0 / 3.0 * M_PI * r * r * r);
+  std::ofstream data(tmp.path() / "data.lmp");
+  data.precision(17);
+  data << "gas\n\n" << side * side * side << " atoms\n1 atom types\n\n";
+  for (const char* axis : {"x", "y", "z"}) data << -spacing << " " << side * spacing << " " << axis << "lo " << axis << "hi\n";
+  data << "\nAtoms # sphere\n\n";
+  std::uint64_t state = 12345;
+  auto uniform = [&] {  // in [-0.5, 0.5): a 64-bit LCG's top bits
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5;
+  };
+  std::ostringstream velocities;
+  int id = 0;
+  for (int i = 0; i < side; ++i)
+    for (int j = 0; j < side; ++j)
+      for (int k = 0; k < side; ++k) {
+        ++id;
+        data << id << " 1 " << 2 * r << " " << density << " " << i * spacing << " " << j * spacing << " " << k * spacing << "\n";
+        velocities << id << " " << uniform() << " " << uniform() << " " << uniform() << " 0 0 0\n";
+      }
+  data << "\nVelocities\n\n" << velocities.str();
+  data.close();
+  std::ofstream(tmp.path() / "in.lmp")
+      << "units si\natom_style sphere\natom_modify map array\nboundary m m m\nnewton off\ncomm_modify vel yes\n"
+      << "read_data data.lmp\npair_style fractional horizon 1e-3 log collisions.csv\n"
+      << "pair_coeff * * fractional k 5225 c 0.297 a 0.3197\nneighbor 0.0006 bin\nneigh_modify delay 0 every 1 check yes\n"
+      << "fix integrate all nve/sphere\ntimestep 2e-6\ncompute energy all ke\nthermo_style custom step c_energy\n"
+      << "thermo_modify format float %.17g\nthermo 500\nrun 500\n";
+  double energy[2] = {0, 0};
+  std::size_t ended[2] = {0, 0};
+  for (int ranks : {1, 2}) {
+    const fs::path dir = tmp.path() / std::to_string(ranks);
+    fs::create_directory(dir);
+    fs::copy_file(tmp.path() / "data.lmp", dir / "data.lmp");
+    fs::copy_file(tmp.path() / "in.lmp", dir / "in.lmp");
+    const Outcome run = lammps(ranks, {"-in", "in.lmp", "-log", "none"}, dir);
+    INFO(run.err << run.out.substr(run.out.size() > 2000 ? run.out.size() - 2000 : 0));
+    REQUIRE(run.exitCode == 0);
+    std::istringstream lines(run.out);
+    for (std::string line; std::getline(lines, line);) {
+      std::istringstream cells(line);
+      long step = 0;
+      double e = 0;
+      if (cells >> step >> e && step == 500) energy[ranks - 1] = e;
+    }
+    for (const auto& row : collisions(dir / "collisions.csv"))
+      if (row.at("end_criterion") != "unfinished") ++ended[ranks - 1];
+  }
+  INFO("collisions ended: " << ended[0] << " and " << ended[1] << "; kinetic energy " << energy[0] << " and " << energy[1]);
+  REQUIRE(ended[0] > 100);
+  CHECK(ended[1] == ended[0]);
+  CHECK(energy[0] > 0);
+  CHECK(relative(energy[1], energy[0]) <= 1e-9);
+}
