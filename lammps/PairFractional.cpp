@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <stdexcept>
 #include <tuple>
 
 namespace fracviz::lammps {
@@ -311,9 +312,14 @@ void PairFractional::compute(int eflag, int vflag) {
         slot->law = lawIndex(type[a], type[b]);
         slot->memory.resize(law(slot->law).memoryLines);
         if (admitting) {  // touching at t = 0: the collision starts past that overlap
-          const double start = admitTouching(overlap, smaller, touch_, t, [&] {
-            return "spheres " + std::to_string(tag[a]) + " and " + std::to_string(tag[b]);
-          });
+          double start = 0;
+          try {
+            start = admitTouching(overlap, smaller, touch_, t, [&] {
+              return "spheres " + std::to_string(tag[a]) + " and " + std::to_string(tag[b]);
+            });
+          } catch (const std::invalid_argument& e) {
+            failOne(error, std::string("pair_style fractional: ") + e.what());
+          }
           if (start > 0) {
             slot->contact.reference = start;
             slot->status = Residual;
