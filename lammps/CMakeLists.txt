@@ -10,7 +10,7 @@ if(NOT LAMMPS_FOUND OR NOT MPI_CXX_FOUND OR NOT fmt_FOUND)
 endif()
 set(FRACVIZ_LAMMPS ON PARENT_SCOPE)
 
-add_executable(fracviz-lammps main.cpp PairFractional.cpp FixContactHistory.cpp)
+add_executable(fracviz-lammps main.cpp PairFractional.cpp FixContactHistory.cpp FixWalls.cpp)
 # compat/ first: its fmt/format.h stands in front of Debian's for the LAMMPS headers.
 target_include_directories(fracviz-lammps BEFORE PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/compat)
 target_include_directories(fracviz-lammps PRIVATE ${PROJECT_SOURCE_DIR})

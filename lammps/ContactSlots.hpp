@@ -17,7 +17,7 @@
 namespace fracviz::lammps {
 
 struct ContactSlot {
-  LAMMPS_NS::tagint partner = 0;
+  LAMMPS_NS::tagint partner = 0;  // an atom's tag; a wall: -(its index in fix fracviz/walls + 1)
   int law = 0;  // the pair style's law of this pair (PairFractional::lawIndex)
   std::uint8_t status = Apart;
   StepContact contact;
@@ -35,6 +35,8 @@ struct ContactSlot {
     return memory.empty() ? nullptr : std::launder(reinterpret_cast<FixedStepMemory::Record*>(memory.front().bytes));
   }
 };
+
+inline bool isWall(const ContactSlot& s) { return s.partner <= 0; }
 
 // The slots of one atom, few (its contacts): a linear search is the fastest lookup.
 using AtomContacts = std::vector<ContactSlot>;

@@ -137,7 +137,7 @@ void FixContactHistory::pre_exchange() {
   for (int i = 0; i < nlocal; ++i)
     for (std::size_t k = 0; k < of(i).size(); ++k) {
       const ContactSlot& s = of(i)[k];
-      if (s.status == Apart || s.partner < atom->tag[i]) continue;
+      if (s.status == Apart || isWall(s) || s.partner < atom->tag[i]) continue;
       const int j = atom->map(s.partner);
       if (j < 0 || j >= nlocal || findSlot(of(j), atom->tag[i])) continue;
       ContactSlot copy = copyOf(s);
@@ -161,7 +161,7 @@ void FixContactHistory::post_neighbor() {
     for (std::size_t k = 0; k < slots.size();) {
       ContactSlot& s = slots[k];
       bool drop = s.status == Apart;
-      if (!drop && s.partner < atom->tag[i]) {
+      if (!drop && !isWall(s) && s.partner < atom->tag[i]) {
         const int j = atom->map(s.partner);
         if (j >= 0 && j < nlocal) {
           if (!findSlot(of(j), atom->tag[i])) {
@@ -218,7 +218,7 @@ void FixContactHistory::gatherHeldFor() {
   restartExtra_.resize(static_cast<std::size_t>(nlocal));
   for (int i = 0; i < nlocal; ++i)
     for (const ContactSlot& s : of(i)) {
-      if (s.status == Apart || s.partner < atom->tag[i]) continue;
+      if (s.status == Apart || isWall(s) || s.partner < atom->tag[i]) continue;
       const int j = atom->map(s.partner);
       if (j < 0 || j >= nlocal) continue;
       ContactSlot copy = copyOf(s);

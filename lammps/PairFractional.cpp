@@ -5,6 +5,7 @@
 #include "engine/core/ContactGeometry.hpp"
 #include "engine/core/NumberText.hpp"
 #include "lammps/FixContactHistory.hpp"
+#include "lammps/FixWalls.hpp"
 #include "lammps/LammpsMessages.hpp"
 #include "results/CollisionLogWriter.hpp"
 
@@ -58,8 +59,8 @@ bool inInterval(const LawParameter& p, double v) {
 }
 
 // A parameter's value as the registry keeps it: a number, a flag as 0/1, a choice as its index.
-double lawValue(LAMMPS_NS::Error* error, const std::string& law, const LawParameter& p, const char* text) {
-  const std::string what = "pair_coeff " + law + " " + p.name;
+double lawValue(LAMMPS_NS::Error* error, const std::string& where, const LawParameter& p, const char* text) {
+  const std::string what = where + " " + p.name;
   switch (p.kind) {
     case LawParameter::Kind::Number: {
       const double v = number(error, what, text);
@@ -177,37 +178,7 @@ void PairFractional::coeff(int narg, char** arg) {
   int ilo = 0, ihi = 0, jlo = 0, jhi = 0;
   LAMMPS_NS::utils::bounds(__FILE__, __LINE__, arg[0], 1, atom->ntypes, ilo, ihi, error);
   LAMMPS_NS::utils::bounds(__FILE__, __LINE__, arg[1], 1, atom->ntypes, jlo, jhi, error);
-  if (!laws_.empty() && laws_.front().kernel)
-    failAll(error, "pair_coeff fractional: the laws are fixed once a run has begun (the contacts' histories use them)");
-
-  PairLaw law;
-  law.spec = findLaw(arg[2]);
-  if (!law.spec) failAll(error, "pair_coeff: unknown law \"" + std::string(arg[2]) + "\" (one of " + lawTypeList() + ")");
-  law.text = arg[2];
-  for (int k = 3; k < narg; k += 2) {
-    const std::string name = arg[k];
-    const auto p = std::find_if(law.spec->parameters.begin(), law.spec->parameters.end(),
-                                [&](const LawParameter& q) { return q.name == name; });
-    if (p == law.spec->parameters.end()) {
-      std::string names;
-      for (const LawParameter& q : law.spec->parameters) names += (names.empty() ? "" : ", ") + q.name;
-      failAll(error, "pair_coeff " + law.text + ": unknown parameter " + name + " (it takes " + names + ")");
-    }
-    if (k + 1 >= narg) failAll(error, "pair_coeff " + law.text + " " + name + " needs a value");
-    law.values.set(name, lawValue(error, law.text, *p, arg[k + 1]));
-    law.text += " " + name + " " + arg[k + 1];
-  }
-  for (const LawParameter& p : law.spec->parameters) {
-    if (law.values.given(p.name)) continue;
-    if (p.required) failAll(error, "pair_coeff " + std::string(arg[2]) + " needs " + p.name + " (" + p.meaning + ")");
-    if (p.fallback) law.values.set(p.name, *p.fallback);
-  }
-  if (law.spec->rules)
-    if (const auto broken = law.spec->rules(law.values))
-      failAll(error, "pair_coeff " + std::string(arg[2]) + " " + broken->parameter + " " + broken->expected);
-
-  laws_.push_back(std::move(law));
-  const int index = static_cast<int>(laws_.size()) - 1;
+  const int index = addLaw("pair_coeff", narg - 2, arg + 2);
   const int n = atom->ntypes;
   for (int i = ilo; i <= ihi; ++i)
     for (int j = std::max(jlo, i); j <= jhi; ++j) {
@@ -215,6 +186,39 @@ void PairFractional::coeff(int narg, char** arg) {
       lawOfTypes_[static_cast<std::size_t>(i * (n + 1) + j)] = index;
       lawOfTypes_[static_cast<std::size_t>(j * (n + 1) + i)] = index;
     }
+}
+
+int PairFractional::addLaw(const std::string& command, int narg, char** arg) {
+  if (narg < 1) failAll(error, command + ": a law is needed (" + lawTypeList() + ")");
+  if (!laws_.empty() && laws_.front().kernel)
+    failAll(error, command + ": the laws are fixed once a run has begun (the contacts' histories use them)");
+  PairLaw law;
+  law.spec = findLaw(arg[0]);
+  if (!law.spec) failAll(error, command + ": unknown law \"" + std::string(arg[0]) + "\" (one of " + lawTypeList() + ")");
+  law.text = arg[0];
+  const std::string where = command + " " + arg[0];
+  for (int k = 1; k < narg; k += 2) {
+    const std::string name = arg[k];
+    const auto p = std::find_if(law.spec->parameters.begin(), law.spec->parameters.end(),
+                                [&](const LawParameter& q) { return q.name == name; });
+    if (p == law.spec->parameters.end()) {
+      std::string names;
+      for (const LawParameter& q : law.spec->parameters) names += (names.empty() ? "" : ", ") + q.name;
+      failAll(error, where + ": unknown parameter " + name + " (it takes " + names + ")");
+    }
+    if (k + 1 >= narg) failAll(error, where + " " + name + " needs a value");
+    law.values.set(name, lawValue(error, where, *p, arg[k + 1]));
+    law.text += " " + name + " " + arg[k + 1];
+  }
+  for (const LawParameter& p : law.spec->parameters) {
+    if (law.values.given(p.name)) continue;
+    if (p.required) failAll(error, where + " needs " + p.name + " (" + p.meaning + ")");
+    if (p.fallback) law.values.set(p.name, *p.fallback);
+  }
+  if (law.spec->rules)
+    if (const auto broken = law.spec->rules(law.values)) failAll(error, where + " " + broken->parameter + " " + broken->expected);
+  laws_.push_back(std::move(law));
+  return static_cast<int>(laws_.size()) - 1;
 }
 
 int PairFractional::lawIndex(int itype, int jtype) const {
@@ -237,7 +241,7 @@ void PairFractional::buildLaws() {
     try {
       l.law = l.spec->make(l.values, LawContext{horizon});
     } catch (const std::exception& e) {
-      failAll(error, "pair_coeff " + l.text + ": " + e.what());
+      failAll(error, "the law " + l.text + ": " + e.what());
     }
     l.kernel = std::make_unique<FixedStepLaw>(*l.law, update->dt);
   }
@@ -393,19 +397,26 @@ void PairFractional::applySticks() {
   sticks_.clear();
 }
 
-std::vector<PairFractional::Ended> PairFractional::unfinished() {
-  std::vector<Ended> out;
+void PairFractional::logEnded(const CollisionRecord& record) { ended_.push_back(Ended{update->ntimestep, record}); }
+
+std::vector<CollisionRecord> PairFractional::unfinished() {
+  std::vector<CollisionRecord> out;
   for (int i = 0; i < atom->nlocal; ++i)
     for (const ContactSlot& s : history_->of(i)) {
-      if (s.status != Active || s.partner < atom->tag[i]) continue;  // the lower tag's copy is logged
+      // A wall's (fix fracviz/walls lists them), or the lower tag's copy is logged.
+      if (s.status != Active || isWall(s) || s.partner < atom->tag[i]) continue;
       const int j = atom->map(s.partner);
       const double smaller = j >= 0 ? std::min(atom->radius[i], atom->radius[j]) : atom->radius[i];
       CollisionRecord r = recordOf(s.contact, s.history, smaller);
       closeUnfinished(r, s.overlap, s.rate);
       r.first = static_cast<int>(atom->tag[i]);
       r.second = static_cast<int>(s.partner);
-      out.push_back(Ended{update->ntimestep, r});
+      out.push_back(r);
     }
+  if (walls_) {
+    const std::vector<CollisionRecord> onWalls = walls_->unfinished();
+    out.insert(out.end(), onWalls.begin(), onWalls.end());
+  }
   return out;
 }
 
@@ -413,9 +424,8 @@ void PairFractional::writeCollisionLog() {
   if (logFile_.empty()) return;
   std::vector<double> mine;
   for (const Ended& e : ended_) putRecord(mine, e.step, e.record);
-  const std::vector<Ended> going = unfinished();
   const int endedCount = static_cast<int>(ended_.size());
-  for (const Ended& e : going) putRecord(mine, e.step, e.record);
+  for (const CollisionRecord& r : unfinished()) putRecord(mine, update->ntimestep, r);
   // Each rank's values, with its number of ended records in front.
   std::vector<double> sent{static_cast<double>(endedCount)};
   sent.insert(sent.end(), mine.begin(), mine.end());

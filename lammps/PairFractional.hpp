@@ -3,7 +3,8 @@
 // (docs/lammps.md). Each contact is stepped by the packing engine's own code
 // (engine/contact/FixedStepContact.hpp): its begin and end located inside the step from the pair's
 // drift, the normal law from the registry (engine/laws/LawRegistry.hpp) by name, eq24-eq26 ends,
-// the re-contact rule and Def. 3's stick. Friction is not part of it yet (pair_coeff refuses it).
+// the re-contact rule and Def. 3's stick; the sphere-wall contacts are fix fracviz/walls's
+// (lammps/FixWalls.hpp), on the same code. Friction is not part of it yet.
 //
 //   pair_style fractional [horizon T] [decay X] [touch X] [log FILE]
 //   pair_coeff I J LAW name value ...      (the law's registered parameters, by name)
@@ -25,6 +26,7 @@
 namespace fracviz::lammps {
 
 class FixContactHistory;
+class FixWalls;
 
 class PairFractional : public LAMMPS_NS::Pair {
  public:
@@ -38,6 +40,9 @@ class PairFractional : public LAMMPS_NS::Pair {
   void init_style() override;
   double init_one(int i, int j) override;
 
+  // A law given as LAW name value ... (`command` names it in messages); returns its index for
+  // ContactSlot::law. fix fracviz/walls adds its law here too, so the history fix restores both.
+  int addLaw(const std::string& command, int narg, char** arg);
   // The history fix's view: the law of a slot (ContactSlot::law), built at the first run.
   const FixedStepLaw& law(int index) const { return *laws_.at(static_cast<std::size_t>(index)).kernel; }
   // The simulated time at `step`. LAMMPS's own clock restarts at 0 after read_restart (this
@@ -48,6 +53,15 @@ class PairFractional : public LAMMPS_NS::Pair {
     clockTime_ = time;
     clockSet_ = true;
   }
+  // What fix fracviz/walls steps its contacts with: the settings, the history, the log.
+  double decayThreshold() const { return decay_; }
+  double touchTolerance() const { return touch_; }
+  FixContactHistory& history() { return *history_; }
+  void setWalls(FixWalls* walls) { walls_ = walls; }
+  // A collision that ended at this step, logged by this rank.
+  void logEnded(const CollisionRecord& record);
+  // An impulse on a (and its opposite on b) at end_of_step; -1: not on this rank, or a wall.
+  void addStick(int a, int b, const Vec3& impulse) { sticks_.push_back(Stick{a, b, impulse}); }
   // end_of_step: the stick impulses of this step's Def. 3 ends on this rank's atoms.
   void applySticks();
   // post_run: every rank's collisions, ended and unfinished, in collisions.csv's order (log FILE).
@@ -73,7 +87,7 @@ class PairFractional : public LAMMPS_NS::Pair {
   int lawIndex(int itype, int jtype) const;
   void applyNormal(double R, const Vec3& normal, int a, int b);
   void buildLaws();
-  std::vector<Ended> unfinished();  // this rank's collisions in progress, as unfinished records
+  std::vector<CollisionRecord> unfinished();  // this rank's collisions in progress, as unfinished records
 
   double horizon_ = 0;  // the fractional memory's horizon, s; 0: the first run's length
   double decay_ = 1e-6;
@@ -89,6 +103,7 @@ class PairFractional : public LAMMPS_NS::Pair {
   LAMMPS_NS::bigint clockStep_ = 0;
   double clockTime_ = 0;  // the touching pairs of t = 0 are admitted at the first force evaluation
   FixContactHistory* history_ = nullptr;
+  FixWalls* walls_ = nullptr;
   std::vector<Ended> ended_;
   std::vector<Stick> sticks_;
 };

@@ -1,7 +1,8 @@
-// fracviz-lammps: LAMMPS with fracviz's styles registered (pair_style fractional and the history
-// fix it creates), then run as `lmp` runs: the same flags (-in, -var, -log, -screen, ...), an input
-// script from -in or stdin (docs/lammps.md).
+// fracviz-lammps: LAMMPS with fracviz's styles registered (pair_style fractional, the history fix
+// it creates, fix fracviz/walls), then run as `lmp` runs: the same flags (-in, -var, -log, -screen,
+// ...), an input script from -in or stdin (docs/lammps.md).
 #include "lammps/FixContactHistory.hpp"
+#include "lammps/FixWalls.hpp"
 #include "lammps/PairFractional.hpp"
 
 #include <force.h>
@@ -20,6 +21,9 @@ LAMMPS_NS::Pair* makePair(LAMMPS_NS::LAMMPS* lmp) { return new fracviz::lammps::
 LAMMPS_NS::Fix* makeHistory(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) {
   return new fracviz::lammps::FixContactHistory(lmp, narg, arg);
 }
+LAMMPS_NS::Fix* makeWalls(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) {
+  return new fracviz::lammps::FixWalls(lmp, narg, arg);
+}
 
 }  // namespace
 
@@ -29,11 +33,11 @@ int main(int argc, char** argv) {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   for (int k = 1; k < argc; ++k)
     if (rank == 0 && (std::strcmp(argv[k], "-h") == 0 || std::strcmp(argv[k], "-help") == 0))
-      std::printf("fracviz-lammps: LAMMPS %s with fracviz's pair_style fractional (docs/lammps.md)\n\n",
-                  "20220106");
+      std::printf("fracviz-lammps: LAMMPS with fracviz's pair_style fractional and fix fracviz/walls (docs/lammps.md)\n\n");
   auto* lmp = new LAMMPS_NS::LAMMPS(argc, argv, MPI_COMM_WORLD);
   (*lmp->force->pair_map)[fracviz::lammps::PairFractional::style] = &makePair;
   (*lmp->modify->fix_map)[fracviz::lammps::FixContactHistory::style] = &makeHistory;
+  (*lmp->modify->fix_map)[fracviz::lammps::FixWalls::style] = &makeWalls;
   lmp->input->file();
   delete lmp;
   MPI_Finalize();

@@ -49,8 +49,6 @@ double lammpsMass(double radius, double density) { return 4.0 * std::numbers::pi
 LammpsInput lammpsInputFor(const RunSpec& run, const std::string& scene) {
   if (run.laws.sphereFriction.staticCoefficient > 0 || run.laws.wallFriction.staticCoefficient > 0)
     throw LammpsExportRefused("friction: pair_style fractional has no friction yet (docs/lammps.md, \"What is exported\")");
-  if (!run.walls.empty())
-    throw LammpsExportRefused("walls: pair_style fractional has no sphere-wall contacts yet (docs/lammps.md, \"What is exported\")");
   if (run.spheres.empty()) throw LammpsExportRefused("particles: a LAMMPS run needs at least one sphere");
   for (const Sphere& s : run.spheres)
     if (s.id <= 0)
@@ -106,7 +104,17 @@ LammpsInput lammpsInputFor(const RunSpec& run, const std::string& scene) {
      << masses.str()
      << "pair_style fractional horizon " << exact(run.duration) << " decay " << exact(run.settings.decayThreshold)
      << " touch " << exact(run.settings.touchTolerance) << " log collisions.csv\n"
-     << "pair_coeff * * " << lawArguments(sphereLaw, "laws.spheres") << "\n"
+     << "pair_coeff * * " << lawArguments(sphereLaw, "laws.spheres") << "\n";
+  if (!run.walls.empty()) {  // on the sphere-wall law: laws.walls, else the spheres' law
+    in << "fix walls all fracviz/walls";
+    for (const Wall& w : run.walls)
+      in << " wall " << w.id << " " << exact(w.point[0]) << " " << exact(w.point[1]) << " " << exact(w.point[2]) << " "
+         << exact(w.normal[0]) << " " << exact(w.normal[1]) << " " << exact(w.normal[2]);
+    in << " law "
+       << (laws.contains("walls") ? lawArguments(laws.at("walls"), "laws.walls") : lawArguments(sphereLaw, "laws.spheres"))
+       << "\n";
+  }
+  in
      << "neighbor " << exact(skin) << " bin\nneigh_modify delay 0 every 1 check yes\n"
      << "fix integrate all nve/sphere\n";
   const Vec3& g = run.settings.gravity;

@@ -1,7 +1,7 @@
 #pragma once
 // A run scene as LAMMPS input for fracviz-lammps (docs/lammps.md): `in.lmp`, the commands, and
 // `data.lmp`, the atoms. The spheres keep their ids as atom tags and their masses exactly; the
-// normal law goes to pair_style fractional by its registered parameters; gravity, the time step,
+// normal laws go to pair_style fractional and fix fracviz/walls by their registered parameters; gravity, the time step,
 // the duration (the fractional memory's horizon too), the neighbour skin and the frame interval
 // follow the scene. What LAMMPS's styles cannot run yet is refused by LammpsExportRefused, naming
 // the scene's key.

@@ -50,13 +50,15 @@ double number(const std::map<std::string, std::string>& row, const std::string& 
 
 double relative(double a, double b) { return std::abs(a - b) / std::max(std::abs(a), std::abs(b)); }
 
-// The two-particle scene on the packing engine (the event engine steps differently).
-fs::path packingScene(const fs::path& dir) {
-  std::ifstream in(fs::path(FRACVIZ_SOURCE_DIR) / "scenes/two_particle.json");
+// A scene of scenes/ on the packing engine (the event engine steps differently), without figures
+// and with one frame.
+fs::path packingScene(const fs::path& dir, const std::string& name = "two_particle") {
+  std::ifstream in(fs::path(FRACVIZ_SOURCE_DIR) / "scenes" / (name + ".json"));
   nlohmann::json scene = nlohmann::json::parse(in);
   scene["engine"] = {{"type", "packing"}};
   scene.erase("figures");
-  const fs::path file = dir / "two_particle_packing.json";
+  scene["output"] = {{"every", 1000000}};
+  const fs::path file = dir / (name + "_packing.json");
   std::ofstream(file) << scene.dump();
   return file;
 }
@@ -91,6 +93,35 @@ TEST_CASE("Table 1's collisions through LAMMPS on 1 and 2 ranks are the packing 
       CHECK(relative(number(got[0], "collisional_time"), number(expected[0], "collisional_time")) <= 1e-9);
       CHECK(relative(number(got[0], "restitution"), number(expected[0], "restitution")) <= 1e-9);
       CHECK(relative(number(got[0], "peak_force"), number(expected[0], "peak_force")) <= 1e-9);
+    }
+  }
+}
+
+TEST_CASE("box3d exported and run on 1 and 2 ranks: the packing engine's collisions, walls and gravity included",
+          "[lammps]") {
+  TempDir tmp;
+  const fs::path packing = tmp.path() / "packing";
+  REQUIRE(fracviz({packingScene(tmp.path(), "box3d").string(), "-o", packing.string(), "--quiet"}, tmp.path()).exitCode == 0);
+  const auto expected = collisions(packing / "base" / "collisions.csv");
+  REQUIRE(expected.size() > 30);
+  for (int ranks : {1, 2}) {
+    INFO("ranks " << ranks);
+    const fs::path dir = tmp.path() / std::to_string(ranks);
+    REQUIRE(fracviz({"export-lammps", (fs::path(FRACVIZ_SOURCE_DIR) / "scenes/box3d.json").string(), "-o", dir.string()},
+                    tmp.path())
+                .exitCode == 0);
+    const Outcome run = lammps(ranks, {"-in", "in.lmp", "-log", "none"}, dir);
+    INFO(run.err);
+    REQUIRE(run.exitCode == 0);
+    const auto got = collisions(dir / "collisions.csv");
+    REQUIRE(got.size() == expected.size());
+    // Gravity is summed into the force in another order than the packing engine's (m g + F
+    // against g + F / m): the last bits differ, nothing more.
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      INFO("collision " << k + 1);
+      for (const char* key : {"first", "second", "with_wall", "end_criterion", "outcome"}) CHECK(got[k].at(key) == expected[k].at(key));
+      for (const char* key : {"t_begin", "collisional_time", "peak_force", "restitution"})
+        CHECK(relative(number(got[k], key), number(expected[k], key)) <= 1e-9);
     }
   }
 }
@@ -196,19 +227,19 @@ TEST_CASE("A run restarted from write_restart in mid-collision, on 2 ranks, logs
   CHECK(got[0] == expected[0]);
 }
 
-TEST_CASE("export-lammps refuses what pair_style fractional cannot run yet, naming the scene key, and writes nothing",
+TEST_CASE("export-lammps refuses what LAMMPS cannot run yet, naming the scene key, and writes nothing",
           "[lammps]") {
   TempDir tmp;
-  const Outcome walls = fracviz(
-      {"export-lammps", (fs::path(FRACVIZ_SOURCE_DIR) / "scenes/box3d.json").string(), "-o", "box"}, tmp.path());
-  CHECK(walls.exitCode == 2);
-  CHECK_THAT(walls.err, Catch::Contains("walls:"));
+  const Outcome column = fracviz(
+      {"export-lammps", (fs::path(FRACVIZ_SOURCE_DIR) / "scenes/column.json").string(), "-o", "column"}, tmp.path());
+  CHECK(column.exitCode == 2);
+  CHECK_THAT(column.err, Catch::Contains("study:"));
   const Outcome friction = fracviz({"export-lammps", (fs::path(FRACVIZ_SOURCE_DIR) / "scenes/five_particle.json").string(),
                                     "--variant", "a=0.97", "-o", "five"},
                                    tmp.path());
   CHECK(friction.exitCode == 2);
   CHECK_THAT(friction.err, Catch::Contains("friction:"));
-  CHECK(!fs::exists(tmp.path() / "box"));
+  CHECK(!fs::exists(tmp.path() / "column"));
   CHECK(!fs::exists(tmp.path() / "five"));
   // A folder with something of the user's in it is not written into.
   fs::create_directory(tmp.path() / "mine");

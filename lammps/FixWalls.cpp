@@ -1,0 +1,179 @@
+#include "lammps/FixWalls.hpp"
+
+#include "engine/contact/CollisionOutcome.hpp"
+#include "engine/contact/ContactLifecycle.hpp"
+#include "engine/contact/FixedStepContact.hpp"
+#include "engine/core/ContactGeometry.hpp"
+#include "engine/core/NumberText.hpp"
+#include "lammps/FixContactHistory.hpp"
+#include "lammps/LammpsMessages.hpp"
+#include "lammps/PairFractional.hpp"
+
+#include <atom.h>
+#include <force.h>
+#include <update.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+namespace fracviz::lammps {
+
+namespace {
+
+double number(LAMMPS_NS::Error* error, const std::string& what, const char* text) {
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+    failAll(error, what + " must be a finite number (\"" + text + "\" given)");
+  return v;
+}
+
+Vec3 vec(const double* p) { return Vec3(p[0], p[1], p[2]); }
+
+}  // namespace
+
+FixWalls::FixWalls(LAMMPS_NS::LAMMPS* instance, int narg, char** arg) : Fix(instance, narg, arg) {
+  const std::string command = std::string("fix ") + style;
+  if (!force->pair || !dynamic_cast<PairFractional*>(force->pair))
+    failAll(error, command + " needs pair_style fractional, defined before it");
+  int k = 3;
+  while (k < narg && std::string(arg[k]) == "wall") {
+    if (k + 7 >= narg) failAll(error, command + ": wall takes WALLID px py pz nx ny nz");
+    Wall w;
+    const std::string given = arg[k + 1];
+    w.id = static_cast<int>(number(error, command + " wall id", arg[k + 1]));
+    const std::string where = command + " wall " + given;
+    for (int c = 0; c < 3; ++c) {
+      w.point[c] = number(error, where + " point", arg[k + 2 + c]);
+      w.normal[c] = number(error, where + " normal", arg[k + 5 + c]);
+    }
+    if (!(w.normal.norm() > 0)) failAll(error, where + ": the normal must not be zero");
+    w.normal.normalize();
+    walls_.push_back(w);
+    k += 8;
+  }
+  if (walls_.empty()) failAll(error, command + ": no wall given (wall WALLID px py pz nx ny nz ...)");
+  if (k >= narg || std::string(arg[k]) != "law")
+    failAll(error, command + ": after the walls, law LAW name value ... (" + std::string(k < narg ? arg[k] : "nothing") +
+                       " given)");
+  law_ = pair().addLaw(command, narg - k - 1, arg + k + 1);
+}
+
+int FixWalls::setmask() { return LAMMPS_NS::FixConst::POST_FORCE; }
+
+void FixWalls::init() {
+  if (!force->pair || !dynamic_cast<PairFractional*>(force->pair))
+    failAll(error, std::string("fix ") + style + " needs pair_style fractional");
+  pair().setWalls(this);
+}
+
+PairFractional& FixWalls::pair() const { return *static_cast<PairFractional*>(force->pair); }
+
+void FixWalls::setup(int vflag) { post_force(vflag); }
+
+void FixWalls::post_force(int) {
+  PairFractional& p = pair();
+  FixContactHistory& history = p.history();
+  const FixedStepLaw& law = p.law(law_);
+  double** x = atom->x;
+  double** v = atom->v;
+  double** f = atom->f;
+  double** omega = atom->omega;
+  const double* radius = atom->radius;
+  const double* mass = atom->rmass;
+  const int* mask = atom->mask;
+  const double h = update->dt, t = p.timeAt(update->ntimestep);
+  const bool admitting = !admitted_;
+  admitted_ = true;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    const Vec3 xi = vec(x[i]);
+    const double ri = radius[i];
+    for (std::size_t k = 0; k < walls_.size(); ++k) {
+      const Wall& wall = walls_[k];
+      const LAMMPS_NS::tagint partner = -static_cast<LAMMPS_NS::tagint>(k + 1);
+      const double overlap = ri - wall.distance(xi);
+      AtomContacts& slots = history.of(i);
+      ContactSlot* slot = slots.empty() ? nullptr : findSlot(slots, partner);
+      if (overlap <= 0 && (!slot || slot->status != Active)) {
+        if (slot && slot->status == Residual) slot->status = Apart;
+        continue;
+      }
+      if (!slot) {
+        slot = &slots.emplace_back();
+        slot->partner = partner;
+        slot->law = law_;
+        slot->memory.resize(law.memoryLines);
+        if (admitting) {  // touching at t = 0: the collision starts past that overlap
+          double start = 0;
+          try {
+            start = admitTouching(overlap, ri, p.touchTolerance(), t, [&] {
+              return "sphere " + std::to_string(atom->tag[i]) + " and wall " + std::to_string(wall.id);
+            });
+          } catch (const std::invalid_argument& e) {
+            failOne(error, std::string("fix ") + style + ": " + e.what());
+          }
+          if (start > 0) {
+            slot->contact.reference = start;
+            slot->status = Residual;
+          }
+        }
+      }
+      double R = slot->appliedForce;
+      if (slot->steppedAt != update->ntimestep) {  // else a run's setup at a step already taken
+        const Vec3 vi = vec(v[i]);
+        const double rate = -vi.dot(wall.normal);
+        R = stepContact(
+            slot->status, slot->contact, slot->history, slot->record(), law, overlap, rate, t, h, p.decayThreshold(), ri,
+            [&](double reference) { return wallCrossing(overlap - reference, rate, h); },
+            [&](CollisionRecord& record) {
+              record.withWall = true;
+              record.first = static_cast<int>(atom->tag[i]);
+              record.second = wall.id;
+              if (stillClosing(record)) {
+                p.addStick(i, -1, approachImpulse(-wall.normal, record.normalVelocityEnd, mass[i], 0.0));
+                record.normalVelocityEnd = 0;
+              }
+              const ContactGeometry g = sphereWall(xi, ri, wall);
+              const Vec3 wi = vec(omega[i]);
+              record.outcome = classifyOutcome(record.end, g, relativeVelocity(g, vi, wi, Vec3::Zero(), Vec3::Zero()), wi,
+                                               Vec3::Zero(), ri, record.normalVelocityBegin);
+              p.logEnded(record);
+            },
+            [&](double deepest) {
+              warn(error, "sphere " + std::to_string(atom->tag[i]) + " and wall " + std::to_string(wall.id) +
+                              " overlap by " + formatNumber(deepest) + " m at t = " + formatNumber(t) +
+                              " s, past the sphere's radius");
+            });
+        slot->overlap = overlap;
+        slot->rate = rate;
+        slot->steppedAt = update->ntimestep;
+        slot->appliedForce = R;
+      }
+      for (int c = 0; c < 3; ++c) f[i][c] += R * wall.normal[c];  // the wall's normal points into free space
+    }
+  }
+}
+
+std::vector<CollisionRecord> FixWalls::unfinished() {
+  std::vector<CollisionRecord> out;
+  FixContactHistory& history = pair().history();
+  for (int i = 0; i < atom->nlocal; ++i)
+    for (const ContactSlot& s : history.of(i)) {
+      if (s.status != Active || !isWall(s)) continue;
+      const auto k = static_cast<std::size_t>(-s.partner - 1);
+      CollisionRecord r = recordOf(s.contact, s.history, atom->radius[i]);
+      closeUnfinished(r, s.overlap, s.rate);
+      r.withWall = true;
+      r.first = static_cast<int>(atom->tag[i]);
+      r.second = k < walls_.size() ? walls_[k].id : 0;
+      out.push_back(r);
+    }
+  return out;
+}
+
+}  // namespace fracviz::lammps
