@@ -16,20 +16,22 @@
 
 namespace fracviz::lammps {
 
+// What every step of a collision reads comes first (two cache lines), what its begin and end
+// read after.
 struct ContactSlot {
   LAMMPS_NS::tagint partner = 0;  // an atom's tag; a wall: -(its index in fix fracviz/walls + 1)
   int law = 0;  // the pair style's law of this pair (PairFractional::lawIndex)
   std::uint8_t status = Apart;
-  StepContact contact;
-  StepHistory history;
-  std::vector<MemoryLine> memory;  // the fixed-step memory's record, FixedStepLaw::memoryLines long
-  // The overlap and its rate at the last step: an unfinished collision's end values in the log.
-  double overlap = 0, rate = 0;
   // The step it was last stepped at, and the normal force it applied then. LAMMPS evaluates the
   // forces of the current step again at each run's setup (a second run, a restart): the contact
   // then applies that force again instead of stepping its history twice.
   LAMMPS_NS::bigint steppedAt = -1;
   double appliedForce = 0;
+  StepContact contact;
+  std::vector<MemoryLine> memory;  // the fixed-step memory's record, FixedStepLaw::memoryLines long
+  // The overlap and its rate at the last step: an unfinished collision's end values in the log.
+  double overlap = 0, rate = 0;
+  StepHistory history;
 
   FixedStepMemory::Record* record() {
     return memory.empty() ? nullptr : std::launder(reinterpret_cast<FixedStepMemory::Record*>(memory.front().bytes));

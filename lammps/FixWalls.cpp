@@ -13,6 +13,7 @@
 #include <force.h>
 #include <update.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -57,6 +58,7 @@ FixWalls::FixWalls(LAMMPS_NS::LAMMPS* instance, int narg, char** arg) : Fix(inst
     k += 8;
   }
   if (walls_.empty()) failAll(error, command + ": no wall given (wall WALLID px py pz nx ny nz ...)");
+  slotOfWall_.assign(walls_.size(), -1);
   if (k >= narg || std::string(arg[k]) != "law")
     failAll(error, command + ": after the walls, law LAW name value ... (" + std::string(k < narg ? arg[k] : "nothing") +
                        " given)");
@@ -91,14 +93,28 @@ void FixWalls::post_force(int) {
   admitted_ = true;
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
-    const Vec3 xi = vec(x[i]);
+    const Vec3 xi = vec(x[i]), vi = vec(v[i]);
     const double ri = radius[i];
+    // A sphere that touches no wall now and touched none at the last step (its drift back over the
+    // step, with a margin far above its rounding) holds no wall collision: each slot it had was made
+    // apart when it left. Its slots, scattered on the heap, are then not read. At a run's setup
+    // there is no last step: every sphere is looked at.
+    bool near = update->setupflag != 0;
+    for (std::size_t k = 0; k < walls_.size() && !near; ++k) {
+      const double overlap = ri - walls_[k].distance(xi);
+      near = overlap > 0 || overlap + h * vi.dot(walls_[k].normal) > -1e-12 * ri;
+    }
+    if (!near) continue;
+    AtomContacts& slots = history.of(i);
+    // The sphere's wall slots by wall, in one pass over its slots.
+    std::fill(slotOfWall_.begin(), slotOfWall_.end(), -1);
+    for (std::size_t k = 0; k < slots.size(); ++k)
+      if (isWall(slots[k])) slotOfWall_[static_cast<std::size_t>(-slots[k].partner - 1)] = static_cast<int>(k);
     for (std::size_t k = 0; k < walls_.size(); ++k) {
       const Wall& wall = walls_[k];
       const LAMMPS_NS::tagint partner = -static_cast<LAMMPS_NS::tagint>(k + 1);
       const double overlap = ri - wall.distance(xi);
-      AtomContacts& slots = history.of(i);
-      ContactSlot* slot = slots.empty() ? nullptr : findSlot(slots, partner);
+      ContactSlot* slot = slotOfWall_[k] < 0 ? nullptr : &slots[static_cast<std::size_t>(slotOfWall_[k])];
       if (overlap <= 0 && (!slot || slot->status != Active)) {
         if (slot && slot->status == Residual) slot->status = Apart;
         continue;
@@ -125,7 +141,6 @@ void FixWalls::post_force(int) {
       }
       double R = slot->appliedForce;
       if (slot->steppedAt != update->ntimestep) {  // else a run's setup at a step already taken
-        const Vec3 vi = vec(v[i]);
         const double rate = -vi.dot(wall.normal);
         R = stepContact(
             slot->status, slot->contact, slot->history, slot->record(), law, overlap, rate, t, h, p.decayThreshold(), ri,
@@ -138,6 +153,7 @@ void FixWalls::post_force(int) {
                 p.addStick(i, -1, approachImpulse(-wall.normal, record.normalVelocityEnd, mass[i], 0.0));
                 record.normalVelocityEnd = 0;
               }
+              if (!p.logging()) return;
               const ContactGeometry g = sphereWall(xi, ri, wall);
               const Vec3 wi = vec(omega[i]);
               record.outcome = classifyOutcome(record.end, g, relativeVelocity(g, vi, wi, Vec3::Zero(), Vec3::Zero()), wi,

@@ -38,6 +38,7 @@ class FixWalls : public LAMMPS_NS::Fix {
 
   std::vector<Wall> walls_;
   int law_ = -1;  // its index in the pair style's laws
+  std::vector<int> slotOfWall_;  // post_force's: the sphere's slot of each wall, or -1
   bool admitted_ = false;
 };
 

@@ -36,6 +36,9 @@ using LAMMPS_NS::tagint;
 
 namespace {
 
+// How many neighbour entries ahead compute() fetches the slots.
+constexpr std::size_t slotAhead = 8;
+
 // A number of a keyword or a law parameter, or an error naming it and what was given.
 double number(LAMMPS_NS::Error* error, const std::string& what, const char* text) {
   errno = 0;
@@ -274,6 +277,39 @@ void PairFractional::init_style() {
   MPI_Allreduce(&local, &maxRadius_, 1, MPI_DOUBLE, MPI_MAX, world);
 }
 
+// Each neighbour entry's slot in its holder's list, or -1, and its status (kept beside the list, so
+// that a pair apart is passed over without reading its slot): the list changes only when it is rebuilt,
+// and a holder's slots are appended to between rebuilds, never removed (FixContactHistory's
+// post_neighbor drops them, before the next rebuild's index).
+void PairFractional::indexSlots() {
+  const tagint* tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  std::size_t entries = 0;
+  for (int ii = 0; ii < list->inum; ++ii) entries += static_cast<std::size_t>(list->numneigh[list->ilist[ii]]);
+  slotOfEntry_.assign(entries, -1);
+  statusOfEntry_.assign(entries, Apart);
+  holderOfEntry_.assign(entries, 0);
+  std::size_t entry = 0;
+  for (int ii = 0; ii < list->inum; ++ii) {
+    const int i = list->ilist[ii];
+    const int* jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; ++jj, ++entry) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int a = tag[i] < tag[j] ? i : j, b = a == i ? j : i;
+      const int holder = j < nlocal ? a : i;
+      holderOfEntry_[entry] = holder;
+      AtomContacts& slots = history_->of(holder);
+      if (slots.empty()) continue;
+      const tagint partner = holder == a ? tag[b] : tag[a];
+      for (std::size_t k = 0; k < slots.size(); ++k)
+        if (slots[k].partner == partner) {
+          slotOfEntry_[entry] = static_cast<int>(k);
+          statusOfEntry_[entry] = slots[k].status;
+        }
+    }
+  }
+}
+
 // Any two spheres that touch are within twice the largest radius.
 double PairFractional::init_one(int, int) { return 2 * maxRadius_; }
 
@@ -292,27 +328,40 @@ void PairFractional::compute(int eflag, int vflag) {
   const bool admitting = !admitted_;
   admitted_ = true;
 
+  if (neighbor->ago == 0 || slotOfEntry_.empty()) indexSlots();
+  const std::size_t entries = slotOfEntry_.size();
+  std::size_t entry = 0;
   for (int ii = 0; ii < list->inum; ++ii) {
     const int i = list->ilist[ii];
     const int* jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; ++jj) {
+    for (int jj = 0; jj < list->numneigh[i]; ++jj, ++entry) {
+      // The slots lie wherever the heap put each atom's list: the ones a few entries ahead are
+      // fetched while this one is computed.
+      if (const std::size_t ahead = entry + slotAhead; ahead < entries && slotOfEntry_[ahead] >= 0) {
+        const char* at = reinterpret_cast<const char*>(history_->of(holderOfEntry_[ahead]).data() + slotOfEntry_[ahead]);
+        __builtin_prefetch(at);
+        __builtin_prefetch(at + 64);
+      }
       const int j = jlist[jj] & NEIGHMASK;
       // The pair is oriented by tag, so that both ranks of a pair across two compute the same.
       const int a = tag[i] < tag[j] ? i : j, b = a == i ? j : i;
       const int holder = j < nlocal ? a : i;
-      const tagint partner = holder == a ? tag[b] : tag[a];
-      AtomContacts& slots = history_->of(holder);
-      ContactSlot* slot = slots.empty() ? nullptr : findSlot(slots, partner);
+      int& index = slotOfEntry_[entry];
+      std::uint8_t& status = statusOfEntry_[entry];
       const Vec3 xa = vec(x[a]), d = vec(x[b]) - xa;
       const double ra = radius[a], rb = radius[b], reach = ra + rb, distance2 = d.squaredNorm();
-      if (distance2 >= reach * reach && (!slot || slot->status != Active)) {  // apart
-        if (slot && slot->status == Residual) slot->status = Apart;
+      if (distance2 >= reach * reach && status != Active) {  // apart: the common case, the slot is not read
+        if (status == Residual) history_->of(holder)[static_cast<std::size_t>(index)].status = status = Apart;
         continue;
       }
+      AtomContacts& slots = history_->of(holder);
+      ContactSlot* slot = index < 0 ? nullptr : &slots[static_cast<std::size_t>(index)];
       const double distance = std::sqrt(distance2), overlap = reach - distance, smaller = std::min(ra, rb);
       if (!slot) {
+        holderOfEntry_[entry] = holder;
+        index = static_cast<int>(slots.size());
         slot = &slots.emplace_back();
-        slot->partner = partner;
+        slot->partner = holder == a ? tag[b] : tag[a];
         slot->law = lawIndex(type[a], type[b]);
         slot->memory.resize(law(slot->law).memoryLines);
         if (admitting) {  // touching at t = 0: the collision starts past that overlap
@@ -348,7 +397,7 @@ void PairFractional::compute(int eflag, int vflag) {
                                       approachImpulse(normal, record.normalVelocityEnd, mass[a], mass[b])});
               record.normalVelocityEnd = 0;
             }
-            if (a >= nlocal) return;  // the rank of the lower tag logs it
+            if (a >= nlocal || !logging()) return;  // the rank of the lower tag logs it
             const ContactGeometry g = sphereSphere(xa, ra, vec(x[b]), rb);
             const Vec3 wa = vec(omega[a]), wb = vec(omega[b]);
             record.outcome = classifyOutcome(record.end, g, relativeVelocity(g, va, wa, vec(v[b]), wb), wa, wb, ra,
@@ -365,6 +414,7 @@ void PairFractional::compute(int eflag, int vflag) {
       slot->rate = rate;
       slot->steppedAt = update->ntimestep;
       slot->appliedForce = R;
+      status = slot->status;
       applyNormal(R, normal, a, b);
     }
   }
@@ -397,7 +447,9 @@ void PairFractional::applySticks() {
   sticks_.clear();
 }
 
-void PairFractional::logEnded(const CollisionRecord& record) { ended_.push_back(Ended{update->ntimestep, record}); }
+void PairFractional::logEnded(const CollisionRecord& record) {
+  if (logging()) ended_.push_back(Ended{update->ntimestep, record});
+}
 
 std::vector<CollisionRecord> PairFractional::unfinished() {
   std::vector<CollisionRecord> out;

@@ -58,7 +58,8 @@ class PairFractional : public LAMMPS_NS::Pair {
   double touchTolerance() const { return touch_; }
   FixContactHistory& history() { return *history_; }
   void setWalls(FixWalls* walls) { walls_ = walls; }
-  // A collision that ended at this step, logged by this rank.
+  // A collision that ended at this step, logged by this rank (kept only with `log FILE`).
+  bool logging() const { return !logFile_.empty(); }
   void logEnded(const CollisionRecord& record);
   // An impulse on a (and its opposite on b) at end_of_step; -1: not on this rank, or a wall.
   void addStick(int a, int b, const Vec3& impulse) { sticks_.push_back(Stick{a, b, impulse}); }
@@ -86,6 +87,7 @@ class PairFractional : public LAMMPS_NS::Pair {
 
   int lawIndex(int itype, int jtype) const;
   void applyNormal(double R, const Vec3& normal, int a, int b);
+  void indexSlots();
   void buildLaws();
   std::vector<CollisionRecord> unfinished();  // this rank's collisions in progress, as unfinished records
 
@@ -106,6 +108,9 @@ class PairFractional : public LAMMPS_NS::Pair {
   FixWalls* walls_ = nullptr;
   std::vector<Ended> ended_;
   std::vector<Stick> sticks_;
+  std::vector<int> slotOfEntry_;  // per neighbour list entry, in the list's order (indexSlots)
+  std::vector<std::uint8_t> statusOfEntry_;  // its slot's status (ContactStatus), Apart without one
+  std::vector<int> holderOfEntry_;           // the local atom that holds its slot
 };
 
 }  // namespace fracviz::lammps
