@@ -62,7 +62,7 @@ run() {
 }
 
 # prepare N STEPS: the three inputs of the n^3 packing in WORK/nN (the exported ones without their
-# dump: the hooke input writes none).
+# dump and collision log: the hooke input writes neither).
 prepare() {
   local n=$1 count=$2 dir=$work/n$1
   mkdir -p "$dir/hooke"
@@ -73,7 +73,7 @@ prepare() {
     "$scene" --out "$dir/$law.scene" --n "$n" --law "$law" "${memory[@]}" --friction off --steps "$count" --engine packing >/dev/null
     rm -rf "$dir/$law"
     "$fracviz" export-lammps "$dir/$law.scene.json" -o "$dir/$law" >/dev/null
-    sed -i '/^dump/d' "$dir/$law/in.lmp"
+    sed -i -e '/^dump/d' -e '/^pair_style/s/ log collisions.csv//' "$dir/$law/in.lmp"
   done
 }
 

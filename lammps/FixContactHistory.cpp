@@ -195,7 +195,10 @@ void FixContactHistory::restart(char* buf) {
   pair().setClock(static_cast<LAMMPS_NS::bigint>(clock[0]), clock[1]);
 }
 
-void FixContactHistory::end_of_step() { pair().applySticks(); }
+void FixContactHistory::end_of_step() {
+  pair().applySticks();
+  pair().flushLogAtStep();
+}
 
 void FixContactHistory::post_run() { pair().writeCollisionLog(); }
 

@@ -7,6 +7,7 @@
 #include "lammps/FixContactHistory.hpp"
 #include "lammps/FixWalls.hpp"
 #include "lammps/LammpsMessages.hpp"
+#include "results/AtomicFile.hpp"
 #include "results/CollisionLogWriter.hpp"
 
 #include <atom.h>
@@ -38,6 +39,10 @@ namespace {
 
 // How many neighbour entries ahead compute() fetches the slots.
 constexpr std::size_t slotAhead = 8;
+
+// The collision log leaves memory every this many steps: about 150 bytes per collision are held
+// until then.
+constexpr bigint logFlushEvery = 100;
 
 // A number of a keyword or a law parameter, or an error naming it and what was given.
 double number(LAMMPS_NS::Error* error, const std::string& what, const char* text) {
@@ -472,15 +477,12 @@ std::vector<CollisionRecord> PairFractional::unfinished() {
   return out;
 }
 
-void PairFractional::writeCollisionLog() {
-  if (logFile_.empty()) return;
-  std::vector<double> mine;
-  for (const Ended& e : ended_) putRecord(mine, e.step, e.record);
-  const int endedCount = static_cast<int>(ended_.size());
-  for (const CollisionRecord& r : unfinished()) putRecord(mine, update->ntimestep, r);
-  // Each rank's values, with its number of ended records in front.
-  std::vector<double> sent{static_cast<double>(endedCount)};
-  sent.insert(sent.end(), mine.begin(), mine.end());
+// Every rank's records to rank 0, in fracviz's order: by the step each ended in, then the first
+// sphere, pairs before walls, then the partner. Collective; the other ranks get nothing back.
+std::vector<CollisionRecord> PairFractional::gathered(const std::vector<Ended>& mine) {
+  std::vector<double> sent;
+  sent.reserve(mine.size() * recordValues);
+  for (const Ended& e : mine) putRecord(sent, e.step, e.record);
   int count = static_cast<int>(sent.size());
   std::vector<int> counts(static_cast<std::size_t>(comm->nprocs)), offsets(counts.size());
   MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
@@ -494,30 +496,72 @@ void PairFractional::writeCollisionLog() {
     all.resize(static_cast<std::size_t>(total));
   }
   MPI_Gatherv(sent.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, world);
-  if (comm->me != 0) return;
-
-  std::vector<std::pair<bigint, CollisionRecord>> done, open;
-  for (std::size_t r = 0; r < counts.size(); ++r) {
-    const double* at = all.data() + offsets[r];
-    const int records = (counts[r] - 1) / recordValues, endedHere = static_cast<int>(at[0]);
-    for (int k = 0; k < records; ++k) (k < endedHere ? done : open).push_back(getRecord(at + 1 + k * recordValues));
-  }
-  // fracviz's order: by the step each ended in, then first sphere, pairs before walls, partner;
-  // the unfinished after them, by first sphere and partner.
-  auto order = [](const std::pair<bigint, CollisionRecord>& x, const std::pair<bigint, CollisionRecord>& y) {
+  if (comm->me != 0) return {};
+  std::vector<std::pair<bigint, CollisionRecord>> records;
+  for (std::size_t k = 0; k + recordValues <= all.size(); k += recordValues) records.push_back(getRecord(all.data() + k));
+  std::sort(records.begin(), records.end(), [](const auto& x, const auto& y) {
     return std::tuple(x.first, x.second.first, x.second.withWall, x.second.second) <
            std::tuple(y.first, y.second.first, y.second.withWall, y.second.second);
-  };
-  std::sort(done.begin(), done.end(), order);
-  std::sort(open.begin(), open.end(), order);
-  std::vector<CollisionRecord> log;
-  for (auto* part : {&done, &open})
-    for (auto& [step, r] : *part) {
-      r.id = static_cast<int>(log.size()) + 1;
-      log.push_back(r);
-    }
+  });
+  std::vector<CollisionRecord> out;
+  out.reserve(records.size());
+  for (auto& [step, r] : records) out.push_back(r);
+  return out;
+}
+
+// The ended collisions so far go to the log's temporary file and leave memory: every
+// logFlushEvery steps (all ranks at the same step) and at a run's end.
+void PairFractional::flushLog() {
+  if (!logging()) return;
+  std::vector<CollisionRecord> rows = gathered(ended_);
+  ended_.clear();
+  if (comm->me != 0) return;
   try {
-    fracviz::writeCollisionLog(logFile_, log);
+    if (!logOut_) {  // the first flush of a run: a new file, or the last run's cut back to its ended rows
+      logOut_ = loggedBytes_ > 0 ? std::make_unique<AtomicFile>(logFile_, loggedBytes_) : std::make_unique<AtomicFile>(logFile_);
+      if (loggedBytes_ == 0) logOut_->stream() << collisionLogHeader;
+    }
+    std::string line;
+    for (CollisionRecord& r : rows) {
+      r.id = static_cast<int>(++loggedRows_);
+      line.clear();
+      appendCollisionRow(line, r);
+      logOut_->stream() << line;
+    }
+  } catch (const std::exception& e) {
+    failOne(error, std::string("pair_style fractional log: ") + e.what());
+  }
+}
+
+void PairFractional::flushLogAtStep() {
+  if (logging() && update->ntimestep % logFlushEvery == 0) flushLog();
+}
+
+// The run's end: the ended rows, then the collisions still going as unfinished rows, and the file
+// complete under its name. A later run cuts the unfinished rows off and goes on from there.
+void PairFractional::writeCollisionLog() {
+  if (!logging()) return;
+  flushLog();
+  std::vector<Ended> going;
+  for (const CollisionRecord& r : unfinished()) going.push_back(Ended{update->ntimestep, r});
+  std::vector<CollisionRecord> rows = gathered(going);
+  if (comm->me != 0) return;
+  try {
+    if (!logOut_) {
+      logOut_ = loggedBytes_ > 0 ? std::make_unique<AtomicFile>(logFile_, loggedBytes_) : std::make_unique<AtomicFile>(logFile_);
+      if (loggedBytes_ == 0) logOut_->stream() << collisionLogHeader;
+    }
+    loggedBytes_ = logOut_->flushedSize();
+    std::string line;
+    std::size_t id = loggedRows_;
+    for (CollisionRecord& r : rows) {
+      r.id = static_cast<int>(++id);
+      line.clear();
+      appendCollisionRow(line, r);
+      logOut_->stream() << line;
+    }
+    logOut_->commit();
+    logOut_.reset();
     logWritten_ = true;
   } catch (const std::exception& e) {
     failOne(error, std::string("pair_style fractional log: ") + e.what());

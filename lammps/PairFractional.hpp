@@ -23,6 +23,10 @@
 #include <string>
 #include <vector>
 
+namespace fracviz {
+class AtomicFile;
+}
+
 namespace fracviz::lammps {
 
 class FixContactHistory;
@@ -65,7 +69,10 @@ class PairFractional : public LAMMPS_NS::Pair {
   void addStick(int a, int b, const Vec3& impulse) { sticks_.push_back(Stick{a, b, impulse}); }
   // end_of_step: the stick impulses of this step's Def. 3 ends on this rank's atoms.
   void applySticks();
-  // post_run: every rank's collisions, ended and unfinished, in collisions.csv's order (log FILE).
+  // end_of_step: the collisions ended so far to the log file (log FILE), every few steps, so that
+  // they do not pile up in memory. post_run: those and the ones still going (unfinished), the file
+  // complete. Both collective.
+  void flushLogAtStep();
   void writeCollisionLog();
 
  private:
@@ -90,12 +97,17 @@ class PairFractional : public LAMMPS_NS::Pair {
   void indexSlots();
   void buildLaws();
   std::vector<CollisionRecord> unfinished();  // this rank's collisions in progress, as unfinished records
+  std::vector<CollisionRecord> gathered(const std::vector<Ended>& mine);
+  void flushLog();
 
   double horizon_ = 0;  // the fractional memory's horizon, s; 0: the first run's length
   double decay_ = 1e-6;
   double touch_ = 1e-9;
   std::string logFile_;
   bool logWritten_ = false;
+  std::unique_ptr<AtomicFile> logOut_;  // rank 0, during a run: the log's temporary file
+  std::uintmax_t loggedBytes_ = 0;      // its length after its last ended row
+  std::size_t loggedRows_ = 0;          // ended rows written (the last id given)
   std::vector<PairLaw> laws_;
   std::vector<int> lawOfTypes_;  // (ntypes + 1)^2, an index into laws_, -1 unset
   double builtStep_ = 0;         // the step the laws' fixed-step forms are for

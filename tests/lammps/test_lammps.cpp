@@ -227,6 +227,30 @@ TEST_CASE("A run restarted from write_restart in mid-collision, on 2 ranks, logs
   CHECK(got[0] == expected[0]);
 }
 
+TEST_CASE("Two runs of 50 steps, a collision going on across them, give the log and forces of one run of 100",
+          "[lammps]") {
+  TempDir tmp;
+  const fs::path once = tmp.path() / "once", twice = tmp.path() / "twice";
+  fs::create_directories(once);
+  fs::create_directories(twice);
+  writeDriftingPair(once, "run 100\n");
+  writeDriftingPair(twice, "run 50\nrun 50\n");
+  for (const fs::path& dir : {once, twice}) {
+    const Outcome run = lammps(1, {"-in", "in.lmp", "-log", "none"}, dir);
+    INFO(run.err);
+    REQUIRE(run.exitCode == 0);
+  }
+  // The second run's setup evaluates step 50 again: the contact applies its force, its history is
+  // not stepped twice; the first run's unfinished row gives way to the ended one.
+  const auto expected = collisions(once / "collisions.csv"), got = collisions(twice / "collisions.csv");
+  REQUIRE(expected.size() == 1);
+  REQUIRE(got.size() == 1);
+  CHECK(got[0] == expected[0]);
+  const auto forces = forceOnFirst(twice / "forces.txt"), reference = forceOnFirst(once / "forces.txt");
+  REQUIRE(forces.size() == reference.size());  // the dump writes step 50 once
+  for (std::size_t k = 0; k < forces.size(); ++k) CHECK(forces[k].second == reference[k].second);
+}
+
 TEST_CASE("export-lammps refuses what LAMMPS cannot run yet, naming the scene key, and writes nothing",
           "[lammps]") {
   TempDir tmp;
