@@ -6,6 +6,7 @@
 #include "engine/core/ContactGeometry.hpp"
 #include "engine/core/NumberText.hpp"
 #include "lammps/FixContactHistory.hpp"
+#include "lammps/InputNumber.hpp"
 #include "lammps/LammpsMessages.hpp"
 #include "lammps/PairFractional.hpp"
 
@@ -14,24 +15,13 @@
 #include <update.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
 namespace fracviz::lammps {
 
 namespace {
-
-double number(LAMMPS_NS::Error* error, const std::string& what, const char* text) {
-  errno = 0;
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || errno == ERANGE || !std::isfinite(v))
-    failAll(error, what + " must be a finite number (\"" + text + "\" given)");
-  return v;
-}
 
 Vec3 vec(const double* p) { return Vec3(p[0], p[1], p[2]); }
 
@@ -46,11 +36,11 @@ FixWalls::FixWalls(LAMMPS_NS::LAMMPS* instance, int narg, char** arg) : Fix(inst
     if (k + 7 >= narg) failAll(error, command + ": wall takes WALLID px py pz nx ny nz");
     Wall w;
     const std::string given = arg[k + 1];
-    w.id = static_cast<int>(number(error, command + " wall id", arg[k + 1]));
+    w.id = static_cast<int>(inputNumber(error, command + " wall id", arg[k + 1]));
     const std::string where = command + " wall " + given;
     for (int c = 0; c < 3; ++c) {
-      w.point[c] = number(error, where + " point", arg[k + 2 + c]);
-      w.normal[c] = number(error, where + " normal", arg[k + 5 + c]);
+      w.point[c] = inputNumber(error, where + " point", arg[k + 2 + c]);
+      w.normal[c] = inputNumber(error, where + " normal", arg[k + 5 + c]);
     }
     if (!(w.normal.norm() > 0)) failAll(error, where + ": the normal must not be zero");
     w.normal.normalize();

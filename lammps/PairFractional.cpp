@@ -6,6 +6,7 @@
 #include "engine/core/NumberText.hpp"
 #include "lammps/FixContactHistory.hpp"
 #include "lammps/FixWalls.hpp"
+#include "lammps/InputNumber.hpp"
 #include "lammps/LammpsMessages.hpp"
 #include "results/AtomicFile.hpp"
 #include "results/CollisionLogWriter.hpp"
@@ -23,9 +24,7 @@
 #include <mpi.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
 #include <tuple>
@@ -44,16 +43,7 @@ constexpr std::size_t slotAhead = 8;
 // until then.
 constexpr bigint logFlushEvery = 100;
 
-// A number of a keyword or a law parameter, or an error naming it and what was given.
-double number(LAMMPS_NS::Error* error, const std::string& what, const char* text) {
-  errno = 0;
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || errno == ERANGE || !std::isfinite(v))
-    failAll(error, what + " must be a finite number (\"" + text + "\" given)");
-  return v;
-}
-
+// A law parameter's interval, as a message says it.
 std::string intervalText(const LawParameter& p) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   if (p.high == inf) return std::string(p.lowClosed ? ">= " : "> ") + formatNumber(p.low);
@@ -71,7 +61,7 @@ double lawValue(LAMMPS_NS::Error* error, const std::string& where, const LawPara
   const std::string what = where + " " + p.name;
   switch (p.kind) {
     case LawParameter::Kind::Number: {
-      const double v = number(error, what, text);
+      const double v = inputNumber(error, what, text);
       if (!inInterval(p, v)) failAll(error, what + " must be " + intervalText(p) + " (" + text + " given)");
       return v;
     }
@@ -149,14 +139,14 @@ void PairFractional::settings(int narg, char** arg) {
     if (k + 1 >= narg) failAll(error, "pair_style fractional " + key + " needs a value");
     const char* value = arg[k + 1];
     if (key == "horizon") {
-      horizon_ = number(error, "pair_style fractional horizon", value);
+      horizon_ = inputNumber(error, "pair_style fractional horizon", value);
       if (!(horizon_ > 0)) failAll(error, "pair_style fractional horizon must be > 0 (" + std::string(value) + " given)");
     } else if (key == "decay") {
-      decay_ = number(error, "pair_style fractional decay", value);
+      decay_ = inputNumber(error, "pair_style fractional decay", value);
       if (!(decay_ > 0 && decay_ < 1))
         failAll(error, "pair_style fractional decay must be in (0, 1) (" + std::string(value) + " given)");
     } else if (key == "touch") {
-      touch_ = number(error, "pair_style fractional touch", value);
+      touch_ = inputNumber(error, "pair_style fractional touch", value);
       if (!(touch_ >= 0)) failAll(error, "pair_style fractional touch must be >= 0 (" + std::string(value) + " given)");
     } else if (key == "log") {
       logFile_ = value;
@@ -346,6 +336,13 @@ void PairFractional::compute(int eflag, int vflag) {
         const char* at = reinterpret_cast<const char*>(history_->of(holderOfEntry_[ahead]).data() + slotOfEntry_[ahead]);
         __builtin_prefetch(at);
         __builtin_prefetch(at + 64);
+      }
+      // The fixed-step memory's record, on the heap again: half as far ahead, where that slot
+      // (which says where the record is) has arrived.
+      if (const std::size_t ahead = entry + slotAhead / 2; ahead < entries && slotOfEntry_[ahead] >= 0) {
+        const std::vector<MemoryLine>& record =
+            history_->of(holderOfEntry_[ahead])[static_cast<std::size_t>(slotOfEntry_[ahead])].memory;
+        for (const MemoryLine& line : record) __builtin_prefetch(&line);
       }
       const int j = jlist[jj] & NEIGHMASK;
       // The pair is oriented by tag, so that both ranks of a pair across two compute the same.
