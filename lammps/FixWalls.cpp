@@ -151,9 +151,9 @@ void FixWalls::post_force(int) {
               p.logEnded(record);
             },
             [&](double deepest) {
-              warn(error, "sphere " + std::to_string(atom->tag[i]) + " and wall " + std::to_string(wall.id) +
-                              " overlap by " + formatNumber(deepest) + " m at t = " + formatNumber(t) +
-                              " s, past the sphere's radius");
+              p.overlapBeyondRadius("sphere " + std::to_string(atom->tag[i]) + " and wall " + std::to_string(wall.id) +
+                                    " overlap by " + formatNumber(deepest) + " m at t = " + formatNumber(t) +
+                                    " s, past the sphere's radius");
             });
         slot->overlap = overlap;
         slot->rate = rate;

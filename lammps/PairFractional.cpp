@@ -147,7 +147,13 @@ void PairFractional::settings(int narg, char** arg) {
         failAll(error, "pair_style fractional decay must be in (0, 1) (" + std::string(value) + " given)");
     } else if (key == "touch") {
       touch_ = inputNumber(error, "pair_style fractional touch", value);
-      if (!(touch_ >= 0)) failAll(error, "pair_style fractional touch must be >= 0 (" + std::string(value) + " given)");
+      if (!(touch_ >= 0 && touch_ <= 1e-3))
+        failAll(error, "pair_style fractional touch must be in [0, 1e-3] (" + std::string(value) + " given)");
+    } else if (key == "beyond") {
+      const std::string given = value;
+      if (given != "warn" && given != "error")
+        failAll(error, "pair_style fractional beyond must be warn or error (" + given + " given)");
+      beyondFails_ = given == "error";
     } else if (key == "log") {
       logFile_ = value;
       // A user's file is never replaced: the log goes to a new file, which later runs then rewrite.
@@ -157,7 +163,7 @@ void PairFractional::settings(int narg, char** arg) {
                            ": the file exists, and fracviz-lammps writes its collision log only to a new file "
                            "(remove it, or name another)");
     } else {
-      failAll(error, "pair_style fractional: unknown keyword " + key + " (it takes horizon, decay, touch, log)");
+      failAll(error, "pair_style fractional: unknown keyword " + key + " (it takes horizon, decay, touch, beyond, log)");
     }
   }
 }
@@ -408,9 +414,9 @@ void PairFractional::compute(int eflag, int vflag) {
           },
           [&](double deepest) {
             if (a < nlocal)
-              warn(error, "spheres " + std::to_string(tag[a]) + " and " + std::to_string(tag[b]) + " overlap by " +
-                              formatNumber(deepest) + " m at t = " + formatNumber(t) + " s, past the radius of sphere " +
-                              std::to_string(ra <= rb ? tag[a] : tag[b]));
+              overlapBeyondRadius("spheres " + std::to_string(tag[a]) + " and " + std::to_string(tag[b]) + " overlap by " +
+                                  formatNumber(deepest) + " m at t = " + formatNumber(t) +
+                                  " s, past the radius of sphere " + std::to_string(ra <= rb ? tag[a] : tag[b]));
           });
       slot->overlap = overlap;
       slot->rate = rate;
@@ -447,6 +453,11 @@ void PairFractional::applySticks() {
       if (s.b >= 0) v[s.b][k] -= s.impulse[k] / mass[s.b];
     }
   sticks_.clear();
+}
+
+void PairFractional::overlapBeyondRadius(const std::string& message) {
+  if (beyondFails_) failOne(error, message + " (pair_style fractional beyond error)");
+  warn(error, message);
 }
 
 void PairFractional::logEnded(const CollisionRecord& record) {

@@ -6,7 +6,7 @@
 // the re-contact rule and Def. 3's stick; the sphere-wall contacts are fix fracviz/walls's
 // (lammps/FixWalls.hpp), on the same code. Friction is not part of it yet.
 //
-//   pair_style fractional [horizon T] [decay X] [touch X] [log FILE]
+//   pair_style fractional [horizon T] [decay X] [touch X] [beyond warn|error] [log FILE]
 //   pair_coeff I J LAW name value ...      (the law's registered parameters, by name)
 //
 // It needs `newton off` (a pair across two ranks is computed on both, each for its own atom:
@@ -65,6 +65,8 @@ class PairFractional : public LAMMPS_NS::Pair {
   // A collision that ended at this step, logged by this rank (kept only with `log FILE`).
   bool logging() const { return !logFile_.empty(); }
   void logEnded(const CollisionRecord& record);
+  // A collision's overlap passed a radius: a warning, or with `beyond error` the run's end.
+  void overlapBeyondRadius(const std::string& message);
   // An impulse on a (and its opposite on b) at end_of_step; -1: not on this rank, or a wall.
   void addStick(int a, int b, const Vec3& impulse) { sticks_.push_back(Stick{a, b, impulse}); }
   // end_of_step: the stick impulses of this step's Def. 3 ends on this rank's atoms.
@@ -103,6 +105,7 @@ class PairFractional : public LAMMPS_NS::Pair {
   double horizon_ = 0;  // the fractional memory's horizon, s; 0: the first run's length
   double decay_ = 1e-6;
   double touch_ = 1e-9;
+  bool beyondFails_ = false;
   std::string logFile_;
   bool logWritten_ = false;
   std::unique_ptr<AtomicFile> logOut_;  // rank 0, during a run: the log's temporary file

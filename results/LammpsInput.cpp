@@ -103,7 +103,8 @@ LammpsInput lammpsInputFor(const RunSpec& run, const std::string& scene) {
      << "read_data data.lmp\n"
      << masses.str()
      << "pair_style fractional horizon " << exact(run.duration) << " decay " << exact(run.settings.decayThreshold)
-     << " touch " << exact(run.settings.touchTolerance) << " log collisions.csv\n"
+     << " touch " << exact(run.settings.touchTolerance) << (run.overlapBeyondRadiusFails ? " beyond error" : "")
+     << " log collisions.csv\n"
      << "pair_coeff * * " << lawArguments(sphereLaw, "laws.spheres") << "\n";
   if (!run.walls.empty()) {  // on the sphere-wall law: laws.walls, else the spheres' law
     in << "fix walls all fracviz/walls";

@@ -275,6 +275,25 @@ TEST_CASE("export-lammps refuses what LAMMPS cannot run yet, naming the scene ke
   CHECK(slurp(tmp.path() / "mine" / "in.lmp") == "the user's\n");
 }
 
+TEST_CASE("An overlap past a radius is a warning, or with beyond error the run's end, naming the pair", "[lammps]") {
+  // k = 0.1 N/m: the head-on pair at 0.5 m/s closes to about 4.2 mm, past the 3 mm radii, after
+  // about 6.7 ms (3,350 steps).
+  TempDir tmp;
+  for (const std::string mode : {"warn", "error"}) {
+    INFO(mode);
+    const fs::path dir = tmp.path() / mode;
+    fs::create_directory(dir);
+    writeDriftingPair(dir, "run 4000\n");
+    std::string script = slurp(dir / "in.lmp");
+    script.replace(script.find("log collisions.csv"), 18, "beyond " + mode + " log collisions.csv");
+    script.replace(script.find("fractional k 5225 c 0.297 a 0.3197"), 34, "linear k 0.1 c 0");
+    std::ofstream(dir / "in.lmp") << script;
+    const Outcome run = lammps(1, {"-in", "in.lmp", "-log", "none"}, dir);
+    CHECK_THAT(run.out + run.err, Catch::Contains("spheres 1 and 2 overlap by") && Catch::Contains("past the radius of sphere"));
+    CHECK((run.exitCode == 0) == (mode == "warn"));
+  }
+}
+
 TEST_CASE("pair_style fractional refuses newton on and an existing collision log, by name", "[lammps]") {
   TempDir tmp;
   writeDriftingPair(tmp.path(), "run 10\n");
@@ -352,6 +371,51 @@ TEST_CASE("8000 spheres of a fractional gas on 1 and 2 ranks: the same collision
   INFO("collisions ended: " << ended[0] << " and " << ended[1] << "; kinetic energy " << energy[0] << " and " << energy[1]);
   REQUIRE(ended[0] > 100);
   CHECK(ended[1] == ended[0]);
+  CHECK(energy[0] > 0);
+  CHECK(relative(energy[1], energy[0]) <= 1e-9);
+}
+
+TEST_CASE("The 8000-sphere dense packing exported: the packing engine's collisions on 1 and 2 ranks, the same energy",
+          "[lammps]") {
+  // bench/dense_scene.cpp's packing (20^3 spheres settling on 6 walls under gravity, fractional law
+  // with the fast memory, no friction), 500 steps of 1 us. The packing engine and the two rank
+  // counts differ only in the order each sphere's forces are summed (1e-16 relative per step), so
+  // over 500 steps the same collisions end and the kinetic energy agrees within 1e-9.
+  TempDir tmp;
+  const std::string command = quoted(FRACVIZ_DENSE_SCENE_EXE) + " --out " + quoted((tmp.path() / "dense").string()) +
+                              " --n 20 --law fractional --memory fast --steps 500 --engine packing >/dev/null";
+  REQUIRE(std::system(command.c_str()) == 0);
+  const fs::path packing = tmp.path() / "packing";
+  REQUIRE(fracviz({(tmp.path() / "dense.json").string(), "-o", packing.string(), "--quiet", "--threads", "1"}, tmp.path())
+              .exitCode == 0);
+  std::size_t expected = 0;
+  for (const auto& row : collisions(packing / "base" / "collisions.csv"))
+    if (row.at("end_criterion") != "unfinished") ++expected;
+  REQUIRE(expected > 1000);
+  double energy[2] = {0, 0};
+  for (int ranks : {1, 2}) {
+    INFO("ranks " << ranks);
+    const fs::path dir = tmp.path() / std::to_string(ranks);
+    REQUIRE(fracviz({"export-lammps", (tmp.path() / "dense.json").string(), "-o", dir.string()}, tmp.path()).exitCode == 0);
+    std::string script = slurp(dir / "in.lmp");
+    script.replace(script.find("\nrun "), 1, "\nthermo_modify format float %.17g\n");
+    std::ofstream(dir / "in.lmp") << script;
+    const Outcome run = lammps(ranks, {"-in", "in.lmp", "-log", "none"}, dir);
+    INFO(run.err);
+    REQUIRE(run.exitCode == 0);
+    std::istringstream lines(run.out);
+    for (std::string line; std::getline(lines, line);) {
+      std::istringstream cells(line);
+      long step = 0;
+      double time = 0, e = 0;
+      int atoms = 0;
+      if (cells >> step >> time >> atoms >> e && step == 500) energy[ranks - 1] = e;
+    }
+    std::size_t ended = 0;
+    for (const auto& row : collisions(dir / "collisions.csv"))
+      if (row.at("end_criterion") != "unfinished") ++ended;
+    CHECK(ended == expected);
+  }
   CHECK(energy[0] > 0);
   CHECK(relative(energy[1], energy[0]) <= 1e-9);
 }
