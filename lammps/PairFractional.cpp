@@ -389,7 +389,7 @@ void PairFractional::compute(int eflag, int vflag) {
       }
       const Vec3 normal = d * (1 / distance);  // from a towards b
       if (slot->steppedAt == update->ntimestep) {  // a run's setup at a step already taken
-        applyNormal(slot->appliedForce, normal, a, b);
+        applyNormal(slot->appliedForce, normal, a, b, d);
         continue;
       }
       const Vec3 va = vec(v[a]), u = vec(v[b]) - va;
@@ -423,13 +423,15 @@ void PairFractional::compute(int eflag, int vflag) {
       slot->steppedAt = update->ntimestep;
       slot->appliedForce = R;
       status = slot->status;
-      applyNormal(R, normal, a, b);
+      applyNormal(R, normal, a, b, d);
     }
   }
 }
 
-// eq30: -R along the normal on the first atom, +R on the second, on those this rank owns.
-void PairFractional::applyNormal(double R, const Vec3& normal, int a, int b) {
+// eq30: -R along the normal on the first atom, +R on the second, on those this rank owns; and the
+// pair's virial (d: from the first atom to the second), so that LAMMPS's pressure includes the
+// contacts. No energy is tallied: the laws with a memory or a hysteresis have none to give.
+void PairFractional::applyNormal(double R, const Vec3& normal, int a, int b, const Vec3& d) {
   if (R == 0) return;
   double** f = atom->f;
   const Vec3 onFirst = -R * normal;
@@ -437,6 +439,8 @@ void PairFractional::applyNormal(double R, const Vec3& normal, int a, int b) {
     if (a < atom->nlocal) f[a][k] += onFirst[k];
     if (b < atom->nlocal) f[b][k] -= onFirst[k];
   }
+  if (evflag)
+    ev_tally_xyz(a, b, atom->nlocal, force->newton_pair, 0.0, 0.0, onFirst[0], onFirst[1], onFirst[2], -d[0], -d[1], -d[2]);
 }
 
 double PairFractional::timeAt(bigint step) const {

@@ -95,7 +95,7 @@ class PairFractional : public LAMMPS_NS::Pair {
   };
 
   int lawIndex(int itype, int jtype) const;
-  void applyNormal(double R, const Vec3& normal, int a, int b);
+  void applyNormal(double R, const Vec3& normal, int a, int b, const Vec3& d);
   void indexSlots();
   void buildLaws();
   std::vector<CollisionRecord> unfinished();  // this rank's collisions in progress, as unfinished records

@@ -275,6 +275,32 @@ TEST_CASE("export-lammps refuses what LAMMPS cannot run yet, naming the scene ke
   CHECK(slurp(tmp.path() / "mine" / "in.lmp") == "the user's\n");
 }
 
+TEST_CASE("The contacts' virial is in LAMMPS's pressure, the same on 1 and 2 ranks", "[lammps]") {
+  TempDir tmp;
+  std::map<long, double> pressure[2];
+  for (int ranks : {1, 2}) {
+    const fs::path dir = tmp.path() / std::to_string(ranks);
+    fs::create_directory(dir);
+    writeDriftingPair(dir, "thermo_style custom step press\nthermo_modify format float %.17g\nthermo 10\nrun 100\n");
+    const Outcome run = lammps(ranks, {"-in", "in.lmp", "-log", "none"}, dir);
+    INFO(run.err);
+    REQUIRE(run.exitCode == 0);
+    std::istringstream lines(run.out);
+    for (std::string line; std::getline(lines, line);) {
+      std::istringstream cells(line);
+      long step = 0;
+      double p = 0;
+      std::string more;
+      if (cells >> step >> p && !(cells >> more)) pressure[ranks - 1][step] = p;
+    }
+  }
+  REQUIRE(pressure[0].count(0) == 1);
+  REQUIRE(pressure[0].count(30) == 1);
+  // Step 0: the kinetic part alone; step 30, in mid-collision, the contact's virial pushes outwards.
+  CHECK(pressure[0][30] > 5 * pressure[0][0]);
+  CHECK(pressure[1] == pressure[0]);
+}
+
 TEST_CASE("An overlap past a radius is a warning, or with beyond error the run's end, naming the pair", "[lammps]") {
   // k = 0.1 N/m: the head-on pair at 0.5 m/s closes to about 4.2 mm, past the 3 mm radii, after
   // about 6.7 ms (3,350 steps).
