@@ -163,6 +163,16 @@ std::vector<std::pair<double, double>> forceOnFirst(const fs::path& file) {
   return out;
 }
 
+// The drifting pair with `extra` on `ranks` ranks, in a new folder `dir`: the run must succeed.
+Outcome runDriftingPair(const fs::path& dir, int ranks, const std::string& extra) {
+  fs::create_directories(dir);
+  writeDriftingPair(dir, extra);
+  const Outcome run = lammps(ranks, {"-in", "in.lmp", "-log", "none"}, dir);
+  INFO(run.err);
+  REQUIRE(run.exitCode == 0);
+  return run;
+}
+
 }  // namespace
 
 TEST_CASE("A contact whose atom changes rank mid-collision keeps its memory: the force history is the one-rank one",
@@ -172,11 +182,7 @@ TEST_CASE("A contact whose atom changes rank mid-collision keeps its memory: the
   std::vector<std::map<std::string, std::string>> logs[2];
   for (int ranks : {1, 2}) {
     const fs::path dir = tmp.path() / std::to_string(ranks);
-    fs::create_directory(dir);
-    writeDriftingPair(dir, "run 100\n");
-    const Outcome run = lammps(ranks, {"-in", "in.lmp", "-log", "none"}, dir);
-    INFO(run.err);
-    REQUIRE(run.exitCode == 0);
+    runDriftingPair(dir, ranks, "run 100\n");
     histories[ranks - 1] = forceOnFirst(dir / "forces.txt");
     logs[ranks - 1] = collisions(dir / "collisions.csv");
   }
@@ -203,13 +209,9 @@ TEST_CASE("A run restarted from write_restart in mid-collision, on 2 ranks, logs
           "[lammps]") {
   TempDir tmp;
   const fs::path whole = tmp.path() / "whole", parts = tmp.path() / "parts";
-  fs::create_directories(whole);
-  fs::create_directories(parts);
-  writeDriftingPair(whole, "run 100\n");
-  REQUIRE(lammps(1, {"-in", "in.lmp", "-log", "none"}, whole).exitCode == 0);
+  runDriftingPair(whole, 1, "run 100\n");
   // 20 steps: the collision began at step 7; the rest on 2 ranks from the restart file.
-  writeDriftingPair(parts, "run 20\nwrite_restart mid.restart\n");
-  REQUIRE(lammps(1, {"-in", "in.lmp", "-log", "none"}, parts).exitCode == 0);
+  runDriftingPair(parts, 1, "run 20\nwrite_restart mid.restart\n");
   std::ofstream(parts / "in.continue")
       << "newton off\nread_restart mid.restart\ncomm_modify vel yes\n"
       << "pair_style fractional horizon 4e-4 log continued.csv\npair_coeff * * fractional k 5225 c 0.297 a 0.3197\n"
@@ -231,15 +233,8 @@ TEST_CASE("Two runs of 50 steps, a collision going on across them, give the log 
           "[lammps]") {
   TempDir tmp;
   const fs::path once = tmp.path() / "once", twice = tmp.path() / "twice";
-  fs::create_directories(once);
-  fs::create_directories(twice);
-  writeDriftingPair(once, "run 100\n");
-  writeDriftingPair(twice, "run 50\nrun 50\n");
-  for (const fs::path& dir : {once, twice}) {
-    const Outcome run = lammps(1, {"-in", "in.lmp", "-log", "none"}, dir);
-    INFO(run.err);
-    REQUIRE(run.exitCode == 0);
-  }
+  runDriftingPair(once, 1, "run 100\n");
+  runDriftingPair(twice, 1, "run 50\nrun 50\n");
   // The second run's setup evaluates step 50 again: the contact applies its force, its history is
   // not stepped twice; the first run's unfinished row gives way to the ended one.
   const auto expected = collisions(once / "collisions.csv"), got = collisions(twice / "collisions.csv");
@@ -279,12 +274,8 @@ TEST_CASE("The contacts' virial is in LAMMPS's pressure, the same on 1 and 2 ran
   TempDir tmp;
   std::map<long, double> pressure[2];
   for (int ranks : {1, 2}) {
-    const fs::path dir = tmp.path() / std::to_string(ranks);
-    fs::create_directory(dir);
-    writeDriftingPair(dir, "thermo_style custom step press\nthermo_modify format float %.17g\nthermo 10\nrun 100\n");
-    const Outcome run = lammps(ranks, {"-in", "in.lmp", "-log", "none"}, dir);
-    INFO(run.err);
-    REQUIRE(run.exitCode == 0);
+    const Outcome run = runDriftingPair(tmp.path() / std::to_string(ranks), ranks,
+                                        "thermo_style custom step press\nthermo_modify format float %.17g\nthermo 10\nrun 100\n");
     std::istringstream lines(run.out);
     for (std::string line; std::getline(lines, line);) {
       std::istringstream cells(line);
