@@ -6,7 +6,8 @@
 // Who holds a pair's slot: the styles run with `newton off`, so a pair whose atoms live on two
 // ranks is computed on both, each rank for its own atom; each keeps its own copy, held by its own
 // atom, and both copies evolve the same, bit for bit (same inputs, same order). A pair of two atoms
-// on one rank is computed once, and its slot is held by the atom of the lower tag.
+// on one rank is computed once, and its slot is held by the atom of the lower tag; one that meets
+// through a periodic image is computed for each atom, as across two ranks.
 #include "engine/contact/FixedStepContact.hpp"
 
 #include <lmptype.h>

@@ -7,6 +7,7 @@
 #include <atom.h>
 #include <comm.h>
 #include <force.h>
+#include <neighbor.h>
 #include <update.h>
 
 #include <algorithm>
@@ -43,6 +44,15 @@ void FixContactHistory::init() {
 }
 
 PairFractional& FixContactHistory::pair() const { return *static_cast<PairFractional*>(force->pair); }
+
+// Local atoms i and j meet directly, as a pair of one rank's list, not through a periodic image of
+// one of them (then each holds its own copy, as a pair across two ranks does). The box is at least
+// twice the list's reach in a periodic direction (PairFractional::init_style), so never both.
+bool FixContactHistory::direct(int i, int j) const {
+  double d2 = 0;
+  for (int k = 0; k < 3; ++k) d2 += (atom->x[i][k] - atom->x[j][k]) * (atom->x[i][k] - atom->x[j][k]);
+  return d2 < neighbor->cutneighmaxsq;
+}
 
 namespace {
 
@@ -139,7 +149,7 @@ void FixContactHistory::pre_exchange() {
       const ContactSlot& s = of(i)[k];
       if (s.status == Apart || isWall(s) || s.partner < atom->tag[i]) continue;
       const int j = atom->map(s.partner);
-      if (j < 0 || j >= nlocal || findSlot(of(j), atom->tag[i])) continue;
+      if (j < 0 || j >= nlocal || !direct(i, j) || findSlot(of(j), atom->tag[i])) continue;
       ContactSlot copy = copyOf(s);
       copy.partner = atom->tag[i];
       of(j).push_back(std::move(copy));
@@ -163,7 +173,7 @@ void FixContactHistory::post_neighbor() {
       bool drop = s.status == Apart;
       if (!drop && !isWall(s) && s.partner < atom->tag[i]) {
         const int j = atom->map(s.partner);
-        if (j >= 0 && j < nlocal) {
+        if (j >= 0 && j < nlocal && direct(i, j)) {
           if (!findSlot(of(j), atom->tag[i])) {
             ContactSlot moved = std::move(s);
             moved.partner = atom->tag[i];
@@ -223,7 +233,7 @@ void FixContactHistory::gatherHeldFor() {
     for (const ContactSlot& s : of(i)) {
       if (s.status == Apart || isWall(s) || s.partner < atom->tag[i]) continue;
       const int j = atom->map(s.partner);
-      if (j < 0 || j >= nlocal) continue;
+      if (j < 0 || j >= nlocal || !direct(i, j)) continue;
       ContactSlot copy = copyOf(s);
       copy.partner = atom->tag[i];
       restartExtra_[static_cast<std::size_t>(j)].push_back(std::move(copy));

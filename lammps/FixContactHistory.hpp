@@ -54,6 +54,7 @@ class FixContactHistory : public LAMMPS_NS::Fix {
 
  private:
   PairFractional& pair() const;
+  bool direct(int i, int j) const;
   // The slots as doubles: [count of doubles, count of bytes, bytes...] (LAMMPS's per-atom buffers).
   std::vector<double> packed(const AtomContacts& slots, const AtomContacts* extra = nullptr) const;
   AtomContacts unpacked(const double* buf) const;

@@ -258,8 +258,6 @@ void PairFractional::init_style() {
     failAll(error, "pair_style fractional needs `newton off`: a pair across two ranks is computed on both");
   if (!comm->ghost_velocity) failAll(error, "pair_style fractional needs `comm_modify vel yes`");
   if (atom->map_style == 0) failAll(error, "pair_style fractional needs `atom_modify map array` (or hash)");
-  if (domain->xperiodic || domain->yperiodic || domain->zperiodic)
-    failAll(error, "pair_style fractional does not run in a periodic box yet (boundary f or m only)");
   if (laws_.empty()) failAll(error, "pair_style fractional: no pair_coeff given");
   const int n = atom->ntypes;
   for (int i = 1; i <= n; ++i)
@@ -276,6 +274,13 @@ void PairFractional::init_style() {
   double local = 0;
   for (int i = 0; i < atom->nlocal; ++i) local = std::max(local, atom->radius[i]);
   MPI_Allreduce(&local, &maxRadius_, 1, MPI_DOUBLE, MPI_MAX, world);
+  // A contact is found by its partner's ID: in a periodic direction no pair may meet both directly
+  // and through an image, nor through two images.
+  const double reach = 2 * maxRadius_ + neighbor->skin;
+  for (int k = 0; k < 3; ++k)
+    if (domain->periodicity[k] && domain->prd[k] < 2 * reach)
+      failAll(error, std::string("pair_style fractional: the periodic box is ") + formatNumber(domain->prd[k]) +
+                         " m along " + "xyz"[k] + ", less than twice the neighbour reach (" + formatNumber(2 * reach) + " m)");
 }
 
 // Each neighbour entry's slot in its holder's list, or -1, and its status (kept beside the list, so

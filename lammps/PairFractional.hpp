@@ -10,8 +10,8 @@
 //   pair_coeff I J LAW name value ...      (the law's registered parameters, by name)
 //
 // It needs `newton off` (a pair across two ranks is computed on both, each for its own atom:
-// lammps/ContactSlots.hpp), `comm_modify vel yes`, `atom_modify map array|hash` and a box that is
-// not periodic.
+// lammps/ContactSlots.hpp), `comm_modify vel yes`, `atom_modify map array|hash` and, in a periodic
+// direction, a box at least twice the neighbour reach.
 #include "engine/contact/CollisionRecord.hpp"
 #include "engine/contact/FixedStepContact.hpp"
 #include "engine/core/Body.hpp"

@@ -292,6 +292,47 @@ TEST_CASE("The contacts' virial is in LAMMPS's pressure, the same on 1 and 2 ran
   CHECK(pressure[1] == pressure[0]);
 }
 
+TEST_CASE("A pair colliding across a periodic boundary, on 1 and 2 ranks, collides as the same pair in the open",
+          "[lammps]") {
+  // The two-particle scene's pair (fractional law), once in a box open along x and once wrapped
+  // around a periodic x boundary at +-10 mm. On one rank the pair meets through an image of each
+  // sphere, on two across the ranks' border.
+  TempDir tmp;
+  const double r = 0.003, m = 1.413716e-5, density = m / (4.0 / 3.0 * M_PI * r * r * r);
+  auto write = [&](const fs::path& dir, bool periodic) {
+    fs::create_directories(dir);
+    std::ofstream data(dir / "data.lmp");
+    data.precision(17);
+    const double x1 = periodic ? 0.007 : -0.003, x2 = periodic ? -0.01 + (0.00600615 - 0.003) : -0.003 + 0.00600615;
+    data << "pair\n\n2 atoms\n1 atom types\n\n-0.01 0.01 xlo xhi\n-0.01 0.01 ylo yhi\n-0.01 0.01 zlo zhi\n\n"
+         << "Atoms # sphere\n\n1 1 " << 2 * r << " " << density << " " << x1 << " 0 0\n2 1 " << 2 * r << " " << density
+         << " " << x2 << " 0 0\n\nVelocities\n\n1 0.25 0 0 0 0 0\n2 -0.25 0 0 0 0 0\n";
+    std::ofstream(dir / "in.lmp") << "units si\natom_style sphere\natom_modify map array\nboundary " << (periodic ? "p" : "f")
+                                  << " f f\nnewton off\ncomm_modify vel yes\nprocessors * 1 1\nread_data data.lmp\n"
+                                  << "pair_style fractional horizon 1.2e-3 log collisions.csv\n"
+                                  << "pair_coeff * * fractional k 5225 c 0.297 a 0.3197\nneighbor 0.0006 bin\n"
+                                  << "fix integrate all nve/sphere\ntimestep 2e-6\nrun 200\n";
+  };
+  write(tmp.path() / "open", false);
+  REQUIRE(lammps(1, {"-in", "in.lmp", "-log", "none"}, tmp.path() / "open").exitCode == 0);
+  const auto expected = collisions(tmp.path() / "open" / "collisions.csv");
+  REQUIRE(expected.size() == 1);
+  for (int ranks : {1, 2}) {
+    INFO("ranks " << ranks);
+    const fs::path dir = tmp.path() / ("periodic" + std::to_string(ranks));
+    write(dir, true);
+    const Outcome run = lammps(ranks, {"-in", "in.lmp", "-log", "none"}, dir);
+    INFO(run.err << run.out);
+    REQUIRE(run.exitCode == 0);
+    const auto got = collisions(dir / "collisions.csv");
+    REQUIRE(got.size() == 1);
+    CHECK(got[0].at("end_criterion") == expected[0].at("end_criterion"));
+    // The positions differ by the box length, so the distances round differently: 1e-9, not bits.
+    for (const char* key : {"t_begin", "collisional_time", "peak_force", "restitution"})
+      CHECK(relative(number(got[0], key), number(expected[0], key)) <= 1e-9);
+  }
+}
+
 TEST_CASE("An overlap past a radius is a warning, or with beyond error the run's end, naming the pair", "[lammps]") {
   // k = 0.1 N/m: the head-on pair at 0.5 m/s closes to about 4.2 mm, past the 3 mm radii, after
   // about 6.7 ms (3,350 steps).
