@@ -26,7 +26,7 @@ using nlohmann::json;
 
 // The scene format's keys (docs/scenes.md, docs/figures.md).
 constexpr const char* kKeys[] = {
-    "name", "description", "variants", "set", "time", "step", "duration", "gravity", "collision",
+    "name", "description", "variants", "set", "sweep", "values", "count", "time", "step", "duration", "gravity", "collision",
     "locateTolerance", "decayThreshold", "touchTolerance", "laws", "spheres", "walls", "type", "k", "c", "a",
     "scheme", "allowTension", "k1", "k2", "friction", "staticCoefficient", "dynamicCoefficient", "velocityDecay",
     "eps1", "eps2", "direction", "rollingLever", "particles", "id", "radius", "mass", "density", "position",

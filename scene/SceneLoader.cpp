@@ -396,6 +396,90 @@ struct Variant {
   json patch = json::object();
 };
 
+// A variant's "sweep": {"laws.spheres.a": {"values": [...]} or {"from", "to", "count"}, ...}, one
+// variant per value (per combination, for several keys, the first key slowest). Each is named
+// `<name>_<key>=<value>` (key: the path's last part), described `<description>, <key> = <value>`,
+// and patched with its `set`, then the values at their paths.
+constexpr std::size_t maxSweepVariants = 10000;
+
+std::string sweepText(const json& value) {
+  if (value.is_number()) return formatNumber(value.get<double>());
+  if (value.is_string()) return value.get<std::string>();
+  return value.dump();
+}
+
+std::vector<Variant> expandSweep(JsonReader sweep, const Variant& v) {
+  sweep.expectObject();
+  if (sweep.value().empty()) sweep.fail("expected at least one \"path.to.key\": {\"values\": [...]} or {\"from\", \"to\", \"count\"}");
+  struct Axis {
+    std::vector<std::string> path;  // the keys, outermost first
+    std::vector<json> values;
+  };
+  std::vector<Axis> axes;
+  std::size_t combinations = 1;
+  for (const auto& [key, spec] : sweep.value().items()) {
+    JsonReader r = sweep.required(key);
+    Axis axis;
+    std::string part;
+    for (std::istringstream parts(key); std::getline(parts, part, '.');) {
+      if (part.empty()) r.failWith("the key must be a path of names separated by dots, e.g. laws.spheres.a");
+      axis.path.push_back(part);
+    }
+    if (axis.path.empty()) r.failWith("the key must be a path of names separated by dots, e.g. laws.spheres.a");
+    for (const char* reserved : {"name", "description", "variants", "sweep"})
+      if (axis.path.front() == reserved) r.failWith(std::string("cannot sweep ") + reserved + " (it describes the scene, not a run)");
+    r.expectObject();
+    if (auto values = r.optional("values")) {
+      for (JsonReader e : values->elements()) {
+        if (e.value().is_null() || e.value().is_structured()) e.fail("expected a number, a string or true/false");
+        axis.values.push_back(e.value());
+      }
+      if (axis.values.empty()) values->fail("expected a non-empty array");
+      for (const char* other : {"from", "to", "count"})
+        if (r.has(other)) r.failWith(std::string("give either values or from, to and count, not both (") + other + ")");
+    } else {
+      const double from = r.required("from").number(), to = r.required("to").number();
+      JsonReader countReader = r.required("count");
+      const int count = countReader.integer();
+      if (count < 2 || static_cast<std::size_t>(count) > maxSweepVariants)
+        countReader.fail("must be an integer from 2 to " + std::to_string(maxSweepVariants));
+      for (int k = 0; k < count; ++k)  // the last one is `to` exactly
+        axis.values.push_back(k == count - 1 ? to : from + (to - from) * k / (count - 1));
+    }
+    r.finish();
+    combinations *= axis.values.size();
+    if (combinations > maxSweepVariants)
+      sweep.failWith("gives more than " + std::to_string(maxSweepVariants) + " variants");
+    axes.push_back(std::move(axis));
+  }
+  std::vector<Variant> out;
+  for (std::size_t n = 0; n < combinations; ++n) {
+    Variant one = v;
+    std::size_t rest = n;
+    std::vector<std::size_t> pick(axes.size());
+    for (std::size_t a = axes.size(); a-- > 0;) {
+      pick[a] = rest % axes[a].values.size();
+      rest /= axes[a].values.size();
+    }
+    for (std::size_t a = 0; a < axes.size(); ++a) {
+      const json& value = axes[a].values[pick[a]];
+      json* at = &one.patch;
+      for (const std::string& key : axes[a].path) {
+        if (!at->is_object()) *at = json::object();
+        at = &(*at)[key];
+      }
+      *at = value;
+      const std::string& key = axes[a].path.back();
+      one.name += "_" + key + "=" + sweepText(value);
+      one.description += (one.description.empty() ? "" : ", ") + key + " = " + sweepText(value);
+    }
+    if (!isNameOf(one.name, "_.=+-"))
+      throw SceneError(sweep.path() + ": the variant name " + one.name + " is not made of letters, digits and _ . = + -");
+    out.push_back(std::move(one));
+  }
+  return out;
+}
+
 std::vector<Variant> parseVariants(JsonReader list) {
   const std::vector<JsonReader> items = list.elements();
   if (items.empty()) list.fail("expected a non-empty array (leave \"variants\" out to run the scene once)");
@@ -415,8 +499,6 @@ std::vector<Variant> parseVariants(JsonReader list) {
     if (v.name == "figures") nameReader.fail("is reserved for the figures folder");
     // Hidden names are the output folder's own (its marker .fracviz-run).
     if (v.name.front() == '.') nameReader.fail("must not begin with '.' (hidden names are reserved for fracviz's own files)");
-    if (const auto [it, inserted] = names.emplace(v.name, item.path()); !inserted)
-      nameReader.fail("must be unique (" + it->second + " has the same name)");
     if (const auto d = item.optional("description")) v.description = d->string();
     if (auto set = item.optional("set")) {
       set->expectObject();
@@ -425,8 +507,19 @@ std::vector<Variant> parseVariants(JsonReader list) {
           throw SceneError(set->pathOf(key) + ": cannot be set by a variant (it describes the scene, not a run)");
       v.patch = set->value();
     }
+    std::vector<Variant> swept;
+    if (auto sweep = item.optional("sweep")) swept = expandSweep(*sweep, v);
     item.finish();
-    variants.push_back(std::move(v));
+    for (Variant& one : swept.empty() ? std::vector<Variant>{std::move(v)} : std::move(swept)) {
+      if (one.name.size() > maxNameLength)
+        throw SceneError(item.path() + ".sweep: the variant name " + one.name.substr(0, 40) + "... is longer than " +
+                         std::to_string(maxNameLength) + " characters");
+      if (const auto [it, inserted] = names.emplace(one.name, item.path()); !inserted && it->second != item.path())
+        nameReader.fail("must be unique (" + it->second + " has the same name)");
+      else if (!inserted)
+        throw SceneError(item.path() + ".sweep: two of its values give the variant name " + one.name);
+      variants.push_back(std::move(one));
+    }
   }
   return variants;
 }

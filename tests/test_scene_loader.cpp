@@ -167,6 +167,60 @@ TEST_CASE("a variant's merge patch changes exactly the patched value", "[scene][
   CHECK_FALSE(scene.runs[2].resolved["laws"]["spheres"].contains("a"));  // null removes the key
 }
 
+TEST_CASE("a sweep makes one variant per value, named and described by it, the values patched at their path",
+          "[scene][variants]") {
+  json s = minimalScene();
+  s["variants"] = json::parse(R"([
+    { "name": "fig2", "description": "Fig. 2", "set": { "laws": { "spheres": { "k": 4000 } } },
+      "sweep": { "laws.spheres.a": { "values": [-0.2, 0, 1.3] } } },
+    { "name": "grid", "sweep": { "laws.spheres.a": { "from": 0.1, "to": 0.3, "count": 3 },
+                                 "time.step": { "values": [1e-6, 2e-6] } } },
+    { "name": "other" }
+  ])");
+  const fracviz::SceneSpec scene = parseScene(s, "inline");
+  REQUIRE(scene.runs.size() == 3 + 6 + 1);
+  CHECK(scene.runs[0].name == "fig2_a=-0.2");
+  CHECK(scene.runs[0].description == "Fig. 2, a = -0.2");
+  CHECK(scene.runs[2].name == "fig2_a=1.3");
+  json expected = minimalScene();
+  expected["laws"]["spheres"]["k"] = 4000;  // the variant's set, then the swept value
+  expected["laws"]["spheres"]["a"] = 1.3;
+  CHECK(scene.runs[2].resolved == expected);
+  // Several keys: every combination, the first key slowest; from-to-count ends at `to` exactly.
+  CHECK(scene.runs[3].name == "grid_a=0.1_step=1e-06");
+  CHECK(scene.runs[4].name == "grid_a=0.1_step=2e-06");
+  CHECK(scene.runs[5].name == "grid_a=0.2_step=1e-06");
+  CHECK(scene.runs[4].description == "a = 0.1, step = 2e-06");
+  CHECK(scene.runs[8].resolved["laws"]["spheres"]["a"].get<double>() == 0.3);
+  CHECK(scene.runs[8].settings.timeStep == 2e-6);
+  CHECK(scene.runs[9].name == "other");
+}
+
+TEST_CASE("a sweep's mistakes name its path", "[scene][variants][errors]") {
+  auto sweepError = [](const char* sweep) {
+    json s = minimalScene();
+    s["variants"] = json::array({json{{"name", "v"}, {"sweep", json::parse(sweep)}}});
+    return errorOf(s);
+  };
+  CHECK(sweepError(R"({})") == "inline: variants[0].sweep: expected at least one \"path.to.key\": {\"values\": [...]} or "
+                               "{\"from\", \"to\", \"count\"}, got {}");
+  CHECK(sweepError(R"({"laws.spheres.a": {"values": []}})") ==
+        "inline: variants[0].sweep[\"laws.spheres.a\"].values: expected a non-empty array, got []");
+  CHECK(sweepError(R"({"laws.spheres.a": {"from": 0, "to": 1, "count": 1}})") ==
+        "inline: variants[0].sweep[\"laws.spheres.a\"].count: must be an integer from 2 to 10000, got 1");
+  CHECK(sweepError(R"({"laws.spheres.a": {"values": [0.1], "count": 2}})") ==
+        "inline: variants[0].sweep[\"laws.spheres.a\"]: give either values or from, to and count, not both (count)");
+  CHECK(sweepError(R"({"name": {"values": ["x"]}})") ==
+        "inline: variants[0].sweep.name: cannot sweep name (it describes the scene, not a run)");
+  CHECK(sweepError(R"({"laws.spheres.a": {"values": [0.1, 0.1]}})") ==
+        "inline: variants[0].sweep: two of its values give the variant name v_a=0.1");
+  // A value the scene does not take: the generated variant is named, as any variant is.
+  CHECK(sweepError(R"({"laws.spheres.a": {"values": [0.1, 2.5]}})") ==
+        "inline: variants[0] (v_a=2.5): laws.spheres.a: must be in (-2, 2), got 2.5");
+  CHECK(sweepError(R"({"laws.spheres.a": {"from": 0, "to": 1, "count": 200}, "time.step": {"from": 1e-6, "to": 2e-6, "count": 200}})") ==
+        "inline: variants[0].sweep: gives more than 10000 variants");
+}
+
 TEST_CASE("selecting variants by name", "[scene][variants]") {
   json s = minimalScene();
   s["variants"] = json::parse(R"([{ "name": "x" }, { "name": "y" }, { "name": "z" }])");
