@@ -3,7 +3,9 @@
 #include "results/AtomicFile.hpp"
 #include "results/CsvNumber.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace fracviz {
 
@@ -19,9 +21,13 @@ void writePvd(const std::filesystem::path& file, std::string_view stem, const st
       "<?xml version=\"1.0\"?>\n"
       "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
       "  <Collection>\n";
+  double listed = 0;
   for (std::size_t k = 0; k < times.size(); ++k) {
+    // ParaView shows one frame per distinct time: frames at the same time (events at one instant)
+    // are listed one double apart, in their order; each frame's own field data keeps the time.
+    listed = k > 0 && times[k] == times[k - 1] ? std::nextafter(listed, std::numeric_limits<double>::infinity()) : times[k];
     text += "    <DataSet timestep=\"";
-    appendNumber(text, times[k]);
+    appendNumber(text, listed);
     text += "\" part=\"0\" file=\"";
     text += frameFileName(stem, k);
     text += "\"/>\n";

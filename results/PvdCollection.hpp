@@ -14,7 +14,8 @@ namespace fracviz {
 std::string frameFileName(std::string_view stem, std::size_t index);
 
 // Writes `file` listing frames 0 .. times.size()-1 of `stem` (file names relative to the .pvd's
-// folder) at `times` (seconds, full precision).
+// folder) at `times` (seconds, full precision); a frame at the same time as the one before is
+// listed one double later, so that ParaView keeps it.
 void writePvd(const std::filesystem::path& file, std::string_view stem, const std::vector<double>& times);
 
 }  // namespace fracviz

@@ -311,6 +311,20 @@ TEST_CASE("pvd collections list every frame with its time at full precision", "[
   CHECK_FALSE(fs::exists(tmp.path() / "p.pvd.partial"));
 }
 
+TEST_CASE("pvd collections give frames at one time distinct times, one double apart, so ParaView keeps each",
+          "[output][pvd]") {
+  TempDir tmp;
+  const std::vector<double> times{0, 1e-3, 1e-3, 1e-3, 2e-3};  // three event frames at one instant
+  fracviz::writePvd(tmp.path() / "p.pvd", "particles", times);
+  const auto frames = readPvd(tmp.path() / "p.pvd");
+  REQUIRE(frames.size() == 5);
+  CHECK(frames[1].first == 1e-3);
+  CHECK(frames[2].first == std::nextafter(1e-3, 1.0));
+  CHECK(frames[3].first == std::nextafter(frames[2].first, 1.0));
+  CHECK(frames[4].first == 2e-3);
+  CHECK(frames[3].second == "particles_000003.vtp");
+}
+
 TEST_CASE("a short 3D run: the VTK frames, the collections and run.h5 hold the engine's state", "[output][vtk][hdf5]") {
   TempDir tmp;
   const fs::path out = tmp.path() / "out";
