@@ -36,3 +36,15 @@ fracviz_app_tests(output_tests
   ${CMAKE_CURRENT_LIST_DIR}/test_packing_scene.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_collision_stream.cpp)
 target_link_libraries(output_tests PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOXMLParser HDF5::HDF5)
+# scripts/paraview_open.py's plan is read with VTK's Python module (Debian: python3-vtk9, which
+# scripts/install-deps.sh installs), in the system's Python.
+find_program(FRACVIZ_PYTHON_VTK python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(FRACVIZ_PYTHON_VTK)
+  execute_process(COMMAND ${FRACVIZ_PYTHON_VTK} -c "import vtkmodules.vtkIOXML" RESULT_VARIABLE fracviz_python_vtk_missing
+                  OUTPUT_QUIET ERROR_QUIET)
+endif()
+if(FRACVIZ_PYTHON_VTK AND NOT fracviz_python_vtk_missing)
+  target_compile_definitions(output_tests PRIVATE FRACVIZ_PYTHON_VTK="${FRACVIZ_PYTHON_VTK}")
+else()
+  message(WARNING "python3-vtk9 not found: the test of scripts/paraview_open.py is not built")
+endif()

@@ -325,6 +325,38 @@ TEST_CASE("pvd collections give frames at one time distinct times, one double ap
   CHECK(frames[3].second == "particles_000003.vtp");
 }
 
+#ifdef FRACVIZ_PYTHON_VTK
+TEST_CASE("scripts/paraview_open.py plans the run's spheres, contact tubes and walls from its frames", "[output][paraview]") {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  REQUIRE(runFracviz(testScene, out) == 0);
+  const fs::path plan = tmp.path() / "plan.json";
+  auto script = [&](const std::string& args) {
+    const std::string command = quoted(FRACVIZ_PYTHON_VTK) + ' ' + quoted(sourceDir / "scripts" / "paraview_open.py") + ' ' +
+                                args + " >" + quoted(plan) + " 2>&1 </dev/null";
+    const int status = std::system(command.c_str());
+    return status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  // The run folder (one variant, base) and the variant's folder give the same plan.
+  for (const fs::path& dir : {out, out / "base"}) {
+    REQUIRE(script(quoted(dir) + " --plan") == 0);
+    const nlohmann::json p = nlohmann::json::parse(slurp(plan));
+    CHECK(p.at("spheres").at("file") == (out / "base" / "frames" / "particles.pvd").string());
+    CHECK(p.at("contacts").at("file") == (out / "base" / "frames" / "contacts.pvd").string());
+    CHECK(p.at("walls").at("file") == (out / "base" / "frames" / "walls.vtp").string());
+    CHECK(p.at("spheres").at("scale_array") == "radius");
+    CHECK(p.at("spheres").at("opacity").get<double>() < 1);
+    // A fifth of the smallest sphere (2.5 mm), read from the first frame.
+    CHECK(p.at("contacts").at("tube_radius").get<double>() == Approx(0.2 * 0.0025).epsilon(1e-12));
+  }
+  // Without ParaView, the set-up itself says what it needs; a folder without frames says so.
+  CHECK(script(quoted(out)) == 1);
+  CHECK_THAT(slurp(plan), Catch::Contains("needs ParaView's Python"));
+  CHECK(script(quoted(tmp.path()) + " --plan") == 1);
+  CHECK_THAT(slurp(plan), Catch::Contains("has no frames/ folder"));
+}
+#endif
+
 TEST_CASE("a short 3D run: the VTK frames, the collections and run.h5 hold the engine's state", "[output][vtk][hdf5]") {
   TempDir tmp;
   const fs::path out = tmp.path() / "out";
