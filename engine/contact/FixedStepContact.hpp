@@ -17,11 +17,9 @@
 #include <memory>
 
 namespace fracviz {
+
 class StateWriter;
 class StateReader;
-}  // namespace fracviz
-
-namespace fracviz {
 
 // The unit the fixed-step memories' records are laid out in: a record is FixedStepLaw::memoryLines
 // of them.
@@ -33,8 +31,8 @@ struct FixedStepLaw {
   const NormalLaw* law = nullptr;
   bool linear = false, tension = false;
   double k = 0, c = 0;  // the linear law's, evaluated inline (no virtual call, no state)
-  // The fractional law with the fast memory: its collisions' memories on the engine's fixed step,
-  // held in the engine's own records (MemoryLine), times eq31's coefficient.
+  // The fractional law with the fast memory: its collisions' memories on the driver's fixed step,
+  // held in the driver's own records (MemoryLine), times eq31's coefficient.
   std::shared_ptr<const FixedStepMemory> fixedStep;
   double coefficient = 0;
   std::size_t memoryLines = 0;  // a record's cache lines (0: no records)
@@ -90,8 +88,8 @@ inline void startLawState(StepHistory& history, const FixedStepLaw& law, double 
 // A collision begins at t_b (Def. 1), located inside the step. Out of line: the hot loop stays small.
 // record: its fixed-step memory (law.fixedStep), else null.
 [[gnu::noinline]] inline void beginCollision(std::uint8_t& status, StepContact& c, StepHistory& history,
-                                      FixedStepMemory::Record* record, const FixedStepLaw& law, double beginTime,
-                                      double rate) {
+                                             FixedStepMemory::Record* record, const FixedStepLaw& law,
+                                             double beginTime, double rate) {
   // During the drift the relative velocity is constant, so the rate at t is the rate at t_b too.
   status = Active;
   history.beginTime = beginTime;
@@ -137,13 +135,13 @@ template <class OnEnd>
 
 // One contact's step at time t (the end of the step [t - h, t]): its begin (Def. 1, past the
 // reference), its force, its end (eq24, eq25, eq26). lead(reference) is the time before t at which
-// the overlap crossed the reference inside the drift (engine/events/DriftCrossing.hpp). Returns the applied
-// normal force (0 once the collision has ended).
+// the overlap crossed the reference inside the drift (engine/events/DriftCrossing.hpp). Returns the
+// applied normal force (0 once the collision has ended).
 // beyond: the smaller radius of the two; onBeyond(overlap) when the collision's overlap first passes it.
 template <class Lead, class OnEnd, class OnBeyond>
 double stepContact(std::uint8_t& status, StepContact& c, StepHistory& history, FixedStepMemory::Record* record,
-               const FixedStepLaw& law, double overlap, double rate, double t, double h, double decayThreshold,
-               double beyond, Lead&& lead, OnEnd&& onEnd, OnBeyond&& onBeyond) {
+                   const FixedStepLaw& law, double overlap, double rate, double t, double h, double decayThreshold,
+                   double beyond, Lead&& lead, OnEnd&& onEnd, OnBeyond&& onBeyond) {
   if (status == Apart) c.reference = 0;
   const double zeta = overlap - c.reference;
   if (status != Active) {

@@ -36,11 +36,11 @@ namespace fracviz {
 // record stream").
 constexpr std::size_t recordAhead = 12;
 
+namespace {
 // The lines of the records' array for `entries` neighbour entries (MemoryLine, in the entries'
 // order, so that the sweep streams through the ones in use): theirs, then room for the sweep's
 // prefetch to run recordAhead records past the last one (and prefetchRecord's 2 lines past a
 // record shorter than 3 lines), so that it needs no bound (never in use).
-namespace {
 std::size_t memoryLinesFor(const FixedStepLaw& law, std::size_t entries) {
   return law.memoryLines == 0 ? 0 : (entries + recordAhead) * law.memoryLines + 2;
 }
@@ -781,7 +781,8 @@ void PackingWorld::saveSlots(StateWriter& out, bool wall) const {
     if (status[e] == Apart) continue;
     out.putSize(e);
     out.putInt(wall ? neighbours_.wall(e) : neighbours_.partner(e));
-    saveStepContact(out, status[e], contacts[e], histories[e], law, status[e] == Active ? memoryRecord(memory, law, e) : nullptr);
+    saveStepContact(out, status[e], contacts[e], histories[e], law,
+                    status[e] == Active ? memoryRecord(memory, law, e) : nullptr);
     if (frictions.empty()) continue;
     const PackingFriction& f = frictions[e];
     putFriction(out, f.state, f.frame, f.force, f.required);
