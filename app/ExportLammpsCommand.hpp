@@ -16,8 +16,8 @@ struct ExportLammpsOptions {
 
 CLI::App* addExportLammpsCommand(CLI::App& app, ExportLammpsOptions& options);
 
-// Throws LammpsExportRefused or std::invalid_argument for a scene or variant it cannot export (exit
-// 2), std::runtime_error where the files cannot be written (exit 1).
+// Throws SceneError or std::invalid_argument (LammpsExportRefused among them) for a scene, variant or
+// folder it cannot export (exit 2), std::runtime_error where the files cannot be written (exit 1).
 void runExportLammps(const ExportLammpsOptions& options);
 
 }  // namespace fracviz

@@ -2,7 +2,6 @@
 // then load -> select -> run, and the mapping of errors to exit codes (0 ok, 1 runtime, 2 bad input).
 #include "app/CalibrateCommand.hpp"
 #include "app/ExportLammpsCommand.hpp"
-#include "results/LammpsInput.hpp"
 #include "app/ColumnStudyRun.hpp"
 #include "app/DrawFigures.hpp"
 #include "app/OutputEstimate.hpp"
@@ -202,8 +201,6 @@ int main(int argc, char** argv) {
     try {
       fracviz::runExportLammps(exportLammps);
       return exitOk;
-    } catch (const fracviz::LammpsExportRefused& e) {
-      return fail(exitBadInput, std::string("export-lammps: ") + e.what());
     } catch (const fracviz::SceneError& e) {
       return fail(exitBadInput, std::string("export-lammps: ") + e.what());
     } catch (const std::invalid_argument& e) {

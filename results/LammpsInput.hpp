@@ -12,9 +12,10 @@
 
 namespace fracviz {
 
-class LammpsExportRefused : public std::runtime_error {
+// A bad input for the exporter (exit 2), as std::invalid_argument is.
+class LammpsExportRefused : public std::invalid_argument {
  public:
-  using std::runtime_error::runtime_error;
+  using std::invalid_argument::invalid_argument;
 };
 
 struct LammpsInput {
