@@ -8,7 +8,8 @@
 #   --baselines  the baseline folder (default tests/baselines)
 # For each baseline <name>.png found among the figures (and with --add each new figure) it prints
 # the old and new hash, the hash distance and the pixel difference, writes
-# OUTPUT_DIR/figures/<name>.diff.png, copies the new PNG over the baseline and rewrites hashes.txt.
+# OUTPUT_DIR/figures/<name>.diff.png, copies the new PNG over the baseline and rewrites hashes.txt,
+# and writes <name>.digest, the digest of the figure's CSV (tests/baselines/README.md).
 # Baselines whose figure is not in the given directories are kept. A blank figure is never taken.
 # Uses build/release/tests/figure_check (built if missing; FIGURE_CHECK=path overrides).
 # Exit: 0 done, 1 some figure was refused (blank, unreadable), 2 bad usage.
@@ -120,6 +121,21 @@ for name in "${names[@]}"; do
     continue
   fi
   if ((dry == 0)); then cp "$new" "$old"; changed=1; fi
+done
+
+# The figures' data: <name>.digest from the CSV beside each new figure with a baseline (a dry run
+# prints how the data differs from the digest instead).
+for name in "${names[@]}"; do
+  [[ -n "$name" && -n "${baseline[$name]:-}" ]] || continue
+  csv="${figure[$name]%.png}.csv"
+  [[ -f "$csv" ]] || { echo "$name: no $csv, digest not taken"; continue; }
+  digest="$baselines/$name.digest"
+  if ((dry)); then
+    if [[ -f "$digest" ]]; then echo "$name data: $("$check" compare-data "$digest" "$csv" || true)"; fi
+    continue
+  fi
+  "$check" digest "$csv" >"$digest.partial" || { echo "$name: REFUSED, cannot digest $csv"; refused=1; rm -f "$digest.partial"; continue; }
+  if cmp -s "$digest.partial" "$digest"; then rm -f "$digest.partial"; else mv "$digest.partial" "$digest"; echo "$name: data digest written"; fi
 done
 
 # Every baseline without a figure in the given directories is kept as it is.

@@ -46,8 +46,9 @@ catch_discover_tests(render_tests TEST_PREFIX "'render: '" PROPERTIES ${fracviz_
 
 # The figure baselines (baselines/README.md): the comparison tool and checks of it on pictures it
 # draws itself (the figures' own baseline tests are added with the figures).
-add_executable(figure_check figure_check.cpp)
+add_executable(figure_check figure_check.cpp FigureData.cpp)
 target_link_libraries(figure_check PRIVATE fracviz_render fracviz_options)
+target_include_directories(figure_check PRIVATE ${PROJECT_SOURCE_DIR})
 set(selftest_dir ${CMAKE_CURRENT_BINARY_DIR}/figure_check_selftest)
 foreach(check selftest same changed blank missing script)
   add_test(NAME "figure_check: ${check}"

@@ -13,7 +13,17 @@
 //       draws a known chart twice (DIR/a.png, DIR/b.png: must compare equal), once with a changed
 //       input (DIR/changed.png: one curve's amplitude 1 -> 0.9, must fail) and a single-colour
 //       picture (DIR/blank.png, must fail as blank): the ctest checks of this machinery.
+//   figure_check digest FIGURE.csv
+//       prints the digest of the figure's data (tests/FigureData.hpp): a baseline's <name>.digest.
+//   figure_check compare-data BASELINE.digest NEW.csv [--tolerance R]
+//       exit 0 if every number of NEW's digest is within R (default 1e-6) of the baseline's,
+//       relative to its column's largest magnitude; 1 with the first difference; 2 on an error.
+//       BASELINE may be a figure's CSV too: its digest is taken.
+//   figure_check data-selftest FIGURE.csv
+//       checks that compare-data passes FIGURE.csv against its own digest and fails it with one
+//       group's last column 1 % larger, and with the first two series' labels swapped.
 #include "render/ImageHash.hpp"
+#include "tests/FigureData.hpp"
 #include "render/OffscreenContext.hpp"
 
 #include <vtkAxis.h>
@@ -32,11 +42,15 @@
 #include <vtkTable.h>
 
 #include <algorithm>
+#include <cctype>
+#include <functional>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -61,6 +75,9 @@ void usage(std::ostream& out) {
          "       figure_check diff OLD.png NEW.png OUT.png\n"
          "       figure_check hash FILE.png\n"
          "       figure_check selftest DIR\n"
+         "       figure_check digest FIGURE.csv\n"
+         "       figure_check compare-data BASELINE.digest NEW.csv [--tolerance R]\n"
+         "       figure_check data-selftest FIGURE.csv\n"
          "defaults: --max-hash " << kDefaultMaxHash << " (bits of 64), --max-diff " << kDefaultMaxDiff
       << " (mean luminance difference, 0..1)\n"
          "exit: 0 within tolerance, 1 outside (or blank / other size), 2 error\n";
@@ -260,6 +277,108 @@ double parseMaxDiff(const std::string& text) {
   return value;
 }
 
+constexpr double kDefaultDataTolerance = 1e-6;
+
+std::string slurpText(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::runtime_error(file.string() + ": cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+int compareData(const fs::path& baseline, const fs::path& fresh, double tolerance) {
+  const auto expected = baseline.extension() == ".csv" ? fracviz_test::digestOfCsv(baseline)
+                                                        : fracviz_test::parseDigest(slurpText(baseline), baseline.string());
+  const std::string difference = fracviz_test::digestDifference(expected, fracviz_test::digestOfCsv(fresh), tolerance);
+  if (difference.empty()) {
+    std::cout << fresh.string() << ": " << expected.size() << " digest lines within " << tolerance << "\n";
+    return 0;
+  }
+  std::cout << fresh.string() << ": " << difference << "\n";
+  return 1;
+}
+
+// The CSV's rows with `edit` applied to each row's cells (the header kept), key cells re-quoted.
+std::string editedCsv(const std::string& text, const std::function<void(std::vector<std::string>&)>& edit) {
+  std::istringstream in(text);
+  std::string line, out;
+  std::getline(in, line);
+  out = line + "\n";
+  const std::size_t values = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::string cell;
+    bool quoted = false;
+    for (char ch : line) {
+      if (ch == '"') quoted = !quoted;
+      else if (ch == ',' && !quoted) { cells.push_back(cell); cell.clear(); }
+      else cell += ch;
+    }
+    cells.push_back(cell);
+    if (cells.size() != values) throw std::runtime_error("data-selftest: a row with quoted quotes or commas");
+    edit(cells);
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const bool number = !cells[c].empty() && (std::isdigit(static_cast<unsigned char>(cells[c][0])) ||
+                                                cells[c][0] == '-' || cells[c] == "nan");
+      if (c) out += ',';
+      if (number) {
+        out += cells[c];
+      } else {
+        out += '"';
+        out += cells[c];
+        out += '"';
+      }
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+int dataSelftest(const fs::path& csv) {
+  using namespace fracviz_test;
+  const std::string text = slurpText(csv);
+  const auto digest = digestOfText(text, csv.string());
+  if (digest.size() < 2) throw std::runtime_error(csv.string() + ": data-selftest needs two groups");
+  int failures = 0;
+  auto expect = [&](const char* what, const std::string& edited, bool same) {
+    const std::string difference = digestDifference(digest, digestOfText(edited, what), kDefaultDataTolerance);
+    const bool ok = difference.empty() == same;
+    std::cout << (ok ? "ok   " : "FAIL ") << what << ": " << (difference.empty() ? "no difference" : difference) << "\n";
+    failures += ok ? 0 : 1;
+  };
+  expect("unchanged", editedCsv(text, [](std::vector<std::string>&) {}), true);
+  const std::string first = digest.front().group;
+  // The group's key is its cells before the values: the row belongs to it if they match.
+  auto groupOf = [](const std::vector<std::string>& cells, std::size_t keys) {
+    std::string g;
+    for (std::size_t c = 0; c < keys; ++c) g += (g.empty() ? "" : " | ") + cells[c];
+    return g;
+  };
+  const std::size_t keys = static_cast<std::size_t>(std::count(first.begin(), first.end(), '|')) + 1;
+  expect("one group's last column 1 % larger", editedCsv(text, [&](std::vector<std::string>& cells) {
+           if (groupOf(cells, keys) == first && cells.back() != "nan") {
+             char scaled[32];
+             std::snprintf(scaled, sizeof scaled, "%.17g", std::stod(cells.back()) * 1.01);
+             cells.back() = scaled;
+           }
+         }), false);
+  // The labels of the first two series (the last key column) exchanged.
+  std::string a, b;
+  for (const auto& d : digest) {
+    const std::string label = d.group.substr(d.group.rfind(" | ") == std::string::npos ? 0 : d.group.rfind(" | ") + 3);
+    if (a.empty()) a = label;
+    else if (label != a) { b = label; break; }
+  }
+  if (b.empty()) throw std::runtime_error(csv.string() + ": data-selftest needs two series");
+  expect("two series' labels swapped", editedCsv(text, [&](std::vector<std::string>& cells) {
+           std::string& label = cells[keys - 1];
+           if (label == a) label = b;
+           else if (label == b) label = a;
+         }), false);
+  return failures == 0 ? 0 : 1;
+}
+
 int run(const std::vector<std::string>& args) {
   if (args.empty()) throw UsageError("no command");
   const std::string& command = args[0];
@@ -299,6 +418,29 @@ int run(const std::vector<std::string>& args) {
   if (command == "selftest") {
     if (args.size() != 2) throw UsageError("selftest needs DIR");
     return selftest(args[1]);
+  }
+  if (command == "digest") {
+    if (args.size() != 2) throw UsageError("digest needs FIGURE.csv");
+    std::cout << fracviz_test::formatDigest(fracviz_test::digestOfCsv(args[1]));
+    return 0;
+  }
+  if (command == "compare-data") {
+    double tolerance = kDefaultDataTolerance;
+    std::vector<std::string> files;
+    for (std::size_t i = 1; i < args.size(); ++i) {
+      if (args[i] == "--tolerance") {
+        if (i + 1 == args.size()) throw UsageError("--tolerance needs a value");
+        tolerance = std::stod(args[++i]);
+      } else {
+        files.push_back(args[i]);
+      }
+    }
+    if (files.size() != 2) throw UsageError("compare-data needs BASELINE.digest and NEW.csv");
+    return compareData(files[0], files[1], tolerance);
+  }
+  if (command == "data-selftest") {
+    if (args.size() != 2) throw UsageError("data-selftest needs FIGURE.csv");
+    return dataSelftest(args[1]);
   }
   throw UsageError("unknown command '" + command + "'");
 }

@@ -18,6 +18,16 @@ function(fracviz_figure_scene name scene)
                      ${out}/figures/${figure}.png)
     set_tests_properties("figures: ${figure} matches its baseline" PROPERTIES
                          FIXTURES_REQUIRED figures_${name} ${figures_properties})
+    # The numbers behind the picture (tests/FigureData.hpp): a curve 1 % off, swapped labels.
+    add_test(NAME "figures: ${figure}'s data matches its baseline digest"
+             COMMAND $<TARGET_FILE:figure_check> compare-data ${CMAKE_CURRENT_SOURCE_DIR}/baselines/${figure}.digest
+                     ${out}/figures/${figure}.csv)
+    set_tests_properties("figures: ${figure}'s data matches its baseline digest" PROPERTIES
+                         FIXTURES_REQUIRED figures_${name})
+    add_test(NAME "figures: ${figure}'s data check fails a curve 1 % off and two swapped labels"
+             COMMAND $<TARGET_FILE:figure_check> data-selftest ${out}/figures/${figure}.csv)
+    set_tests_properties("figures: ${figure}'s data check fails a curve 1 % off and two swapped labels" PROPERTIES
+                         FIXTURES_REQUIRED figures_${name})
   endforeach()
   add_test(NAME "figures: ${name} drawn again is byte-identical"
            COMMAND ${CMAKE_COMMAND} -D CHECK=redraw -D FRACVIZ=$<TARGET_FILE:fracviz>
@@ -47,6 +57,13 @@ add_test(NAME "figures: a changed conversion degree moves the fig4_laws hash pas
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/figures_test.cmake)
 set_tests_properties("figures: a changed conversion degree moves the fig4_laws hash past the tolerance" PROPERTIES
                      FIXTURES_REQUIRED "figures_fig4_input;figures_fig4_input_changed" ${figures_properties})
+add_test(NAME "figures: a changed conversion degree changes fig4_laws' data past the tolerance"
+         COMMAND ${CMAKE_COMMAND} -D CHECK=data_changed -D FIGURE_CHECK=$<TARGET_FILE:figure_check>
+                 -D OLD=${figures_out}/fig4_input/figures/fig4_laws.csv
+                 -D NEW=${figures_out}/fig4_input_changed/figures/fig4_laws.csv
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/figures_test.cmake)
+set_tests_properties("figures: a changed conversion degree changes fig4_laws' data past the tolerance" PROPERTIES
+                     FIXTURES_REQUIRED "figures_fig4_input;figures_fig4_input_changed")
 
 # --frames: one PNG per VTK frame, none blank, at the size asked for.
 add_test(NAME "figures: --frames draws every VTK frame of a variant"
