@@ -16,7 +16,7 @@
 //   figure_check digest FIGURE.csv
 //       prints the digest of the figure's data (tests/FigureData.hpp): a baseline's <name>.digest.
 //   figure_check compare-data BASELINE.digest NEW.csv [--tolerance R]
-//       exit 0 if every number of NEW's digest is within R (default 1e-6) of the baseline's,
+//       exit 0 if every number of NEW's digest is within R (default 1e-4) of the baseline's,
 //       relative to its column's largest magnitude; 1 with the first difference; 2 on an error.
 //       BASELINE may be a figure's CSV too: its digest is taken.
 //   figure_check data-selftest FIGURE.csv
@@ -277,7 +277,8 @@ double parseMaxDiff(const std::string& text) {
   return value;
 }
 
-constexpr double kDefaultDataTolerance = 1e-6;
+// A hundredth of the smallest change it must see (a curve 1 % off), for another libm or CPU.
+constexpr double kDefaultDataTolerance = 1e-4;
 
 std::string slurpText(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
