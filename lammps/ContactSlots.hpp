@@ -23,9 +23,7 @@ struct ContactSlot {
   LAMMPS_NS::tagint partner = 0;  // an atom's tag; a wall: -(its index in fix fracviz/walls + 1)
   int law = 0;  // the pair style's law of this pair (PairFractional::lawIndex)
   std::uint8_t status = Apart;
-  // The step it was last stepped at, and the normal force it applied then. LAMMPS evaluates the
-  // forces of the current step again at each run's setup (a second run, a restart): the contact
-  // then applies that force again instead of stepping its history twice.
+  // The step it was last stepped at, and the normal force it applied then (stepSlot).
   LAMMPS_NS::bigint steppedAt = -1;
   double appliedForce = 0;
   StepContact contact;
@@ -48,6 +46,30 @@ inline ContactSlot* findSlot(AtomContacts& slots, LAMMPS_NS::tagint partner) {
   for (ContactSlot& s : slots)
     if (s.partner == partner) return &s;
   return nullptr;
+}
+
+// A new slot, apart, for `partner` on the pair style's law `law` (its fixed-step record sized).
+inline ContactSlot& addSlot(AtomContacts& slots, LAMMPS_NS::tagint partner, int law, const FixedStepLaw& kernel) {
+  ContactSlot& s = slots.emplace_back();
+  s.partner = partner;
+  s.law = law;
+  s.memory.resize(kernel.memoryLines);
+  return s;
+}
+
+// The contact's step at `step` (stepContact), and what the slot keeps of it. LAMMPS evaluates a
+// step's forces again at a run's setup: at a step already taken the slot gives the force it
+// applied then, and its history is not stepped twice.
+template <class Lead, class OnEnd, class OnBeyond>
+double stepSlot(ContactSlot& s, const FixedStepLaw& law, LAMMPS_NS::bigint step, double overlap, double rate, double t,
+                double h, double decayThreshold, double beyond, Lead&& lead, OnEnd&& onEnd, OnBeyond&& onBeyond) {
+  if (s.steppedAt == step) return s.appliedForce;
+  s.appliedForce = stepContact(s.status, s.contact, s.history, s.record(), law, overlap, rate, t, h, decayThreshold,
+                               beyond, lead, onEnd, onBeyond);
+  s.overlap = overlap;
+  s.rate = rate;
+  s.steppedAt = step;
+  return s.appliedForce;
 }
 
 }  // namespace fracviz::lammps

@@ -16,7 +16,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <string>
 
 namespace fracviz::lammps {
@@ -110,56 +109,36 @@ void FixWalls::post_force(int) {
         continue;
       }
       if (!slot) {
-        slot = &slots.emplace_back();
-        slot->partner = partner;
-        slot->law = law_;
-        slot->memory.resize(law.memoryLines);
-        if (admitting) {  // touching at t = 0: the collision starts past that overlap
-          double start = 0;
-          try {
-            start = admitTouching(overlap, ri, p.touchTolerance(), t, [&] {
-              return "sphere " + std::to_string(atom->tag[i]) + " and wall " + std::to_string(wall.id);
-            });
-          } catch (const std::invalid_argument& e) {
-            failOne(error, std::string("fix ") + style + ": " + e.what());
-          }
-          if (start > 0) {
-            slot->contact.reference = start;
-            slot->status = Residual;
-          }
-        }
+        slot = &addSlot(slots, partner, law_, law);
+        if (admitting)
+          p.admitAtStart(*slot, overlap, ri, t, std::string("fix ") + style, [&] {
+            return "sphere " + std::to_string(atom->tag[i]) + " and wall " + std::to_string(wall.id);
+          });
       }
-      double R = slot->appliedForce;
-      if (slot->steppedAt != update->ntimestep) {  // else a run's setup at a step already taken
-        const double rate = -vi.dot(wall.normal);
-        R = stepContact(
-            slot->status, slot->contact, slot->history, slot->record(), law, overlap, rate, t, h, p.decayThreshold(), ri,
-            [&](double reference) { return wallCrossing(overlap - reference, rate, h); },
-            [&](CollisionRecord& record) {
-              record.withWall = true;
-              record.first = static_cast<int>(atom->tag[i]);
-              record.second = wall.id;
-              if (stillClosing(record)) {
-                p.addStick(i, -1, approachImpulse(-wall.normal, record.normalVelocityEnd, mass[i], 0.0));
-                record.normalVelocityEnd = 0;
-              }
-              if (!p.logging()) return;
-              const ContactGeometry g = sphereWall(xi, ri, wall);
-              const Vec3 wi = vec(omega[i]);
-              record.outcome = classifyOutcome(record.end, g, relativeVelocity(g, vi, wi, Vec3::Zero(), Vec3::Zero()), wi,
-                                               Vec3::Zero(), ri, record.normalVelocityBegin);
-              p.logEnded(record);
-            },
-            [&](double deepest) {
-              p.overlapBeyondRadius("sphere " + std::to_string(atom->tag[i]) + " and wall " + std::to_string(wall.id) +
-                                    " overlap by " + formatNumber(deepest) + " m at t = " + formatNumber(t) +
-                                    " s, past the sphere's radius");
-            });
-        slot->overlap = overlap;
-        slot->rate = rate;
-        slot->steppedAt = update->ntimestep;
-        slot->appliedForce = R;
-      }
+      const double rate = -vi.dot(wall.normal);
+      const double R = stepSlot(
+          *slot, law, update->ntimestep, overlap, rate, t, h, p.decayThreshold(), ri,
+          [&](double reference) { return wallCrossing(overlap - reference, rate, h); },
+          [&](CollisionRecord& record) {
+            record.withWall = true;
+            record.first = static_cast<int>(atom->tag[i]);
+            record.second = wall.id;
+            if (stillClosing(record)) {
+              p.addStick(i, -1, approachImpulse(-wall.normal, record.normalVelocityEnd, mass[i], 0.0));
+              record.normalVelocityEnd = 0;
+            }
+            if (!p.logging()) return;
+            const ContactGeometry g = sphereWall(xi, ri, wall);
+            const Vec3 wi = vec(omega[i]);
+            record.outcome = classifyOutcome(record.end, g, relativeVelocity(g, vi, wi, Vec3::Zero(), Vec3::Zero()), wi,
+                                             Vec3::Zero(), ri, record.normalVelocityBegin);
+            p.logEnded(record);
+          },
+          [&](double deepest) {
+            p.overlapBeyondRadius("sphere " + std::to_string(atom->tag[i]) + " and wall " + std::to_string(wall.id) +
+                                  " overlap by " + formatNumber(deepest) + " m at t = " + formatNumber(t) +
+                                  " s, past the sphere's radius");
+          });
       for (int c = 0; c < 3; ++c) f[i][c] += R * wall.normal[c];  // the wall's normal points into free space
     }
   }

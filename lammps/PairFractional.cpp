@@ -373,35 +373,18 @@ void PairFractional::compute(int eflag, int vflag) {
       if (!slot) {
         holderOfEntry_[entry] = holder;
         index = static_cast<int>(slots.size());
-        slot = &slots.emplace_back();
-        slot->partner = holder == a ? tag[b] : tag[a];
-        slot->law = lawIndex(type[a], type[b]);
-        slot->memory.resize(law(slot->law).memoryLines);
-        if (admitting) {  // touching at t = 0: the collision starts past that overlap
-          double start = 0;
-          try {
-            start = admitTouching(overlap, smaller, touch_, t, [&] {
-              return "spheres " + std::to_string(tag[a]) + " and " + std::to_string(tag[b]);
-            });
-          } catch (const std::invalid_argument& e) {
-            failOne(error, std::string("pair_style fractional: ") + e.what());
-          }
-          if (start > 0) {
-            slot->contact.reference = start;
-            slot->status = Residual;
-          }
-        }
+        const int pairLaw = lawIndex(type[a], type[b]);
+        slot = &addSlot(slots, holder == a ? tag[b] : tag[a], pairLaw, law(pairLaw));
+        if (admitting)
+          admitAtStart(*slot, overlap, smaller, t, "pair_style fractional",
+                       [&] { return "spheres " + std::to_string(tag[a]) + " and " + std::to_string(tag[b]); });
       }
       const Vec3 normal = d * (1 / distance);  // from a towards b
-      if (slot->steppedAt == update->ntimestep) {  // a run's setup at a step already taken
-        applyNormal(slot->appliedForce, normal, a, b, d);
-        continue;
-      }
       const Vec3 va = vec(v[a]), u = vec(v[b]) - va;
       const double rate = -u.dot(normal);
-      const double R = stepContact(
-          slot->status, slot->contact, slot->history, slot->record(), law(slot->law), overlap, rate, t, h, decay_,
-          smaller, [&](double reference) { return pairCrossing(d, u, reach - reference, h); },
+      const double R = stepSlot(
+          *slot, law(slot->law), update->ntimestep, overlap, rate, t, h, decay_, smaller,
+          [&](double reference) { return pairCrossing(d, u, reach - reference, h); },
           [&](CollisionRecord& record) {
             record.first = static_cast<int>(tag[a]);
             record.second = static_cast<int>(tag[b]);
@@ -423,10 +406,6 @@ void PairFractional::compute(int eflag, int vflag) {
                                   formatNumber(deepest) + " m at t = " + formatNumber(t) +
                                   " s, past the radius of sphere " + std::to_string(ra <= rb ? tag[a] : tag[b]));
           });
-      slot->overlap = overlap;
-      slot->rate = rate;
-      slot->steppedAt = update->ntimestep;
-      slot->appliedForce = R;
       status = slot->status;
       applyNormal(R, normal, a, b, d);
     }
@@ -462,6 +441,20 @@ void PairFractional::applySticks() {
       if (s.b >= 0) v[s.b][k] -= s.impulse[k] / mass[s.b];
     }
   sticks_.clear();
+}
+
+void PairFractional::admitAtStart(ContactSlot& slot, double overlap, double smaller, double t, const std::string& command,
+                                  const std::function<std::string()>& what) {
+  double start = 0;
+  try {
+    start = admitTouching(overlap, smaller, touch_, t, what);
+  } catch (const std::invalid_argument& e) {
+    failOne(error, command + ": " + e.what());
+  }
+  if (start > 0) {
+    slot.contact.reference = start;
+    slot.status = Residual;
+  }
 }
 
 void PairFractional::overlapBeyondRadius(const std::string& message) {

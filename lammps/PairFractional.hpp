@@ -16,9 +16,11 @@
 #include "engine/contact/FixedStepContact.hpp"
 #include "engine/core/Body.hpp"
 #include "engine/laws/LawRegistry.hpp"
+#include "lammps/ContactSlots.hpp"
 
 #include <pair.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -59,12 +61,16 @@ class PairFractional : public LAMMPS_NS::Pair {
   }
   // What fix fracviz/walls steps its contacts with: the settings, the history, the log.
   double decayThreshold() const { return decay_; }
-  double touchTolerance() const { return touch_; }
   FixContactHistory& history() { return *history_; }
   void setWalls(FixWalls* walls) { walls_ = walls; }
   // A collision that ended at this step, logged by this rank (kept only with `log FILE`).
   bool logging() const { return !logFile_.empty(); }
   void logEnded(const CollisionRecord& record);
+  // A new slot's pair touching at the first force evaluation (t = 0): the collision starts past
+  // that overlap, up to the touch tolerance; a deeper one stops the run, naming `command` and the
+  // pair (`what`).
+  void admitAtStart(ContactSlot& slot, double overlap, double smaller, double t, const std::string& command,
+                    const std::function<std::string()>& what);
   // A collision's overlap passed a radius: a warning, or with `beyond error` the run's end.
   void overlapBeyondRadius(const std::string& message);
   // An impulse on a (and its opposite on b) at end_of_step; -1: not on this rank, or a wall.
