@@ -521,23 +521,35 @@ std::vector<CollisionRecord> PairFractional::gathered(const std::vector<Ended>& 
 
 // The ended collisions so far go to the log's temporary file and leave memory: every
 // logFlushEvery steps (all ranks at the same step) and at a run's end.
+// Rank 0, during a run: the log's temporary file, opened at the run's first use: a new file, or
+// the last run's cut back to its ended rows.
+AtomicFile& PairFractional::logOut() {
+  if (!logOut_) {
+    logOut_ = loggedBytes_ > 0 ? std::make_unique<AtomicFile>(logFile_, loggedBytes_) : std::make_unique<AtomicFile>(logFile_);
+    if (loggedBytes_ == 0) logOut_->stream() << collisionLogHeader;
+  }
+  return *logOut_;
+}
+
+// Rank 0: `rows` appended to the log, numbered from `id` + 1; the last id given.
+std::size_t PairFractional::appendRows(std::vector<CollisionRecord>& rows, std::size_t id) {
+  std::string line;
+  for (CollisionRecord& r : rows) {
+    r.id = static_cast<int>(++id);
+    line.clear();
+    appendCollisionRow(line, r);
+    logOut().stream() << line;
+  }
+  return id;
+}
+
 void PairFractional::flushLog() {
   if (!logging()) return;
   std::vector<CollisionRecord> rows = gathered(ended_);
   ended_.clear();
   if (comm->me != 0) return;
   try {
-    if (!logOut_) {  // the first flush of a run: a new file, or the last run's cut back to its ended rows
-      logOut_ = loggedBytes_ > 0 ? std::make_unique<AtomicFile>(logFile_, loggedBytes_) : std::make_unique<AtomicFile>(logFile_);
-      if (loggedBytes_ == 0) logOut_->stream() << collisionLogHeader;
-    }
-    std::string line;
-    for (CollisionRecord& r : rows) {
-      r.id = static_cast<int>(++loggedRows_);
-      line.clear();
-      appendCollisionRow(line, r);
-      logOut_->stream() << line;
-    }
+    loggedRows_ = appendRows(rows, loggedRows_);
   } catch (const std::exception& e) {
     failOne(error, std::string("pair_style fractional log: ") + e.what());
   }
@@ -547,8 +559,9 @@ void PairFractional::flushLogAtStep() {
   if (logging() && update->ntimestep % logFlushEvery == 0) flushLog();
 }
 
-// The run's end: the ended rows, then the collisions still going as unfinished rows, and the file
-// complete under its name. A later run cuts the unfinished rows off and goes on from there.
+// The run's end: the ended rows, then the collisions still going as unfinished rows (their ids
+// given again by the next run's ended rows), and the file complete under its name. A later run
+// cuts the unfinished rows off and goes on from there.
 void PairFractional::writeCollisionLog() {
   if (!logging()) return;
   flushLog();
@@ -557,19 +570,8 @@ void PairFractional::writeCollisionLog() {
   std::vector<CollisionRecord> rows = gathered(going);
   if (comm->me != 0) return;
   try {
-    if (!logOut_) {
-      logOut_ = loggedBytes_ > 0 ? std::make_unique<AtomicFile>(logFile_, loggedBytes_) : std::make_unique<AtomicFile>(logFile_);
-      if (loggedBytes_ == 0) logOut_->stream() << collisionLogHeader;
-    }
-    loggedBytes_ = logOut_->flushedSize();
-    std::string line;
-    std::size_t id = loggedRows_;
-    for (CollisionRecord& r : rows) {
-      r.id = static_cast<int>(++id);
-      line.clear();
-      appendCollisionRow(line, r);
-      logOut_->stream() << line;
-    }
+    loggedBytes_ = logOut().flushedSize();
+    appendRows(rows, loggedRows_);
     logOut_->commit();
     logOut_.reset();
     logWritten_ = true;

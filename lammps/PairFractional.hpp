@@ -107,6 +107,8 @@ class PairFractional : public LAMMPS_NS::Pair {
   std::vector<CollisionRecord> unfinished();  // this rank's collisions in progress, as unfinished records
   std::vector<CollisionRecord> gathered(const std::vector<Ended>& mine);
   void flushLog();
+  AtomicFile& logOut();
+  std::size_t appendRows(std::vector<CollisionRecord>& rows, std::size_t id);
 
   double horizon_ = 0;  // the fractional memory's horizon, s; 0: the first run's length
   double decay_ = 1e-6;
