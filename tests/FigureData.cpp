@@ -16,8 +16,9 @@ namespace {
 const std::set<std::string> keyColumns{"panel", "x_title", "y_title", "series", "variant", "id"};
 constexpr const char* statNames[] = {"count", "first", "last", "min", "max", "mean", "mean|v|", "q1", "q2", "q3"};
 
-// The cells of a CSV row: quoted cells may hold commas; "" inside quotes is a quote.
-std::vector<std::string> cells(const std::string& row) {
+}  // namespace
+
+std::vector<std::string> csvCells(const std::string& row) {
   std::vector<std::string> out;
   std::string cell;
   bool quoted = false;
@@ -45,6 +46,8 @@ std::vector<std::string> cells(const std::string& row) {
   return out;
 }
 
+namespace {
+
 std::string full(double v) {
   char text[32];
   std::snprintf(text, sizeof text, "%.17g", v);
@@ -57,7 +60,7 @@ std::vector<DigestLine> digestOfText(const std::string& csv, const std::string& 
   std::istringstream in(csv);
   std::string line;
   if (!std::getline(in, line)) throw std::runtime_error(name + ": empty");
-  const std::vector<std::string> header = cells(line);
+  const std::vector<std::string> header = csvCells(line);
   std::vector<std::size_t> keys, values;
   for (std::size_t c = 0; c < header.size(); ++c) (keyColumns.count(header[c]) ? keys : values).push_back(c);
   if (values.empty()) throw std::runtime_error(name + ": no value columns in " + line);
@@ -66,7 +69,7 @@ std::vector<DigestLine> digestOfText(const std::string& csv, const std::string& 
   std::map<std::string, std::vector<std::vector<double>>> columns;
   for (std::size_t number = 2; std::getline(in, line); ++number) {
     if (line.empty()) continue;
-    const std::vector<std::string> row = cells(line);
+    const std::vector<std::string> row = csvCells(line);
     if (row.size() != header.size())
       throw std::runtime_error(name + ":" + std::to_string(number) + ": " + std::to_string(row.size()) + " cells, " +
                                std::to_string(header.size()) + " expected");

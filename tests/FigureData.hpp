@@ -19,6 +19,9 @@ struct DigestLine {
   std::vector<double> numbers;  // count, first, last, min, max, mean, mean |v|, quartile samples
 };
 
+// The cells of one row of a figure's CSV: quoted cells may hold commas, "" inside quotes is a quote.
+std::vector<std::string> csvCells(const std::string& row);
+
 // Throws std::runtime_error naming the file and line of a row it cannot read.
 std::vector<DigestLine> digestOfCsv(const std::filesystem::path& csv);
 std::vector<DigestLine> digestOfText(const std::string& csv, const std::string& name);

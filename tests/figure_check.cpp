@@ -308,16 +308,8 @@ std::string editedCsv(const std::string& text, const std::function<void(std::vec
   out = line + "\n";
   const std::size_t values = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
   while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::string cell;
-    bool quoted = false;
-    for (char ch : line) {
-      if (ch == '"') quoted = !quoted;
-      else if (ch == ',' && !quoted) { cells.push_back(cell); cell.clear(); }
-      else cell += ch;
-    }
-    cells.push_back(cell);
-    if (cells.size() != values) throw std::runtime_error("data-selftest: a row with quoted quotes or commas");
+    std::vector<std::string> cells = fracviz_test::csvCells(line);
+    if (cells.size() != values) throw std::runtime_error("data-selftest: a row of another width than the header");
     edit(cells);
     for (std::size_t c = 0; c < cells.size(); ++c) {
       const bool number = !cells[c].empty() && (std::isdigit(static_cast<unsigned char>(cells[c][0])) ||
@@ -327,7 +319,7 @@ std::string editedCsv(const std::string& text, const std::function<void(std::vec
         out += cells[c];
       } else {
         out += '"';
-        out += cells[c];
+        for (char ch : cells[c]) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
         out += '"';
       }
     }
