@@ -1,10 +1,10 @@
 #include "results/LammpsInput.hpp"
 
+#include "engine/core/NumberText.hpp"
 #include "engine/laws/LawRegistry.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <charconv>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -12,13 +12,6 @@
 namespace fracviz {
 
 namespace {
-
-// Every double with the digits that give it back bit for bit.
-std::string exact(double x) {
-  char text[32];
-  const auto end = std::to_chars(text, text + sizeof text, x).ptr;  // the shortest that reads back the same
-  return std::string(text, end);
-}
 
 // The law's registered parameters that the scene gives (the resolved scene, checked by the loader).
 std::string lawArguments(const nlohmann::json& law, const std::string& where) {
@@ -33,12 +26,17 @@ std::string lawArguments(const nlohmann::json& law, const std::string& where) {
     if (value.is_null()) continue;
     out += " " + p.name + " ";
     switch (p.kind) {
-      case LawParameter::Kind::Number: out += value.is_number() ? exact(value.get<double>()) : "?"; break;
+      case LawParameter::Kind::Number: out += value.is_number() ? formatNumber(value.get<double>()) : "?"; break;
       case LawParameter::Kind::Flag: out += value.is_boolean() && value.get<bool>() ? "yes" : "no"; break;
       case LawParameter::Kind::Choice: out += value.is_string() ? value.get<std::string>() : "?"; break;
     }
   }
   return out;
+}
+
+// "x y z", each number read back bit for bit.
+std::string vectorText(const Vec3& v) {
+  return formatNumber(v[0]) + " " + formatNumber(v[1]) + " " + formatNumber(v[2]);
 }
 
 // How LAMMPS's atom_style sphere computes a mass from the data file's diameter and density.
@@ -73,24 +71,23 @@ LammpsInput lammpsInputFor(const RunSpec& run, const std::string& scene) {
                             })->radius;
   const char* axis[3] = {"x", "y", "z"};
   for (int k = 0; k < 3; ++k)
-    data << exact(low[k] - margin) << " " << exact(high[k] + margin) << " " << axis[k] << "lo " << axis[k] << "hi\n";
+    data << formatNumber(low[k] - margin) << " " << formatNumber(high[k] + margin) << " " << axis[k] << "lo " << axis[k]
+         << "hi\n";
   std::ostringstream masses;  // where LAMMPS's own mass from the density is not the scene's to the bit
   data << "\nAtoms # sphere\n\n";
   for (std::size_t k = 0; k < run.spheres.size(); ++k) {
     const Sphere& s = run.spheres[k];
     const double density = s.mass / (4.0 * std::numbers::pi / 3.0 * s.radius * s.radius * s.radius);
     const auto c = static_cast<Eigen::Index>(k);
-    data << s.id << " 1 " << exact(2 * s.radius) << " " << exact(density) << " " << exact(run.initial.position(0, c)) << " "
-         << exact(run.initial.position(1, c)) << " " << exact(run.initial.position(2, c)) << "\n";
-    if (lammpsMass(s.radius, density) != s.mass) masses << "set atom " << s.id << " mass " << exact(s.mass) << "\n";
+    data << s.id << " 1 " << formatNumber(2 * s.radius) << " " << formatNumber(density) << " "
+         << vectorText(run.initial.position.col(c)) << "\n";
+    if (lammpsMass(s.radius, density) != s.mass) masses << "set atom " << s.id << " mass " << formatNumber(s.mass) << "\n";
   }
   data << "\nVelocities\n\n";
   for (std::size_t k = 0; k < run.spheres.size(); ++k) {
     const auto c = static_cast<Eigen::Index>(k);
-    data << run.spheres[k].id;
-    for (const Eigen::Matrix3Xd* m : {&run.initial.velocity, &run.initial.omega})
-      for (int r = 0; r < 3; ++r) data << " " << exact((*m)(r, c));
-    data << "\n";
+    data << run.spheres[k].id << " " << vectorText(run.initial.velocity.col(c)) << " "
+         << vectorText(run.initial.omega.col(c)) << "\n";
   }
 
   std::ostringstream in;
@@ -102,27 +99,23 @@ LammpsInput lammpsInputFor(const RunSpec& run, const std::string& scene) {
      << "newton off\ncomm_modify vel yes\n"
      << "read_data data.lmp\n"
      << masses.str()
-     << "pair_style fractional horizon " << exact(run.duration) << " decay " << exact(run.settings.decayThreshold)
-     << " touch " << exact(run.settings.touchTolerance) << (run.overlapBeyondRadiusFails ? " beyond error" : "")
+     << "pair_style fractional horizon " << formatNumber(run.duration) << " decay " << formatNumber(run.settings.decayThreshold)
+     << " touch " << formatNumber(run.settings.touchTolerance) << (run.overlapBeyondRadiusFails ? " beyond error" : "")
      << " log collisions.csv\n"
      << "pair_coeff * * " << lawArguments(sphereLaw, "laws.spheres") << "\n";
   if (!run.walls.empty()) {  // on the sphere-wall law: laws.walls, else the spheres' law
     in << "fix walls all fracviz/walls";
-    for (const Wall& w : run.walls)
-      in << " wall " << w.id << " " << exact(w.point[0]) << " " << exact(w.point[1]) << " " << exact(w.point[2]) << " "
-         << exact(w.normal[0]) << " " << exact(w.normal[1]) << " " << exact(w.normal[2]);
+    for (const Wall& w : run.walls) in << " wall " << w.id << " " << vectorText(w.point) << " " << vectorText(w.normal);
     in << " law "
        << (laws.contains("walls") ? lawArguments(laws.at("walls"), "laws.walls") : lawArguments(sphereLaw, "laws.spheres"))
        << "\n";
   }
-  in
-     << "neighbor " << exact(skin) << " bin\nneigh_modify delay 0 every 1 check yes\n"
+  in << "neighbor " << formatNumber(skin) << " bin\nneigh_modify delay 0 every 1 check yes\n"
      << "fix integrate all nve/sphere\n";
   const Vec3& g = run.settings.gravity;
   if (g.norm() > 0)
-    in << "fix gravity all gravity " << exact(g.norm()) << " vector " << exact(g[0]) << " " << exact(g[1]) << " "
-       << exact(g[2]) << "\n";
-  in << "timestep " << exact(dt) << "\n"
+    in << "fix gravity all gravity " << formatNumber(g.norm()) << " vector " << vectorText(g) << "\n";
+  in << "timestep " << formatNumber(dt) << "\n"
      << "thermo_style custom step time atoms ke\nthermo " << std::max(1LL, steps / 20) << "\n"
      << "dump frames all custom " << every
      << " frames.lammpstrj id type radius mass x y z vx vy vz omegax omegay omegaz fx fy fz\n"
