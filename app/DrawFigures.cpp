@@ -3,6 +3,7 @@
 #include "app/ProgressBar.hpp"
 #include "render/FigureRequest.hpp"
 #include "render/Figures.hpp"
+#include "render/FrameMovie.hpp"
 #include "render/FrameSequence.hpp"
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <string>
 #include <system_error>
 
 namespace fracviz {
@@ -68,27 +70,53 @@ void drawFigures(const SceneSpec& scene, const DrawOptions& options, std::ostrea
   }
 }
 
-void drawFrameSequences(const SceneSpec& scene, const DrawOptions& options, std::ostream& report) {
+namespace {
+
+// Draws something of every run of `scene` with one progress bar: `draw(variantDirectory, progress)`
+// returns the line to report after "<variant>/"; a failure is rethrown naming `what` and the variant.
+template <class Draw>
+void drawEachVariant(const SceneSpec& scene, const DrawOptions& options, std::ostream& report, const std::string& what,
+                     Draw draw) {
   ProgressBar bar(ProgressBar::wanted(options.quiet));
   for (const RunSpec& run : scene.runs) {
     const auto start = std::chrono::steady_clock::now();
+    const auto progress = [&](std::size_t done, std::size_t total) {
+      bar.update(total ? static_cast<double>(done) / static_cast<double>(total) : 1.0, what + " of " + run.name, std::nan(""));
+    };
+    std::string line;
+    try {
+      line = draw(options.outputDir / run.name, progress);
+    } catch (const std::exception& e) {
+      bar.clear();
+      throw std::runtime_error(what + " of variant " + run.name + ": " + e.what());
+    }
+    bar.clear();
+    if (!options.quiet) report << run.name << "/" << line << " drawn in " << elapsedSince(start) << std::endl;
+  }
+}
+
+}  // namespace
+
+void drawFrameSequences(const SceneSpec& scene, const DrawOptions& options, std::ostream& report) {
+  drawEachVariant(scene, options, report, "frames", [&](const std::filesystem::path& dir, const auto& progress) {
     render::FrameSequenceOptions frames;
     frames.width = options.frameWidth;
     frames.height = options.frameHeight;
-    frames.progress = [&](std::size_t done, std::size_t total) {
-      bar.update(total ? static_cast<double>(done) / static_cast<double>(total) : 1.0, "frames of " + run.name, std::nan(""));
-    };
-    std::size_t count = 0;
-    try {
-      count = render::renderFrameSequence(options.outputDir / run.name, frames);
-    } catch (const std::exception& e) {
-      bar.clear();
-      throw std::runtime_error("frames of variant " + run.name + ": " + e.what());
-    }
-    bar.clear();
-    if (!options.quiet)
-      report << run.name << "/frames: " << count << " PNG frames drawn in " << elapsedSince(start) << std::endl;
-  }
+    frames.progress = progress;
+    return "frames: " + std::to_string(render::renderFrameSequence(dir, frames)) + " PNG frames";
+  });
+}
+
+void drawMovies(const SceneSpec& scene, const DrawOptions& options, std::ostream& report) {
+  drawEachVariant(scene, options, report, "movie", [&](const std::filesystem::path& dir, const auto& progress) {
+    render::MovieOptions movie;
+    movie.width = options.frameWidth;
+    movie.height = options.frameHeight;
+    movie.pictures = options.moviePictures;
+    movie.progress = progress;
+    const std::size_t pictures = render::renderMovie(dir, movie);
+    return "movie.ogv: " + std::to_string(pictures) + " pictures at " + std::to_string(movie.rate) + " per second";
+  });
 }
 
 }  // namespace fracviz

@@ -48,12 +48,14 @@ Writes, under DIR (default: output/<scene name>/ in the current directory):
   <variant>/scene.json       the resolved scene of the variant (runnable on its own)
   <variant>/frames/          VTK polydata per frame for ParaView: particles_NNNNNN.vtp,
                              contacts_NNNNNN.vtp, walls.vtp, particles.pvd, contacts.pvd
+                             (.vtu unstructured grids instead with --vtk-format vtu)
   <variant>/run.h5           HDF5 record: frames, particles, walls, collisions, the scene
   figures/<name>.png, .csv   the paper's figures the scene names ("figures"), drawn
                              off-screen (no display needed) from the files above, and
                              the numbers each one shows (docs/figures.md)
   <variant>/frames/frame_NNNNNN.png   with --frames: every frame drawn (spheres coloured
                              by speed, walls, the time)
+  <variant>/movie.ogv        with --movie: the run at evenly spaced times, drawn the same way
   checkpoint.h5              with --checkpoint-every or --until, while the scene is not
                              finished: the whole state, to continue with --restart
                              (removed once every variant is complete)
@@ -122,8 +124,10 @@ int main(int argc, char** argv) {
   bool listVariants = false;
   bool quiet = false;
   bool force = false;
-  bool noFigures = false, drawOnly = false, frames = false, largeOutput = false;
+  bool noFigures = false, drawOnly = false, frames = false, movie = false, largeOutput = false;
+  int moviePictures = 0;
   std::string frameSize = "1280x720";
+  std::string vtkFormat;
   double checkpointEvery = 0, until = 0;
   int threads = 0;
   std::string restartFile;
@@ -144,9 +148,22 @@ int main(int argc, char** argv) {
                "write the outputs even when they are estimated above 20 GB or the free disk space");
   app.add_flag("--no-figures", noFigures, "run without drawing the scene's figures");
   app.add_flag("--draw-only", drawOnly,
-               "run nothing: draw the figures (and --frames) from the results already in DIR");
+               "run nothing: draw the figures (and --frames, --movie) from the results already in DIR");
   app.add_flag("--frames", frames, "also draw every VTK frame of every variant to <variant>/frames/frame_NNNNNN.png");
-  app.add_option("--frame-size", frameSize, "size of the --frames pictures (default 1280x720)")->type_name("WxH");
+  app.add_flag("--movie", movie,
+               "also write each variant's <variant>/movie.ogv (Ogg Theora, 25 pictures per second): the run at evenly "
+               "spaced simulated times, each the VTK frame nearest in time");
+  CLI::Option* moviePicturesOption =
+      app.add_option("--movie-frames", moviePictures,
+                     "pictures in each --movie (default: one per VTK frame, at most 200)")
+          ->type_name("N");
+  app.add_option("--frame-size", frameSize, "size of the --frames and --movie pictures (default 1280x720)")
+      ->type_name("WxH");
+  CLI::Option* vtkFormatOption =
+      app.add_option("--vtk-format", vtkFormat,
+                     "the VTK frames as polydata (vtp, the default) or unstructured grids (vtu), for every variant; "
+                     "overrides the scene's output.vtkFormat")
+          ->type_name("vtp|vtu");
   CLI::Option* threadsOption =
       app.add_option("--threads", threads,
                      "threads of the packing engine (scenes with \"engine\": {\"type\": \"packing\"}); default: "
@@ -218,6 +235,12 @@ int main(int argc, char** argv) {
   if (outputOption->count() > 0 && outputDir.front() == '-')
     return fail(exitBadInput, "--output: expected a folder, got the option-like '" + outputDir +
                                   "' (for a folder of that name write ./" + outputDir + ")");
+  if (vtkFormatOption->count() > 0 && vtkFormat != "vtp" && vtkFormat != "vtu")
+    return fail(exitBadInput, "--vtk-format: must be vtp or vtu, got '" + vtkFormat + "'");
+  if (moviePicturesOption->count() > 0 && !(moviePictures >= 1 && moviePictures <= 1000000))
+    return fail(exitBadInput, "--movie-frames: must be an integer from 1 to 1000000, got " +
+                                  moviePicturesOption->as<std::string>());
+  if (moviePicturesOption->count() > 0 && !movie) return fail(exitBadInput, "--movie-frames: without --movie there is no movie");
   if (threadsOption->count() > 0 && !(threads >= 1 && threads <= 1024))
     return fail(exitBadInput, "--threads: must be an integer from 1 to 1024, got " + threadsOption->as<std::string>());
 
@@ -228,7 +251,8 @@ int main(int argc, char** argv) {
   if (restarting) {
     for (const auto& [given, name] : {std::pair{!scenePath.empty(), "SCENE.json"}, std::pair{!outputDir.empty(), "--output"},
                                       std::pair{!variants.empty(), "--variant"}, std::pair{force, "--force"},
-                                      std::pair{drawOnly, "--draw-only"}, std::pair{listVariants, "--list-variants"}})
+                                      std::pair{drawOnly, "--draw-only"}, std::pair{listVariants, "--list-variants"},
+                                      std::pair{vtkFormatOption->count() > 0, "--vtk-format"}})
       if (given)
         return fail(exitBadInput, std::string("--restart takes the scene, the variants and the output folder from the "
                                               "checkpoint: leave out ") + name);
@@ -257,6 +281,9 @@ int main(int argc, char** argv) {
     if (scene.column && (!variants.empty() || listVariants))
       throw fracviz::SceneError(scenePath + ": a column study has no variants (its laws and np are all run)");
     scene = fracviz::selectVariants(std::move(scene), variants);
+    if (vtkFormatOption->count() > 0)
+      for (fracviz::RunSpec& run : scene.runs)
+        run.vtkFormat = vtkFormat == "vtu" ? fracviz::VtkFormat::UnstructuredGrid : fracviz::VtkFormat::PolyData;
   } catch (const fracviz::SceneError& e) {
     return fail(exitBadInput, (restarting ? "the scene of " + restartFile + ": " : std::string()) + e.what());
   }
@@ -295,10 +322,13 @@ int main(int argc, char** argv) {
     draw.frameWidth = w;
     draw.frameHeight = h;
   }
-  if (noFigures && drawOnly && !frames)
-    return fail(exitBadInput, "--draw-only with --no-figures draws nothing (add --frames for the frame sequences only)");
+  if (noFigures && drawOnly && !frames && !movie)
+    return fail(exitBadInput, "--draw-only with --no-figures draws nothing (add --frames or --movie for those only)");
   if (frames && scene.column) return fail(exitBadInput, "--frames: a column study writes no VTK frames");
+  if (movie && scene.column) return fail(exitBadInput, "--movie: a column study writes no VTK frames");
   draw.frames = frames;
+  draw.movie = movie;
+  draw.moviePictures = static_cast<std::size_t>(moviePictures);
   draw.quiet = quiet;
 
   fracviz::RunOptions options;
@@ -327,6 +357,7 @@ int main(int argc, char** argv) {
     try {
       if (!noFigures) fracviz::drawFigures(scene, draw, std::cout);
       if (draw.frames) fracviz::drawFrameSequences(scene, draw, std::cout);
+      if (draw.movie) fracviz::drawMovies(scene, draw, std::cout);
     } catch (const std::exception& e) {
       return fail(exitRuntime, e.what());
     }
@@ -373,6 +404,7 @@ int main(int argc, char** argv) {
     try {
       if (!noFigures) fracviz::drawFigures(scene, draw, std::cout);
       if (draw.frames) fracviz::drawFrameSequences(scene, draw, std::cout);
+      if (draw.movie) fracviz::drawMovies(scene, draw, std::cout);
     } catch (const std::exception& e) {
       return fail(exitRuntime, e.what());
     }

@@ -5,7 +5,7 @@ pkg_check_modules(OSMesa REQUIRED IMPORTED_TARGET osmesa)
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonColor ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle
-  FiltersCore FiltersSources FiltersGeneral IOImage IOXML IOInfovis)
+  FiltersCore FiltersSources FiltersGeneral FiltersGeometry IOImage IOXML IOInfovis IOMovie IOOggTheora)
 
 find_package(nlohmann_json 3 REQUIRED)
 
@@ -18,7 +18,8 @@ target_link_libraries(fracviz_render
          VTK::CommonCore VTK::CommonDataModel VTK::CommonColor VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContext2D
          VTK::RenderingContextOpenGL2 VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType
          VTK::RenderingAnnotation VTK::InteractionStyle VTK::FiltersCore VTK::FiltersSources
-         VTK::FiltersGeneral VTK::IOImage VTK::IOXML VTK::IOInfovis
+         VTK::FiltersGeneral VTK::FiltersGeometry VTK::IOImage VTK::IOXML VTK::IOInfovis
+         VTK::IOMovie VTK::IOOggTheora
   PRIVATE fracviz_results fracviz_options)
 # VTK's GLEW must find our glXGetProcAddressARB and glewInit in the executable's dynamic symbols.
 target_link_options(fracviz_render INTERFACE "LINKER:--export-dynamic-symbol=glXGetProcAddressARB"
@@ -30,4 +31,4 @@ endif()
 
 # Figures and pictures (each file one figure or one tool; docs/figures.md).
 target_sources(fracviz_render PRIVATE ImageHash.cpp)
-target_sources(fracviz_render PRIVATE TrajectoryFigure.cpp FrameSequence.cpp)
+target_sources(fracviz_render PRIVATE TrajectoryFigure.cpp FrameScene.cpp FrameSequence.cpp FrameMovie.cpp)

@@ -1,8 +1,7 @@
 #pragma once
 // A run's VTK frames as pictures (docs/output-format.md, "frames/"): every
-// frames/particles_NNNNNN.vtp of a variant drawn to frames/frame_NNNNNN.png, the spheres at their
-// true radius coloured by speed, the walls, the time; colour scale and camera fixed over the whole
-// sequence so that the pictures can be played as a film.
+// frames/particles_NNNNNN.vtp (or .vtu) of a variant drawn to frames/frame_NNNNNN.png, as
+// FrameScene draws them.
 #include <cstddef>
 #include <filesystem>
 #include <functional>
@@ -17,8 +16,7 @@ struct FrameSequenceOptions {
 
 // Renders every frames/particles_NNNNNN.vtp of a variant directory to frames/frame_NNNNNN.png
 // (same NNNNNN), each PNG under a temporary name, then renamed. Returns the number of PNGs written.
-// Throws std::runtime_error naming the directory when it holds no VTK frames, or naming the file
-// when a frame cannot be read or lacks the arrays `radius`, `velocity` or the field `time`.
+// Throws std::runtime_error as FrameScene's constructor does.
 std::size_t renderFrameSequence(const std::filesystem::path& variantDirectory, const FrameSequenceOptions& options);
 
 }  // namespace fracviz::render

@@ -2,13 +2,13 @@
 // Drawing without a display (docs/figures.md, "How it is drawn"): an OSMesa
 // core-profile context on our own RGBA buffer, made current, and a vtkGenericOpenGLRenderWindow
 // that VTK draws into, told the context is current and owned here. No X server, no DISPLAY.
+#include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkSmartPointer.h>
 
 #include <filesystem>
 #include <memory>
 #include <vector>
 
-class vtkGenericOpenGLRenderWindow;
 class vtkImageData;
 
 namespace fracviz::render {

@@ -9,13 +9,14 @@
 
 namespace fracviz {
 
-std::string frameFileName(std::string_view stem, std::size_t index) {
+std::string frameFileName(std::string_view stem, std::size_t index, std::string_view extension) {
   char digits[32];
-  std::snprintf(digits, sizeof digits, "_%06zu.vtp", index);
-  return std::string(stem) + digits;
+  std::snprintf(digits, sizeof digits, "_%06zu", index);
+  return std::string(stem) + digits + std::string(extension);
 }
 
-void writePvd(const std::filesystem::path& file, std::string_view stem, const std::vector<double>& times) {
+void writePvd(const std::filesystem::path& file, std::string_view stem, const std::vector<double>& times,
+              std::string_view extension) {
   AtomicFile out(file);
   std::string text =
       "<?xml version=\"1.0\"?>\n"
@@ -29,7 +30,7 @@ void writePvd(const std::filesystem::path& file, std::string_view stem, const st
     text += "    <DataSet timestep=\"";
     appendNumber(text, listed);
     text += "\" part=\"0\" file=\"";
-    text += frameFileName(stem, k);
+    text += frameFileName(stem, k, extension);
     text += "\"/>\n";
   }
   text += "  </Collection>\n</VTKFile>\n";

@@ -10,12 +10,13 @@
 
 namespace fracviz {
 
-// Frame `index` of the stream `stem`: `<stem>_NNNNNN.vtp` (six digits or more).
-std::string frameFileName(std::string_view stem, std::size_t index);
+// Frame `index` of the stream `stem`: `<stem>_NNNNNN<extension>` (six digits or more).
+std::string frameFileName(std::string_view stem, std::size_t index, std::string_view extension = ".vtp");
 
 // Writes `file` listing frames 0 .. times.size()-1 of `stem` (file names relative to the .pvd's
 // folder) at `times` (seconds, full precision); a frame at the same time as the one before is
-// listed one double later, so that ParaView keeps it.
-void writePvd(const std::filesystem::path& file, std::string_view stem, const std::vector<double>& times);
+// listed one double later, so that ParaView keeps it. The frames' files end in `extension`.
+void writePvd(const std::filesystem::path& file, std::string_view stem, const std::vector<double>& times,
+              std::string_view extension = ".vtp");
 
 }  // namespace fracviz

@@ -38,13 +38,14 @@ bool hdf5Record(std::string_view name) {
 }
 
 bool variantFile(std::string_view name) {
-  return oneOf(name, {"timeseries.csv", "collisions.csv", "scene.json", "particles.csv", "local_frame.csv"}) ||
+  return oneOf(name, {"timeseries.csv", "collisions.csv", "scene.json", "particles.csv", "local_frame.csv", "movie.ogv"}) ||
          hdf5Record(name);
 }
 
 bool frameFile(std::string_view name) {
-  return oneOf(name, {"walls.vtp", "particles.pvd", "contacts.pvd"}) || numbered(name, "particles_", ".vtp") ||
-         numbered(name, "contacts_", ".vtp") || numbered(name, "frame_", ".png");
+  return oneOf(name, {"walls.vtp", "walls.vtu", "particles.pvd", "contacts.pvd"}) ||
+         numbered(name, "particles_", ".vtp") || numbered(name, "contacts_", ".vtp") ||
+         numbered(name, "particles_", ".vtu") || numbered(name, "contacts_", ".vtu") || numbered(name, "frame_", ".png");
 }
 
 bool figureFile(std::string_view name) {

@@ -8,7 +8,7 @@ RunRecorder::RunRecorder(const std::filesystem::path& dir, const RunSpec& run, c
   series_.emplace(dir / "timeseries.csv", world, run.trace);
   if (run.particleSeries || !run.localFrames.empty())
     particles_ = std::make_unique<ParticleSeriesWriter>(dir, world, run.particleSeries, run.localFrames);
-  if (run.vtk) vtk_ = std::make_unique<VtkFrameWriter>(dir / "frames", world);
+  if (run.vtk) vtk_ = std::make_unique<VtkFrameWriter>(dir / "frames", world, run.vtkFormat);
   if (run.hdf5) hdf5_ = std::make_unique<Hdf5RunWriter>(dir / "run.h5", run, world, version);
   collisions_.emplace(dir / "collisions.csv", hdf5_.get(), run.summaryCollisions);
 }

@@ -15,7 +15,9 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkUnstructuredGrid.h>
 #include <vtkXMLPolyDataWriter.h>
+#include <vtkXMLUnstructuredGridWriter.h>
 
 #include <malloc.h>
 
@@ -49,13 +51,27 @@ void copyColumns(vtkDoubleArray* array, const Eigen::Matrix3Xd& m) {
   array->Modified();
 }
 
+// `data` as an unstructured grid of cells of one `type`: its points, cells and arrays shared, not
+// copied, so that the grid follows what is written into the polydata's arrays.
+void shareAsGrid(vtkUnstructuredGrid* grid, vtkPolyData* data, vtkCellArray* cells, int type) {
+  grid->SetPoints(data->GetPoints());
+  grid->SetCells(type, cells);
+  grid->GetPointData()->ShallowCopy(data->GetPointData());
+  grid->GetCellData()->ShallowCopy(data->GetCellData());
+  grid->GetFieldData()->ShallowCopy(data->GetFieldData());
+}
+
 }  // namespace
 
 struct VtkFrameWriter::Impl {
   std::filesystem::path dir;
+  VtkFormat format = VtkFormat::PolyData;
+  std::string extension;  // ".vtp" or ".vtu"
   std::vector<double> times;
   std::size_t nextCollection = 1;  // rewrite the .pvd files when the stream reaches this length
-  vtkNew<vtkXMLPolyDataWriter> writer;
+  vtkSmartPointer<vtkXMLWriter> writer;
+  // The frames in VtkFormat::UnstructuredGrid: views of `particles` and `contacts`.
+  vtkNew<vtkUnstructuredGrid> particlesGrid, contactsGrid;
 
   vtkNew<vtkPolyData> particles;
   vtkNew<vtkDoubleArray> particleCoords, pRadius, pMass, pVelocity, pOmega, pForce, pTorque;
@@ -69,13 +85,13 @@ struct VtkFrameWriter::Impl {
 
   // VTK writes the document to memory (its file output seeks back and forth in small writes),
   // then AtomicFile writes it out in one go.
-  void write(vtkPolyData* data, const std::filesystem::path& target) {
+  void write(vtkDataObject* data, const std::filesystem::path& target) {
     writer->SetInputData(data);
     const int ok = writer->Write();
     const unsigned long code = writer->GetErrorCode();
     writer->SetInputData(nullptr);
     if (ok != 1 || code != vtkErrorCode::NoError)
-      throw std::runtime_error("cannot write " + target.string() + ": vtkXMLPolyDataWriter: " +
+      throw std::runtime_error("cannot write " + target.string() + ": " + writer->GetClassName() + ": " +
                                (code != vtkErrorCode::NoError ? vtkErrorCode::GetStringFromErrorCode(code) : "failed"));
     AtomicFile out(target);
     const std::string& text = writer->GetOutputString();
@@ -83,13 +99,23 @@ struct VtkFrameWriter::Impl {
     out.commit();
   }
 
-  void writeCollections() {
-    writePvd(dir / "particles.pvd", "particles", times);
-    writePvd(dir / "contacts.pvd", "contacts", times);
+  // The polydata `data` as the format's file.
+  void write(vtkPolyData* data, vtkUnstructuredGrid* grid, const std::filesystem::path& target) {
+    if (format == VtkFormat::UnstructuredGrid) write(grid, target);
+    else write(data, target);
   }
 
-  void setUp(const std::filesystem::path& framesDir, const Simulation& world) {
+  void writeCollections() {
+    writePvd(dir / "particles.pvd", "particles", times, extension);
+    writePvd(dir / "contacts.pvd", "contacts", times, extension);
+  }
+
+  void setUp(const std::filesystem::path& framesDir, const Simulation& world, VtkFormat kind) {
     dir = framesDir;
+    format = kind;
+    extension = format == VtkFormat::UnstructuredGrid ? ".vtu" : ".vtp";
+    if (format == VtkFormat::UnstructuredGrid) writer = vtkSmartPointer<vtkXMLUnstructuredGridWriter>::New();
+    else writer = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
     std::error_code ec;
     std::filesystem::create_directories(framesDir, ec);
     if (ec) throw std::runtime_error("cannot create " + framesDir.string() + ": " + ec.message());
@@ -136,6 +162,7 @@ struct VtkFrameWriter::Impl {
     // frame the same bytes whether it is a run's first or a restarted run's first.
     for (vtkDataArray* constant : std::initializer_list<vtkDataArray*>{particleIds, pRadius, pMass}) constant->GetRange();
     particles->GetFieldData()->AddArray(named(particleTime, "time", 1, 1));
+    shareAsGrid(particlesGrid, particles, particles->GetVerts(), VTK_VERTEX);
   }
 
   void setUpContacts() {
@@ -150,6 +177,7 @@ struct VtkFrameWriter::Impl {
     data->AddArray(named(overlap, "overlap", 1, 0));
     data->AddArray(named(collisionId, "collision_id", 1, 0));
     contacts->GetFieldData()->AddArray(named(contactTime, "time", 1, 1));
+    shareAsGrid(contactsGrid, contacts, lines, VTK_LINE);
   }
 
   void writeWalls(const Simulation& world) {
@@ -181,13 +209,15 @@ struct VtkFrameWriter::Impl {
     data->SetPolys(quads);
     data->GetCellData()->AddArray(ids);
     data->GetCellData()->SetNormals(normals);
-    write(data, dir / "walls.vtp");
+    vtkNew<vtkUnstructuredGrid> grid;
+    shareAsGrid(grid, data, quads, VTK_QUAD);
+    write(data, grid, dir / ("walls" + extension));
   }
 };
 
-VtkFrameWriter::VtkFrameWriter(const std::filesystem::path& framesDir, const Simulation& world)
+VtkFrameWriter::VtkFrameWriter(const std::filesystem::path& framesDir, const Simulation& world, VtkFormat format)
     : impl_(std::make_unique<Impl>()) {
-  impl_->setUp(framesDir, world);
+  impl_->setUp(framesDir, world, format);
   impl_->writeWalls(world);
   impl_->writeCollections();
 }
@@ -197,14 +227,15 @@ VtkFrameWriter::VtkFrameWriter(const std::filesystem::path& framesDir, const Sim
   Impl& m = *impl_;
   m.times = resume.getDoubles();
   m.nextCollection = resume.getCount();
-  if (!std::filesystem::exists(framesDir / "walls.vtp"))
-    throw std::runtime_error("cannot continue " + framesDir.string() + ": walls.vtp is not there any more");
-  m.setUp(framesDir, world);
+  // The checkpoint's format, whatever the restarted run's --vtk-format: one run's frames are of one kind.
+  m.setUp(framesDir, world, resume.getCount() == 1 ? VtkFormat::UnstructuredGrid : VtkFormat::PolyData);
+  if (!std::filesystem::exists(framesDir / ("walls" + m.extension)))
+    throw std::runtime_error("cannot continue " + framesDir.string() + ": walls" + m.extension + " is not there any more");
   // Frames written after the checkpoint (before the run was stopped or killed) are written again.
   for (std::size_t index = m.times.size();; ++index) {
     bool found = false;
     for (const char* stem : {"particles", "contacts"}) {
-      const std::filesystem::path frame = framesDir / frameFileName(stem, index);
+      const std::filesystem::path frame = framesDir / frameFileName(stem, index, m.extension);
       found = removeOwnFile(frame) || found;
       found = removeOwnFile(temporaryPath(frame)) || found;
     }
@@ -215,6 +246,7 @@ VtkFrameWriter::VtkFrameWriter(const std::filesystem::path& framesDir, const Sim
 void VtkFrameWriter::save(StateWriter& out) const {
   out.putDoubles(impl_->times);
   out.putCount(impl_->nextCollection);
+  out.putCount(impl_->format == VtkFormat::UnstructuredGrid ? 1 : 0);
 }
 
 VtkFrameWriter::~VtkFrameWriter() = default;
@@ -237,7 +269,8 @@ void VtkFrameWriter::writeFrame(const Simulation& world, const ParticleLoads& lo
   m.particleTime->SetValue(0, s.t);
   m.particleTime->Modified();  // SetValue keeps the array's cached range, which the XML header writes
   m.particles->Modified();
-  m.write(m.particles, m.dir / frameFileName("particles", index));
+  if (m.format == VtkFormat::UnstructuredGrid) m.particlesGrid->Modified();
+  m.write(m.particles, m.particlesGrid, m.dir / frameFileName("particles", index, m.extension));
 
   const auto count = static_cast<vtkIdType>(active.size());
   m.contactCoords->SetNumberOfTuples(2 * count);
@@ -267,7 +300,8 @@ void VtkFrameWriter::writeFrame(const Simulation& world, const ParticleLoads& lo
                                                                   m.frictionState, m.overlap, m.collisionId, m.contactTime})
     array->Modified();
   m.contacts->Modified();
-  m.write(m.contacts, m.dir / frameFileName("contacts", index));
+  if (m.format == VtkFormat::UnstructuredGrid) m.contactsGrid->SetCells(VTK_LINE, m.lines);  // the cell types follow the count
+  m.write(m.contacts, m.contactsGrid, m.dir / frameFileName("contacts", index, m.extension));
 
   m.times.push_back(s.t);
   if (m.times.size() >= m.nextCollection) {

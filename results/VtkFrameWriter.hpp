@@ -8,12 +8,15 @@
 //   walls.vtp             each wall as a quad framing the scene (written once)
 //   particles.pvd, contacts.pvd  the collections with every frame's physical time
 // Written by vtkXMLPolyDataWriter (binary appended, zlib), each file as `<name>.partial` renamed
-// when complete. The VTK objects live in the implementation: this header needs no VTK.
+// when complete. In VtkFormat::UnstructuredGrid the same files are .vtu, written by
+// vtkXMLUnstructuredGridWriter: the same points and arrays, the cells as VTK_VERTEX, VTK_LINE and
+// VTK_QUAD. The VTK objects live in the implementation: this header needs no VTK.
 // Constructing one raises glibc's heap trim threshold (process-wide; see the constructor: VTK's
 // zlib compression would otherwise cost a page-fault storm per file).
 #include "engine/core/StateArchive.hpp"
 #include "engine/simulation/Simulation.hpp"
 #include "results/ParticleLoads.hpp"
+#include "scene/Scene.hpp"
 
 #include <cstddef>
 #include <filesystem>
@@ -24,9 +27,10 @@ namespace fracviz {
 class VtkFrameWriter {
  public:
   // Creates `framesDir` and writes walls.vtp and empty collections. Throws std::runtime_error.
-  VtkFrameWriter(const std::filesystem::path& framesDir, const Simulation& world);
-  // Continues the frames of a checkpoint (`resume`: what save() wrote): walls.vtp stays as it is,
-  // frame files past the checkpoint's last frame are removed. Throws std::runtime_error.
+  VtkFrameWriter(const std::filesystem::path& framesDir, const Simulation& world, VtkFormat format);
+  // Continues the frames of a checkpoint (`resume`: what save() wrote, its format included):
+  // walls.vtp stays as it is, frame files past the checkpoint's last frame are removed. Throws
+  // std::runtime_error.
   VtkFrameWriter(const std::filesystem::path& framesDir, const Simulation& world, StateReader& resume);
   VtkFrameWriter(const VtkFrameWriter&) = delete;
   VtkFrameWriter& operator=(const VtkFrameWriter&) = delete;

@@ -19,6 +19,11 @@ namespace fracviz {
 // located per contact (engine/packing/PackingWorld.hpp; no friction, no checkpoints yet).
 enum class EngineKind { Event, Packing };
 
+// The VTK XML type of the frames ("output.vtkFormat", --vtk-format): polydata (.vtp) or an
+// unstructured grid (.vtu: vertex cells for the spheres, line cells for the contacts), the same
+// arrays in both.
+enum class VtkFormat { PolyData, UnstructuredGrid };
+
 struct RunSpec {
   std::string name;         // the variant's name, "base" for a scene without variants
   std::string description;  // the variant's description (the scene's for "base")
@@ -38,7 +43,8 @@ struct RunSpec {
   int every = 1;                             // output.every: a frame every N steps
   double everyTime = 0;                      // output.everyTime: a frame every T seconds instead (0: not given)
   bool eventFrames = true;                   // output.events: a frame at every collision begin and end
-  bool vtk = true;                           // output.vtk: frames/*.vtp and *.pvd
+  bool vtk = true;                           // output.vtk: frames/*.vtp (or .vtu) and *.pvd
+  VtkFormat vtkFormat = VtkFormat::PolyData;  // output.vtkFormat: "vtp" or "vtu"
   bool hdf5 = true;                          // output.hdf5: run.h5
   int flushEvery = 100;                      // output.flushEvery: frames between flushes of run.h5
   std::vector<std::pair<int, int>> trace;    // output.trace, as particle ids

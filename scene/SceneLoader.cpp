@@ -354,6 +354,8 @@ RunSpec parseRun(const json& document, Header& header) {
     if (everyTime) run.everyTime = everyTime->positive();
     if (const auto events = output->optional("events")) run.eventFrames = events->boolean();
     if (const auto vtk = output->optional("vtk")) run.vtk = vtk->boolean();
+    if (const auto format = output->optional("vtkFormat"))
+      run.vtkFormat = format->oneOf({"vtp", "vtu"}) == 0 ? VtkFormat::PolyData : VtkFormat::UnstructuredGrid;
     if (const auto hdf5 = output->optional("hdf5")) run.hdf5 = hdf5->boolean();
     if (const auto flush = output->optional("flushEvery")) {
       run.flushEvery = flush->integer();

@@ -7,6 +7,8 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libgsl-dev nlohmann-json3-dev libcli11-dev catch2
   libvtk9-dev libosmesa6-dev libhdf5-dev hdf5-tools
+  # the --movie test decodes the movie with FFmpeg's libraries
+  libavformat-dev libavcodec-dev
   # scripts/paraview_open.py --plan and its test: VTK's Python module
   python3-vtk9
   # fracviz-lammps (lammps/): LAMMPS as a library, MPI to run it, the fmt its headers include

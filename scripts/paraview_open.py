@@ -49,9 +49,9 @@ def first_frame(pvd):
 
 
 def smallest_radius(particles_file):
-    """The smallest sphere radius of a particles_NNNNNN.vtp, read with VTK's own reader."""
-    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
-    reader = vtkXMLPolyDataReader()
+    """The smallest sphere radius of a particles_NNNNNN.vtp (or .vtu), read with VTK's own reader."""
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLUnstructuredGridReader
+    reader = vtkXMLUnstructuredGridReader() if particles_file.endswith(".vtu") else vtkXMLPolyDataReader()
     reader.SetFileName(particles_file)
     reader.Update()
     radius = reader.GetOutput().GetPointData().GetArray("radius")
@@ -64,13 +64,14 @@ def plan(run_dir, variant):
     """What to open and how: the files, each one's representation and settings."""
     folder = variant_folder(run_dir, variant)
     frames = os.path.join(folder, "frames")
-    particles, contacts, walls = (os.path.join(frames, f) for f in ("particles.pvd", "contacts.pvd", "walls.vtp"))
+    particles, contacts = (os.path.join(frames, f) for f in ("particles.pvd", "contacts.pvd"))
     for f in (particles, contacts):
         if not os.path.isfile(f):
             sys.exit(f"paraview_open: {f} is missing (the run is not complete, or not a fracviz run)")
     first = first_frame(particles)
     if first is None:
         sys.exit(f"paraview_open: {particles} lists no frame yet")
+    walls = os.path.join(frames, "walls" + os.path.splitext(first)[1])  # .vtp, or .vtu (--vtk-format vtu)
     tube = TUBE_FRACTION * smallest_radius(first)
     return {
         "folder": folder,
@@ -101,7 +102,8 @@ def open_in_paraview(p, state):
     tubes.Radius = p["contacts"]["tube_radius"]
     pv.ColorBy(pv.Show(tubes, view), ("CELLS",) + tuple(p["contacts"]["colour"]))
     if p["walls"]:
-        walls = pv.XMLPolyDataReader(registrationName="walls", FileName=[p["walls"]["file"]])
+        read = pv.XMLUnstructuredGridReader if p["walls"]["file"].endswith(".vtu") else pv.XMLPolyDataReader
+        walls = read(registrationName="walls", FileName=[p["walls"]["file"]])
         pv.Show(walls, view).Opacity = p["walls"]["opacity"]
     pv.GetAnimationScene().UpdateAnimationUsingDataTimeSteps()
     view.ResetCamera()

@@ -88,12 +88,14 @@ endforeach()
 
 # Checkpoint and restart: a run stopped with --until, or killed with SIGKILL once it has
 # written a checkpoint, and continued with --restart ends with the same files as the uninterrupted
-# run, byte for byte (run.h5: by h5diff). Cases: walls and the fractional memory (box3d), friction
+# run, byte for byte (run.h5: by h5diff). Cases: walls and the fractional memory (box3d; and its
+# .vtu frames, whose format the restart takes from the checkpoint), friction
 # and the particle series (five_particle), several variants with a trace (two_particle), a kill,
 # and the packing engine (packing_box: the neighbour list, the fractional memory, two threads).
 if(FRACVIZ_H5DIFF)
   set(fracviz_restart_cases
     "box3d|${PROJECT_SOURCE_DIR}/scenes/box3d.json|0.02|until:0.05"
+    "box3d vtu frames|${PROJECT_SOURCE_DIR}/scenes/box3d.json|0.02|until:0.05|--vtk-format|vtu"
     "five_particle friction|${PROJECT_SOURCE_DIR}/scenes/five_particle.json|0.005|until:0.012|--variant|a=0.01"
     "two_particle three variants|${PROJECT_SOURCE_DIR}/scenes/two_particle.json|0.0003|until:0.0005|--variant|table1_hysteretic|--variant|table1_fractional|--variant|fig2_a=1.1"
     "five_particle killed|${PROJECT_SOURCE_DIR}/scenes/five_particle.json|0.002|kill|--variant|a=0.97"

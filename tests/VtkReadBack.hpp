@@ -1,6 +1,6 @@
 #pragma once
-// Reading the VTK frames back in a test: a polydata file, its points, tuples and named arrays,
-// each a failed REQUIRE when it is not there.
+// Reading the VTK frames back in a test: a polydata or unstructured-grid file, its points, tuples
+// and named arrays, each a failed REQUIRE when it is not there.
 #include "engine/core/Body.hpp"
 
 #include <catch2/catch.hpp>
@@ -9,24 +9,35 @@
 #include <vtkNew.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
+#include <vtkUnstructuredGrid.h>
 #include <vtkXMLPolyDataReader.h>
+#include <vtkXMLUnstructuredGridReader.h>
 
 #include <filesystem>
 
 namespace fracviz_test {
 
-inline vtkSmartPointer<vtkPolyData> readPolyData(const std::filesystem::path& file) {
-  vtkNew<vtkXMLPolyDataReader> reader;
+template <class Reader, class Data>
+vtkSmartPointer<Data> readVtk(const std::filesystem::path& file) {
+  vtkNew<Reader> reader;
   reader->SetFileName(file.c_str());
   reader->Update();
   INFO(file.string());
   REQUIRE(reader->GetErrorCode() == 0);
-  vtkSmartPointer<vtkPolyData> out = reader->GetOutput();
+  vtkSmartPointer<Data> out = reader->GetOutput();
   REQUIRE(out != nullptr);
   return out;
 }
 
-inline fracviz::Vec3 pointOf(vtkPolyData* data, vtkIdType k) {
+inline vtkSmartPointer<vtkPolyData> readPolyData(const std::filesystem::path& file) {
+  return readVtk<vtkXMLPolyDataReader, vtkPolyData>(file);
+}
+
+inline vtkSmartPointer<vtkUnstructuredGrid> readUnstructuredGrid(const std::filesystem::path& file) {
+  return readVtk<vtkXMLUnstructuredGridReader, vtkUnstructuredGrid>(file);
+}
+
+inline fracviz::Vec3 pointOf(vtkDataSet* data, vtkIdType k) {
   double p[3];
   data->GetPoint(k, p);
   return fracviz::Vec3(p[0], p[1], p[2]);

@@ -48,3 +48,10 @@ if(FRACVIZ_PYTHON_VTK AND NOT fracviz_python_vtk_missing)
 else()
   message(WARNING "python3-vtk9 not found: the test of scripts/paraview_open.py is not built")
 endif()
+
+# --movie: the movie decoded by FFmpeg's libraries (Debian: libavformat-dev, libavcodec-dev).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFmpegDecode REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
+fracviz_app_tests(movie_tests ${CMAKE_CURRENT_LIST_DIR}/test_movie.cpp)
+target_link_libraries(movie_tests PRIVATE fracviz_render PkgConfig::FFmpegDecode)
+target_include_directories(movie_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR})

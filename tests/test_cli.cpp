@@ -510,6 +510,15 @@ TEST_CASE("figures: drawn after the run from its files, skipped without their va
     const Outcome both = fracviz({goodScene.string(), "-o", output.string(), "--draw-only", "--no-figures"}, tmp.path());
     CHECK(both.exitCode == 2);
     CHECK(both.err.find("--draw-only with --no-figures draws nothing (add --frames") != std::string::npos);
+    const Outcome format = fracviz({goodScene.string(), "-o", output.string(), "--vtk-format", "vtk"}, tmp.path());
+    CHECK(format.exitCode == 2);
+    CHECK(format.err.find("--vtk-format: must be vtp or vtu, got 'vtk'") != std::string::npos);
+    const Outcome pictures = fracviz({goodScene.string(), "-o", output.string(), "--movie-frames", "10"}, tmp.path());
+    CHECK(pictures.exitCode == 2);
+    CHECK(pictures.err.find("--movie-frames: without --movie there is no movie") != std::string::npos);
+    const Outcome zero = fracviz({goodScene.string(), "-o", output.string(), "--movie", "--movie-frames", "0"}, tmp.path());
+    CHECK(zero.exitCode == 2);
+    CHECK(zero.err.find("--movie-frames: must be an integer from 1 to 1000000, got 0") != std::string::npos);
     CHECK_FALSE(fs::exists(output));
   }
 }

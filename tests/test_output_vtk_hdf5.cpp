@@ -25,6 +25,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkXMLDataElement.h>
 #include <vtkXMLDataParser.h>
+#include <vtkUnstructuredGrid.h>
 #include <vtkXMLPolyDataReader.h>
 
 #include <sys/wait.h>
@@ -46,6 +47,7 @@ using fracviz::Vec3;
 using fracviz_test::arrayOf;
 using fracviz_test::pointOf;
 using fracviz_test::readPolyData;
+using fracviz_test::readUnstructuredGrid;
 using fracviz_test::tupleOf;
 
 namespace {
@@ -63,10 +65,10 @@ std::string slurp(const fs::path& file) {
 // A shell word (no single quotes in test paths).
 std::string quoted(const fs::path& p) { return std::string(1, '\'').append(p.string()).append(1, '\''); }
 
-// Runs fracviz quietly with SCENE -o OUT; the exit code.
-int runFracviz(const fs::path& scene, const fs::path& out) {
-  const std::string command =
-      quoted(FRACVIZ_EXE) + ' ' + quoted(scene) + " -q -o " + quoted(out) + " >/dev/null 2>&1 </dev/null";
+// Runs fracviz quietly with SCENE -o OUT and `options`; the exit code.
+int runFracviz(const fs::path& scene, const fs::path& out, const std::string& options = "") {
+  const std::string command = quoted(FRACVIZ_EXE) + ' ' + quoted(scene) + " -q -o " + quoted(out) + ' ' + options +
+                              " >/dev/null 2>&1 </dev/null";
   const int status = std::system(command.c_str());
   return status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -229,6 +231,33 @@ std::vector<std::pair<double, std::string>> readPvd(const fs::path& file) {
   return frames;
 }
 
+// Every array of `expected` is in `actual` with the same type, shape and values, bit for bit, and
+// nothing else is.
+void checkSameArrays(vtkFieldData* expected, vtkFieldData* actual) {
+  REQUIRE(actual->GetNumberOfArrays() == expected->GetNumberOfArrays());
+  for (int a = 0; a < expected->GetNumberOfArrays(); ++a) {
+    vtkDataArray* e = expected->GetArray(a);
+    INFO("array " << e->GetName());
+    vtkDataArray* g = arrayOf(actual, e->GetName());
+    CHECK(g->GetDataType() == e->GetDataType());
+    REQUIRE(g->GetNumberOfComponents() == e->GetNumberOfComponents());
+    REQUIRE(g->GetNumberOfTuples() == e->GetNumberOfTuples());
+    for (vtkIdType t = 0; t < e->GetNumberOfTuples(); ++t)
+      for (int c = 0; c < e->GetNumberOfComponents(); ++c) CHECK(g->GetComponent(t, c) == e->GetComponent(t, c));
+  }
+}
+
+// Cell `q` of `grid` is of `type` and has the points of cell `q` of `data`, coordinates bit for bit.
+void checkSameCell(vtkPolyData* data, vtkUnstructuredGrid* grid, vtkIdType q, int type) {
+  CHECK(grid->GetCellType(q) == type);
+  vtkNew<vtkIdList> expected, actual;
+  data->GetCellPoints(q, expected);
+  grid->GetCellPoints(q, actual);
+  REQUIRE(actual->GetNumberOfIds() == expected->GetNumberOfIds());
+  for (vtkIdType k = 0; k < expected->GetNumberOfIds(); ++k)
+    CHECK((pointOf(grid, actual->GetId(k)) - pointOf(data, expected->GetId(k))).norm() == 0);
+}
+
 }  // namespace
 
 TEST_CASE("frame schedule: start, every N steps, events, and the final state", "[output][schedule]") {
@@ -349,6 +378,12 @@ TEST_CASE("scripts/paraview_open.py plans the run's spheres, contact tubes and w
     // A fifth of the smallest sphere (2.5 mm), read from the first frame.
     CHECK(p.at("contacts").at("tube_radius").get<double>() == Approx(0.2 * 0.0025).epsilon(1e-12));
   }
+  // .vtu frames: the walls' file is the .vtu one, the radius is read from a .vtu frame.
+  REQUIRE(runFracviz(testScene, tmp.path() / "vtu", "--vtk-format vtu") == 0);
+  REQUIRE(script(quoted(tmp.path() / "vtu") + " --plan") == 0);
+  const nlohmann::json grid = nlohmann::json::parse(slurp(plan));
+  CHECK(grid.at("walls").at("file") == (tmp.path() / "vtu" / "base" / "frames" / "walls.vtu").string());
+  CHECK(grid.at("contacts").at("tube_radius").get<double>() == Approx(0.2 * 0.0025).epsilon(1e-12));
   // Without ParaView, the set-up itself says what it needs; a folder without frames says so.
   CHECK(script(quoted(out)) == 1);
   CHECK_THAT(slurp(plan), Catch::Contains("needs ParaView's Python"));
@@ -711,6 +746,55 @@ TEST_CASE("a short 3D run: the VTK frames, the collections and run.h5 hold the e
       WARN("h5dump not installed: its check is skipped");
     }
   }
+}
+
+TEST_CASE("vtkFormat vtu: unstructured grids with the polydata's points and arrays, as vertex, line and quad cells",
+          "[output][vtk][vtu]") {
+  TempDir tmp;
+  REQUIRE(runFracviz(testScene, tmp.path() / "vtp") == 0);
+  REQUIRE(runFracviz(testScene, tmp.path() / "vtu", "--vtk-format vtu") == 0);
+  const fs::path vtp = tmp.path() / "vtp" / "base" / "frames", vtu = tmp.path() / "vtu" / "base" / "frames";
+
+  std::size_t vtpFiles = 0, vtuFiles = 0;
+  for (const auto& e : fs::directory_iterator(vtu)) {
+    vtuFiles += e.path().extension() == ".vtu";
+    vtpFiles += e.path().extension() == ".vtp";
+  }
+  CHECK(vtpFiles == 0);
+  const auto listed = readPvd(vtu / "particles.pvd");
+  const std::size_t count = listed.size();
+  CHECK(count == readPvd(vtp / "particles.pvd").size());
+  CHECK(vtuFiles == 2 * count + 1);  // + walls.vtu
+  REQUIRE(count > 200);
+
+  std::size_t withContacts = 0;
+  for (std::size_t k = 0; k < count; ++k) {
+    INFO("frame " << k);
+    CHECK(listed[k].second == fracviz::frameFileName("particles", k, ".vtu"));
+    const auto p = readPolyData(vtp / fracviz::frameFileName("particles", k));
+    const auto pu = readUnstructuredGrid(vtu / fracviz::frameFileName("particles", k, ".vtu"));
+    REQUIRE(pu->GetNumberOfPoints() == p->GetNumberOfPoints());
+    REQUIRE(pu->GetNumberOfCells() == p->GetNumberOfPoints());
+    for (vtkIdType i = 0; i < p->GetNumberOfPoints(); ++i) checkSameCell(p, pu, i, VTK_VERTEX);
+    checkSameArrays(p->GetPointData(), pu->GetPointData());
+    checkSameArrays(p->GetFieldData(), pu->GetFieldData());
+
+    const auto c = readPolyData(vtp / fracviz::frameFileName("contacts", k));
+    const auto cu = readUnstructuredGrid(vtu / fracviz::frameFileName("contacts", k, ".vtu"));
+    REQUIRE(cu->GetNumberOfCells() == c->GetNumberOfLines());
+    for (vtkIdType q = 0; q < c->GetNumberOfLines(); ++q) checkSameCell(c, cu, q, VTK_LINE);
+    checkSameArrays(c->GetCellData(), cu->GetCellData());
+    checkSameArrays(c->GetFieldData(), cu->GetFieldData());
+    withContacts += c->GetNumberOfLines() > 0;
+  }
+  CHECK(withContacts >= 4);
+
+  const auto w = readPolyData(vtp / "walls.vtp");
+  const auto wu = readUnstructuredGrid(vtu / "walls.vtu");
+  REQUIRE(wu->GetNumberOfCells() == 6);
+  for (vtkIdType q = 0; q < 6; ++q) checkSameCell(w, wu, q, VTK_QUAD);
+  checkSameArrays(w->GetCellData(), wu->GetCellData());
+  REQUIRE(wu->GetCellData()->GetNormals() != nullptr);
 }
 
 TEST_CASE("output.vtk and output.hdf5 switch the 3D outputs off, the CSV files stay", "[output]") {
