@@ -1,6 +1,7 @@
 #include "render/Figures.hpp"
 
 #include "render/ColumnFigure.hpp"
+#include "render/RunPlots.hpp"
 #include "render/TimelineFigure.hpp"
 #include "render/TrajectoryFigure.hpp"
 #include "render/TwoBodyFigures.hpp"
@@ -16,7 +17,9 @@ void drawFigure(const FigureRequest& request) {
       {"fig2_fractional_alpha", drawFractionalAlpha}, {"fig3_maps", drawMaps},
       {"fig4_laws", drawLaws},                        {"fig5_column", drawColumn},
       {"fig6_trajectories", drawTrajectories},        {"fig7_velocities", drawVelocities},
-      {"fig8_timeline", drawTimeline}};
+      {"fig8_timeline", drawTimeline},
+      {"energy", drawEnergy},                         {"contacts", drawContacts},
+      {"collision_rate", drawCollisionRate}};
   const auto found = draw.find(request.name);
   if (found == draw.end()) throw std::invalid_argument("no figure named " + request.name);
   found->second(request);

@@ -1,5 +1,5 @@
 #pragma once
-// The paper's figures by name (docs/figures.md): each draws request.png and writes request.csv
+// The paper's figures and the standard plots by name (docs/figures.md): each draws request.png and writes request.csv
 // from the result files of the runs it names.
 #include "render/FigureRequest.hpp"
 

@@ -18,6 +18,7 @@ struct Needs {
   bool fractional = false;// the fractional law (its conversion degree a groups the curves)
   bool particles = false; // output.particles: particles.csv
   bool column = false;    // a column study's energy_lost.csv
+  bool hdf5 = false;      // output.hdf5: run.h5
 };
 
 const std::vector<Needs>& catalogue() {
@@ -29,6 +30,10 @@ const std::vector<Needs>& catalogue() {
       {"fig6_trajectories", 2, false, false, true, false},
       {"fig7_velocities", 2, false, false, true, false},
       {"fig8_timeline", 2, false, false, false, false},
+      // The standard plots of any run scene.
+      {"energy", -1, false, false, false, false, true},
+      {"contacts", -1, false, false, false, false},
+      {"collision_rate", -1, false, false, false, false},
   };
   return needs;
 }
@@ -85,6 +90,9 @@ std::vector<FigureSpec> parseFigures(JsonReader list, const SceneSpec& scene) {
         if (need->particles && !run->particleSeries)
           v.failWith("variant \"" + name + "\" writes no particles.csv, and " + figure.name +
                      " draws the particles' paths and velocities: set \"output.particles\": true");
+        if (need->hdf5 && !run->hdf5)
+          v.failWith("variant \"" + name + "\" writes no run.h5, and " + figure.name +
+                     " reads the energies from it: leave \"output.hdf5\" true");
         figure.variants.push_back(name);
       }
       const auto count = static_cast<int>(figure.variants.size());

@@ -1,5 +1,5 @@
 #pragma once
-// The paper's figures a scene asks for (docs/figures.md): which figure, drawn from which variants'
+// The paper's figures (and the standard plots) a scene asks for (docs/figures.md): which figure, drawn from which variants'
 // results. Validated with the scene, so a figure that needs data the scene does not produce is a
 // scene error before anything runs.
 #include <string>
@@ -19,7 +19,7 @@ struct FigureSpec {
 };
 
 // fig2_fractional_alpha, fig3_maps, fig4_laws, fig5_column, fig6_trajectories, fig7_velocities,
-// fig8_timeline.
+// fig8_timeline, and the standard plots energy, contacts, collision_rate.
 const std::vector<std::string>& figureNames();
 
 // Reads the scene's "figures" array against the already validated scene (its runs, or its column

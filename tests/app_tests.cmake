@@ -34,7 +34,8 @@ fracviz_app_tests(output_tests
   ${CMAKE_CURRENT_LIST_DIR}/test_restart.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_record_pieces.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_packing_scene.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/test_collision_stream.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/test_collision_stream.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/FigureData.cpp)
 target_link_libraries(output_tests PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOXMLParser HDF5::HDF5)
 # scripts/paraview_open.py's plan is read with VTK's Python module (Debian: python3-vtk9, which
 # scripts/install-deps.sh installs), in the system's Python.

@@ -40,6 +40,8 @@ endfunction()
 
 fracviz_figure_scene(two_particle scenes/two_particle.json fig2_fractional_alpha fig3_maps fig4_laws)
 fracviz_figure_scene(five_particle scenes/five_particle.json fig6_trajectories fig7_velocities fig8_timeline)
+# The standard plots of any run scene, on the spheres in a box.
+fracviz_figure_scene(box3d scenes/box3d.json energy contacts collision_rate)
 # scenes/column.json takes minutes; its figure is tested on the same study cut to np = 1..8.
 fracviz_figure_scene(column_small tests/scenes/column_small.json fig5_column)
 

@@ -3,11 +3,13 @@
 // the same frames (an in-process run of the same scene), plus the pieces: the frame schedule,
 // the wall quads, the scene keys that switch the outputs.
 #include "results/FrameSchedule.hpp"
+#include "render/RunPlots.hpp"
 #include "results/PvdCollection.hpp"
 #include "results/WallQuad.hpp"
 #include "scene/SceneLoader.hpp"
 #include "scene/WorldBuilder.hpp"
 #include "TempDir.hpp"
+#include "FigureData.hpp"
 #include "VtkReadBack.hpp"
 
 #include <catch2/catch.hpp>
@@ -31,6 +33,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -795,6 +798,136 @@ TEST_CASE("vtkFormat vtu: unstructured grids with the polydata's points and arra
   for (vtkIdType q = 0; q < 6; ++q) checkSameCell(w, wu, q, VTK_QUAD);
   checkSameArrays(w->GetCellData(), wu->GetCellData());
   REQUIRE(wu->GetCellData()->GetNormals() != nullptr);
+}
+
+namespace {
+
+// The rows of a figure's CSV (panel, x_title, y_title, series, x, y) of one series, as (x, y).
+std::vector<std::pair<double, double>> seriesOf(const fs::path& csv, const std::string& series) {
+  std::ifstream in(csv);
+  std::string row;
+  std::getline(in, row);
+  REQUIRE(row == "panel,x_title,y_title,series,x,y");
+  std::vector<std::pair<double, double>> points;
+  while (std::getline(in, row)) {
+    const auto cells = fracviz_test::csvCells(row);
+    REQUIRE(cells.size() == 6);
+    if (cells[3] == series) points.emplace_back(std::stod(cells[4]), std::stod(cells[5]));
+  }
+  INFO(csv.string() << ", series " << series);
+  REQUIRE(!points.empty());
+  return points;
+}
+
+}  // namespace
+
+TEST_CASE("the standard plots: energies as in the VTK frames, collisions in progress and begun as in collisions.csv",
+          "[output][figures]") {
+  TempDir tmp;
+  nlohmann::json scene = nlohmann::json::parse(slurp(testScene));
+  scene["figures"] = {{{"name", "energy"}, {"variants", {"base"}}},
+                      {{"name", "contacts"}, {"variants", {"base"}}},
+                      {{"name", "collision_rate"}, {"variants", {"base"}}}};
+  const fs::path scenePath = tmp.path() / "box3d_plots.json";
+  std::ofstream(scenePath) << scene.dump(2);
+  const fs::path out = tmp.path() / "out";
+  REQUIRE(runFracviz(scenePath, out) == 0);
+  const fs::path figures = out / "figures", frames = out / "base" / "frames";
+  for (const char* name : {"energy", "contacts", "collision_rate"}) {
+    CHECK(fs::is_regular_file(figures / (std::string(name) + ".png")));
+    CHECK(fs::is_regular_file(figures / (std::string(name) + ".csv")));
+  }
+
+  // Energy: each frame's 1/2 m v^2 + 1/2 (2/5 m r^2) w^2 and m g z, from the .vtp (another file,
+  // another writer), against the figure's numbers.
+  const auto total = seriesOf(figures / "energy.csv", "base total");
+  const auto rotational = seriesOf(figures / "energy.csv", "base rotational");
+  const auto change = seriesOf(figures / "energy.csv", "base");
+  const auto listed = readPvd(frames / "particles.pvd");
+  REQUIRE(total.size() == listed.size());
+  REQUIRE(change.size() == listed.size());
+  const Vec3 g(scene["gravity"][0].get<double>(), scene["gravity"][1].get<double>(), scene["gravity"][2].get<double>());
+  REQUIRE(g.norm() > 0);
+  double start = 0, largest = 0;
+  for (std::size_t k = 0; k < listed.size(); ++k) {
+    INFO("frame " << k);
+    const auto p = readPolyData(frames / fracviz::frameFileName("particles", k));
+    vtkDataArray* mass = arrayOf(p->GetPointData(), "mass");
+    vtkDataArray* radius = arrayOf(p->GetPointData(), "radius");
+    vtkDataArray* velocity = arrayOf(p->GetPointData(), "velocity");
+    vtkDataArray* omega = arrayOf(p->GetPointData(), "omega");
+    double kinetic = 0, spin = 0, height = 0;
+    for (vtkIdType i = 0; i < p->GetNumberOfPoints(); ++i) {
+      const double m = mass->GetTuple1(i), r = radius->GetTuple1(i);
+      kinetic += 0.5 * m * tupleOf(velocity, i).squaredNorm();
+      spin += 0.5 * 0.4 * m * r * r * tupleOf(omega, i).squaredNorm();
+      height -= m * g.dot(pointOf(p, i));
+    }
+    const double energy = kinetic + spin + height;
+    if (k == 0) start = energy;
+    largest = std::max(largest, kinetic + spin);
+    CHECK(total[k].first == arrayOf(p->GetFieldData(), "time")->GetTuple1(0));
+    CHECK(total[k].second == Approx(kinetic + spin).epsilon(1e-12));
+    CHECK(rotational[k].second == Approx(spin).margin(1e-12 * largest));
+    CHECK(change[k].second == Approx(energy - start).margin(1e-9 * largest));
+  }
+  CHECK(change.front().second == 0);
+  CHECK(change.back().second < -0.1 * largest);  // the fractional law dissipates: energy is lost
+
+  // Collisions in progress just after every change of the count and at the end, recounted from
+  // collisions.csv; and the collisions begun in each of the 50 bins.
+  std::vector<std::array<double, 4>> rows;  // t_begin, t_end (the duration if unfinished), with_wall, finished
+  {
+    std::ifstream in(out / "base" / "collisions.csv");
+    std::string line;
+    std::getline(in, line);
+    const auto header = fracviz_test::csvCells(line);
+    const auto column = [&](const char* name) {
+      return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+    };
+    const std::size_t b = column("t_begin"), e = column("t_end"), w = column("with_wall");
+    REQUIRE(w < header.size());
+    while (std::getline(in, line)) {
+      const auto cells = fracviz_test::csvCells(line);
+      const double end = cells[e] == "nan" ? scene["time"]["duration"].get<double>() : std::stod(cells[e]);
+      rows.push_back({std::stod(cells[b]), end, std::stod(cells[w]), cells[e] == "nan" ? 0.0 : 1.0});
+    }
+  }
+  REQUIRE(rows.size() >= 4);
+  for (const bool walls : {false, true}) {
+    const auto steps = seriesOf(figures / "contacts.csv", walls ? "base with walls" : "base");
+    std::size_t changes = 0;
+    for (std::size_t k = 1; k < steps.size(); ++k) {
+      if (steps[k].first != steps[k - 1].first) continue;  // a step: the count after it at steps[k]
+      ++changes;
+      const double t = steps[k].first;
+      int count = 0;
+      for (const auto& r : rows) count += (!walls || r[2] != 0) && r[0] <= t && t < r[1];
+      INFO("t = " << t << (walls ? " (walls)" : ""));
+      CHECK(steps[k].second == count);
+      CHECK(steps[k - 1].second != steps[k].second);
+    }
+    CHECK(changes >= (walls ? 2 : rows.size()));
+  }
+  const auto rate = seriesOf(figures / "collision_rate.csv", "base begun");
+  const auto endRate = seriesOf(figures / "collision_rate.csv", "base ended");
+  REQUIRE(rate.size() == 2 * fracviz::render::collisionRateBins);
+  REQUIRE(endRate.size() == 2 * fracviz::render::collisionRateBins);
+  const double width = scene["time"]["duration"].get<double>() / fracviz::render::collisionRateBins;
+  double begun = 0;
+  for (std::size_t bin = 0; bin < fracviz::render::collisionRateBins; ++bin) {
+    const double from = static_cast<double>(bin) * width, to = static_cast<double>(bin + 1) * width;
+    std::size_t count = 0, finished = 0;
+    for (const auto& r : rows) {
+      count += r[0] >= from && r[0] < to;
+      finished += r[3] != 0 && r[1] >= from && (r[1] < to || bin + 1 == fracviz::render::collisionRateBins);
+    }
+    CHECK(rate[2 * bin].first == Approx(from).margin(1e-15));
+    CHECK(rate[2 * bin].second * width == Approx(static_cast<double>(count)).margin(1e-9));
+    CHECK(endRate[2 * bin].second * width == Approx(static_cast<double>(finished)).margin(1e-9));
+    begun += rate[2 * bin].second * width;
+  }
+  CHECK(begun == Approx(static_cast<double>(rows.size())).margin(1e-9));
 }
 
 TEST_CASE("output.vtk and output.hdf5 switch the 3D outputs off, the CSV files stay", "[output]") {

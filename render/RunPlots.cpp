@@ -1,0 +1,167 @@
+#include "render/RunPlots.hpp"
+
+#include "render/ChartPage.hpp"
+#include "render/ResultTable.hpp"
+#include "results/FrameEnergies.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace fracviz::render {
+
+namespace {
+
+const std::string kTime = "time (s)";
+
+std::string labelOf(const FigureRequest& request, std::size_t v) {
+  return request.labels.empty() ? request.variants[v].name : request.labels[v];
+}
+
+double durationOf(const FigureVariant& v) { return v.resolved.at("time").at("duration").get<double>(); }
+
+// The longest run of the figure: where its time axes end.
+double longestRun(const FigureRequest& request) {
+  double end = 0;
+  for (const auto& v : request.variants) end = std::max(end, durationOf(v));
+  return end;
+}
+
+Vec3 gravityOf(const FigureVariant& v) {
+  const auto g = v.resolved.find("gravity");
+  if (g == v.resolved.end()) return Vec3::Zero();
+  return Vec3(g->at(0).get<double>(), g->at(1).get<double>(), g->at(2).get<double>());
+}
+
+// A collision's interval: [begin, end), a collision still going at the run's end lasting to it.
+struct Interval {
+  double begin, end;
+  bool withWall;
+  bool finished;  // false: still going when the run ended
+};
+
+std::vector<Interval> readIntervals(const FigureVariant& v) {
+  const auto table = ResultTable::read(v.directory / "collisions.csv");
+  const auto begin = table.numbers("t_begin"), end = table.numbers("t_end"), wall = table.numbers("with_wall");
+  const double runEnd = durationOf(v);
+  std::vector<Interval> out;
+  for (std::size_t i = 0; i < table.rows(); ++i) out.push_back({begin[i], std::isnan(end[i]) ? runEnd : end[i], wall[i] != 0, !std::isnan(end[i])});
+  return out;
+}
+
+// The number of intervals in progress as a step function from 0 to `until`: a point before and
+// after every instant where the count changes (a begin and an end at one instant are one step).
+Series inProgress(const std::vector<Interval>& intervals, bool wallsOnly, double until, Series s) {
+  std::vector<std::pair<double, int>> changes;
+  for (const Interval& c : intervals)
+    if (!wallsOnly || c.withWall) {
+      changes.push_back({c.begin, +1});
+      if (c.end < until) changes.push_back({c.end, -1});
+    }
+  std::sort(changes.begin(), changes.end());
+  int count = 0;
+  s.x.push_back(0.0);
+  s.y.push_back(0.0);
+  for (std::size_t k = 0; k < changes.size();) {
+    const double t = changes[k].first;
+    int next = count;
+    for (; k < changes.size() && changes[k].first == t; ++k) next += changes[k].second;
+    if (next == count) continue;
+    s.x.insert(s.x.end(), {t, t});
+    s.y.insert(s.y.end(), {static_cast<double>(count), static_cast<double>(next)});
+    count = next;
+  }
+  s.x.push_back(until);
+  s.y.push_back(count);
+  return s;
+}
+
+}  // namespace
+
+void drawEnergy(const FigureRequest& request) {
+  ChartPage page("Energy against time", 1, 2);
+  Panel& kinetic = page.panel(0, 0);
+  kinetic.title = "kinetic energy (solid: total, dashed: rotational)";
+  kinetic.xTitle = kTime;
+  kinetic.yTitle = "energy (J)";
+  Panel& change = page.panel(0, 1);
+  change.title = "kinetic + gravitational energy, change since t = 0";
+  change.xTitle = kTime;
+  change.yTitle = "energy (J)";
+  change.legendPlace = Panel::LegendPlace::BottomRight;
+  const double end = longestRun(request);
+  kinetic.xRange = change.xRange = std::pair{0.0, end};
+  for (std::size_t v = 0; v < request.variants.size(); ++v) {
+    const FigureVariant& variant = request.variants[v];
+    const FrameEnergies e = readFrameEnergies(variant.directory / "run.h5", gravityOf(variant));
+    Series total{labelOf(request, v) + " total", e.time, {}, categoryColour(v)};
+    Series rotational{labelOf(request, v) + " rotational", e.time, e.rotational, categoryColour(v), true};
+    Series mechanical{labelOf(request, v), e.time, {}, categoryColour(v)};
+    for (std::size_t k = 0; k < e.time.size(); ++k) {
+      total.y.push_back(e.translational[k] + e.rotational[k]);
+      mechanical.y.push_back(total.y[k] + e.potential[k] - (total.y[0] + e.potential[0]));
+    }
+    kinetic.series.push_back(std::move(total));
+    kinetic.series.push_back(std::move(rotational));
+    change.series.push_back(std::move(mechanical));
+  }
+  page.writeCsv(request.csv);
+  page.drawPng(request.png, request.width, request.height);
+}
+
+void drawContacts(const FigureRequest& request) {
+  ChartPage page("Collisions in progress against time (solid: all, dashed: with a wall)", 1, 1);
+  Panel& panel = page.panel(0, 0);
+  panel.title = "collisions in progress";
+  panel.xTitle = kTime;
+  panel.yTitle = "collisions";
+  panel.xRange = std::pair{0.0, longestRun(request)};
+  for (std::size_t v = 0; v < request.variants.size(); ++v) {
+    const auto intervals = readIntervals(request.variants[v]);
+    const double until = durationOf(request.variants[v]);
+    panel.series.push_back(inProgress(intervals, false, until, Series{labelOf(request, v), {}, {}, categoryColour(v)}));
+    panel.series.push_back(
+        inProgress(intervals, true, until, Series{labelOf(request, v) + " with walls", {}, {}, categoryColour(v), true}));
+  }
+  page.writeCsv(request.csv);
+  page.drawPng(request.png, request.width, request.height);
+}
+
+void drawCollisionRate(const FigureRequest& request) {
+  ChartPage page("Collision rate against time (solid: begun, dashed: ended)", 1, 1);
+  Panel& panel = page.panel(0, 0);
+  panel.title = "collisions per second, " + std::to_string(collisionRateBins) + " bins over each run";
+  panel.xTitle = kTime;
+  panel.yTitle = "rate (1/s)";
+  panel.xRange = std::pair{0.0, longestRun(request)};
+  for (std::size_t v = 0; v < request.variants.size(); ++v) {
+    const double duration = durationOf(request.variants[v]);
+    const double width = duration / static_cast<double>(collisionRateBins);
+    // The last bin is closed: a collision begun or ended at the run's very end counts in it.
+    const auto binOf = [&](double t) {
+      return static_cast<std::size_t>(std::clamp(std::floor(t / width), 0.0, double(collisionRateBins - 1)));
+    };
+    std::vector<std::size_t> begun(collisionRateBins, 0), ended(collisionRateBins, 0);
+    for (const Interval& c : readIntervals(request.variants[v])) {
+      ++begun[binOf(c.begin)];
+      if (c.finished) ++ended[binOf(c.end)];
+    }
+    // Each histogram's outline: a bin's rate from its start to its end.
+    const auto outline = [&](const std::vector<std::size_t>& counts, Series s) {
+      for (std::size_t b = 0; b < collisionRateBins; ++b) {
+        const double rate = static_cast<double>(counts[b]) / width;
+        s.x.insert(s.x.end(), {static_cast<double>(b) * width, static_cast<double>(b + 1) * width});
+        s.y.insert(s.y.end(), {rate, rate});
+      }
+      return s;
+    };
+    panel.series.push_back(outline(begun, Series{labelOf(request, v) + " begun", {}, {}, categoryColour(v)}));
+    panel.series.push_back(outline(ended, Series{labelOf(request, v) + " ended", {}, {}, categoryColour(v), true}));
+  }
+  page.writeCsv(request.csv);
+  page.drawPng(request.png, request.width, request.height);
+}
+
+}  // namespace fracviz::render
