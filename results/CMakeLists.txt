@@ -13,7 +13,7 @@ target_compile_features(fracviz_collision_csv PUBLIC cxx_std_20)
 
 add_library(fracviz_results STATIC
   TimeSeriesWriter.cpp CollisionStream.cpp CollisionTally.cpp SummaryWriter.cpp LammpsInput.cpp
-  FrameSchedule.cpp ParticleLoads.cpp WallQuad.cpp PvdCollection.cpp VtkFrameWriter.cpp Hdf5RunWriter.cpp
+  FrameSchedule.cpp ParticleLoads.cpp ContactOutput.cpp WallQuad.cpp PvdCollection.cpp VtkFrameWriter.cpp Hdf5RunWriter.cpp
   RunRecorder.cpp ParticleSeriesWriter.cpp BuildInfo.cpp Hdf5Objects.cpp CheckpointFile.cpp RunFolder.cpp RunLayout.cpp)
 # What BuildInfo.cpp records of this build (summary.json, run.h5).
 string(TOUPPER "${CMAKE_BUILD_TYPE}" fracviz_build_type_upper)

@@ -1,6 +1,7 @@
 #include "results/VtkFrameWriter.hpp"
 
 #include "results/AtomicFile.hpp"
+#include "results/ContactOutput.hpp"
 #include "results/OwnFile.hpp"
 #include "results/PvdCollection.hpp"
 #include "results/WallQuad.hpp"
@@ -248,17 +249,16 @@ void VtkFrameWriter::writeFrame(const Simulation& world, const ParticleLoads& lo
   m.collisionId->SetNumberOfTuples(count);
   m.lines->Reset();
   for (vtkIdType q = 0; q < count; ++q) {
-    const ContactView& c = active[static_cast<std::size_t>(q)];
-    const Vec3 other = c.record.withWall ? c.geometry.point : Vec3(s.position.col(c.j));
-    setTuple(m.contactCoords, 2 * q, s.position.col(c.i));
-    setTuple(m.contactCoords, 2 * q + 1, other);
+    const ContactOutput c = contactOutput(active[static_cast<std::size_t>(q)], s);
+    setTuple(m.contactCoords, 2 * q, c.from);
+    setTuple(m.contactCoords, 2 * q + 1, c.to);
     const vtkIdType ends[2] = {2 * q, 2 * q + 1};
     m.lines->InsertNextCell(2, ends);
-    setTuple(m.normalForce, q, -c.force * c.geometry.normal);  // on the first body (eq30: -R n)
+    setTuple(m.normalForce, q, c.normalForce);
     setTuple(m.tangentialForce, q, c.tangentialForce);
-    m.frictionState->SetValue(q, static_cast<int>(c.friction));  // FrictionState: 0 none, 1 static, 2 rolling, 3 sliding
-    m.overlap->SetValue(q, c.geometry.overlap);
-    m.collisionId->SetValue(q, c.record.id);
+    m.frictionState->SetValue(q, c.frictionState);
+    m.overlap->SetValue(q, c.overlap);
+    m.collisionId->SetValue(q, c.collisionId);
   }
   m.contactTime->SetValue(0, s.t);
   // SetValue and GetPointer keep each array's cached range, which the XML header writes (RangeMin,
