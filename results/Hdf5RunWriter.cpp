@@ -2,6 +2,7 @@
 
 #include "results/AtomicFile.hpp"
 #include "results/BuildInfo.hpp"
+#include "results/ContactOutput.hpp"
 #include "results/Hdf5Objects.hpp"
 #include "results/OwnFile.hpp"
 
@@ -153,24 +154,44 @@ std::filesystem::path spillPath(const std::filesystem::path& target) { return ta
 
 constexpr std::size_t spillBlockRows = 4096;  // rows gathered before they go to the spill file
 
+// The numbers of a series: measured values, or ids, flags and counts (int32 as the ids of /particles
+// and /collisions, which are the engine's ints).
+enum class Element { Float64, Int32 };
+hid_t fileTypeOf(Element e) { return e == Element::Float64 ? H5T_IEEE_F64LE : H5T_STD_I32LE; }
+hid_t memoryTypeOf(Element e) { return e == Element::Float64 ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT32; }
+std::size_t bytesOf(Element e) { return e == Element::Float64 ? sizeof(double) : sizeof(std::int32_t); }
+
 }  // namespace
 
 struct Hdf5RunWriter::Impl {
-  // A dataset extended by one frame at a time: dims = (frames in this file, inner...), rank 1 or 3.
+  // A dataset extended at every frame: along the frame axis by one row, dims = (frames in this file,
+  // inner...), rank 1 or 3 (n, 3); or along the contact axis by the frame's contacts, dims =
+  // (contacts of this file's frames, inner...), rank 1 or 2 (3).
   struct Series {
-    const char* name = "";
+    const char* name = "";  // under /frames
     const char* unit = "";
     const char* description = "";
+    Element element = Element::Float64;
+    bool perContact = false;
     Id dataset;
     int rank = 1;
     std::array<hsize_t, 3> dims{0, 0, 0};
-    Id memory;  // the dataspace of one frame in memory
+    Id memory;  // the dataspace of one row in memory
+  };
+
+  // A frame's contacts, gathered for the contact series (kept: a frame allocates nothing once they have grown).
+  struct ContactRows {
+    std::vector<std::int32_t> first, second, withWall, frictionState, collisionId;
+    std::vector<double> point, normalForce, tangentialForce, overlap;
   };
 
   std::filesystem::path target;
   Failure fail;
   Id file, frames, particles, walls;  // of the file being written: the main file or a piece
-  Series time, position, velocity, omega, force, torque, energyTranslation, energyRotation;
+  Series time, position, velocity, omega, force, torque, energyTranslation, energyRotation, contactCount;
+  Series contactFirst, contactSecond, contactWithWall, contactPoint, contactNormalForce, contactTangentialForce,
+      contactOverlap, contactFrictionState, contactId;
+  ContactRows frameContacts;
   std::vector<Series*> all;
   hsize_t count = 0;        // frames of the whole record
   hsize_t spheres = 0;
@@ -240,33 +261,55 @@ struct Hdf5RunWriter::Impl {
   }
 
   std::vector<hsize_t> innerOf(const Series& s) const {
-    return s.rank == 1 ? std::vector<hsize_t>{} : std::vector<hsize_t>{spheres, 3};
+    return s.rank == 1 ? std::vector<hsize_t>{} : s.rank == 2 ? std::vector<hsize_t>{3} : std::vector<hsize_t>{spheres, 3};
   }
 
-  // The frame series, not yet opened: names, units and shapes.
+  // The series, not yet opened: names, units, shapes and axes. The contact series are the rows of
+  // every frame's collisions in progress in turn, frame k's the contact_count[k] after those of the
+  // frames before it; a unit of nullptr: an id or a flag, no `units` attribute.
   void describeSeries() {
+    enum Shape { Scalar, PerSphere, Vector };
     struct Named {
       Series* series;
       const char* name;
       const char* unit;
-      bool perSphere;
+      Shape shape;
+      Element element;
+      bool perContact;
       const char* description;
     };
+    constexpr Element F = Element::Float64, I = Element::Int32;
     const Named named[] = {
-        {&time, "time", "s", false, "the frame's simulated time"},
-        {&position, "position", "m", true, "centre of each sphere"},
-        {&velocity, "velocity", "m/s", true, "velocity of each sphere"},
-        {&omega, "omega", "rad/s", true, "angular velocity of each sphere"},
-        {&force, "force", "N", true, "sum of the contact forces on each sphere"},
-        {&torque, "torque", "N m", true, "sum of the contact torques on each sphere"},
-        {&energyTranslation, "kinetic_energy_translational", "J", false, "sum of 1/2 m v^2"},
-        {&energyRotation, "kinetic_energy_rotational", "J", false, "sum of 1/2 J omega^2"}};
+        {&time, "time", "s", Scalar, F, false, "the frame's simulated time"},
+        {&position, "position", "m", PerSphere, F, false, "centre of each sphere"},
+        {&velocity, "velocity", "m/s", PerSphere, F, false, "velocity of each sphere"},
+        {&omega, "omega", "rad/s", PerSphere, F, false, "angular velocity of each sphere"},
+        {&force, "force", "N", PerSphere, F, false, "sum of the contact forces on each sphere"},
+        {&torque, "torque", "N m", PerSphere, F, false, "sum of the contact torques on each sphere"},
+        {&energyTranslation, "kinetic_energy_translational", "J", Scalar, F, false, "sum of 1/2 m v^2"},
+        {&energyRotation, "kinetic_energy_rotational", "J", Scalar, F, false, "sum of 1/2 J omega^2"},
+        {&contactCount, "contact_count", "1", Scalar, I, false,
+         "the frame's collisions in progress: its rows of /frames/contacts follow those of the frames before it"},
+        {&contactFirst, "contacts/first", nullptr, Scalar, I, true, "the first sphere's id"},
+        {&contactSecond, "contacts/second", nullptr, Scalar, I, true, "the second sphere's id, or the wall's id if with_wall"},
+        {&contactWithWall, "contacts/with_wall", "1", Scalar, I, true, "1 for a sphere-wall contact"},
+        {&contactPoint, "contacts/point", "m", Vector, F, true, "the contact point C (on the wall's plane for a wall)"},
+        {&contactNormalForce, "contacts/normal_force", "N", Vector, F, true,
+         "the normal force on the first sphere, -R n, n from the first body to the second"},
+        {&contactTangentialForce, "contacts/tangential_force", "N", Vector, F, true, "the friction force on the first sphere"},
+        {&contactOverlap, "contacts/overlap", "m", Scalar, F, true, "the geometric overlap"},
+        {&contactFrictionState, "contacts/friction_state", nullptr, Scalar, I, true,
+         "0 none (frictionless), 1 static, 2 rolling, 3 torsion-sliding"},
+        {&contactId, "contacts/collision_id", nullptr, Scalar, I, true,
+         "the collision's id in /collisions; 0 where the engine numbers a collision when it ends"}};
     for (const Named& n : named) {
       n.series->name = n.name;
       n.series->unit = n.unit;
       n.series->description = n.description;
-      n.series->rank = n.perSphere ? 3 : 1;
-      n.series->dims = {0, n.perSphere ? spheres : 0, n.perSphere ? hsize_t{3} : 0};
+      n.series->element = n.element;
+      n.series->perContact = n.perContact;
+      n.series->rank = n.shape == Scalar ? 1 : n.shape == Vector ? 2 : 3;
+      n.series->dims = {0, n.shape == PerSphere ? spheres : n.shape == Vector ? 3 : 0, n.shape == PerSphere ? hsize_t{3} : 0};
       all.push_back(n.series);
     }
   }
@@ -277,17 +320,19 @@ struct Hdf5RunWriter::Impl {
     s.memory = fail.check(H5Screate_simple(1, &elements, nullptr), H5Sclose, s.name);
   }
 
-  // Every series created empty in `frames` (a new main file or piece).
+  // Every series created empty in `frames` and its group contacts (a new main file or piece).
   void createSeries() {
+    Id contacts = fail.check(H5Gcreate2(frames, "contacts", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "contacts");
     for (Series* s : all) {
-      s->dataset = extendible(frames, s->name, innerOf(*s), H5T_IEEE_F64LE, sizeof(double), s->unit, s->description, 1024);
+      s->dataset = extendible(frames, s->name, innerOf(*s), fileTypeOf(s->element), bytesOf(s->element), s->unit,
+                              s->description, s->perContact ? 4096 : 1024);
       s->dims[0] = 0;
       frameMemory(*s);
     }
   }
 
   // Opens series `s` in the frames group `group` of the file `in`; it must have the record's shape
-  // and hold at least `needed` frames.
+  // and hold at least `needed` rows (frames, or contacts of a contact series).
   Id openSeries(hid_t group, const Series& s, const std::filesystem::path& in, hsize_t needed) const {
     Id d = fail.check(H5Dopen2(group, s.name, H5P_DEFAULT), H5Dclose, s.name);
     Id space = fail.check(H5Dget_space(d), H5Sclose, s.name);
@@ -297,9 +342,30 @@ struct Hdf5RunWriter::Impl {
         !std::equal(inner.begin(), inner.end(), dims.begin() + 1))
       fail.refuse(in.filename().string() + ": /frames/" + s.name + " does not have the checkpoint's shape");
     if (dims[0] < needed)
-      fail.refuse(in.filename().string() + ": /frames/" + s.name + " has " + std::to_string(dims[0]) + " frames, fewer than the " +
-           std::to_string(needed) + " the checkpoint needs from it");
+      fail.refuse(in.filename().string() + ": /frames/" + s.name + " has " + std::to_string(dims[0]) +
+                  (s.perContact ? " contacts" : " frames") + ", fewer than the " + std::to_string(needed) +
+                  " the checkpoint needs from it");
     return d;
+  }
+
+  // The contacts of the first `needed` frames of the frames group `group` of the file `in`: the sum
+  // of their contact_count, the rows of the contact series they take.
+  hsize_t contactsOf(hid_t group, const std::filesystem::path& in, hsize_t needed) const {
+    if (needed == 0) return 0;
+    Id d = openSeries(group, contactCount, in, needed);
+    Id space = fail.check(H5Dget_space(d), H5Sclose, contactCount.name);
+    const hsize_t start = 0;
+    fail.check(H5Sselect_hyperslab(space, H5S_SELECT_SET, &start, nullptr, &needed, nullptr), contactCount.name);
+    Id memory = fail.check(H5Screate_simple(1, &needed, nullptr), H5Sclose, contactCount.name);
+    std::vector<std::int32_t> counts(static_cast<std::size_t>(needed));
+    fail.check(H5Dread(d, H5T_NATIVE_INT32, memory, space, H5P_DEFAULT, counts.data()),
+               in.filename().string() + ": read /frames/contact_count");
+    hsize_t contacts = 0;
+    for (std::int32_t c : counts) {
+      if (c < 0) fail.refuse(in.filename().string() + ": /frames/contact_count holds a negative count");
+      contacts += static_cast<hsize_t>(c);
+    }
+    return contacts;
   }
 
   // Checks that the closed file `in` (the main file or a piece) holds `needed` frames of every series.
@@ -309,11 +375,17 @@ struct Hdf5RunWriter::Impl {
       for (const char* g : {"particles", "walls"})
         fail.check(H5Gopen2(f, g, H5P_DEFAULT), H5Gclose, in.filename().string() + ": /" + g);
     Id g = fail.check(H5Gopen2(f, "frames", H5P_DEFAULT), H5Gclose, in.filename().string() + ": /frames");
-    for (const Series* s : all) openSeries(g, *s, in, needed);
+    for (const Series* s : all)
+      if (!s->perContact) openSeries(g, *s, in, needed);
+    const hsize_t contacts = contactsOf(g, in, needed);
+    for (const Series* s : all)
+      if (s->perContact) openSeries(g, *s, in, contacts);
   }
 
-  // Appends `rows` frames of `s` (a frame of it at every output frame: the one-frame case allocates nothing).
+  // Appends `rows` rows of `s` (a frame of a frame series at every output frame: the one-row case
+  // allocates nothing; a frame without contacts adds no row to the contact series).
   void append(Series& s, const void* data, hsize_t rows = 1) const {
+    if (rows == 0) return;
     const std::array<hsize_t, 3> start{s.dims[0], 0, 0};
     std::array<hsize_t, 3> block = s.dims;
     block[0] = rows;
@@ -322,13 +394,46 @@ struct Hdf5RunWriter::Impl {
     Id space = fail.check(H5Dget_space(s.dataset), H5Sclose, "frame dataspace");
     fail.check(H5Sselect_hyperslab(space, H5S_SELECT_SET, start.data(), nullptr, block.data(), nullptr), "select a frame");
     if (rows == 1) {
-      fail.check(H5Dwrite(s.dataset, H5T_NATIVE_DOUBLE, s.memory, space, H5P_DEFAULT, data), "write a frame");
+      fail.check(H5Dwrite(s.dataset, memoryTypeOf(s.element), s.memory, space, H5P_DEFAULT, data), "write a frame");
       return;
     }
     hsize_t elements = rows;
     for (hsize_t n : innerOf(s)) elements *= n;
     Id memory = fail.check(H5Screate_simple(1, &elements, nullptr), H5Sclose, "frames in memory");
-    fail.check(H5Dwrite(s.dataset, H5T_NATIVE_DOUBLE, memory, space, H5P_DEFAULT, data), "write frames");
+    fail.check(H5Dwrite(s.dataset, memoryTypeOf(s.element), memory, space, H5P_DEFAULT, data), "write frames");
+  }
+
+  // A frame's collisions in progress: its contact_count and its rows of the contact series, the
+  // numbers of its contacts_NNNNNN.vtp (contactOutput).
+  void appendContacts(const std::vector<ContactView>& contacts, const MotionState& state) {
+    ContactRows& r = frameContacts;
+    for (auto* column : {&r.first, &r.second, &r.withWall, &r.frictionState, &r.collisionId}) column->clear();
+    for (auto* column : {&r.point, &r.normalForce, &r.tangentialForce, &r.overlap}) column->clear();
+    const auto triple = [](std::vector<double>& to, const Vec3& v) { to.insert(to.end(), v.data(), v.data() + 3); };
+    for (const ContactView& c : contacts) {
+      const ContactOutput o = contactOutput(c, state);
+      r.first.push_back(c.record.first);
+      r.second.push_back(c.record.second);
+      r.withWall.push_back(c.record.withWall ? 1 : 0);
+      triple(r.point, c.geometry.point);
+      triple(r.normalForce, o.normalForce);
+      triple(r.tangentialForce, o.tangentialForce);
+      r.overlap.push_back(o.overlap);
+      r.frictionState.push_back(o.frictionState);
+      r.collisionId.push_back(o.collisionId);
+    }
+    const auto n = static_cast<hsize_t>(contacts.size());
+    const auto inFrame = static_cast<std::int32_t>(contacts.size());
+    append(contactCount, &inFrame);
+    append(contactFirst, r.first.data(), n);
+    append(contactSecond, r.second.data(), n);
+    append(contactWithWall, r.withWall.data(), n);
+    append(contactPoint, r.point.data(), n);
+    append(contactNormalForce, r.normalForce.data(), n);
+    append(contactTangentialForce, r.tangentialForce.data(), n);
+    append(contactOverlap, r.overlap.data(), n);
+    append(contactFrictionState, r.frictionState.data(), n);
+    append(contactId, r.collisionId.data(), n);
   }
 
   // The chunk shape of dataset `d`.
@@ -364,20 +469,23 @@ struct Hdf5RunWriter::Impl {
     return true;
   }
 
-  // Appends the first `rows` frames of every series of the piece `in` to the file being written.
-  void appendPiece(const std::filesystem::path& in, hsize_t rows) const {
+  // Appends the first `pieceFrames` frames of every series of the piece `in` (and their contacts) to
+  // the file being written.
+  void appendPiece(const std::filesystem::path& in, hsize_t pieceFrames) const {
     Id f = fail.check(H5Fopen(in.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, in.filename().string() + ": open");
     Id g = fail.check(H5Gopen2(f, "frames", H5P_DEFAULT), H5Gclose, in.filename().string() + ": /frames");
-    std::vector<double> buffer;
+    const hsize_t contacts = contactsOf(g, in, pieceFrames);
+    std::vector<unsigned char> buffer;
     for (Series* s : all) {
+      const hsize_t rows = s->perContact ? contacts : pieceFrames;
       Id d = openSeries(g, *s, in, rows);
       if (copyChunks(d, *s, in, rows)) continue;
       hsize_t perFrame = 1;
       for (hsize_t n : innerOf(*s)) perFrame *= n;
-      const hsize_t blockRows = std::max<hsize_t>(1, copyBlockBytes / (perFrame * sizeof(double)));
+      const hsize_t blockRows = std::max<hsize_t>(1, copyBlockBytes / (perFrame * bytesOf(s->element)));
       for (hsize_t done = 0; done < rows; done += blockRows) {
         const hsize_t n = std::min(blockRows, rows - done);
-        buffer.resize(n * perFrame);
+        buffer.resize(n * perFrame * bytesOf(s->element));
         const std::array<hsize_t, 3> start{done, 0, 0};
         std::array<hsize_t, 3> block = s->dims;
         block[0] = n;
@@ -385,7 +493,7 @@ struct Hdf5RunWriter::Impl {
         fail.check(H5Sselect_hyperslab(space, H5S_SELECT_SET, start.data(), nullptr, block.data(), nullptr), s->name);
         const hsize_t elements = n * perFrame;
         Id memory = fail.check(H5Screate_simple(1, &elements, nullptr), H5Sclose, s->name);
-        fail.check(H5Dread(d, H5T_NATIVE_DOUBLE, memory, space, H5P_DEFAULT, buffer.data()),
+        fail.check(H5Dread(d, memoryTypeOf(s->element), memory, space, H5P_DEFAULT, buffer.data()),
                    in.filename().string() + ": read /frames/" + s->name);
         append(*s, buffer.data(), n);
       }
@@ -692,7 +800,8 @@ Hdf5RunWriter::~Hdf5RunWriter() {
 
 std::size_t Hdf5RunWriter::frames() const { return static_cast<std::size_t>(impl_->count); }
 
-void Hdf5RunWriter::writeFrame(const Simulation& world, const ParticleLoads& loads) {
+void Hdf5RunWriter::writeFrame(const Simulation& world, const ParticleLoads& loads,
+                               const std::vector<ContactView>& contacts) {
   Impl& m = *impl_;
   const MotionState& s = world.state();
   double translational = 0, rotational = 0;
@@ -709,6 +818,7 @@ void Hdf5RunWriter::writeFrame(const Simulation& world, const ParticleLoads& loa
   m.append(m.torque, loads.torque.data());
   m.append(m.energyTranslation, &translational);
   m.append(m.energyRotation, &rotational);
+  m.appendContacts(contacts, s);
   ++m.count;
   if (m.count % static_cast<hsize_t>(m.flushEvery) == 0) {
     m.setDouble(m.file, "time_reached", s.t);
@@ -726,9 +836,11 @@ void Hdf5RunWriter::close(const Simulation& world, bool complete) {
     copyToOwnFile(m.mainPath(), merged);
     m.file = m.fail.check(H5Fopen(merged.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "open");
     m.frames = m.fail.check(H5Gopen2(m.file, "frames", H5P_DEFAULT), H5Gclose, "/frames");
+    const hsize_t mainFrames = m.framesBefore(0), mainContacts = m.contactsOf(m.frames, merged, mainFrames);
     for (Impl::Series* s : m.all) {
-      s->dataset = m.openSeries(m.frames, *s, merged, m.framesBefore(0));
-      s->dims[0] = m.framesBefore(0);  // the main file's frames after the first piece's start are not the run's
+      const hsize_t rows = s->perContact ? mainContacts : mainFrames;
+      s->dataset = m.openSeries(m.frames, *s, merged, rows);
+      s->dims[0] = rows;  // the main file's frames after the first piece's start are not the run's
       m.fail.check(H5Dset_extent(s->dataset, s->dims.data()), s->name);
       m.frameMemory(*s);
     }

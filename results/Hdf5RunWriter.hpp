@@ -1,7 +1,9 @@
 #pragma once
 // run.h5, the HDF5 record of one run (layout: docs/output-format.md). Per frame, appended to
 // chunked, deflate-compressed datasets extendible along the frame axis, so a long run streams to
-// disk: /frames/time, position, velocity, omega, force, torque, kinetic energies. Once: /particles,
+// disk: /frames/time, position, velocity, omega, force, torque, kinetic energies, contact_count;
+// and the frame's collisions in progress appended to /frames/contacts/*, datasets extendible along
+// a contact axis (frame k's rows follow the contact_count of the frames before it). Once: /particles,
 // /walls, and at the end the collision log /collisions (a compound table with the columns of
 // collisions.csv). Root attributes: the resolved scene JSON, the program version, units, and
 // `complete` / `time_reached`, which say how far the run got. The file is written as
@@ -14,7 +16,8 @@
 // it: save() closes the file being written and the frames after it go to a new piece,
 // run.h5.<first frame>.partial, which holds only /frames. close() then builds run.h5 from a copy
 // of run.h5.partial (its frames up to the first piece) and the pieces' frames (each up to the
-// next; a frame larger than a chunk is copied as its compressed chunks), and removes them. A restart takes the pieces that start before the checkpoint's frame
+// next; a frame larger than a chunk is copied as its compressed chunks) with the contacts of those
+// frames (their contact_count summed), and removes them. A restart takes the pieces that start before the checkpoint's frame
 // count, reads them without writing, removes the later ones and starts a new piece.
 //
 // The collision table. A streamed log (results/CollisionStream) hands each row to appendCollision(),
@@ -31,6 +34,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace fracviz {
 
@@ -55,8 +59,9 @@ class Hdf5RunWriter {
   // removes every file this wrote.
   void discard() { discarded_ = true; }
 
-  // The world's committed state as the next frame.
-  void writeFrame(const Simulation& world, const ParticleLoads& loads);
+  // The world's committed state as the next frame; `contacts` are its collisions in progress
+  // (world.contacts(), as the VTK frame of the same state is given them).
+  void writeFrame(const Simulation& world, const ParticleLoads& loads, const std::vector<ContactView>& contacts);
 
   // A row of /collisions, in order of id.
   void appendCollision(const CollisionRecord& record);

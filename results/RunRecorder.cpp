@@ -56,7 +56,7 @@ void RunRecorder::writeFrame(const Simulation& world) {
   if (particles_) particles_->writeFrame(world, contacts);
   if (vtk_ || hdf5_) loads_.update(world, contacts);
   if (vtk_) vtk_->writeFrame(world, loads_, contacts);
-  if (hdf5_) hdf5_->writeFrame(world, loads_);
+  if (hdf5_) hdf5_->writeFrame(world, loads_, contacts);
   ++frames_;
 }
 

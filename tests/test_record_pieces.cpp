@@ -1,6 +1,8 @@
 // run.h5 across checkpoints (results/Hdf5RunWriter.hpp): HDF5 does not keep a file readable when
 // a process dies while writing it, so a checkpoint closes the file being written and the frames
-// after it go to a new piece. These tests drive the writer by hand on tests/scenes/box3d.json:
+// after it go to a new piece. These tests drive the writer by hand on tests/scenes/box3d.json, its
+// spheres 1 and 2 and sphere 3 and the floor set a few steps from contact (so that the contacts
+// of /frames/contacts begin, overlap and go on across the checkpoints):
 // nothing a checkpoint needs is written after it, a restart from the files a SIGKILL leaves (the
 // piece being written turned to garbage) ends with the same datasets as the uninterrupted record,
 // and so does a restart from a stopped run's run.h5; and on 3375 spheres in free flight, whose
@@ -32,6 +34,11 @@ const fs::path sourceDir = FRACVIZ_SOURCE_DIR;
 fracviz::RunSpec boxRun() {
   fracviz::RunSpec run = fracviz::loadScene(sourceDir / "tests" / "scenes" / "box3d.json").runs.at(0);
   run.flushEvery = 1;  // every frame reaches the file at once, as a long run's would between two checkpoints
+  // Sphere 1 20 um from sphere 2 (closing at 0.6 m/s), sphere 3 10 um above the floor (at 0.2 m/s).
+  const fracviz::Vec3 offset = run.initial.position.col(1) - run.initial.position.col(0);
+  const double contactDistance = run.spheres[0].radius + run.spheres[1].radius + 20e-6;
+  run.initial.position.col(0) = run.initial.position.col(1) - offset.normalized() * contactDistance;
+  run.initial.position(2, 2) = run.spheres[2].radius + 10e-6;
   return run;
 }
 
@@ -68,15 +75,17 @@ void writeSteps(fracviz::Hdf5RunWriter& writer, fracviz::Simulation& world, int 
   fracviz::ParticleLoads loads;
   for (int k = 0; k < steps; ++k) {
     world.step();
-    loads.update(world, world.contacts());
-    writer.writeFrame(world, loads);
+    const std::vector<fracviz::ContactView> contacts = world.contacts();
+    loads.update(world, contacts);
+    writer.writeFrame(world, loads, contacts);
   }
 }
 
 void writeStart(fracviz::Hdf5RunWriter& writer, const fracviz::Simulation& world) {
   fracviz::ParticleLoads loads;
-  loads.update(world, world.contacts());
-  writer.writeFrame(world, loads);
+  const std::vector<fracviz::ContactView> contacts = world.contacts();
+  loads.update(world, contacts);
+  writer.writeFrame(world, loads, contacts);
 }
 
 std::string bytesOf(const fs::path& file) {
@@ -147,16 +156,34 @@ hsize_t collisionRows(const fs::path& file) {
   return rows;
 }
 
-// Every frame series of two records, value for value.
+// Every frame series and contact series of two records, value for value.
 void checkSameFrames(const fs::path& a, const fs::path& b, hsize_t frames) {
   for (const char* name : {"time", "position", "velocity", "omega", "force", "torque", "kinetic_energy_translational",
-                           "kinetic_energy_rotational"}) {
+                           "kinetic_energy_rotational", "contact_count"}) {
     INFO("/frames/" << name);
     const Series x = readSeries(a, name), y = readSeries(b, name);
     CHECK(x.dims.at(0) == frames);
     CHECK(x.dims == y.dims);
     CHECK(x.values == y.values);
   }
+  double contacts = 0;
+  for (double c : readSeries(a, "contact_count").values) contacts += c;
+  for (const char* name : {"contacts/first", "contacts/second", "contacts/with_wall", "contacts/point", "contacts/normal_force",
+                           "contacts/tangential_force", "contacts/overlap", "contacts/friction_state",
+                           "contacts/collision_id"}) {
+    INFO("/frames/" << name);
+    const Series x = readSeries(a, name), y = readSeries(b, name);
+    CHECK(x.dims.at(0) == static_cast<hsize_t>(contacts));
+    CHECK(x.dims == y.dims);
+    CHECK(x.values == y.values);
+  }
+}
+
+// The frames with no contact and with two or more (each > 0 for the checks above to mean something).
+std::pair<int, int> framesWithoutAndWithSeveral(const fs::path& file) {
+  const Series counts = readSeries(file, "contact_count");
+  return {static_cast<int>(std::count(counts.values.begin(), counts.values.end(), 0.0)),
+          static_cast<int>(std::count_if(counts.values.begin(), counts.values.end(), [](double c) { return c >= 2; }))};
 }
 
 // The uninterrupted record of 1 + `steps` frames.
@@ -177,7 +204,12 @@ TEST_CASE("run.h5: a checkpoint closes the file being written, and what it needs
   const fracviz::RunSpec run = boxRun();
   const fs::path whole = tmp.path() / "whole", dir = tmp.path() / "run", killed = tmp.path() / "killed";
   wholeRecord(whole, run, 80);
-  REQUIRE(collisionRows(whole / "run.h5") == 0);  // box3d's first collision comes later: the log is empty here
+  const auto [withoutContact, severalContacts] = framesWithoutAndWithSeveral(whole / "run.h5");
+  const std::vector<double> counts = readSeries(whole / "run.h5", "contact_count").values;
+  INFO(withoutContact << " frames without a contact, " << severalContacts << " with two or more; at the checkpoints "
+                      << counts.at(19) << " and " << counts.at(49) << "; collisions ended " << collisionRows(whole / "run.h5"));
+  CHECK(withoutContact >= 1);
+  CHECK(severalContacts >= 1);
 
   fs::create_directories(dir);
   auto world = fracviz::buildSimulation(run);
