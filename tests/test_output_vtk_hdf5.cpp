@@ -31,9 +31,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <numeric>
 #include <set>
 #include <sstream>
 #include <string>
@@ -63,10 +65,10 @@ std::string slurp(const fs::path& file) {
 // A shell word (no single quotes in test paths).
 std::string quoted(const fs::path& p) { return std::string(1, '\'').append(p.string()).append(1, '\''); }
 
-// Runs fracviz quietly with SCENE -o OUT; the exit code.
-int runFracviz(const fs::path& scene, const fs::path& out) {
+// Runs fracviz quietly with SCENE -o OUT and `more` arguments; the exit code.
+int runFracviz(const fs::path& scene, const fs::path& out, const std::string& more = "") {
   const std::string command =
-      quoted(FRACVIZ_EXE) + ' ' + quoted(scene) + " -q -o " + quoted(out) + " >/dev/null 2>&1 </dev/null";
+      quoted(FRACVIZ_EXE) + ' ' + quoted(scene) + " -q -o " + quoted(out) + more + " >/dev/null 2>&1 </dev/null";
   const int status = std::system(command.c_str());
   return status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -206,6 +208,130 @@ T readAttribute(hid_t object, const char* name, hid_t memType) {
   REQUIRE(H5Aread(a, memType, &value) >= 0);
   H5Aclose(a);
   return value;
+}
+
+// One row of run.h5's /frames/contacts.
+struct H5Contact {
+  int first = 0, second = 0, collisionId = 0, frictionState = 0;
+  bool withWall = false;
+  Vec3 normalForce, tangentialForce;
+  double overlap = 0;
+};
+
+struct H5Contacts {
+  std::vector<std::size_t> perFrame;  // /frames/contact_count
+  std::vector<H5Contact> rows;
+  std::size_t empty = 0, several = 0, walls = 0;  // frames without a contact, with two or more; wall contacts
+};
+
+// run.h5's contacts in the variant folder `dir`, checked frame by frame against its
+// contacts_NNNNNN.vtp: the counts slice the contact rows, and each row is the file's line cell of
+// the same place: its collision id, forces, overlap, friction state, and its pair at the line's ends
+// (the first sphere's centre in /frames/position; the second's, or for a wall the contact point).
+H5Contacts checkContactsAgainstVtp(const fs::path& dir) {
+  H5Contacts out;
+  const hid_t file = H5Fopen((dir / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  REQUIRE(file >= 0);
+  const std::vector<int> counts = readInts(file, "/frames/contact_count");
+  const std::vector<int> first = readInts(file, "/frames/contacts/first");
+  const std::vector<int> second = readInts(file, "/frames/contacts/second");
+  const std::vector<int> withWall = readInts(file, "/frames/contacts/with_wall");
+  const std::vector<int> friction = readInts(file, "/frames/contacts/friction_state");
+  const std::vector<int> collision = readInts(file, "/frames/contacts/collision_id");
+  const H5Data point = readDoubles(file, "/frames/contacts/point");
+  const H5Data normal = readDoubles(file, "/frames/contacts/normal_force");
+  const H5Data tangential = readDoubles(file, "/frames/contacts/tangential_force");
+  const H5Data overlap = readDoubles(file, "/frames/contacts/overlap");
+  const H5Data position = readDoubles(file, "/frames/position");
+  const std::vector<int> sphereIds = readInts(file, "/particles/id");
+  const std::vector<int> wallIds = readInts(file, "/walls/id");
+  const hid_t countSpace = H5Dopen2(file, "/frames/contact_count", H5P_DEFAULT);
+  CHECK(readTextAttribute(countSpace, "units") == "1");
+  H5Dclose(countSpace);
+  for (const char* path : {"/frames/contacts/normal_force", "/frames/contacts/tangential_force", "/frames/contacts/point",
+                           "/frames/contacts/overlap"}) {
+    const hid_t d = H5Dopen2(file, path, H5P_DEFAULT);
+    CHECK(readTextAttribute(d, "units") == (std::string(path).ends_with("force") ? "N" : "m"));
+    CHECK(!readTextAttribute(d, "description").empty());
+    H5Dclose(d);
+  }
+  for (const char* path : {"/frames/contacts/first", "/frames/contacts/second", "/frames/contacts/collision_id",
+                           "/frames/contacts/friction_state"}) {
+    const hid_t d = H5Dopen2(file, path, H5P_DEFAULT);
+    CHECK(H5Aexists(d, "units") == 0);  // an id or a state has no unit
+    CHECK(!readTextAttribute(d, "description").empty());
+    H5Dclose(d);
+  }
+  H5Fclose(file);
+
+  const std::size_t frameCount = position.dims.at(0), n = sphereIds.size();
+  REQUIRE(counts.size() == frameCount);
+  const auto rows = static_cast<std::size_t>(std::accumulate(counts.begin(), counts.end(), std::int64_t{0}));
+  for (const std::vector<int>* column : {&first, &second, &withWall, &friction, &collision}) REQUIRE(column->size() == rows);
+  for (const H5Data* vectors : {&point, &normal, &tangential}) {
+    REQUIRE(vectors->dims == std::vector<hsize_t>{rows, 3});
+    CHECK(vectors->maxDims == std::vector<hsize_t>{H5S_UNLIMITED, 3});
+  }
+  REQUIRE(overlap.dims == std::vector<hsize_t>{rows});
+  std::map<int, std::size_t> row;  // a sphere id's row of /frames/position
+  for (std::size_t i = 0; i < n; ++i) row[sphereIds[i]] = i;
+  const auto centre = [&](std::size_t frame, int id) {
+    REQUIRE(row.count(id) == 1);
+    return Vec3(&position.values[(frame * n + row.at(id)) * 3]);
+  };
+
+  std::size_t offset = 0;
+  vtkNew<vtkIdList> ends;
+  for (std::size_t k = 0; k < frameCount; ++k) {
+    INFO("frame " << k);
+    const auto c = readPolyData(dir / "frames" / fracviz::frameFileName("contacts", k));
+    const auto frameContacts = static_cast<std::size_t>(counts[k]);
+    REQUIRE(c->GetNumberOfLines() == static_cast<vtkIdType>(frameContacts));
+    out.perFrame.push_back(frameContacts);
+    out.empty += frameContacts == 0;
+    out.several += frameContacts >= 2;
+    vtkCellData* cd = c->GetCellData();
+    for (std::size_t q = 0; q < frameContacts; ++q) {
+      const std::size_t r = offset + q;
+      const auto cell = static_cast<vtkIdType>(q);
+      INFO("contact " << q << ", row " << r);
+      H5Contact h;
+      h.first = first[r];
+      h.second = second[r];
+      REQUIRE((withWall[r] == 0 || withWall[r] == 1));
+      h.withWall = withWall[r] == 1;
+      h.collisionId = collision[r];
+      h.frictionState = friction[r];
+      h.normalForce = Vec3(&normal.values[3 * r]);
+      h.tangentialForce = Vec3(&tangential.values[3 * r]);
+      h.overlap = overlap.values[r];
+      CHECK(h.collisionId == static_cast<int>(arrayOf(cd, "collision_id")->GetTuple1(cell)));
+      CHECK(h.normalForce == tupleOf(arrayOf(cd, "normal_force"), cell));
+      CHECK(h.tangentialForce == tupleOf(arrayOf(cd, "tangential_force"), cell));
+      CHECK(h.overlap == arrayOf(cd, "overlap")->GetTuple1(cell));
+      CHECK(h.overlap >= 0);
+      CHECK(h.frictionState == static_cast<int>(arrayOf(cd, "friction_state")->GetTuple1(cell)));
+      c->GetCellPoints(cell, ends);
+      REQUIRE(ends->GetNumberOfIds() == 2);
+      const Vec3 x = centre(k, h.first);
+      CHECK(pointOf(c, ends->GetId(0)) == x);
+      if (h.withWall) {
+        ++out.walls;
+        CHECK(std::count(wallIds.begin(), wallIds.end(), h.second) == 1);
+        CHECK(pointOf(c, ends->GetId(1)) == Vec3(&point.values[3 * r]));
+      } else {
+        const Vec3 y = centre(k, h.second);
+        CHECK(pointOf(c, ends->GetId(1)) == y);
+        // The contact point lies between the centres (on their plane of intersection).
+        CHECK((Vec3(&point.values[3 * r]) - x).dot(y - x) > 0);
+        CHECK((Vec3(&point.values[3 * r]) - y).dot(x - y) > 0);
+      }
+      out.rows.push_back(h);
+    }
+    offset += frameContacts;
+  }
+  CHECK(offset == rows);
+  return out;
 }
 
 // The frames listed by a .pvd, as (time, file), parsed by VTK's own XML parser.
@@ -656,6 +782,32 @@ TEST_CASE("a short 3D run: the VTK frames, the collections and run.h5 hold the e
     H5Fclose(file);
   }
 
+  SECTION("run.h5's /frames/contacts: frame by frame the contacts of contacts_NNNNNN.vtp") {
+    const H5Contacts h5 = checkContactsAgainstVtp(dir);
+    INFO(h5.rows.size() << " contact rows, " << h5.empty << " frames without a contact");
+    CHECK(h5.empty >= 1);
+    CHECK(h5.walls >= 1);
+    CHECK(h5.walls < h5.rows.size());
+    // The engine's contacts at each frame, and each one's pair as /collisions logs it.
+    REQUIRE(h5.perFrame.size() == count);
+    std::size_t offset = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      INFO("frame " << k);
+      REQUIRE(h5.perFrame[k] == ref.frames[k].active.size());
+      for (std::size_t r = offset; r < offset + h5.perFrame[k]; ++r) {
+        const H5Contact& c = h5.rows[r];
+        REQUIRE(ref.frames[k].active.count(c.collisionId) == 1);
+        CHECK(ref.frames[k].active.at(c.collisionId).normalForce == c.normalForce);
+        const fracviz::CollisionRecord& logged = ref.log.at(static_cast<std::size_t>(c.collisionId - 1));
+        REQUIRE(logged.id == c.collisionId);
+        CHECK(logged.first == c.first);
+        CHECK(logged.second == c.second);
+        CHECK(logged.withWall == c.withWall);
+      }
+      offset += h5.perFrame[k];
+    }
+  }
+
   SECTION("the layout documented in docs/output-format.md is the file's") {
     // Every row of the documentation's tables that names an object (`/...`) or a root attribute
     // (`@name`) exists in the file, and the file has nothing the documentation does not list.
@@ -710,6 +862,38 @@ TEST_CASE("a short 3D run: the VTK frames, the collections and run.h5 hold the e
     } else {
       WARN("h5dump not installed: its check is skipped");
     }
+  }
+}
+
+TEST_CASE("run.h5's contacts with several at once: friction, and the packing engine's unnumbered collisions",
+          "[output][vtk][hdf5]") {
+  TempDir tmp;
+  SECTION("five_particle a=0.01: sphere 1 on the four others, with friction") {
+    REQUIRE(runFracviz(sourceDir / "scenes" / "five_particle.json", tmp.path() / "out", " --no-figures --variant a=0.01") == 0);
+    const H5Contacts h5 = checkContactsAgainstVtp(tmp.path() / "out" / "a=0.01");
+    INFO(h5.rows.size() << " contact rows, " << h5.empty << " frames without a contact, " << h5.several << " with two or more");
+    CHECK(h5.empty >= 1);
+    CHECK(h5.several >= 1);
+    CHECK(h5.walls == 0);
+    CHECK(std::all_of(h5.rows.begin(), h5.rows.end(), [](const H5Contact& c) { return c.collisionId > 0; }));
+    // Friction acts: a tangential force in the tangent plane (normal to the normal force) and a friction state.
+    std::size_t sticking = 0;
+    for (const H5Contact& c : h5.rows)
+      if (c.tangentialForce.norm() > 0 && c.normalForce.norm() > 0) {
+        ++sticking;
+        CHECK(std::abs(c.tangentialForce.dot(c.normalForce.normalized())) <= 1e-9 * c.tangentialForce.norm());
+        CHECK(c.frictionState > 0);
+      }
+    CHECK(sticking >= 1);
+  }
+  SECTION("packing_box: many contacts, walls among them, collision id 0 until a collision ends") {
+    REQUIRE(runFracviz(sourceDir / "tests" / "scenes" / "packing_box.json", tmp.path() / "out", " --no-figures") == 0);
+    const H5Contacts h5 = checkContactsAgainstVtp(tmp.path() / "out" / "base");
+    INFO(h5.rows.size() << " contact rows, " << h5.empty << " frames without a contact, " << h5.several << " with two or more");
+    CHECK(h5.empty >= 1);
+    CHECK(h5.several >= 1);
+    CHECK(h5.walls >= 1);
+    CHECK(std::all_of(h5.rows.begin(), h5.rows.end(), [](const H5Contact& c) { return c.collisionId == 0; }));
   }
 }
 
