@@ -64,7 +64,9 @@ TEST_CASE("a full disk ends the run with exit 1 naming the file, never a crash, 
 
 TEST_CASE("a full disk with checkpoints keeps what the checkpoint needs: the run restarts once there is room",
           "[safety][disk-full][restart]") {
-  SmallDisk disk(960 * kB);  // the run with checkpoints needs about 850 kB at its end (run.h5 twice)
+  // The run with checkpoints needs about 1 MB at its end (run.h5 twice; each of its 8 pieces, of 5
+  // frames of 2 spheres, is mostly the 18 datasets' headers and chunk indexes).
+  SmallDisk disk(1056 * kB);
   if (!disk.skipReason.empty()) {
     WARN(disk.skipReason);
     return;
@@ -81,9 +83,9 @@ TEST_CASE("a full disk with checkpoints keeps what the checkpoint needs: the run
   REQUIRE(run(reference, {}).exitCode == 0);
 
   int restarted = 0;
-  // Nine levels, from the disk filling up as run.h5 is built at the end to its filling up at the
+  // Ten levels, from the disk filling up as run.h5 is built at the end to its filling up at the
   // first checkpoint: some full at a frame, some at a checkpoint (the one before is then restarted).
-  for (std::uintmax_t fill = 112 * kB; fill + 64 * kB <= 960 * kB; fill += 96 * kB) {
+  for (std::uintmax_t fill = 112 * kB; fill + 64 * kB <= 1056 * kB; fill += 96 * kB) {
     const fs::path filler = disk.path() / "filler", out = disk.path() / "out";
     if (fill > 0) fillFile(filler, fill);
     const Outcome full = run(out, {});
