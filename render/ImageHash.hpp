@@ -10,9 +10,10 @@ class vtkImageData;
 
 namespace fracviz::render {
 
-// The figure baselines' default tolerances (tests/baselines/README.md has the measurements): a
-// figure passes when hashDistance <= kFigureMaxHash and pixelDifference <= kFigureMaxDiff. The same
-// picture drawn twice gives 0 and 0; Mesa's softpipe against llvmpipe 0 bits and up to 1.2e-4.
+// The default tolerances of a picture check (tests/baselines/README.md has the measurements): a
+// picture passes when hashDistance <= kFigureMaxHash and pixelDifference <= kFigureMaxDiff. The
+// figures under regression each have their own, measured (tests/baselines/tolerances.txt); these
+// serve the checks of the machinery itself. The same picture drawn twice gives 0 and 0.
 inline constexpr int kFigureMaxHash = 2;
 inline constexpr double kFigureMaxDiff = 2e-4;
 

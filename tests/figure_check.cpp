@@ -1,9 +1,11 @@
 // figure_check: compares a figure with its baseline (tests/baselines/README.md).
 //
-//   figure_check compare BASELINE.png NEW.png [--max-hash H] [--max-diff P]
+//   figure_check compare BASELINE.png NEW.png [--tolerances FILE] [--max-hash H] [--max-diff P]
 //       prints both dHashes, their distance and the pixel difference; exit 0 if
 //       distance <= H and difference <= P, 1 if not (or NEW is blank, or the sizes differ),
-//       2 on an error (a file that cannot be read, bad arguments).
+//       2 on an error (a file that cannot be read, bad arguments). With --tolerances, H and P
+//       are BASELINE's line in FILE (tests/baselines/tolerances.txt: `name H P ...`); --max-hash
+//       and --max-diff still override them.
 //   figure_check diff OLD.png NEW.png OUT.png
 //       writes OUT.png: the old picture faded to grey, red where the new one differs (the redder,
 //       the larger the difference); prints the same numbers; exit 0, or 2 on an error.
@@ -19,6 +21,9 @@
 //       exit 0 if every number of NEW's digest is within R (default 1e-4) of the baseline's,
 //       relative to its column's largest magnitude; 1 with the first difference; 2 on an error.
 //       BASELINE may be a figure's CSV too: its digest is taken.
+//   figure_check scale-column RESULT.csv COLUMN FACTOR
+//       multiplies every number of COLUMN of a run's result CSV (a copy: the file is rewritten) by
+//       FACTOR, so that a figure drawn again from it shows one curve changed.
 //   figure_check data-selftest FIGURE.csv
 //       checks that compare-data passes FIGURE.csv against its own digest and fails it with one
 //       group's last column 1 % larger, and with the first two series' labels swapped.
@@ -53,8 +58,10 @@
 #include <sstream>
 #include <iostream>
 #include <stdexcept>
+#include <optional>
 #include <string>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -71,7 +78,7 @@ struct UsageError : std::runtime_error {
 };
 
 void usage(std::ostream& out) {
-  out << "usage: figure_check compare BASELINE.png NEW.png [--max-hash H] [--max-diff P]\n"
+  out << "usage: figure_check compare BASELINE.png NEW.png [--tolerances FILE] [--max-hash H] [--max-diff P]\n"
          "       figure_check diff OLD.png NEW.png OUT.png\n"
          "       figure_check hash FILE.png\n"
          "       figure_check selftest DIR\n"
@@ -277,6 +284,24 @@ double parseMaxDiff(const std::string& text) {
   return value;
 }
 
+// The tolerances of the figure `name` in a tolerances file (tests/baselines/README.md,
+// "Tolerances"): lines `name max_hash max_diff [measured noise...]`, # for comments.
+std::pair<int, double> tolerancesOf(const fs::path& file, const std::string& name) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file.string() + ": cannot be read");
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    std::istringstream cells(line);
+    std::string figure, hash, diff;
+    if (!(cells >> figure) || figure.front() == '#' || figure != name) continue;
+    if (!(cells >> hash >> diff))
+      throw std::runtime_error(file.string() + ":" + std::to_string(number) + ": expected `name max_hash max_diff`");
+    return {parseMaxHash(hash), parseMaxDiff(diff)};
+  }
+  throw std::runtime_error(file.string() + ": no tolerance for " + name +
+                           " (scripts/figure-tolerances.sh measures them)");
+}
+
 // A hundredth of the smallest change it must see (a curve 1 % off), for another libm or CPU.
 constexpr double kDefaultDataTolerance = 1e-4;
 
@@ -381,15 +406,18 @@ int run(const std::vector<std::string>& args) {
   }
   if (command == "compare") {
     std::vector<std::string> files;
-    int maxHash = kDefaultMaxHash;
-    double maxDiff = kDefaultMaxDiff;
+    std::optional<int> maxHash;
+    std::optional<double> maxDiff;
+    fs::path tolerances;
     for (std::size_t i = 1; i < args.size(); ++i) {
-      if (args[i] == "--max-hash" || args[i] == "--max-diff") {
+      if (args[i] == "--max-hash" || args[i] == "--max-diff" || args[i] == "--tolerances") {
         if (i + 1 == args.size()) throw UsageError(args[i] + " needs a value");
         if (args[i] == "--max-hash")
           maxHash = parseMaxHash(args[i + 1]);
-        else
+        else if (args[i] == "--max-diff")
           maxDiff = parseMaxDiff(args[i + 1]);
+        else
+          tolerances = args[i + 1];
         ++i;
       } else if (args[i].rfind("--", 0) == 0) {
         throw UsageError("unknown option " + args[i]);
@@ -398,7 +426,9 @@ int run(const std::vector<std::string>& args) {
       }
     }
     if (files.size() != 2) throw UsageError("compare needs BASELINE.png and NEW.png");
-    return compare(files[0], files[1], maxHash, maxDiff);
+    std::pair<int, double> limits{kDefaultMaxHash, kDefaultMaxDiff};
+    if (!tolerances.empty()) limits = tolerancesOf(tolerances, fs::path(files[0]).stem().string());
+    return compare(files[0], files[1], maxHash.value_or(limits.first), maxDiff.value_or(limits.second));
   }
   if (command == "diff") {
     if (args.size() != 4) throw UsageError("diff needs OLD.png NEW.png OUT.png");
@@ -430,6 +460,21 @@ int run(const std::vector<std::string>& args) {
     }
     if (files.size() != 2) throw UsageError("compare-data needs BASELINE.digest and NEW.csv");
     return compareData(files[0], files[1], tolerance);
+  }
+  if (command == "scale-column") {
+    if (args.size() != 4) throw UsageError("scale-column needs RESULT.csv COLUMN FACTOR");
+    const double factor = std::stod(args[3]);
+    const std::string text = slurpText(args[1]);
+    const auto header = fracviz_test::csvCells(text.substr(0, text.find('\n')));
+    const auto column = static_cast<std::size_t>(std::find(header.begin(), header.end(), args[2]) - header.begin());
+    if (column == header.size()) throw std::runtime_error(args[1] + ": no column " + args[2]);
+    const std::string scaled = editedCsv(text, [&](std::vector<std::string>& cells) {
+      char number[32];
+      std::snprintf(number, sizeof number, "%.17g", std::stod(cells[column]) * factor);
+      cells[column] = number;
+    });
+    std::ofstream(args[1], std::ios::binary | std::ios::trunc) << scaled;
+    return 0;
   }
   if (command == "data-selftest") {
     if (args.size() != 2) throw UsageError("data-selftest needs FIGURE.csv");

@@ -1,6 +1,10 @@
 # The figure checks of figures.cmake that take more than one command, run as
 #   cmake -D CHECK=redraw  -D FRACVIZ=<exe> -D SCENE=<scene> -D OUT=<dir> -D FIGURES=<a;b> -P this
-#   cmake -D CHECK=changed -D FIGURE_CHECK=<exe> -D OLD=<png> -D NEW=<png> -P this
+#   cmake -D CHECK=changed -D FIGURE_CHECK=<exe> -D OLD=<png> -D NEW=<png> -D TOLERANCES=<file> -P this
+#   cmake -D CHECK=softpipe -D FRACVIZ=<exe> -D FIGURE_CHECK=<exe> -D SCENE=<scene> -D OUT=<dir>
+#         -D BASELINES=<dir> -D TOLERANCES=<file> -D FIGURES=<a;b> -P this
+#   cmake -D CHECK=curve_scaled -D FRACVIZ=<exe> -D FIGURE_CHECK=<exe> -D SCENE=<scene> -D OUT=<dir>
+#         -D BASELINES=<dir> -D TOLERANCES=<file> -D FIGURE=<name> -D VARIANT=<v> -D COLUMN=<c> -D FACTOR=<x> -P this
 #   cmake -D CHECK=frames  -D FRACVIZ=<exe> -D FIGURE_CHECK=<exe> -D SCENE=<scene> -D OUT=<dir> -P this
 
 function(run)
@@ -28,8 +32,47 @@ if(CHECK STREQUAL "redraw")
       endif()
     endforeach()
   endforeach()
+elseif(CHECK STREQUAL "softpipe")
+  # A copy of the run drawn again by Mesa's reference rasterizer: each figure within its tolerance.
+  set(copy "${OUT}.softpipe")
+  file(REMOVE_RECURSE "${copy}")
+  file(COPY "${OUT}/" DESTINATION "${copy}")
+  run(${CMAKE_COMMAND} -E env GALLIUM_DRIVER=softpipe "${FRACVIZ}" "${SCENE}" -o "${copy}" --draw-only --quiet)
+  if(NOT run_code EQUAL 0)
+    message(FATAL_ERROR "fracviz --draw-only with softpipe failed")
+  endif()
+  foreach(figure ${FIGURES})
+    execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files "${OUT}/figures/${figure}.png"
+                            "${copy}/figures/${figure}.png" RESULT_VARIABLE differ)
+    if(differ EQUAL 0)
+      message(FATAL_ERROR "${figure}: softpipe drew the same bytes as llvmpipe (was softpipe used?)")
+    endif()
+    run("${FIGURE_CHECK}" compare "${BASELINES}/${figure}.png" "${copy}/figures/${figure}.png" --tolerances "${TOLERANCES}")
+    if(NOT run_code EQUAL 0)
+      message(FATAL_ERROR "${figure} drawn by softpipe is outside its tolerance")
+    endif()
+  endforeach()
+  file(REMOVE_RECURSE "${copy}")
+elseif(CHECK STREQUAL "curve_scaled")
+  # A copy of the run with one variant's COLUMN scaled by FACTOR, drawn again: FIGURE must fail.
+  set(copy "${OUT}.scaled")
+  file(REMOVE_RECURSE "${copy}")
+  file(COPY "${OUT}/" DESTINATION "${copy}")
+  run("${FIGURE_CHECK}" scale-column "${copy}/${VARIANT}/timeseries.csv" "${COLUMN}" "${FACTOR}")
+  if(NOT run_code EQUAL 0)
+    message(FATAL_ERROR "figure_check scale-column failed")
+  endif()
+  run("${FRACVIZ}" "${SCENE}" -o "${copy}" --draw-only --quiet)
+  if(NOT run_code EQUAL 0)
+    message(FATAL_ERROR "fracviz --draw-only failed")
+  endif()
+  run("${FIGURE_CHECK}" compare "${BASELINES}/${FIGURE}.png" "${copy}/figures/${FIGURE}.png" --tolerances "${TOLERANCES}")
+  if(NOT run_code EQUAL 1)
+    message(FATAL_ERROR "expected ${FIGURE} with ${VARIANT}'s ${COLUMN} x ${FACTOR} to fail the picture check, got exit ${run_code}")
+  endif()
+  file(REMOVE_RECURSE "${copy}")
 elseif(CHECK STREQUAL "changed")
-  run("${FIGURE_CHECK}" compare "${OLD}" "${NEW}")
+  run("${FIGURE_CHECK}" compare "${OLD}" "${NEW}" --tolerances "${TOLERANCES}")
   if(NOT run_code EQUAL 1)
     message(FATAL_ERROR "expected figure_check compare to fail (exit 1), got ${run_code}")
   endif()
