@@ -49,8 +49,10 @@ Writes, under DIR (default: output/<scene name>/ in the current directory):
   <variant>/frames/          VTK polydata per frame for ParaView: particles_NNNNNN.vtp,
                              contacts_NNNNNN.vtp, walls.vtp, particles.pvd, contacts.pvd
                              (.vtu unstructured grids instead with --vtk-format vtu)
-  <variant>/run.h5           HDF5 record: frames, particles, walls, collisions, the scene
-  figures/<name>.png, .csv   the paper's figures the scene names ("figures"), drawn
+  <variant>/run.h5           HDF5 record: frames (with the contacts in progress), particles,
+                             walls, collisions, the scene
+  figures/<name>.png, .csv   the figures the scene names ("figures": the paper's, and
+                             energy, contacts, collision_rate for any scene), drawn
                              off-screen (no display needed) from the files above, and
                              the numbers each one shows (docs/figures.md)
   <variant>/frames/frame_NNNNNN.png   with --frames: every frame drawn (spheres coloured

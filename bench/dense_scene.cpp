@@ -5,7 +5,8 @@
 // gravity -9.81 z. Every sphere gets a small random velocity (uniform per component in
 // [-jitter, jitter], a fixed seed), so lateral gaps close too and the events are not synchronised
 // by the lattice's symmetry. Output, for --out PREFIX:
-//   PREFIX.json           fracviz scene (outputs minimal: a frame at the start and at the end)
+//   PREFIX.json           fracviz scene (outputs minimal: a frame at the start and at the end;
+//                         with --frames F, VTK frames and run.h5 every S/F steps)
 //   PREFIX.data           LAMMPS data file (atom_style sphere) with the same positions and velocities
 //   PREFIX.hooke.lmp      LAMMPS input: pair_style gran/hooke/history + fix wall/gran hooke/history
 //   PREFIX.granular.lmp   LAMMPS input: pair_style granular (hooke, damping velocity) + fix wall/gran granular
@@ -53,6 +54,7 @@ struct Options {
   std::string out;            // output prefix
   std::string name;           // fracviz scene name; default from the parameters
   std::string engine;         // fracviz "engine.type" ("event" | "packing"); empty: not written (the event engine)
+  long frames = 0;            // --frames: VTK frames and run.h5 at this many evenly spaced steps; 0: a frame at the start and the end, no VTK, no run.h5
 };
 
 [[noreturn]] void usage(int code) {
@@ -60,12 +62,15 @@ struct Options {
       "Usage: fracviz_dense_scene --out PREFIX [--n N] [--law linear|fractional] [--friction on|off]\n"
       "         [--steps S] [--dt DT] [--k K] [--c C] [--fractional-c C] [--a A] [--memory exact|fast]\n"
       "         [--mu MU] [--gap G] [--jitter V] [--seed S] [--skin F] [--name NAME] [--engine event|packing]\n"
+      "         [--frames F]\n"
       "Writes PREFIX.json (fracviz), PREFIX.data, PREFIX.hooke.lmp, PREFIX.granular.lmp (LAMMPS, linear\n"
       "law only) and PREFIX.params for n^3 spheres (d = 3 mm, 2500 kg/m^3) on a cubic lattice of spacing\n"
       "(1 + G) d in a box of 6 walls under gravity. Defaults: n 20, linear, friction off, 1000 steps of\n"
       "1e-6 s, k 1e5 N/m, c 0.4 N s/m, fractional c sqrt(k m/2), a 0.3197, mu 0.5, G 1e-5, V 5e-3 m/s,\n"
       "seed 7, skin 0.1 d. --engine packing makes `fracviz PREFIX.json` run the packing engine (the\n"
-      "scene's \"engine\"; fracviz_packing_run always does); without it the scene names no engine.\n";
+      "scene's \"engine\"; fracviz_packing_run always does); without it the scene names no engine.\n"
+      "--frames F: the scene writes VTK frames and run.h5 every S/F steps (default: only collisions.csv\n"
+      "and a frame at the start and the end, for the benchmarks).\n";
   std::exit(code);
 }
 
@@ -113,6 +118,7 @@ Options parse(int argc, char** argv) {
     else if (key == "--out") o.out = value;
     else if (key == "--name") o.name = value;
     else if (key == "--engine") o.engine = value;
+    else if (key == "--frames") o.frames = parseLong(key, value);
     else throw std::runtime_error("unknown option " + std::string(key));
   }
   if (o.out.empty()) throw std::runtime_error("--out PREFIX is required");
@@ -124,6 +130,7 @@ Options parse(int argc, char** argv) {
   if (!o.engine.empty() && o.engine != "event" && o.engine != "packing")
     throw std::runtime_error("--engine: event or packing, got " + o.engine);
   if (o.steps < 1) throw std::runtime_error("--steps: must be >= 1");
+  if (o.frames < 0 || o.frames > o.steps) throw std::runtime_error("--frames: must be in [0, --steps]");
   if (!(o.dt > 0) || !(o.k > 0) || !(o.c >= 0) || !(o.gap > 0) || !(o.jitter >= 0) || !(o.skin > 0))
     throw std::runtime_error("--dt, --k, --gap, --skin must be > 0, --c and --jitter >= 0");
   if (o.fractionalC && !(*o.fractionalC > 0)) throw std::runtime_error("--fractional-c: must be > 0");
@@ -249,8 +256,12 @@ void writeFracviz(const Options& o, const Derived& d, const std::vector<Sphere>&
     << "    {\"point\": [0, " << L << ", 0], \"normal\": [0, -1, 0]},\n"
     << "    {\"point\": [0, 0, 0], \"normal\": [0, 0, 1]},\n"
     << "    {\"point\": [0, 0, " << L << "], \"normal\": [0, 0, -1]}\n  ],\n";
-  // Frames at t = 0 and at the end only; collisions.csv is still written (the contacts at the end).
-  f << "  \"output\": {\"every\": " << o.steps << ", \"events\": false, \"vtk\": false, \"hdf5\": false, \"summaryCollisions\": false}\n}\n";
+  // Without --frames: frames at t = 0 and at the end only; collisions.csv is still written (the
+  // contacts at the end).
+  if (o.frames > 0)
+    f << "  \"output\": {\"every\": " << o.steps / o.frames << ", \"events\": false, \"summaryCollisions\": false}\n}\n";
+  else
+    f << "  \"output\": {\"every\": " << o.steps << ", \"events\": false, \"vtk\": false, \"hdf5\": false, \"summaryCollisions\": false}\n}\n";
   finish(f, o.out + ".json");
 }
 

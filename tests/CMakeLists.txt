@@ -63,6 +63,10 @@ foreach(check selftest same changed blank missing script)
   set_tests_properties("figure_check: ${check}" PROPERTIES ${fracviz_render_test_properties})
 endforeach()
 
+# docs/gallery.md's pictures and scenes are in the tree (scripts/gallery.sh writes them).
+add_test(NAME "docs: the gallery's pictures and scenes are in the repository"
+         COMMAND ${CMAKE_COMMAND} -D SOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/gallery_test.cmake)
+
 # The paper's figures against their baselines, drawn from real runs of the scenes.
 include(${CMAKE_CURRENT_SOURCE_DIR}/figures.cmake)
 
