@@ -5,6 +5,7 @@
 #include "results/FrameEnergies.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -30,9 +31,19 @@ double longestRun(const FigureRequest& request) {
 }
 
 Vec3 gravityOf(const FigureVariant& v) {
-  const auto g = v.resolved.find("gravity");
-  if (g == v.resolved.end()) return Vec3::Zero();
-  return Vec3(g->at(0).get<double>(), g->at(1).get<double>(), g->at(2).get<double>());
+  if (!v.resolved.contains("gravity")) return Vec3::Zero();
+  const auto g = v.resolved.at("gravity").get<std::array<double, 3>>();
+  return Vec3(g[0], g[1], g[2]);
+}
+
+// Panel `column` of the page's one row: `title`, time on x up to `end`, `yTitle` on y.
+Panel& timePanel(ChartPage& page, int column, std::string title, std::string yTitle, double end) {
+  Panel& panel = page.panel(0, column);
+  panel.title = std::move(title);
+  panel.xTitle = kTime;
+  panel.yTitle = std::move(yTitle);
+  panel.xRange = std::pair{0.0, end};
+  return panel;
 }
 
 // A collision's interval: [begin, end), a collision still going at the run's end lasting to it.
@@ -82,17 +93,10 @@ Series inProgress(const std::vector<Interval>& intervals, bool wallsOnly, double
 
 void drawEnergy(const FigureRequest& request) {
   ChartPage page("Energy against time", 1, 2);
-  Panel& kinetic = page.panel(0, 0);
-  kinetic.title = "kinetic energy (solid: total, dashed: rotational)";
-  kinetic.xTitle = kTime;
-  kinetic.yTitle = "energy (J)";
-  Panel& change = page.panel(0, 1);
-  change.title = "kinetic + gravitational energy, change since t = 0";
-  change.xTitle = kTime;
-  change.yTitle = "energy (J)";
-  change.legendPlace = Panel::LegendPlace::BottomRight;
   const double end = longestRun(request);
-  kinetic.xRange = change.xRange = std::pair{0.0, end};
+  Panel& kinetic = timePanel(page, 0, "kinetic energy (solid: total, dashed: rotational)", "energy (J)", end);
+  Panel& change = timePanel(page, 1, "kinetic + gravitational energy, change since t = 0", "energy (J)", end);
+  change.legendPlace = Panel::LegendPlace::BottomRight;
   for (std::size_t v = 0; v < request.variants.size(); ++v) {
     const FigureVariant& variant = request.variants[v];
     const FrameEnergies e = readFrameEnergies(variant.directory / "run.h5", gravityOf(variant));
@@ -113,11 +117,7 @@ void drawEnergy(const FigureRequest& request) {
 
 void drawContacts(const FigureRequest& request) {
   ChartPage page("Collisions in progress against time (solid: all, dashed: with a wall)", 1, 1);
-  Panel& panel = page.panel(0, 0);
-  panel.title = "collisions in progress";
-  panel.xTitle = kTime;
-  panel.yTitle = "collisions";
-  panel.xRange = std::pair{0.0, longestRun(request)};
+  Panel& panel = timePanel(page, 0, "collisions in progress", "collisions", longestRun(request));
   for (std::size_t v = 0; v < request.variants.size(); ++v) {
     const auto intervals = readIntervals(request.variants[v]);
     const double until = durationOf(request.variants[v]);
@@ -131,11 +131,8 @@ void drawContacts(const FigureRequest& request) {
 
 void drawCollisionRate(const FigureRequest& request) {
   ChartPage page("Collision rate against time (solid: begun, dashed: ended)", 1, 1);
-  Panel& panel = page.panel(0, 0);
-  panel.title = "collisions per second, " + std::to_string(collisionRateBins) + " bins over each run";
-  panel.xTitle = kTime;
-  panel.yTitle = "rate (1/s)";
-  panel.xRange = std::pair{0.0, longestRun(request)};
+  Panel& panel = timePanel(page, 0, "collisions per second, " + std::to_string(collisionRateBins) + " bins over each run",
+                           "rate (1/s)", longestRun(request));
   for (std::size_t v = 0; v < request.variants.size(); ++v) {
     const double duration = durationOf(request.variants[v]);
     const double width = duration / static_cast<double>(collisionRateBins);
