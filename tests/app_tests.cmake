@@ -25,7 +25,9 @@ fracviz_app_tests(app_tests
   ${CMAKE_CURRENT_LIST_DIR}/test_progress.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_friction_convergence.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_paper_claims.cpp
-  ${PROJECT_SOURCE_DIR}/app/ProgressBar.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/test_slow_run.cpp
+  ${PROJECT_SOURCE_DIR}/app/ProgressBar.cpp
+  ${PROJECT_SOURCE_DIR}/app/SlowRunCheck.cpp)
 
 # The VTK and HDF5 outputs read back with VTK's readers and the HDF5 C API, and the interrupt test.
 fracviz_app_tests(output_tests
