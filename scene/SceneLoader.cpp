@@ -19,6 +19,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -381,7 +382,6 @@ RunSpec parseRun(const json& document, Header& header) {
   checkInitialOverlaps(bodies, run.walls, run.settings.touchTolerance);
   run.spheres = std::move(bodies.spheres);
   run.initial = std::move(bodies.initial);
-  run.resolved = document;
   try {
     buildSimulation(run);  // whatever else the engine's constructor checks
   } catch (const std::invalid_argument& e) {
@@ -624,35 +624,39 @@ SceneSpec parseStudy(const json& document) {
   return scene;
 }
 
-SceneSpec parseScene(const json& document, std::string sourceName) {
+SceneSpec parseScene(json document, std::string sourceName) {
   try {
     JsonReader root(document, "");
     root.expectObject();
     if (document.contains("study")) return parseStudy(document);
-    json base = document;
     std::vector<Variant> variants;
-    if (const auto list = root.optional("variants")) {
-      variants = parseVariants(*list);
-      base.erase("variants");
-    }
-    const auto figures = root.optional("figures");  // read once the runs are known
-    base.erase("figures");
+    if (const auto list = root.optional("variants")) variants = parseVariants(*list);
+    // The document becomes the scene without its variants and figures, in place: a copy of a large
+    // scene's document (tens of MB for 64,000 spheres) is what the loader's peak memory would be.
+    std::optional<json> figuresValue;
+    if (document.contains("figures")) figuresValue = std::move(document["figures"]);
+    document.erase("variants");
+    document.erase("figures");
 
     SceneSpec scene;
     Header header;
     if (variants.empty()) {
-      RunSpec run = parseRun(base, header);
+      RunSpec run = parseRun(document, header);
       run.name = "base";
       run.description = header.description;
+      run.resolved = std::move(document);
       scene.runs.push_back(std::move(run));
     }
-    for (const Variant& v : variants) {
-      json resolved = base;
+    for (std::size_t k = 0; k < variants.size(); ++k) {
+      const Variant& v = variants[k];
+      // The last variant takes the document itself.
+      json resolved = k + 1 == variants.size() ? std::move(document) : document;
       resolved.merge_patch(v.patch);
       try {
         RunSpec run = parseRun(resolved, header);
         run.name = v.name;
         run.description = v.description;
+        run.resolved = std::move(resolved);
         scene.runs.push_back(std::move(run));
       } catch (const SceneError& e) {
         throw SceneError(v.path + " (" + v.name + "): " + e.what());
@@ -660,7 +664,7 @@ SceneSpec parseScene(const json& document, std::string sourceName) {
     }
     scene.name = header.name;
     scene.description = header.description;
-    if (figures) scene.figures = parseFigures(*figures, scene);
+    if (figuresValue) scene.figures = parseFigures(JsonReader(*figuresValue, "figures"), scene);
     return scene;
   } catch (const SceneError& e) {
     throw SceneError(withSource(sourceName, e.what()));
@@ -733,7 +737,7 @@ SceneSpec parseSceneText(const std::string& text, std::string sourceName) {
     if (what.starts_with("[")) what.erase(0, std::min(what.size(), what.find("] ") + 2));
     throw SceneError(withSource(sourceName, "malformed JSON: " + printable(what)));  // it quotes the file
   }
-  return parseScene(document, std::move(sourceName));
+  return parseScene(std::move(document), std::move(sourceName));
 }
 
 }  // namespace fracviz

@@ -31,6 +31,6 @@ SceneSpec parseSceneText(const std::string& text, std::string sourceName);
 
 // Validates an already parsed document. Messages start with `sourceName: ` unless it is empty;
 // an error inside a variant is prefixed `variants[3] (a=1.1): `.
-SceneSpec parseScene(const nlohmann::json& document, std::string sourceName);
+SceneSpec parseScene(nlohmann::json document, std::string sourceName);
 
 }  // namespace fracviz
