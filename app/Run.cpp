@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <set>
@@ -202,7 +203,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
       recorder->close(*world, complete);
       world->streamCollisions(nullptr);
       AtomicFile resolved(dir / "scene.json");
-      resolved.stream() << run.resolved.dump(2) << '\n';
+      resolved.stream() << std::setw(2) << run.resolved << '\n';  // streamed: a large scene is never one string
       resolved.commit();
       summary.add(run, *world, recorder->collisions().tally(), complete);
       summary.write();

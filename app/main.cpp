@@ -342,7 +342,7 @@ int main(int argc, char** argv) {
   options.checkpointOnStop = checkpointEvery > 0 || untilOption->count() > 0;
   if (untilOption->count() > 0) options.until = until;
   options.sceneSource = scenePath;
-  options.sceneText = sceneText;
+  options.sceneText = std::move(sceneText);  // a large scene's text: held once
   options.selection = variants;
   if (restarting) options.resume = &checkpoint;
   draw.outputDir = options.outputDir;

@@ -734,6 +734,9 @@ double PackingWorld::pairNormalVelocity(int i, int j) const {
 
 std::vector<ContactView> PackingWorld::contacts() const {
   std::vector<ContactView> out;
+  // Exactly: a dense packing's views are tens of MB, and growing the vector would hold one and a
+  // half times that at its last reallocation.
+  out.reserve(contactCount() + wallContactCount());
   forEachCollision([&](std::size_t i, std::size_t e, int partner, bool wall, const ContactGeometry& g, double rate) {
     const StepContact& c = wall ? wallContacts_[e] : pairContacts_[e];
     ContactView v;
