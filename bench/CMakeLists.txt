@@ -6,7 +6,7 @@ add_executable(fracviz_fractional_memory_bench fractional_memory_bench.cpp)
 target_link_libraries(fracviz_fractional_memory_bench PRIVATE fracviz_engine fracviz_options)
 # The packing engine alone on a scene, ns per particle-step (bench/dense.sh's fracviz "packing" rows).
 add_executable(fracviz_packing_run packing_run.cpp)
-target_link_libraries(fracviz_packing_run PRIVATE fracviz_engine fracviz_scene fracviz_options)
+target_link_libraries(fracviz_packing_run PRIVATE fracviz_engine fracviz_scene fracviz_collision_csv fracviz_options)
 # FixedStepMemory::advance() alone over records laid out with gaps and prefetched or not, ns per call
 # (docs/performance.md, "Where the fractional law's time goes").
 add_executable(fracviz_record_layout record_layout.cpp)

@@ -17,7 +17,8 @@
 # Usage: bench/dense.sh [--quick] [--n "20 40 60"] [--steps S] [--repeats R] [--cases "..."]
 #                       [--threads "1 2"] [--skin M] [--fractional-n "LIST"] [--fractional-steps S]
 #                       [--exact-n "20"] [--exact-steps S] [--event-n "LIST"] [--fracviz-steps S]
-#                       [--fracviz-repeats R] [--no-build] [--no-lammps] [--report FILE] [--keep DIR]
+#                       [--fracviz-repeats R] [--log held|stream] [--no-build] [--no-lammps] [--report FILE]
+#                       [--keep DIR]
 # Env: BUILD_DIR (default: the release preset's build/release), DENSE_TIMEOUT (seconds per run, default 0 = none).
 { # the whole script is read before it runs, so editing it during a (long) run cannot derail it
 set -euo pipefail
@@ -37,6 +38,7 @@ exact_steps=200
 event_n=""                # the event engine (`fracviz` CLI): off by default, ~2e4 times slower than LAMMPS
 fracviz_steps=5
 fracviz_repeats=""        # default: repeats
+log_mode=held             # the packing runs' collision log: held in memory, or streamed to a file as fracviz does
 build=1
 lammps=1
 report="$root/bench/REPORT.md"
@@ -61,6 +63,7 @@ while [ $# -gt 0 ]; do
     --event-n|--fracviz-n) event_n=$2; shift 2 ;;
     --fracviz-steps) fracviz_steps=$2; shift 2 ;;
     --fracviz-repeats) fracviz_repeats=$2; shift 2 ;;
+    --log) log_mode=$2; shift 2 ;;
     --no-build) build=0; shift ;;
     --no-lammps) lammps=0; shift ;;
     --report) report=$2; shift 2 ;;
@@ -69,6 +72,7 @@ while [ $# -gt 0 ]; do
     *) echo "dense.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
+case $log_mode in held|stream) ;; *) echo "dense.sh: --log must be held or stream, got $log_mode" >&2; exit 2 ;; esac
 fractional_n=${fractional_n:-$n_list}
 fractional_steps=${fractional_steps:-$steps}
 fracviz_repeats=${fracviz_repeats:-$repeats}
@@ -178,6 +182,8 @@ generate() {
 packing_cmd() {
   pcmd=("$packing" "$1/scene/scene.json" --steps "$2" --threads "$3")
   [ -n "$skin" ] && pcmd+=(--skin "$skin")
+  # streamed: the rows go to a file of the run's own, removed once the run is read
+  [ "$log_mode" = stream ] && pcmd+=(--log-file "$1/collisions_$3t.csv")
   return 0
 }
 
@@ -187,7 +193,9 @@ run_packing() {
   local N=$((n * n * n)) status=0 code="packing-${5}t" pcmd
   packing_cmd "$dir" "$s" "$t"
   note_command /usr/bin/time -f '%e %U %S %M' "${pcmd[@]}"
+  rm -f "$dir/collisions_${t}t.csv"  # the run before's (a repeat): --log-file takes a new file
   timed "$dir/time_packing_$t.txt" "${pcmd[@]}" >"$dir/packing_$t.txt" 2>"$dir/packing_$t.err" || status=$?
+  rm -f "$dir/collisions_${t}t.csv"
   local line; line=$(grep -m1 '^packing: ' "$dir/packing_$t.txt" || true)
   if [ $status -ne 0 ] || [ -z "$line" ]; then
     local why="exit $status"; [ $status -eq 124 ] && why="stopped after DENSE_TIMEOUT = $timeout_s s"
@@ -424,7 +432,7 @@ largest=${n_list##* }
   echo "\"cpu\": LAMMPS' loop time times its reported CPU use; packing: user + system time of the process less its setup"
   echo "time, when the steps took 1 s or more (GNU time counts in 10 ms; approximate; at 2 threads it is the sum over"
   echo "both threads, spinning included). Peak RSS: GNU time's maximum resident set size of the whole process (with the"
-  echo "scene loaded: the JSON parse is part of it). Medians over the repeats (count in the last column). Contacts at the end: pair contacts per sphere (2 x pairs / N) and sphere-wall"
+  echo "scene loaded: the JSON parse is part of it). The packing runs' collision log: $( [ "$log_mode" = stream ] && echo "streamed to a file as the rows end, as the fracviz command line writes collisions.csv (--log stream)" || echo "held in memory (the default; --log stream streams it to a file, as the fracviz command line does)" ); LAMMPS keeps none. Medians over the repeats (count in the last column). Contacts at the end: pair contacts per sphere (2 x pairs / N) and sphere-wall"
   echo "contacts. **They differ slightly by definition**: LAMMPS' \`compute contact/atom\` counts every overlapping pair"
   echo "(and a sphere is on a wall when closer to it than its radius); the packing engine counts collisions in progress,"
   echo "and a pair whose force vanished while it still overlaps has ended in fracviz (eq25) but still counts in LAMMPS."
