@@ -52,11 +52,9 @@ std::optional<double> packingEstimate(const RunSpec& run, double from, double bu
     refusal = "its output.localFrame is not written by the packing engine";
     return std::nullopt;
   }
-  RunSpec packing = run;
-  packing.engine = EngineKind::Packing;
   std::unique_ptr<Simulation> world;
-  try {
-    world = buildSimulation(packing, threads);
+  try {  // as buildSimulation would for "engine": {"type": "packing"}, without a copy of the run
+    world = std::make_unique<PackingWorld>(run.spheres, run.walls, run.initial, run.laws, packingSettings(run, threads));
   } catch (const std::exception& e) {
     refusal = e.what();
     return std::nullopt;
