@@ -10,13 +10,14 @@
 #include <vtkColorTransferFunction.h>
 #include <vtkDataArray.h>
 #include <vtkDataObject.h>
+#include <vtkDataSet.h>
 #include <vtkFieldData.h>
 #include <vtkGenericOpenGLRenderWindow.h>
-#include <vtkIdList.h>
+#include <vtkGeometryFilter.h>
 #include <vtkGlyph3D.h>
+#include <vtkIdList.h>
 #include <vtkLookupTable.h>
 #include <vtkPointData.h>
-#include <vtkDataSet.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
@@ -26,7 +27,6 @@
 #include <vtkSphereSource.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
-#include <vtkGeometryFilter.h>
 #include <vtkXMLGenericDataObjectReader.h>
 
 #include <algorithm>
@@ -90,7 +90,7 @@ vtkDataSet* readFrame(vtkXMLGenericDataObjectReader* reader, vtkArrayCalculator*
   }
   vtkDataSet* frame = vtkDataSet::SafeDownCast(speed->GetOutput());
   const char* missing = nullptr;
-  if (!frame || frame->GetNumberOfPoints() < 0) missing = "data set";
+  if (!frame) missing = "data set";
   else if (!frame->GetPointData()->GetArray("radius")) missing = "point array 'radius'";
   else if (!frame->GetPointData()->GetArray("velocity")) missing = "point array 'velocity'";
   else if (!frame->GetFieldData()->GetArray("time")) missing = "field data 'time'";
