@@ -12,7 +12,9 @@ namespace fracviz::render {
 struct FigureVariant {
   std::string name;                 // the variant's name: the legend's label
   std::filesystem::path directory;  // DIR/<variant>/: timeseries.csv, particles.csv, collisions.csv, ...
-  nlohmann::json resolved;          // the variant's resolved scene (its scene.json)
+  // The variant's resolved scene (its scene.json), the run's own: a large scene's document is tens
+  // of MB, so a figure refers to it rather than holding a copy. It outlives the request.
+  const nlohmann::json& resolved;
 };
 
 struct FigureRequest {
