@@ -4,7 +4,8 @@
 # writes both codes' inputs). fracviz is measured with its fixed-step packing engine
 # (engine/packing/PackingWorld.hpp, driver bench/packing_run.cpp: fracviz_packing_run), which times the steps
 # alone as LAMMPS' "Loop time" does. For each n and case, REPEATS rounds that alternate the codes:
-# packing 1 thread, LAMMPS gran/hooke/history, packing 2 threads, LAMMPS pair granular. Cases:
+# packing 1 thread, LAMMPS gran/hooke/history, packing 2 threads, LAMMPS pair granular, and LAMMPS
+# gran/hooke/history on 2 MPI ranks (the two-core comparison with packing 2 threads). Cases:
 #   linear-off        packing 1t and 2t, LAMMPS hooke and granular
 #   linear-on         friction on: each code its own friction model (not the same physics; bench/README.md)
 #   fractional-fast   packing 1t and 2t (LAMMPS has no fractional law), FRACTIONAL_STEPS steps
@@ -17,8 +18,8 @@
 # Usage: bench/dense.sh [--quick] [--n "20 40 60"] [--steps S] [--repeats R] [--cases "..."]
 #                       [--threads "1 2"] [--skin M] [--fractional-n "LIST"] [--fractional-steps S]
 #                       [--exact-n "20"] [--exact-steps S] [--event-n "LIST"] [--fracviz-steps S]
-#                       [--fracviz-repeats R] [--log held|stream] [--no-build] [--no-lammps] [--report FILE]
-#                       [--keep DIR]
+#                       [--fracviz-repeats R] [--log held|stream] [--lammps-ranks "1 2"] [--no-build]
+#                       [--no-lammps] [--report FILE] [--keep DIR]
 # Env: BUILD_DIR (default: the release preset's build/release), DENSE_TIMEOUT (seconds per run, default 0 = none).
 { # the whole script is read before it runs, so editing it during a (long) run cannot derail it
 set -euo pipefail
@@ -41,6 +42,7 @@ fracviz_repeats=""        # default: repeats
 log_mode=held             # the packing runs' collision log: held in memory, or streamed to a file as fracviz does
 build=1
 lammps=1
+lammps_ranks="1 2"        # gran/hooke/history at these MPI rank counts (pair granular at 1 only)
 report="$root/bench/REPORT.md"
 keep=""
 quick=0
@@ -66,6 +68,7 @@ while [ $# -gt 0 ]; do
     --log) log_mode=$2; shift 2 ;;
     --no-build) build=0; shift ;;
     --no-lammps) lammps=0; shift ;;
+    --lammps-ranks) lammps_ranks=$2; shift 2 ;;
     --report) report=$2; shift 2 ;;
     --keep) keep=$2; shift 2 ;;
     -h|--help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
@@ -73,6 +76,9 @@ while [ $# -gt 0 ]; do
   esac
 done
 case $log_mode in held|stream) ;; *) echo "dense.sh: --log must be held or stream, got $log_mode" >&2; exit 2 ;; esac
+for r in $lammps_ranks; do
+  case $r in 1|2) ;; *) echo "dense.sh: --lammps-ranks takes 1 and 2, got $r" >&2; exit 2 ;; esac
+done
 fractional_n=${fractional_n:-$n_list}
 fractional_steps=${fractional_steps:-$steps}
 fracviz_repeats=${fracviz_repeats:-$repeats}
@@ -94,6 +100,7 @@ install_pkg() {  # install_pkg PACKAGE: apt-get as root, else ask for it
 }
 [ -x /usr/bin/time ] || install_pkg time
 if [ "$lammps" = 1 ] && ! command -v lmp >/dev/null; then install_pkg lammps; fi
+if [ "$lammps" = 1 ] && [ "$lammps_ranks" != 1 ] && ! command -v mpirun >/dev/null; then install_pkg openmpi-bin; fi
 
 # --- build: Release packing driver and scene generator (and the fracviz CLI for --event-n) ---------
 targets="fracviz_packing_run fracviz_dense_scene"
@@ -130,7 +137,7 @@ commands=$work/commands.txt
 messages=$work/messages.txt
 : >"$messages"
 cores=$(nproc)             # before OMP_NUM_THREADS, which GNU nproc honours
-export OMP_NUM_THREADS=1   # LAMMPS: one thread, one MPI rank (lmp is run directly); the packing runs get --threads
+export OMP_NUM_THREADS=1   # LAMMPS: one thread per MPI rank; the packing runs get --threads
 load_start=$(cut -d' ' -f1-3 /proc/loadavg)
 started=$(date +%s)
 : >"$work/loads.txt"   # the 1-minute load average at the start of every round
@@ -228,23 +235,29 @@ run_packing() {
   printf '    %s: %s ns/particle-step, %s MB\n' "$code" "$(echo "$line" | sed -n 's/.*ns_per_particle_step=\([^ ]*\).*/\1/p')" "$((rss / 1024))"
 }
 
-# run_lammps DIR n case repeat style: one timed LAMMPS run; the loop time is LAMMPS' own
+# run_lammps DIR n case repeat style [ranks]: one timed LAMMPS run; the loop time is LAMMPS' own.
+# On 2 ranks it runs under mpirun (its code: lammps-STYLE-2r; the peak RSS is the largest rank's).
 run_lammps() {
-  local dir=$1 n=$2 case=$3 rep=$4 style=$5
-  local N=$((n * n * n)) status=0
-  note_line "cd $(quote "$dir/scene") && OMP_NUM_THREADS=1 $(quote /usr/bin/time -f '%e %U %S %M' lmp -nocite -in "scene.$style.lmp" -log "../lammps_$style.log" -screen none)"
-  (cd "$dir/scene" && timed "../time_$style.txt" lmp -nocite -in "scene.$style.lmp" -log "../lammps_$style.log" -screen none) || status=$?
+  local dir=$1 n=$2 case=$3 rep=$4 style=$5 ranks=${6:-1}
+  local N=$((n * n * n)) status=0 code="lammps-$5" tag=$5 launch=()
+  if [ "$ranks" -gt 1 ]; then
+    code="lammps-$style-${ranks}r"; tag="$style-${ranks}r"
+    launch=(mpirun -np "$ranks" --oversubscribe)
+    [ "$(id -u)" -eq 0 ] && launch+=(--allow-run-as-root)
+  fi
+  note_line "cd $(quote "$dir/scene") && OMP_NUM_THREADS=1 $(quote /usr/bin/time -f '%e %U %S %M' "${launch[@]}" lmp -nocite -in "scene.$style.lmp" -log "../lammps_$tag.log" -screen none)"
+  (cd "$dir/scene" && timed "../time_$tag.txt" "${launch[@]}" lmp -nocite -in "scene.$style.lmp" -log "../lammps_$tag.log" -screen none) || status=$?
   if [ $status -ne 0 ]; then
-    local why; why="exit $status ($(grep -m1 ERROR "$dir/lammps_$style.log" || true))"
-    echo "  lammps-$style n=$n $case: $why" >&2
-    row "$n" "$case" "lammps-$style" "$rep" 1 "$steps" nan nan nan nan nan nan nan nan - "$why"
+    local why; why="exit $status ($(grep -m1 ERROR "$dir/lammps_$tag.log" || true))"
+    echo "  $code n=$n $case: $why" >&2
+    row "$n" "$case" "$code" "$rep" "$ranks" "$steps" nan nan nan nan nan nan nan nan - "$why"
     return 0
   fi
-  read -r wall _ _ rss <"$dir/time_$style.txt"
-  # "Loop time of T on 1 procs for S steps with N atoms" (the first: the timed run, not the run 0),
-  # then "P% CPU use with 1 MPI tasks x 1 OpenMP threads", "Neighbor list builds = B"; the thermo line
-  # "S N KE" at the end of the run; the contacts line printed after the run 0
-  awk -v n="$n" -v c="$case" -v r="$rep" -v N="$N" -v S="$steps" -v st="$style" -v wall="$wall" -v rss="$rss" '
+  read -r wall _ _ rss <"$dir/time_$tag.txt"
+  # "Loop time of T on P procs for S steps with N atoms" (the first: the timed run, not the run 0),
+  # then "C% CPU use with P MPI tasks x 1 OpenMP threads" (per task), "Neighbor list builds = B";
+  # the thermo line "S N KE" at the end of the run; the contacts line printed after the run 0
+  awk -v n="$n" -v c="$case" -v r="$rep" -v N="$N" -v S="$steps" -v code="$code" -v P="$ranks" -v wall="$wall" -v rss="$rss" '
     BEGIN { OFS = "\t" }
     /^Loop time of/ { if (!loop) loop = $4; inrun = 0 }
     inrun && $1 == S && NF >= 3 && !ke { ke = $3 }
@@ -252,9 +265,9 @@ run_lammps() {
     /% CPU use with/ && !cpu { cpu = $1; sub("%", "", cpu) }
     /^Neighbor list builds/ && builds == "" { builds = $5 }
     /^contacts: pair contacts per sphere/ { z = $6; sub(",", "", z); w = $9 }
-    END { print n, c, "lammps-" st, r, 1, S, sprintf("%.6g", loop / (N * S) * 1e9), sprintf("%.6g", loop * cpu / 100 / (N * S) * 1e9),
-                rss, sprintf("%.4g", wall - loop), z, w, builds, ke, "-", "-" }' "$dir/lammps_$style.log" >>"$results"
-  printf '    lammps-%s: %s ns/atom-step\n' "$style" "$(tail -n 1 "$results" | cut -f7)"
+    END { print n, c, code, r, P, S, sprintf("%.6g", loop / (N * S) * 1e9), sprintf("%.6g", loop * cpu / 100 * P / (N * S) * 1e9),
+                rss, sprintf("%.4g", wall - loop), z, w, builds, ke, "-", "-" }' "$dir/lammps_$tag.log" >>"$results"
+  printf '    %s: %s ns/atom-step\n' "$code" "$(tail -n 1 "$results" | cut -f7)"
 }
 
 # run_event DIR n case repeat: the event engine (`fracviz` CLI): one timed run at fracviz_steps, one at 1 step
@@ -329,6 +342,9 @@ for n in $n_list; do
       order="$order lammps:$style"
     done
     for t in "$@"; do order="$order packing:$t"; done
+    if [ $run_lm = 1 ]; then
+      for r in $lammps_ranks; do [ "$r" -gt 1 ] && order="$order lammps:hooke:$r"; done
+    fi
     refused=0   # set by run_packing when the engine refuses the scene (friction): no more packing runs here
     rounds=$repeats
     [ $run_ev = 1 ] && [ "$fracviz_repeats" -gt "$rounds" ] && rounds=$fracviz_repeats
@@ -340,6 +356,7 @@ for n in $n_list; do
       for item in $order; do
         case $item in
           packing:*) [ "$refused" = 0 ] && run_packing "$dir" "$n" "$case" "$rep" "${item#packing:}" "$s" ;;
+          lammps:*:*) item=${item#lammps:}; run_lammps "$dir" "$n" "$case" "$rep" "${item%%:*}" "${item#*:}" ;;
           lammps:*) run_lammps "$dir" "$n" "$case" "$rep" "${item#lammps:}" ;;
         esac
       done
@@ -405,7 +422,7 @@ largest=${n_list##* }
   echo "the 1-minute load at the start of the $(wc -l <"$work/loads.txt") rounds: $(sort -g "$work/loads.txt" | awk 'NR == 1 { lo = $1 } { v[NR] = $1 } END { printf "min %s, median %s, max %s", lo, v[int((NR + 1) / 2)], v[NR] }')"
   echo "(the benchmark itself keeps one core busy, two during the 2-thread runs)."
   echo "fracviz at commit $commit ($([ "$dirty" -eq 0 ] && echo "clean tree" || echo "$dirty tracked files modified in the tree")), Release build in $build_dir (${compiler_version:-?});"
-  echo "LAMMPS ${lammps_version:-?} (Debian lammps $lammps_pkg), \`lmp\` run directly: 1 MPI rank, OMP_NUM_THREADS=1."
+  echo "LAMMPS ${lammps_version:-?} (Debian lammps $lammps_pkg), \`lmp\` run directly on 1 MPI rank, and on 2 under \`mpirun\` (lammps-hooke-2r), OMP_NUM_THREADS=1."
   [ "$quick" = 1 ] && echo "**Quick mode**: one small size, few steps, one repeat; not a measurement to quote."
   if [ "$quick" = 0 ] && [ "$n_list" != "20 40 60" ]; then
     echo "**Not the full run** (N = 8,000, 64,000, 216,000): n = $n_list."
@@ -461,12 +478,16 @@ largest=${n_list##* }
   echo "Wall-clock medians. Speedup = packing-1t / packing-2t. fractional / linear: the same n, 1 thread, fractional-fast"
   echo "at $fractional_steps steps against linear-off at $steps (a verdict only for the same step count: the contacts grow as the packing settles)."
   echo "N-scaling: ns/particle-step at N divided by that at N = $((smallest ** 3)); the target is for N = 216,000."
+  echo "lammps-hooke-2r: gran/hooke/history on 2 MPI ranks, beside packing-2t on 2 threads (the two-core comparison). Peak RSS:"
+  echo "GNU time's maximum resident set sizes (for 2 ranks the largest rank's), the target for N >= 64,000; the packing run's"
+  echo "includes its collision log when it is held (--log: $log_mode)."
   echo
   echo "| quantity | N | value | target | verdict |"
   echo "|---|---|---|---|---|"
   awk -F'\t' -v nl="$n_list" -v small="$smallest" -v large="$largest" -v fsteps="$fractional_steps" -v lsteps="$steps" '
-    { v[$1 "\t" $2 "\t" $3] = $6 }
+    { v[$1 "\t" $2 "\t" $3] = $6; rs[$1 "\t" $2 "\t" $3] = $8 }
     function get(n, c, code,   x) { x = n "\t" c "\t" code; return (x in v && v[x] != "nan" && v[x] > 0) ? v[x] : "" }
+    function rss(n, c, code,   x) { x = n "\t" c "\t" code; return (x in rs && rs[x] != "nan" && rs[x] > 0) ? rs[x] : "" }
     function line(what, n, a, b, target, op, lim,   r, verdict) {
       if (a == "" || b == "") { printf "| %s | %d | n/a | %s | n/a |\n", what, n ^ 3, target; return }
       r = a / b
@@ -474,9 +495,14 @@ largest=${n_list##* }
       if (target == "") verdict = ""
       printf "| %s | %d | %.3g | %s | %s |\n", what, n ^ 3, r, target, verdict }
     END { m = split(nl, ns, " ")
-      for (j = 1; j <= m; j++) line("packing-1t / lammps-hooke (linear-off)", ns[j], get(ns[j], "linear-off", "packing-1t"), get(ns[j], "linear-off", "lammps-hooke"), "<= 1.0", "<=", 1.0)
+      for (j = 1; j <= m; j++) line("packing-1t / lammps-hooke (linear-off)", ns[j], get(ns[j], "linear-off", "packing-1t"), get(ns[j], "linear-off", "lammps-hooke"), "<= 0.6", "<=", 0.6)
+      for (j = 1; j <= m; j++) line("packing-1t / lammps-hooke (linear-on: friction)", ns[j], get(ns[j], "linear-on", "packing-1t"), get(ns[j], "linear-on", "lammps-hooke"), "<= 1.0", "<=", 1.0)
       for (j = 1; j <= m; j++) line("packing-2t / lammps-hooke (linear-off)", ns[j], get(ns[j], "linear-off", "packing-2t"), get(ns[j], "linear-off", "lammps-hooke"), "", "<=", 1.0)
+      for (j = 1; j <= m; j++) line("packing-2t / lammps-hooke-2r (linear-off)", ns[j], get(ns[j], "linear-off", "packing-2t"), get(ns[j], "linear-off", "lammps-hooke-2r"), "<= 0.7", "<=", 0.7)
+      for (j = 1; j <= m; j++) line("packing-2t / lammps-hooke-2r (linear-on: friction)", ns[j], get(ns[j], "linear-on", "packing-2t"), get(ns[j], "linear-on", "lammps-hooke-2r"), "<= 0.7", "<=", 0.7)
       for (j = 1; j <= m; j++) line("2-thread speedup (linear-off)", ns[j], get(ns[j], "linear-off", "packing-1t"), get(ns[j], "linear-off", "packing-2t"), ">= 1.6", ">=", 1.6)
+      for (j = 1; j <= m; j++) line("2-thread speedup (linear-on: friction)", ns[j], get(ns[j], "linear-on", "packing-1t"), get(ns[j], "linear-on", "packing-2t"), ">= 1.7", ">=", 1.7)
+      for (j = 1; j <= m; j++) line("peak RSS packing-1t / lammps-hooke (linear-off)", ns[j], rss(ns[j], "linear-off", "packing-1t"), rss(ns[j], "linear-off", "lammps-hooke"), ns[j] ^ 3 >= 64000 ? "<= 1.5" : "", "<=", 1.5)
       for (j = 1; j <= m; j++) if (get(ns[j], "fractional-fast", "packing-1t") != "")
         line("2-thread speedup (fractional-fast)", ns[j], get(ns[j], "fractional-fast", "packing-1t"), get(ns[j], "fractional-fast", "packing-2t"), ">= 1.6", ">=", 1.6)
       for (j = 1; j <= m; j++)
