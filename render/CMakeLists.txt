@@ -10,7 +10,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
 find_package(nlohmann_json 3 REQUIRED)
 
 add_library(fracviz_render STATIC OffscreenContext.cpp ResultTable.cpp ChartPage.cpp PairTrace.cpp
-  TwoBodyFigures.cpp ColumnFigure.cpp VelocityFigure.cpp TimelineFigure.cpp RunPlots.cpp Figures.cpp)
+  TwoBodyFigures.cpp ColumnFigure.cpp VelocityFigure.cpp TimelineFigure.cpp CollisionIntervals.cpp RunPlots.cpp Figures.cpp)
 target_include_directories(fracviz_render PUBLIC ${PROJECT_SOURCE_DIR})
 # OSMesa first: its GL symbols must win over libGL's that VTK links (see OffscreenContext.cpp).
 target_link_libraries(fracviz_render

@@ -3,6 +3,8 @@
 // resolved scenes) and where the picture and the CSV of its numbers go (docs/figures.md).
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -15,6 +17,9 @@ struct FigureVariant {
   // The variant's resolved scene (its scene.json), the run's own: a large scene's document is tens
   // of MB, so a figure refers to it rather than holding a copy. It outlives the request.
   const nlohmann::json& resolved;
+
+  // time.duration of its scene, s.
+  double duration() const { return resolved.at("time").at("duration").get<double>(); }
 };
 
 struct FigureRequest {
@@ -26,6 +31,15 @@ struct FigureRequest {
   std::filesystem::path png;            // DIR/figures/<name>.png
   std::filesystem::path csv;            // DIR/figures/<name>.csv: the numbers the picture shows
   int width = 1600, height = 1000;      // pixels
+
+  // Variant `v`'s legend label.
+  const std::string& label(std::size_t v) const { return labels.empty() ? variants[v].name : labels[v]; }
+  // The longest of its variants' runs, s: where a time axis ends.
+  double longestRun() const {
+    double end = 0;
+    for (const FigureVariant& v : variants) end = std::max(end, v.duration());
+    return end;
+  }
 };
 
 }  // namespace fracviz::render

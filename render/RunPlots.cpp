@@ -1,7 +1,7 @@
 #include "render/RunPlots.hpp"
 
 #include "render/ChartPage.hpp"
-#include "render/ResultTable.hpp"
+#include "render/CollisionIntervals.hpp"
 #include "results/FrameEnergies.hpp"
 
 #include <algorithm>
@@ -16,19 +16,6 @@ namespace fracviz::render {
 namespace {
 
 const std::string kTime = "time (s)";
-
-std::string labelOf(const FigureRequest& request, std::size_t v) {
-  return request.labels.empty() ? request.variants[v].name : request.labels[v];
-}
-
-double durationOf(const FigureVariant& v) { return v.resolved.at("time").at("duration").get<double>(); }
-
-// The longest run of the figure: where its time axes end.
-double longestRun(const FigureRequest& request) {
-  double end = 0;
-  for (const auto& v : request.variants) end = std::max(end, durationOf(v));
-  return end;
-}
 
 Vec3 gravityOf(const FigureVariant& v) {
   if (!v.resolved.contains("gravity")) return Vec3::Zero();
@@ -46,27 +33,11 @@ Panel& timePanel(ChartPage& page, int column, std::string title, std::string yTi
   return panel;
 }
 
-// A collision's interval: [begin, end), a collision still going at the run's end lasting to it.
-struct Interval {
-  double begin, end;
-  bool withWall;
-  bool finished;  // false: still going when the run ended
-};
-
-std::vector<Interval> readIntervals(const FigureVariant& v) {
-  const auto table = ResultTable::read(v.directory / "collisions.csv");
-  const auto begin = table.numbers("t_begin"), end = table.numbers("t_end"), wall = table.numbers("with_wall");
-  const double runEnd = durationOf(v);
-  std::vector<Interval> out;
-  for (std::size_t i = 0; i < table.rows(); ++i) out.push_back({begin[i], std::isnan(end[i]) ? runEnd : end[i], wall[i] != 0, !std::isnan(end[i])});
-  return out;
-}
-
 // The number of intervals in progress as a step function from 0 to `until`: a point before and
 // after every instant where the count changes (a begin and an end at one instant are one step).
-Series inProgress(const std::vector<Interval>& intervals, bool wallsOnly, double until, Series s) {
+Series inProgress(const std::vector<CollisionInterval>& intervals, bool wallsOnly, double until, Series s) {
   std::vector<std::pair<double, int>> changes;
-  for (const Interval& c : intervals)
+  for (const CollisionInterval& c : intervals)
     if (!wallsOnly || c.withWall) {
       changes.push_back({c.begin, +1});
       if (c.end < until) changes.push_back({c.end, -1});
@@ -93,16 +64,16 @@ Series inProgress(const std::vector<Interval>& intervals, bool wallsOnly, double
 
 void drawEnergy(const FigureRequest& request) {
   ChartPage page("Energy against time", 1, 2);
-  const double end = longestRun(request);
+  const double end = request.longestRun();
   Panel& kinetic = timePanel(page, 0, "kinetic energy (solid: total, dashed: rotational)", "energy (J)", end);
   Panel& change = timePanel(page, 1, "kinetic + gravitational energy, change since t = 0", "energy (J)", end);
   change.legendPlace = Panel::LegendPlace::BottomRight;
   for (std::size_t v = 0; v < request.variants.size(); ++v) {
     const FigureVariant& variant = request.variants[v];
     const FrameEnergies e = readFrameEnergies(variant.directory / "run.h5", gravityOf(variant));
-    Series total{labelOf(request, v) + " total", e.time, {}, categoryColour(v)};
-    Series rotational{labelOf(request, v) + " rotational", e.time, e.rotational, categoryColour(v), true};
-    Series mechanical{labelOf(request, v), e.time, {}, categoryColour(v)};
+    Series total{request.label(v) + " total", e.time, {}, categoryColour(v)};
+    Series rotational{request.label(v) + " rotational", e.time, e.rotational, categoryColour(v), true};
+    Series mechanical{request.label(v), e.time, {}, categoryColour(v)};
     for (std::size_t k = 0; k < e.time.size(); ++k) {
       total.y.push_back(e.translational[k] + e.rotational[k]);
       mechanical.y.push_back(total.y[k] + e.potential[k] - (total.y[0] + e.potential[0]));
@@ -117,13 +88,13 @@ void drawEnergy(const FigureRequest& request) {
 
 void drawContacts(const FigureRequest& request) {
   ChartPage page("Collisions in progress against time (solid: all, dashed: with a wall)", 1, 1);
-  Panel& panel = timePanel(page, 0, "collisions in progress", "collisions", longestRun(request));
+  Panel& panel = timePanel(page, 0, "collisions in progress", "collisions", request.longestRun());
   for (std::size_t v = 0; v < request.variants.size(); ++v) {
-    const auto intervals = readIntervals(request.variants[v]);
-    const double until = durationOf(request.variants[v]);
-    panel.series.push_back(inProgress(intervals, false, until, Series{labelOf(request, v), {}, {}, categoryColour(v)}));
+    const auto intervals = readCollisionIntervals(request.variants[v]);
+    const double until = request.variants[v].duration();
+    panel.series.push_back(inProgress(intervals, false, until, Series{request.label(v), {}, {}, categoryColour(v)}));
     panel.series.push_back(
-        inProgress(intervals, true, until, Series{labelOf(request, v) + " with walls", {}, {}, categoryColour(v), true}));
+        inProgress(intervals, true, until, Series{request.label(v) + " with walls", {}, {}, categoryColour(v), true}));
   }
   page.writeCsv(request.csv);
   page.drawPng(request.png, request.width, request.height);
@@ -132,16 +103,16 @@ void drawContacts(const FigureRequest& request) {
 void drawCollisionRate(const FigureRequest& request) {
   ChartPage page("Collision rate against time (solid: begun, dashed: ended)", 1, 1);
   Panel& panel = timePanel(page, 0, "collisions per second, " + std::to_string(collisionRateBins) + " bins over each run",
-                           "rate (1/s)", longestRun(request));
+                           "rate (1/s)", request.longestRun());
   for (std::size_t v = 0; v < request.variants.size(); ++v) {
-    const double duration = durationOf(request.variants[v]);
+    const double duration = request.variants[v].duration();
     const double width = duration / static_cast<double>(collisionRateBins);
     // The last bin is closed: a collision begun or ended at the run's very end counts in it.
     const auto binOf = [&](double t) {
       return static_cast<std::size_t>(std::clamp(std::floor(t / width), 0.0, double(collisionRateBins - 1)));
     };
     std::vector<std::size_t> begun(collisionRateBins, 0), ended(collisionRateBins, 0);
-    for (const Interval& c : readIntervals(request.variants[v])) {
+    for (const CollisionInterval& c : readCollisionIntervals(request.variants[v])) {
       ++begun[binOf(c.begin)];
       if (c.finished) ++ended[binOf(c.end)];
     }
@@ -154,8 +125,8 @@ void drawCollisionRate(const FigureRequest& request) {
       }
       return s;
     };
-    panel.series.push_back(outline(begun, Series{labelOf(request, v) + " begun", {}, {}, categoryColour(v)}));
-    panel.series.push_back(outline(ended, Series{labelOf(request, v) + " ended", {}, {}, categoryColour(v), true}));
+    panel.series.push_back(outline(begun, Series{request.label(v) + " begun", {}, {}, categoryColour(v)}));
+    panel.series.push_back(outline(ended, Series{request.label(v) + " ended", {}, {}, categoryColour(v), true}));
   }
   page.writeCsv(request.csv);
   page.drawPng(request.png, request.width, request.height);

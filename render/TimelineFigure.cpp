@@ -1,10 +1,9 @@
 #include "render/TimelineFigure.hpp"
 
 #include "render/ChartPage.hpp"
-#include "render/ResultTable.hpp"
+#include "render/CollisionIntervals.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <map>
 
 namespace fracviz::render {
@@ -16,25 +15,17 @@ struct Segment {
   double begin, end;
 };
 
+// A collision still going when the run ended is drawn to the end of the run.
 std::vector<Segment> readSegments(const FigureVariant& variant) {
-  const auto table = ResultTable::read(variant.directory / "collisions.csv");
-  const auto first = table.numbers("first"), second = table.numbers("second"), wall = table.numbers("with_wall"),
-             begin = table.numbers("t_begin"), end = table.numbers("t_end");
-  // A collision still going when the run ended is drawn to the end of the run.
-  const double runEnd = variant.resolved.at("time").at("duration").get<double>();
   std::vector<Segment> out;
-  for (std::size_t i = 0; i < table.rows(); ++i) {
-    const std::string pair = std::to_string(std::lround(first[i])) + (wall[i] != 0 ? "-w" : "-") +
-                             std::to_string(std::lround(second[i]));
-    out.push_back({pair, begin[i], std::isnan(end[i]) ? runEnd : end[i]});
-  }
+  for (const CollisionInterval& c : readCollisionIntervals(variant))
+    out.push_back({std::to_string(c.first) + (c.withWall ? "-w" : "-") + std::to_string(c.second), c.begin, c.end});
   return out;
 }
 
 }  // namespace
 
 void drawTimeline(const FigureRequest& request) {
-  const auto label = [&](std::size_t v) { return request.labels.empty() ? request.variants[v].name : request.labels[v]; };
   std::vector<std::vector<Segment>> segments;
   for (const auto& v : request.variants) segments.push_back(readSegments(v));
 
@@ -51,22 +42,20 @@ void drawTimeline(const FigureRequest& request) {
   const auto rows = static_cast<double>(firstContact.size());
   for (std::size_t i = 0; i < firstContact.size(); ++i) row[firstContact[i].second] = rows - static_cast<double>(i);
 
-  ChartPage page("Fig. 8: collisional time of each pair (dashed: " + label(0) + ", solid: " + label(1) + ")", 1, 1);
+  ChartPage page("Fig. 8: collisional time of each pair (dashed: " + request.label(0) + ", solid: " + request.label(1) + ")", 1, 1);
   Panel& panel = page.panel(0, 0);
   panel.title = "collisions in progress";
   panel.xTitle = "time (s)";
   panel.yTitle = "pair";
   panel.yRange = {0.3, rows + 0.7};
-  double runEnd = 0;
-  for (const auto& v : request.variants) runEnd = std::max(runEnd, v.resolved.at("time").at("duration").get<double>());
-  panel.xRange = {0.0, runEnd};
+  panel.xRange = {0.0, request.longestRun()};
   for (const auto& [pair, at] : row) panel.yTicks.push_back({at, pair});
   std::sort(panel.yTicks.begin(), panel.yTicks.end());
   // The two variants a little apart on each pair's row, so a segment of one never hides the other.
   const std::array<double, 2> offset{+0.12, -0.12};
   const std::array<Rgb, 2> colour{Rgb{55, 126, 184}, Rgb{228, 26, 28}};
   for (std::size_t v = 0; v < segments.size(); ++v) {
-    Series s{label(v), {}, {}, colour[v], v == 0};
+    Series s{request.label(v), {}, {}, colour[v], v == 0};
     s.segments = true;
     for (const auto& seg : segments[v]) {
       const double y = row[seg.pair] + offset[v];

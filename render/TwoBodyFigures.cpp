@@ -19,10 +19,6 @@ struct Curve {
   PairTrace trace;
 };
 
-std::string labelOf(const FigureRequest& request, std::size_t i) {
-  return request.labels.empty() ? request.variants[i].name : request.labels[i];
-}
-
 // The conversion degree a of a fractional-law variant (validated by the scene loader).
 double conversionDegree(const FigureVariant& v) { return v.resolved.at("laws").at("spheres").at("a").get<double>(); }
 
@@ -33,7 +29,7 @@ const std::array<std::string, 3> kGroupTitles{"a < 0", "0 <= a <= 1", "a > 1"};
 std::array<std::vector<Curve>, 3> groupedCurves(const FigureRequest& request) {
   std::vector<std::pair<double, Curve>> all;
   for (std::size_t i = 0; i < request.variants.size(); ++i)
-    all.push_back({conversionDegree(request.variants[i]), Curve{labelOf(request, i), readPairTrace(request.variants[i])}});
+    all.push_back({conversionDegree(request.variants[i]), Curve{request.label(i), readPairTrace(request.variants[i])}});
   std::stable_sort(all.begin(), all.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
   std::array<std::vector<Curve>, 3> groups;
   for (auto& [a, curve] : all) groups[static_cast<std::size_t>(groupOf(a))].push_back(std::move(curve));
@@ -155,7 +151,7 @@ void drawMaps(const FigureRequest& request) {
 void drawLaws(const FigureRequest& request) {
   std::vector<Curve> curves;
   for (std::size_t i = 0; i < request.variants.size(); ++i)
-    curves.push_back(Curve{labelOf(request, i), readPairTrace(request.variants[i])});
+    curves.push_back(Curve{request.label(i), readPairTrace(request.variants[i])});
   ChartPage page("Fig. 4: two-body collision, the five laws of Table 1", 1, 3);
   const double until = windowEnd(curves);
   const std::array<std::string, 3> titles{"overlap", "relative velocity", "force"};

@@ -10,9 +10,7 @@ namespace fracviz::render {
 
 void drawVelocities(const FigureRequest& request) {
   const std::string who = "particle " + std::to_string(request.particle);
-  ChartPage page("Fig. 7: velocities of " + who + " (dashed: " +
-                     (request.labels.empty() ? request.variants[0].name : request.labels[0]) + ", solid: " +
-                     (request.labels.empty() ? request.variants[1].name : request.labels[1]) + ")",
+  ChartPage page("Fig. 7: velocities of " + who + " (dashed: " + request.label(0) + ", solid: " + request.label(1) + ")",
                  1, 2);
   const std::array<Rgb, 3> componentColour{Rgb{228, 26, 28}, Rgb{77, 175, 74}, Rgb{55, 126, 184}};
   const std::array<const char*, 3> axes{"x", "y", "z"};
@@ -26,7 +24,7 @@ void drawVelocities(const FigureRequest& request) {
 
   for (std::size_t v = 0; v < request.variants.size(); ++v) {
     const FigureVariant& variant = request.variants[v];
-    const std::string label = request.labels.empty() ? variant.name : request.labels[v];
+    const std::string& label = request.label(v);
     const auto table = ResultTable::read(variant.directory / "particles.csv");
     const auto time = table.numbers("time"), id = table.numbers("id");
     for (std::size_t c = 0; c < 3; ++c) {
