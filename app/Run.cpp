@@ -10,7 +10,6 @@
 #include "results/SummaryWriter.hpp"
 #include "scene/WorldBuilder.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
@@ -32,11 +31,6 @@ std::string shortNumber(double t) {
 }
 
 constexpr double timeSlack = 1e-9;  // as FrameSchedule: step times reach multiples of T within round-off
-
-// The event engine's pace is judged after 2 s on a variant, and once more after 20 s (the spheres
-// may not have met yet at the first look); a projection past a minute is warned about, once
-// (app/SlowRunCheck.hpp).
-constexpr double firstPaceProbe = 2.0, lastPaceProbe = 20.0, slowRunLimitSeconds = 60.0;
 
 // The first multiple of `every` after `t`.
 double nextMultiple(double t, double every) { return (std::floor(t / every + timeSlack) + 1) * every; }
@@ -158,9 +152,7 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
       double nextCheckpoint =
           options.checkpointEvery > 0 ? nextMultiple(world->time(), options.checkpointEvery) : run.duration * 2 + 1;
       const double tolerance = run.settings.locateTolerance * run.settings.timeStep;  // as World::advanceTo
-      const auto started = std::chrono::steady_clock::now();
-      const double startedAt = world->time();
-      double nextPaceProbe = run.engine == EngineKind::Event ? firstPaceProbe : -1;  // -1: no more
+      SlowRunWatch slowRun(run, world->time(), options.threads);
       while (world->time() < run.duration - tolerance) {
         untilReached = world->time() >= options.until - timeSlack * std::abs(options.until);
         if (options.stopRequested() || untilReached) {
@@ -169,21 +161,9 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
         }
         world->step();
         reportOverlapsBeyondRadius(run, *world, warnedPairs, bar);
-        if (nextPaceProbe > 0) {
-          const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-          if (wall >= nextPaceProbe) {
-            nextPaceProbe = nextPaceProbe < lastPaceProbe ? lastPaceProbe : -1;
-            const RunPace pace{wall, startedAt, world->time(), run.duration};
-            if (projectedSeconds(pace) > slowRunLimitSeconds) {
-              nextPaceProbe = -1;
-              std::string refusal;
-              const auto packing = packingEstimate(run, world->time(), 0.2, options.threads, refusal);
-              if (const auto warning = slowRunWarning(run.name, pace, slowRunLimitSeconds, packing, refusal)) {
-                bar.clear();
-                std::cerr << "fracviz: warning: " << *warning << '\n';
-              }
-            }
-          }
+        if (const auto warning = slowRun.afterStep(world->time())) {
+          bar.clear();
+          std::cerr << "fracviz: warning: " << *warning << '\n';
         }
         if (world->time() >= nextCheckpoint - timeSlack * options.checkpointEvery &&
             world->time() < run.duration - tolerance) {

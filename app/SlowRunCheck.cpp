@@ -11,6 +11,11 @@
 
 namespace fracviz {
 
+namespace {
+constexpr double firstPaceProbe = 2.0, lastPaceProbe = 20.0, slowRunLimitSeconds = 60.0;  // wall seconds
+constexpr double packingProbeSeconds = 0.2;
+}  // namespace
+
 double projectedSeconds(const RunPace& pace) {
   const double done = pace.simulatedTo - pace.simulatedFrom;
   if (!(done > 0)) return std::numeric_limits<double>::infinity();
@@ -53,8 +58,8 @@ std::optional<double> packingEstimate(const RunSpec& run, double from, double bu
     return std::nullopt;
   }
   std::unique_ptr<Simulation> world;
-  try {  // as buildSimulation would for "engine": {"type": "packing"}, without a copy of the run
-    world = std::make_unique<PackingWorld>(run.spheres, run.walls, run.initial, run.laws, packingSettings(run, threads));
+  try {
+    world = buildPackingWorld(run, threads);
   } catch (const std::exception& e) {
     refusal = e.what();
     return std::nullopt;
@@ -72,6 +77,23 @@ std::optional<double> packingEstimate(const RunSpec& run, double from, double bu
   if (steps == 0) return 0.0;
   const double stepsLeft = std::max(0.0, (run.duration - from) / run.settings.timeStep);
   return elapsed / static_cast<double>(steps) * stepsLeft;
+}
+
+SlowRunWatch::SlowRunWatch(const RunSpec& run, double startedAt, int threads)
+    : run_(run), threads_(threads), started_(std::chrono::steady_clock::now()), startedAt_(startedAt),
+      nextProbe_(run.engine == EngineKind::Event ? firstPaceProbe : -1) {}
+
+std::optional<std::string> SlowRunWatch::afterStep(double t) {
+  if (nextProbe_ < 0) return std::nullopt;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  if (wall < nextProbe_) return std::nullopt;
+  nextProbe_ = nextProbe_ < lastPaceProbe ? lastPaceProbe : -1;
+  const RunPace pace{wall, startedAt_, t, run_.duration};
+  if (!(projectedSeconds(pace) > slowRunLimitSeconds)) return std::nullopt;
+  nextProbe_ = -1;
+  std::string refusal;
+  const auto packing = packingEstimate(run_, t, packingProbeSeconds, threads_, refusal);
+  return slowRunWarning(run_.name, pace, slowRunLimitSeconds, packing, refusal);
 }
 
 }  // namespace fracviz

@@ -6,6 +6,7 @@
 // engine, timed on the same scene for a moment, would take.
 #include "scene/Scene.hpp"
 
+#include <chrono>
 #include <optional>
 #include <string>
 
@@ -32,6 +33,24 @@ std::optional<std::string> slowRunWarning(const std::string& variantName, const 
 // packing engine cannot run the scene (its message).
 std::optional<double> packingEstimate(const RunSpec& run, double from, double budgetSeconds, int threads,
                                       std::string& refusal);
+
+// A variant watched as it runs: on the event engine its pace is judged after 2 s and once more
+// after 20 s (the spheres may not have met yet at the first look), and the first projection past a
+// minute gives the warning, once. On the packing engine it never warns.
+class SlowRunWatch {
+ public:
+  // `startedAt`: the simulated time of the variant's first step (a restart: the checkpoint's).
+  SlowRunWatch(const RunSpec& run, double startedAt, int threads);
+  // After each step, at simulated time `t`: the warning when it is due, else nothing.
+  std::optional<std::string> afterStep(double t);
+
+ private:
+  const RunSpec& run_;
+  int threads_;
+  std::chrono::steady_clock::time_point started_;
+  double startedAt_;
+  double nextProbe_;  // wall seconds since started_; negative: no more
+};
 
 // "2.0 s", "7.1 min", "3.2 h": a duration for a message.
 std::string durationText(double seconds);

@@ -17,9 +17,12 @@ PackingSettings packingSettings(const RunSpec& run, int threads) {
   return s;
 }
 
+std::unique_ptr<PackingWorld> buildPackingWorld(const RunSpec& run, int threads) {
+  return std::make_unique<PackingWorld>(run.spheres, run.walls, run.initial, run.laws, packingSettings(run, threads));
+}
+
 std::unique_ptr<Simulation> buildSimulation(const RunSpec& run, int threads) {
-  if (run.engine == EngineKind::Packing)
-    return std::make_unique<PackingWorld>(run.spheres, run.walls, run.initial, run.laws, packingSettings(run, threads));
+  if (run.engine == EngineKind::Packing) return buildPackingWorld(run, threads);
   return buildWorld(run);
 }
 

@@ -12,6 +12,7 @@ namespace fracviz {
 // threads: the packing engine's thread count (0: OpenMP's default, OMP_NUM_THREADS); World has one.
 std::unique_ptr<Simulation> buildSimulation(const RunSpec& run, int threads = 0);
 std::unique_ptr<World> buildWorld(const RunSpec& run);  // the event engine, whatever run.engine says
+std::unique_ptr<PackingWorld> buildPackingWorld(const RunSpec& run, int threads);  // the packing engine, whatever run.engine says
 PackingSettings packingSettings(const RunSpec& run, int threads);
 
 }  // namespace fracviz
