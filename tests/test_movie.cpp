@@ -1,6 +1,7 @@
 // --movie (docs/output-format.md, "movie.ogv"): the pictures' times, and a movie written by the
 // fracviz binary decoded by FFmpeg's libavformat and libavcodec, which know nothing of VTK.
 #include "render/FrameMovie.hpp"
+#include "RunFracviz.hpp"
 #include "TempDir.hpp"
 
 #include <catch2/catch.hpp>
@@ -11,10 +12,7 @@ extern "C" {
 #include <libavutil/log.h>
 }
 
-#include <sys/wait.h>
-
 #include <cstdint>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -26,12 +24,6 @@ using fracviz::render::uniformTimeFrames;
 namespace {
 
 const fs::path sourceDir = FRACVIZ_SOURCE_DIR;
-
-int runFracviz(const std::string& arguments) {
-  const std::string command = std::string("'") + FRACVIZ_EXE + "' " + arguments + " >/dev/null 2>&1 </dev/null";
-  const int status = std::system(command.c_str());
-  return status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 // What a decoder sees in a movie file.
 struct Decoded {
@@ -106,8 +98,12 @@ TEST_CASE("a movie samples the run at evenly spaced times, each the frame neares
 TEST_CASE("fracviz --movie writes <variant>/movie.ogv, which decodes to the expected pictures", "[movie]") {
   TempDir tmp;
   const fs::path out = tmp.path() / "out";
-  const std::string scene = "'" + (sourceDir / "tests" / "scenes" / "box3d.json").string() + "'";
-  REQUIRE(runFracviz(scene + " -q --no-figures --movie --frame-size 320x240 -o '" + out.string() + "'") == 0);
+  const std::string scene = (sourceDir / "tests" / "scenes" / "box3d.json").string();
+  const auto run = [&](std::vector<std::string> args) {
+    args.insert(args.begin(), {scene, "-q", "--no-figures", "-o", out.string()});
+    return fracviz_test::fracviz(args, tmp.path()).exitCode;
+  };
+  REQUIRE(run({"--movie", "--frame-size", "320x240"}) == 0);
   const fs::path movie = out / "base" / "movie.ogv";
   REQUIRE(fs::is_regular_file(movie));
   CHECK_FALSE(fs::exists(out / "base" / "movie.ogv.partial"));
@@ -126,8 +122,7 @@ TEST_CASE("fracviz --movie writes <variant>/movie.ogv, which decodes to the expe
   CHECK(all.pictures.front() != all.pictures.back());  // the spheres moved, the clock ran
 
   SECTION("--movie-frames sets the number of pictures; --draw-only draws it from the results") {
-    REQUIRE(runFracviz(scene + " -q --no-figures --draw-only --movie --movie-frames 12 --frame-size 330x250 -o '" +
-                       out.string() + "'") == 0);
+    REQUIRE(run({"--draw-only", "--movie", "--movie-frames", "12", "--frame-size", "330x250"}) == 0);
     const Decoded twelve = decode(movie);
     CHECK(twelve.pictures.size() == 12);
     CHECK(twelve.width == 330);  // not a multiple of 16: the encoder pads, the decoder crops
@@ -138,7 +133,7 @@ TEST_CASE("fracviz --movie writes <variant>/movie.ogv, which decodes to the expe
     std::ofstream(precious) << "the user's own";
     fs::remove(movie);
     fs::create_symlink(precious, out / "base" / "movie.ogv.partial");
-    CHECK(runFracviz(scene + " -q --no-figures --draw-only --movie -o '" + out.string() + "'") == 1);
+    CHECK(run({"--draw-only", "--movie"}) == 1);
     std::ifstream in(precious);
     std::string text;
     std::getline(in, text);
