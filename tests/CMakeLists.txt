@@ -18,6 +18,7 @@ add_executable(engine_tests
   test_complete_elliptic_integrals.cpp
   test_friction_functions.cpp
   test_friction.cpp
+  test_held_contacts.cpp
   test_checkpoint_state.cpp
   test_fast_memory.cpp
   test_fixed_step_memory.cpp

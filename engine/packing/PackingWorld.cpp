@@ -123,7 +123,8 @@ constexpr std::size_t prefetchAhead = 4;
 
 // The tangential loads of a collision with friction at the normal force R > 0, as World::evaluate:
 // torsion-sliding (eq36, eq41, eq42) while it slides; else eq40's torsion and eq44's resistance,
-// and it waits for its constraint force (PackingWorld::holdRollingContacts): returns false. A slip
+// with the tangential force of the last step until its constraint force is known
+// (PackingWorld::holdRollingContacts): returns false. A slip
 // inside eq47's ramp, or one that reversed since the last step, rolls from this step on (World
 // locates that inside the step: its Stick event).
 bool tangentialLoads(PackingFriction& f, const FrictionParameters& p, const ContactGeometry& g, const Vec3& vi,
@@ -149,8 +150,7 @@ bool tangentialLoads(PackingFriction& f, const FrictionParameters& p, const Cont
     return true;
   }
   const Vec3 torque = heldTorsionTorque(p, g, k, R, stop) + resistance;
-  load = TangentialLoad{Vec3::Zero(), torque, -torque};
-  f.force = Vec3::Zero();  // until its constraint force
+  load = TangentialLoad{f.force, g.branchI.cross(f.force) + torque, g.branchJ.cross(-f.force) - torque};
   return false;
 }
 
@@ -213,7 +213,10 @@ PackingWorld::PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls,
   beyondRadiusByThread_.resize(static_cast<std::size_t>(threads_));
   sphereFriction_ = laws_.sphereFriction.enabled();
   wallFriction_ = laws_.wallFriction.enabled();
-  if (sphereFriction_ || wallFriction_) constraintsByChunk_.resize(static_cast<std::size_t>((n + frictionChunk - 1) / frictionChunk));
+  if (sphereFriction_ || wallFriction_) {
+    constraintsByChunk_.resize(static_cast<std::size_t>((n + frictionChunk - 1) / frictionChunk));
+    heldContacts_.assign(spheres_.size(), 0);
+  }
   startTime_ = state_.t;
   acceleration_.setZero(3, n);
   angularAcceleration_.setZero(3, n);
@@ -267,6 +270,12 @@ void PackingWorld::sizeForces() {
   if (sphereFriction_) {
     pairTorqueI_.setZero(3, entries);
     pairTorqueJ_.setZero(3, entries);
+    pairHeld_.assign(neighbours_.pairCount(), 0);
+  }
+  if (sphereFriction_ || wallFriction_) {
+    const auto wallEntries = static_cast<Eigen::Index>(neighbours_.wallPairCount());
+    wallForce_.setZero(3, wallEntries);
+    wallTorque_.setZero(3, wallEntries);
   }
 }
 
@@ -338,18 +347,21 @@ bool PackingWorld::computeAccelerations(bool kick) {
         if (sphereFriction_) {
           PackingFriction& f = pairFrictions_[e];
           TangentialLoad load;
+          std::uint8_t held = 0;
           if (status != Active) {
             f = PackingFriction{};  // ended, or no collision: the next one starts afresh
           } else if (R > 0) {
             const ContactGeometry g = sphereSphere(xi, ri, x.col(jj), radius_[j]);
             const RotationalStop stop = rotationalStop(spheres_[i].inertia, spheres_[j].inertia, settings_.timeStep);
-            if (tangentialLoads(f, laws_.sphereFriction, g, vi, w.col(ii), v.col(jj), w.col(jj), R, stop, load))
-              force += load.force;
-            else
+            if (!tangentialLoads(f, laws_.sphereFriction, g, vi, w.col(ii), v.col(jj), w.col(jj), R, stop, load)) {
               constraints->pairs.push_back(PackingConstraint{static_cast<int>(i), jj, e, g, R});
+              held = 1;
+            }
+            force += load.force;
           } else {
             f.force = Vec3::Zero();
           }
+          pairHeld_[e] = held;
           pairTorqueI_.col(static_cast<Eigen::Index>(e)) = load.torqueI;
           pairTorqueJ_.col(static_cast<Eigen::Index>(e)) = load.torqueJ;
         }
@@ -371,13 +383,8 @@ bool PackingWorld::computeAccelerations(bool kick) {
       finite = finite && v.col(ii).allFinite() && (!friction || w.col(ii).allFinite());
     };
 
-    // Sphere i's total: its own pairs in the list's order, the pairs listed against it, its walls;
-    // then, if thenKick, the half kick.
-    auto gather = [&](Eigen::Index ii, bool thenKick) {
-      const auto i = static_cast<std::size_t>(ii);
-      if (const std::size_t ahead = i + prefetchAhead; wallLaw.keepsStates() && ahead < static_cast<std::size_t>(n))
-        prefetchLawStates(wallHistories_, wallStatus_.data(), neighbours_.firstWall(ahead), neighbours_.firstWall(ahead + 1));
-      Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+    // Sphere i's pairs: its own in the list's order, then the pairs listed against it.
+    auto addPairs = [&](std::size_t i, Vec3& force, Vec3& torque) {
       for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e)
         force += pairForce_.col(static_cast<Eigen::Index>(e));
       for (std::size_t k = neighbours_.firstIncoming(i), last = neighbours_.firstIncoming(i + 1); k < last; ++k)
@@ -388,6 +395,25 @@ bool PackingWorld::computeAccelerations(bool kick) {
         for (std::size_t k = neighbours_.firstIncoming(i), last = neighbours_.firstIncoming(i + 1); k < last; ++k)
           torque += pairTorqueJ_.col(static_cast<Eigen::Index>(neighbours_.incoming(k)));
       }
+    };
+    // With friction: sphere i's held contacts among its pairs.
+    auto heldPairs = [&](std::size_t i) {
+      int held = 0;
+      for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e) held += pairHeld_[e];
+      for (std::size_t k = neighbours_.firstIncoming(i), last = neighbours_.firstIncoming(i + 1); k < last; ++k)
+        held += pairHeld_[neighbours_.incoming(k)];
+      return held;
+    };
+
+    // Sphere i's total: its own pairs in the list's order, the pairs listed against it, its walls;
+    // then, if thenKick, the half kick.
+    auto gather = [&](Eigen::Index ii, bool thenKick) {
+      const auto i = static_cast<std::size_t>(ii);
+      if (const std::size_t ahead = i + prefetchAhead; wallLaw.keepsStates() && ahead < static_cast<std::size_t>(n))
+        prefetchLawStates(wallHistories_, wallStatus_.data(), neighbours_.firstWall(ahead), neighbours_.firstWall(ahead + 1));
+      Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+      addPairs(i, force, torque);
+      int held = sphereFriction_ ? heldPairs(i) : 0;
       const std::size_t wallLines = wallLaw.memoryLines;
       const Vec3 xi = x.col(ii), vi = v.col(ii);
       const double ri = radius_[i];
@@ -423,27 +449,51 @@ bool PackingWorld::computeAccelerations(bool kick) {
               beyondRadius.push_back(OverlapBeyondRadius{spheres_[i].id, wall.id, true, t, deepest, ri, spheres_[i].id});
             });
         force += R * wall.normal;  // the wall's normal points into free space
+        TangentialLoad load;
         if (wallFriction_) {
           PackingFriction& f = wallFrictions_[e];
+          std::uint8_t heldHere = 0;
           if (status != Active) {
             f = PackingFriction{};
           } else if (R > 0) {
             const ContactGeometry g = sphereWall(xi, ri, wall);
-            TangentialLoad load;
             const RotationalStop stop = rotationalStop(spheres_[i].inertia, 0.0, settings_.timeStep);
-            if (tangentialLoads(f, laws_.wallFriction, g, vi, w.col(ii), Vec3::Zero(), Vec3::Zero(), R, stop, load))
-              force += load.force;
-            else
+            if (!tangentialLoads(f, laws_.wallFriction, g, vi, w.col(ii), Vec3::Zero(), Vec3::Zero(), R, stop, load)) {
               constraints->walls.push_back(PackingConstraint{static_cast<int>(i), wi, e, g, R});
+              heldHere = 1;
+            }
+            force += load.force;
             torque += load.torqueI;
           } else {
             f.force = Vec3::Zero();
           }
+          held += heldHere;
+        }
+        if (friction) {  // for regather, if a held contact's force changes
+          wallForce_.col(static_cast<Eigen::Index>(e)) = R * wall.normal + load.force;
+          wallTorque_.col(static_cast<Eigen::Index>(e)) = load.torqueI;
         }
       }
       acceleration_.col(ii) = settings_.gravity + force * inverseMass_[i];
-      if (friction) angularAcceleration_.col(ii) = torque / spheres_[i].inertia;
+      if (friction) {
+        angularAcceleration_.col(ii) = torque / spheres_[i].inertia;
+        heldContacts_[i] = static_cast<std::uint16_t>(held);
+      }
       if (thenKick) kickOne(ii);
+    };
+    // With friction, once the held contacts' forces are known: sphere i's total again, from the
+    // per-entry loads.
+    auto regather = [&](Eigen::Index ii) {
+      const auto i = static_cast<std::size_t>(ii);
+      Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+      addPairs(i, force, torque);
+      for (std::size_t e = neighbours_.firstWall(i), last = neighbours_.firstWall(i + 1); e < last; ++e) {
+        if (wallStatus_[e] != Active) continue;
+        force += wallForce_.col(static_cast<Eigen::Index>(e));
+        torque += wallTorque_.col(static_cast<Eigen::Index>(e));
+      }
+      acceleration_.col(ii) = settings_.gravity + force * inverseMass_[i];
+      angularAcceleration_.col(ii) = torque / spheres_[i].inertia;
     };
     if (!friction) {
       // One sweep in increasing order over this thread's block of spheres: partners come after
@@ -468,27 +518,30 @@ bool PackingWorld::computeAccelerations(bool kick) {
         blocks_.record(static_cast<int>(thread),
                        std::chrono::duration<double>(swept - start + (std::chrono::steady_clock::now() - resumed)).count());
     } else {
-      // With friction the rolling contacts' forces need every other force on both bodies first
-      // (eq37), and the velocities stay put until they are known. The sliding contacts' cost
-      // (elliptic integrals) is uneven, so the threads take chunks of spheres as they go; each
-      // chunk lists its own rolling contacts, so their order is the spheres' for any schedule.
+      // With friction the held contacts' forces need every other force on both bodies first
+      // (eq37), and the velocities stay put until they are known: four passes, each over all
+      // spheres. The sliding contacts' cost (elliptic integrals) is uneven, so the threads take
+      // chunks of spheres as they go; each chunk lists its own held contacts. Each pass reads only
+      // what the one before wrote, so nothing depends on the schedule.
       const auto chunks = static_cast<Eigen::Index>(constraintsByChunk_.size());
       auto spheresOf = [&](Eigen::Index c) { return std::pair{c * frictionChunk, std::min(n, (c + 1) * frictionChunk)}; };
       FRACVIZ_OMP(omp for schedule(dynamic, 1))
-      for (Eigen::Index c = 0; c < chunks; ++c) {
+      for (Eigen::Index c = 0; c < chunks; ++c) {  // the pairs' loads, the held ones' as at the last step
         constraints = &constraintsByChunk_[static_cast<std::size_t>(c)];
         for (auto [i, end] = spheresOf(c); i < end; ++i) pairs(i);
       }
       FRACVIZ_OMP(omp for schedule(dynamic, 1))
-      for (Eigen::Index c = 0; c < chunks; ++c) {
+      for (Eigen::Index c = 0; c < chunks; ++c) {  // the walls, the totals, the held contacts per sphere
         constraints = &constraintsByChunk_[static_cast<std::size_t>(c)];
         for (auto [i, end] = spheresOf(c); i < end; ++i) gather(i, false);
       }
-      FRACVIZ_OMP(omp single)
-      holdRollingContacts();
-      // The drift's blocks (equal ones: with friction they are never rebalanced).
-      const auto [from, to] = blocks_.of(static_cast<int>(thread), teamSize(), n);
-      for (Eigen::Index i = from; i < to; ++i) kickOne(i);
+      FRACVIZ_OMP(omp for schedule(dynamic, 1))
+      for (Eigen::Index c = 0; c < chunks; ++c) holdRollingContacts(static_cast<std::size_t>(c));
+      FRACVIZ_OMP(omp for schedule(static))
+      for (Eigen::Index i = 0; i < n; ++i) {  // the totals of the spheres they touch, and the kick
+        if (heldContacts_[static_cast<std::size_t>(i)] > 0) regather(i);
+        kickOne(i);
+      }
     }
     FRACVIZ_OMP(omp atomic)
     ended_ += unlogged;
@@ -497,25 +550,30 @@ bool PackingWorld::computeAccelerations(bool kick) {
   return finite;
 }
 
-void PackingWorld::holdRollingContacts() {
+void PackingWorld::holdRollingContacts(std::size_t chunk) {
   auto response = [&](int b) {
     const Sphere& sphere = spheres_[static_cast<std::size_t>(b)];
-    return BodyResponse{acceleration_.col(b), angularAcceleration_.col(b), sphere.mass, sphere.inertia};
+    return BodyResponse{acceleration_.col(b), angularAcceleration_.col(b), sphere.mass, sphere.inertia,
+                        heldContacts_[static_cast<std::size_t>(b)]};
   };
-  // Each one given every force before it (eq37), then its state for the next step.
+  // Its force, the change of its load since the first pass, and its state for the next step.
   auto hold = [&](const PackingConstraint& k, bool wall) {
     const FrictionParameters& p = wall ? laws_.wallFriction : laws_.sphereFriction;
     PackingFriction& f = wall ? wallFrictions_[k.entry] : pairFrictions_[k.entry];
     const BodyResponse bi = response(k.i);
     const BodyResponse bj = wall ? BodyResponse{} : response(k.j);
     const double bound = p.staticCoefficient * k.normalForce;
-    const HeldTangential held = holdRolling(k.g, bi, wall ? nullptr : &bj, f.slip, settings_.timeStep, bound);
-    acceleration_.col(k.i) += held.force / bi.mass;
-    angularAcceleration_.col(k.i) += k.g.branchI.cross(held.force) / bi.inertia;
+    const HeldTangential held = holdRolling(k.g, bi, wall ? nullptr : &bj, f.slip, f.force, settings_.timeStep, bound);
+    const Vec3 change = held.force - f.force;
+    const auto e = static_cast<Eigen::Index>(k.entry);
     Vec3 spin = state_.omega.col(k.i);
-    if (!wall) {
-      acceleration_.col(k.j) -= held.force / bj.mass;
-      angularAcceleration_.col(k.j) += k.g.branchJ.cross(-held.force) / bj.inertia;
+    if (wall) {
+      wallForce_.col(e) += change;
+      wallTorque_.col(e) += k.g.branchI.cross(change);
+    } else {
+      pairForce_.col(e) += change;
+      pairTorqueI_.col(e) += k.g.branchI.cross(change);
+      pairTorqueJ_.col(e) += k.g.branchJ.cross(-change);
       spin -= state_.omega.col(k.j);
     }
     f.force = held.force;
@@ -523,15 +581,11 @@ void PackingWorld::holdRollingContacts() {
     const RotationalStop stop = rotationalStop(bi.inertia, wall ? 0.0 : bj.inertia, settings_.timeStep);
     f.state = heldFrictionState(held.required, bound, rotationHeld(p, k.g, spin, k.normalForce, stop));
   };
-  // Chunk by chunk: by sphere and entry, for any thread count and schedule.
-  for (PackingConstraints& lists : constraintsByChunk_) {
-    for (const PackingConstraint& k : lists.pairs) hold(k, false);
-    lists.pairs.clear();
-  }
-  for (PackingConstraints& lists : constraintsByChunk_) {
-    for (const PackingConstraint& k : lists.walls) hold(k, true);
-    lists.walls.clear();
-  }
+  PackingConstraints& lists = constraintsByChunk_[chunk];
+  for (const PackingConstraint& k : lists.pairs) hold(k, false);
+  for (const PackingConstraint& k : lists.walls) hold(k, true);
+  lists.pairs.clear();
+  lists.walls.clear();
 }
 
 void PackingWorld::collectEnded() {

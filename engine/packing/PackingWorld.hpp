@@ -125,12 +125,12 @@ class PackingWorld final : public Simulation {
   // The forces at the state (t, x, and v at the half step), with the contacts' begins and ends;
   // kick: then the second half kick of velocity Verlet. False if a velocity is then not finite.
   bool computeAccelerations(bool kick);
-  // Rolling and static contacts (eq37, eq371), one after the other in a fixed order (pairs by
-  // sphere and entry, then walls): each one's tangential force given every force before it, as
-  // World does; then the friction states for the next step.
-  void holdRollingContacts();
+  // Rolling and static contacts (eq37, eq371) of chunk c's spheres (each pair with its first
+  // sphere), all from the accelerations with every held force of the last step (holdRolling):
+  // their forces, written to the per-entry loads, and their friction states for the next step.
+  void holdRollingContacts(std::size_t chunk);
   void rebuildNeighbours();     // the list, with every contact slot carried to its new entry
-  void sizeForces();            // the per-entry forces (and torques), zero, for the list's entries
+  void sizeForces();            // the per-entry loads (and held flags), zero, for the list's entries
   template <class Visit>
   void forEachCollision(Visit&& visit) const;
   CollisionRecord recordSoFar(std::size_t i, std::size_t entry, int partner, bool wall) const;
@@ -154,6 +154,12 @@ class PackingWorld final : public Simulation {
   // With friction: per neighbour entry, the torques on its first and second sphere, and the state.
   bool sphereFriction_ = false, wallFriction_ = false;
   Eigen::Matrix3Xd pairTorqueI_, pairTorqueJ_;
+  // With wall friction: per sphere-wall entry, the force and torque on the sphere (while active).
+  Eigen::Matrix3Xd wallForce_, wallTorque_;
+  // With friction: per sphere-sphere entry, whether it is a held (rolling or static) contact at
+  // this step; per sphere, how many it has (walls included).
+  std::vector<std::uint8_t> pairHeld_;
+  std::vector<std::uint16_t> heldContacts_;
   std::vector<PackingFriction> pairFrictions_, wallFrictions_;
   std::vector<PackingConstraints> constraintsByChunk_;  // per chunk of spheres (friction's dynamic schedule)
   NeighbourList neighbours_;

@@ -104,6 +104,7 @@ void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& ou
     double normalForce;
   };
   std::vector<Constraint> constraints;
+  std::vector<int> heldContacts(static_cast<std::size_t>(count), 0);  // per sphere
   for (std::size_t k = 0; k < active_.size(); ++k) {
     const ActiveCollision& c = active_[k];
     ContactGeometry g;
@@ -135,27 +136,39 @@ void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& ou
       if (loads) (*loads)[k].force = load.force;
       continue;
     }
-    {  // rolling and static: eq40's torsion, neither it nor the resistance beyond what stops the rotation
+    {  // rolling and static: eq40's torsion, neither it nor the resistance beyond what stops the rotation;
+       // the tangential force as at the last committed point until all are corrected below
       const Vec3 torque = heldTorsionTorque(p, g, kin, R, stop) + resistance;
-      apply(c, Vec3::Zero(), torque, -torque);
+      apply(c, c.tangentialForce, g.branchI.cross(c.tangentialForce) + torque,
+            g.branchJ.cross(-c.tangentialForce) - torque);
     }
     constraints.push_back(Constraint{k, g, kin.slip, R});
+    ++heldContacts[static_cast<std::size_t>(c.i)];
+    if (!wall) ++heldContacts[static_cast<std::size_t>(c.j)];
   }
-  // Rolling and static contacts (eq37, eq371), one after the other given every force before them;
-  // beyond mu_s N the contact slides (updateFrictionStates).
+  // Rolling and static contacts (eq37, eq371), all from the same accelerations, then applied
+  // together; beyond mu_s N the contact slides (updateFrictionStates).
   auto response = [&](int b) {
-    return BodyResponse{out.acceleration.col(b), out.angularAcceleration.col(b), spheres_[b].mass, spheres_[b].inertia};
+    return BodyResponse{out.acceleration.col(b), out.angularAcceleration.col(b), spheres_[b].mass, spheres_[b].inertia,
+                        heldContacts[static_cast<std::size_t>(b)]};
   };
-  for (const Constraint& k : constraints) {
+  std::vector<HeldTangential> held(constraints.size());
+  for (std::size_t h = 0; h < constraints.size(); ++h) {
+    const Constraint& k = constraints[h];
     const ActiveCollision& c = active_[k.index];
     const BodyResponse bi = response(c.i);
     const BodyResponse bj = c.record.withWall ? BodyResponse{} : response(c.j);
-    const HeldTangential held = holdRolling(k.g, bi, c.record.withWall ? nullptr : &bj, k.slip, settings_.timeStep,
-                                            c.frictionLaw->staticCoefficient * k.normalForce);
-    apply(c, held.force, k.g.branchI.cross(held.force), k.g.branchJ.cross(-held.force));
+    held[h] = holdRolling(k.g, bi, c.record.withWall ? nullptr : &bj, k.slip, c.tangentialForce, settings_.timeStep,
+                          c.frictionLaw->staticCoefficient * k.normalForce);
+  }
+  for (std::size_t h = 0; h < constraints.size(); ++h) {
+    const Constraint& k = constraints[h];
+    const ActiveCollision& c = active_[k.index];
+    const Vec3 change = held[h].force - c.tangentialForce;
+    apply(c, change, k.g.branchI.cross(change), k.g.branchJ.cross(-change));
     if (loads) {
-      (*loads)[k.index].force = held.force;
-      (*loads)[k.index].required = held.required;
+      (*loads)[k.index].force = held[h].force;
+      (*loads)[k.index].required = held[h].required;
     }
   }
 }
