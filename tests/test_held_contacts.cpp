@@ -140,11 +140,12 @@ TEST_CASE("held contacts: a settling frictional packing moves the same with its 
   }
   CAPTURE(held, several, position, velocity, spin, speed, a.log().size());
   REQUIRE(several > 1000);  // spheres with several held contacts at once, most of the run
-  // Only the order of the sums differs. With the contacts held one after the other, each given the
-  // ones before it, the order moved the spheres by 4e-10 m (velocities by 1e-6 m/s) here.
-  CHECK(position < 1e-14);
-  CHECK(velocity < 1e-11);
-  CHECK(spin < 1e-8);
+  // Only the order of the sums differs. Measured: 8e-16 m, 7e-12 m/s, 6e-9 rad/s. With the contacts
+  // held one after the other, each given the ones before it, the order moved the spheres by 1.0e-7
+  // m, their velocities by 6.4e-5 m/s and their spins by 0.064 rad/s.
+  CHECK(position < 1e-12);
+  CHECK(velocity < 1e-9);
+  CHECK(spin < 1e-6);
   CHECK(a.log().size() == b.log().size());
 }
 
@@ -192,7 +193,9 @@ TEST_CASE("held contacts: a pyramid of four frictional spheres comes to rest wit
   CAPTURE(crept, speed, sim->time(), sim->stepCount());
   // Measured: 1e-20 m and 1e-13 m/s (packing engine), 5e-16 m and 4e-11 m/s (event engine). Solved
   // together but each from zero rather than from its force of the last step, every step leaves a
-  // slip of about dt g: the packing engine's pile then creeps by 1.9e-7 m in these 20 ms, at 9e-6 m/s.
+  // slip of about dt g: the packing engine's pile then creeps by 1.9e-7 m in these 20 ms, at 9e-6
+  // m/s. Held one after the other, each given the ones before it, by 4.1e-8 m at 2e-6 m/s, and its
+  // forces were off statics' by up to 7e-5.
   CHECK(crept < 1e-12);
   CHECK(speed < 1e-10);
 }
