@@ -7,7 +7,7 @@
 //   elliptic_integrals: moduli=M repeats=R agm_ns=X gsl_ns=X max_relative_difference_K=X _E=X
 // agm_ns, gsl_ns: per pair (K and E of one modulus), the loop included. The differences are the
 // largest |agm / gsl - 1| over the moduli (docs/performance.md, "Friction: the elliptic
-// integrals and the serial pass").
+// integrals and the held contacts").
 // Usage: fracviz_elliptic_integrals [--moduli M] [--repeats R]
 #include "bench/WholeNumber.hpp"
 #include "engine/friction/CompleteEllipticIntegrals.hpp"

@@ -9,7 +9,7 @@
 // Written by hand, not taken from GSL: GSL's gsl_sf_ellint_Kcomp and _Ecomp (Carlson's R_F and
 // R_D) took 440 ns for the pair on the benchmark machine, and were half of a friction step's time;
 // this takes 45 ns (bench/elliptic_integrals.cpp; docs/performance.md, "Friction: the elliptic
-// integrals and the serial pass"). The mean converges quadratically: 3 square roots reach double
+// integrals and the held contacts"). The mean converges quadratically: 3 square roots reach double
 // precision at k = 0.001, 5 at 0.5, 8 at
 // 1 - 1e-13. Measured against 40-digit values (tests/test_complete_elliptic_integrals.cpp): K and E
 // to 3e-16 and 4e-15 relative; GSL's K is off by up to 1.8e-10 for k within 1e-6 of 1 (at k = 1 - 7.4e-9).
