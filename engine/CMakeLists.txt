@@ -45,6 +45,7 @@ fracviz_engine_library(fracviz_events
 fracviz_engine_library(fracviz_contact
   SOURCES contact/CollisionRecord.cpp contact/CollisionOutcome.cpp contact/EngineArchive.cpp
           contact/LargePageAllocator.cpp contact/ContactLifecycle.cpp contact/IdOrderRelease.cpp contact/FixedStepContact.cpp
+          contact/FixedStepFriction.cpp
   LINKS fracviz_laws fracviz_friction fracviz_events)
 
 # What a run drives, whichever engine computes it.

@@ -3,6 +3,7 @@
 #include "engine/contact/CollisionOutcome.hpp"
 #include "engine/contact/ContactLifecycle.hpp"
 #include "engine/contact/FixedStepContact.hpp"
+#include "engine/contact/FixedStepFriction.hpp"
 #include "engine/friction/RollingConstraint.hpp"
 #include "engine/core/ContactGeometry.hpp"
 #include "engine/events/DriftCrossing.hpp"
@@ -51,15 +52,6 @@ struct PackingEnded {
   bool wall = false;
   CollisionRecord record;
   bool logged = true;  // false: without a collision log, kept only for its stick (stillClosing)
-};
-
-// The friction of a collision in progress (World's ActiveCollision has the same), at the last step.
-struct PackingFriction {
-  FrictionState state = FrictionState::None;  // None: no collision yet (set at its first step)
-  ContactFrame frame;         // eq02 at the begin, then carried along (eq36 per component, the outputs)
-  Vec3 force = Vec3::Zero();  // the tangential force on the first body
-  Vec3 slip = Vec3::Zero();   // the contact point's tangential relative velocity
-  double required = 0;        // rolling, static: the constraint force before the mu_s N bound
 };
 
 struct PackingConstraint {
@@ -121,45 +113,12 @@ constexpr std::size_t prefetchAhead = 4;
   for (std::size_t l = 3; l < lines; ++l) __builtin_prefetch(record + l);
 }
 
-// The tangential loads of a collision with friction at the normal force R > 0, as World::evaluate:
-// torsion-sliding (eq36, eq41, eq42) while it slides; else eq40's torsion and eq44's resistance,
-// with the tangential force of the last step until its constraint force is known
-// (PackingWorld::holdRollingContacts): returns false. A slip
-// inside eq47's ramp, or one that reversed since the last step, rolls from this step on (World
-// locates that inside the step: its Stick event).
-bool tangentialLoads(PackingFriction& f, const FrictionParameters& p, const ContactGeometry& g, const Vec3& vi,
-                     const Vec3& wi, const Vec3& vj, const Vec3& wj, double R, const RotationalStop& stop,
-                     TangentialLoad& load) {
-  const TangentialKinematics k = tangentialKinematics(g, relativeVelocity(g, vi, wi, vj, wj), wi, wj);
-  const double slip = k.slip.norm();
-  if (f.state == FrictionState::None) {  // its first step (World::begin)
-    f.frame = ContactFrame::atBegin(g.normal);
-    f.state = frictionStateAtBegin(slip, p);
-  } else {
-    f.frame = f.frame.transported(g.normal);
-    if (f.state == FrictionState::Sliding && (slip <= p.eps2 || (f.slip.norm() > p.eps2 && k.slip.dot(f.slip) <= 0)))
-      f.state = FrictionState::Rolling;
-  }
-  f.slip = k.slip;
-  const Vec3 resistance = rollingResistance(p, g, f.frame, k, R, stop);  // in every state
-  if (f.state == FrictionState::Sliding) {
-    load = torsionSliding(p, g, f.frame, k, R);
-    load.torqueI += resistance;
-    load.torqueJ -= resistance;
-    f.force = load.force;
-    return true;
-  }
-  const Vec3 torque = heldTorsionTorque(p, g, k, R, stop) + resistance;
-  load = TangentialLoad{f.force, g.branchI.cross(f.force) + torque, g.branchJ.cross(-f.force) - torque};
-  return false;
-}
-
 // Moves the slots of the old rows that hold a state to the same pair in the new rows (both sorted).
 struct Slots {
   std::vector<std::uint8_t>& status;
   std::vector<StepContact>& contacts;
   std::vector<StepHistory>& histories;
-  std::vector<PackingFriction>& frictions;  // empty when that friction is off
+  std::vector<StepFriction>& frictions;  // empty when that friction is off
   std::vector<MemoryLine>& memory;   // memoryLines per entry (empty without a fixed-step memory)
   std::size_t memoryLines;
 };
@@ -230,8 +189,8 @@ PackingWorld::PackingWorld(std::vector<Sphere> spheres, std::vector<Wall> walls,
   wallMemory_.resize(memoryLinesFor(*wallLaw_, neighbours_.wallPairCount()));
   pairStatus_.assign(neighbours_.pairCount(), Apart);
   wallStatus_.assign(neighbours_.wallPairCount(), Apart);
-  if (sphereFriction_) pairFrictions_.assign(neighbours_.pairCount(), PackingFriction{});
-  if (wallFriction_) wallFrictions_.assign(neighbours_.wallPairCount(), PackingFriction{});
+  if (sphereFriction_) pairFrictions_.assign(neighbours_.pairCount(), StepFriction{});
+  if (wallFriction_) wallFrictions_.assign(neighbours_.wallPairCount(), StepFriction{});
   sizeForces();
   // Bodies touching at t = 0 (as World: within the tolerance times the smaller radius) start from
   // that overlap; deeper overlaps are errors.
@@ -345,15 +304,15 @@ bool PackingWorld::computeAccelerations(bool kick) {
             });
         Vec3 force = -R * normal;  // on i (eq30: -R_zeta); zero unless Active
         if (sphereFriction_) {
-          PackingFriction& f = pairFrictions_[e];
+          StepFriction& f = pairFrictions_[e];
           TangentialLoad load;
           std::uint8_t held = 0;
           if (status != Active) {
-            f = PackingFriction{};  // ended, or no collision: the next one starts afresh
+            f = StepFriction{};  // ended, or no collision: the next one starts afresh
           } else if (R > 0) {
             const ContactGeometry g = sphereSphere(xi, ri, x.col(jj), radius_[j]);
             const RotationalStop stop = rotationalStop(spheres_[i].inertia, spheres_[j].inertia, settings_.timeStep);
-            if (!tangentialLoads(f, laws_.sphereFriction, g, vi, w.col(ii), v.col(jj), w.col(jj), R, stop, load)) {
+            if (!stepFriction(f, laws_.sphereFriction, g, vi, w.col(ii), v.col(jj), w.col(jj), R, stop, load)) {
               constraints->pairs.push_back(PackingConstraint{static_cast<int>(i), jj, e, g, R});
               held = 1;
             }
@@ -451,14 +410,14 @@ bool PackingWorld::computeAccelerations(bool kick) {
         force += R * wall.normal;  // the wall's normal points into free space
         TangentialLoad load;
         if (wallFriction_) {
-          PackingFriction& f = wallFrictions_[e];
+          StepFriction& f = wallFrictions_[e];
           std::uint8_t heldHere = 0;
           if (status != Active) {
-            f = PackingFriction{};
+            f = StepFriction{};
           } else if (R > 0) {
             const ContactGeometry g = sphereWall(xi, ri, wall);
             const RotationalStop stop = rotationalStop(spheres_[i].inertia, 0.0, settings_.timeStep);
-            if (!tangentialLoads(f, laws_.wallFriction, g, vi, w.col(ii), Vec3::Zero(), Vec3::Zero(), R, stop, load)) {
+            if (!stepFriction(f, laws_.wallFriction, g, vi, w.col(ii), Vec3::Zero(), Vec3::Zero(), R, stop, load)) {
               constraints->walls.push_back(PackingConstraint{static_cast<int>(i), wi, e, g, R});
               heldHere = 1;
             }
@@ -559,7 +518,7 @@ void PackingWorld::holdRollingContacts(std::size_t chunk) {
   // Its force, the change of its load since the first pass, and its state for the next step.
   auto hold = [&](const PackingConstraint& k, bool wall) {
     const FrictionParameters& p = wall ? laws_.wallFriction : laws_.sphereFriction;
-    PackingFriction& f = wall ? wallFrictions_[k.entry] : pairFrictions_[k.entry];
+    StepFriction& f = wall ? wallFrictions_[k.entry] : pairFrictions_[k.entry];
     const BodyResponse bi = response(k.i);
     const BodyResponse bj = wall ? BodyResponse{} : response(k.j);
     const double bound = p.staticCoefficient * k.normalForce;
@@ -576,10 +535,7 @@ void PackingWorld::holdRollingContacts(std::size_t chunk) {
       pairTorqueJ_.col(e) += k.g.branchJ.cross(-change);
       spin -= state_.omega.col(k.j);
     }
-    f.force = held.force;
-    f.required = held.required;
-    const RotationalStop stop = rotationalStop(bi.inertia, wall ? 0.0 : bj.inertia, settings_.timeStep);
-    f.state = heldFrictionState(held.required, bound, rotationHeld(p, k.g, spin, k.normalForce, stop));
+    settleHeld(f, p, k.g, held, spin, k.normalForce, rotationalStop(bi.inertia, wall ? 0.0 : bj.inertia, settings_.timeStep));
   };
   PackingConstraints& lists = constraintsByChunk_[chunk];
   for (const PackingConstraint& k : lists.pairs) hold(k, false);
@@ -649,7 +605,7 @@ void PackingWorld::rebuildNeighbours() {
   std::vector<StepContact> pairs(neighbours_.pairCount()), walls(neighbours_.wallPairCount());
   std::vector<StepHistory> pairHistories(neighbours_.pairCount()), wallHistories(neighbours_.wallPairCount());
   std::vector<std::uint8_t> pairStatus(neighbours_.pairCount(), Apart), wallStatus(neighbours_.wallPairCount(), Apart);
-  std::vector<PackingFriction> pairFrictions(sphereFriction_ ? neighbours_.pairCount() : 0),
+  std::vector<StepFriction> pairFrictions(sphereFriction_ ? neighbours_.pairCount() : 0),
       wallFrictions(wallFriction_ ? neighbours_.wallPairCount() : 0);
   const std::size_t pairLines = sphereLaw_->memoryLines, wallLines = wallLaw_->memoryLines;
   std::vector<MemoryLine> pairMemory(memoryLinesFor(*sphereLaw_, neighbours_.pairCount())),
@@ -802,7 +758,7 @@ std::vector<ContactView> PackingWorld::contacts() const {
     v.force = appliedForce((wall ? *wallLaw_ : *sphereLaw_).tension, g.overlap, c.raw);  // eq31, at the last step
     v.frame = ContactFrame::atBegin(g.normal);
     if (wall ? wallFriction_ : sphereFriction_) {
-      const PackingFriction& f = (wall ? wallFrictions_ : pairFrictions_)[e];
+      const StepFriction& f = (wall ? wallFrictions_ : pairFrictions_)[e];
       v.tangentialForce = f.force;
       v.friction = f.state;
       if (f.state != FrictionState::None) v.frame = f.frame;
@@ -828,7 +784,7 @@ void PackingWorld::saveSlots(StateWriter& out, bool wall) const {
   const std::vector<std::uint8_t>& status = wall ? wallStatus_ : pairStatus_;
   const std::vector<StepContact>& contacts = wall ? wallContacts_ : pairContacts_;
   const std::vector<StepHistory>& histories = wall ? wallHistories_ : pairHistories_;
-  const std::vector<PackingFriction>& frictions = wall ? wallFrictions_ : pairFrictions_;
+  const std::vector<StepFriction>& frictions = wall ? wallFrictions_ : pairFrictions_;
   const FixedStepLaw& law = wall ? *wallLaw_ : *sphereLaw_;
   const std::vector<MemoryLine>& memory = wall ? wallMemory_ : pairMemory_;
   out.putTag(slotsTag);
@@ -841,9 +797,7 @@ void PackingWorld::saveSlots(StateWriter& out, bool wall) const {
     saveStepContact(out, status[e], contacts[e], histories[e], law,
                     status[e] == Active ? memoryRecord(memory, law, e) : nullptr);
     if (frictions.empty()) continue;
-    const PackingFriction& f = frictions[e];
-    putFriction(out, f.state, f.frame, f.force, f.required);
-    out.putVector(f.slip);
+    putStepFriction(out, frictions[e]);
   }
 }
 
@@ -851,7 +805,7 @@ void PackingWorld::restoreSlots(StateReader& in, bool wall) {
   std::vector<std::uint8_t>& status = wall ? wallStatus_ : pairStatus_;
   std::vector<StepContact>& contacts = wall ? wallContacts_ : pairContacts_;
   std::vector<StepHistory>& histories = wall ? wallHistories_ : pairHistories_;
-  std::vector<PackingFriction>& frictions = wall ? wallFrictions_ : pairFrictions_;
+  std::vector<StepFriction>& frictions = wall ? wallFrictions_ : pairFrictions_;
   std::vector<MemoryLine>& memory = wall ? wallMemory_ : pairMemory_;
   const FixedStepLaw& law = wall ? *wallLaw_ : *sphereLaw_;
   const std::size_t entries = wall ? neighbours_.wallPairCount() : neighbours_.pairCount();
@@ -863,7 +817,7 @@ void PackingWorld::restoreSlots(StateReader& in, bool wall) {
   contacts.assign(entries, StepContact{});
   histories.clear();
   histories.resize(entries);
-  if (wall ? wallFriction_ : sphereFriction_) frictions.assign(entries, PackingFriction{});
+  if (wall ? wallFriction_ : sphereFriction_) frictions.assign(entries, StepFriction{});
   memory.assign(memoryLinesFor(law, entries), MemoryLine{});
   for (std::size_t k = in.getSize(); k-- > 0;) {
     const std::size_t e = in.getIndex(entries, wall ? "a sphere-wall contact slot" : "a sphere-sphere contact slot");
@@ -872,9 +826,7 @@ void PackingWorld::restoreSlots(StateReader& in, bool wall) {
       throw StateArchiveError("the neighbour list built from the checkpoint's positions differs from the saved one");
     restoreStepContact(in, status[e], contacts[e], histories[e], law, memoryRecord(memory, law, e));
     if (frictions.empty()) continue;
-    PackingFriction& f = frictions[e];
-    getFriction(in, f.state, f.frame, f.force, f.required);
-    f.slip = in.getVector();
+    frictions[e] = getStepFriction(in);
   }
 }
 

@@ -45,8 +45,8 @@ struct StepContact;       // one neighbour entry's collision state, what every s
 struct StepHistory;       // the rest of it: what only its begin and end touch, and the law's own state
 struct FixedStepLaw;      // a normal law, with the linear law's coefficients inline
 struct PackingEnded;      // a collision that ended in the current step, before it is logged
-struct PackingFriction;   // a neighbour entry's friction state (when its friction is on)
-struct PackingConstraints; // a chunk's rolling and static contacts waiting for their tangential force (eq37)
+struct StepFriction;      // a neighbour entry's friction state (when its friction is on: engine/contact/FixedStepFriction.hpp)
+struct PackingConstraints; // a chunk's held (rolling and static) contacts, for their tangential force (eq37)
 class FixedStepMemory;
 struct MemoryLine;        // storage of the fixed-step fractional memories (engine/contact/FixedStepContact.hpp)
 
@@ -160,7 +160,7 @@ class PackingWorld final : public Simulation {
   // this step; per sphere, how many it has (walls included).
   std::vector<std::uint8_t> pairHeld_;
   std::vector<std::uint16_t> heldContacts_;
-  std::vector<PackingFriction> pairFrictions_, wallFrictions_;
+  std::vector<StepFriction> pairFrictions_, wallFrictions_;
   std::vector<PackingConstraints> constraintsByChunk_;  // per chunk of spheres (friction's dynamic schedule)
   NeighbourList neighbours_;
   std::vector<StepContact> pairContacts_, wallContacts_;  // per neighbour entry
