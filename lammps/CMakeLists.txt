@@ -14,5 +14,5 @@ add_executable(fracviz-lammps main.cpp PairFractional.cpp FixContactHistory.cpp 
 # compat/ first: its fmt/format.h stands in front of Debian's for the LAMMPS headers.
 target_include_directories(fracviz-lammps BEFORE PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/compat)
 target_include_directories(fracviz-lammps PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(fracviz-lammps PRIVATE LAMMPS::lammps MPI::MPI_CXX fracviz_contact fracviz_collision_csv
+target_link_libraries(fracviz-lammps PRIVATE LAMMPS::lammps MPI::MPI_CXX fracviz_contact fracviz_scene fracviz_collision_csv
                                              fracviz_options)

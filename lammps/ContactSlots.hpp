@@ -9,6 +9,7 @@
 // on one rank is computed once, and its slot is held by the atom of the lower tag; one that meets
 // through a periodic image is computed for each atom, as across two ranks.
 #include "engine/contact/FixedStepContact.hpp"
+#include "engine/contact/FixedStepFriction.hpp"
 
 #include <lmptype.h>
 
@@ -31,6 +32,14 @@ struct ContactSlot {
   // The overlap and its rate at the last step: an unfinished collision's end values in the log.
   double overlap = 0, rate = 0;
   StepHistory history;
+  // With the pair's friction on: its friction state (engine/contact/FixedStepFriction.hpp), and
+  // what it applied at steppedAt, which a second evaluation of that step applies again, in the same
+  // two parts: the tangential loads of the pair's pass (force on the first body, torques on both),
+  // and, if it was held, the held pass's change of the force.
+  StepFriction friction;
+  Vec3 tangentialForce = Vec3::Zero(), torqueFirst = Vec3::Zero(), torqueSecond = Vec3::Zero();
+  bool held = false;
+  Vec3 heldChange = Vec3::Zero();
 
   FixedStepMemory::Record* record() {
     return memory.empty() ? nullptr : std::launder(reinterpret_cast<FixedStepMemory::Record*>(memory.front().bytes));

@@ -7,6 +7,7 @@
 #include <atom.h>
 #include <comm.h>
 #include <force.h>
+#include <modify.h>
 #include <neighbor.h>
 #include <update.h>
 
@@ -23,6 +24,7 @@ FixContactHistory::FixContactHistory(LAMMPS_NS::LAMMPS* instance, int narg, char
   restart_global = 1;
   create_attribute = 1;
   maxexchange_dynamic = 1;
+  comm_forward = 7;  // a ghost's force, torque and held contacts (post_force)
   grow_arrays(atom->nmax);
   atom->add_callback(LAMMPS_NS::Atom::GROW);
   atom->add_callback(LAMMPS_NS::Atom::RESTART);
@@ -35,12 +37,53 @@ FixContactHistory::~FixContactHistory() {
 
 int FixContactHistory::setmask() {
   using namespace LAMMPS_NS::FixConst;
-  return PRE_EXCHANGE | POST_NEIGHBOR | END_OF_STEP | POST_RUN;
+  return PRE_EXCHANGE | POST_NEIGHBOR | POST_FORCE | END_OF_STEP | POST_RUN;
 }
 
 void FixContactHistory::init() {
   if (!force->pair || !dynamic_cast<PairFractional*>(force->pair))
     failAll(error, std::string("fix ") + style + " belongs to pair_style fractional, which is not defined");
+  if (!pair().anyFriction()) return;
+  // The held contacts' forces need every other force: no fix may add one after them.
+  bool after = false;
+  for (int k = 0; k < modify->nfix; ++k) {
+    if (modify->fix[k] == this) {
+      after = true;
+      continue;
+    }
+    if (after && (modify->fmask[k] & LAMMPS_NS::FixConst::POST_FORCE))
+      failAll(error, std::string("fix ") + modify->fix[k]->id + " (" + modify->fix[k]->style +
+                         ") adds its forces after pair_style fractional's friction solves its held contacts, which "
+                         "need every force: define it before the first run");
+  }
+}
+
+void FixContactHistory::setup(int vflag) { post_force(vflag); }
+
+void FixContactHistory::post_force(int) {
+  if (!pair().anyFriction()) return;
+  comm->forward_comm_fix(this);
+  pair().holdContacts();
+}
+
+int FixContactHistory::pack_forward_comm(int n, int* list, double* buf, int, int*) {
+  double** f = atom->f;
+  double** torque = atom->torque;
+  int m = 0;
+  for (int k = 0; k < n; ++k) {
+    const int j = list[k];
+    for (int c = 0; c < 3; ++c) buf[m++] = f[j][c];
+    for (int c = 0; c < 3; ++c) buf[m++] = torque[j][c];
+    buf[m++] = pair().heldContacts(j);
+  }
+  return m;
+}
+
+void FixContactHistory::unpack_forward_comm(int n, int first, double* buf) {
+  int m = 0;
+  for (int i = first; i < first + n; ++i, m += 7)
+    pair().setGhostResponse(i, Vec3(buf[m], buf[m + 1], buf[m + 2]), Vec3(buf[m + 3], buf[m + 4], buf[m + 5]),
+                            static_cast<int>(buf[m + 6]));
 }
 
 PairFractional& FixContactHistory::pair() const { return *static_cast<PairFractional*>(force->pair); }
@@ -66,6 +109,12 @@ void putSlot(StateWriter& out, const ContactSlot& s, const FixedStepLaw& law) {
   const FixedStepMemory::Record* record =
       s.memory.empty() ? nullptr : std::launder(reinterpret_cast<const FixedStepMemory::Record*>(s.memory.front().bytes));
   saveStepContact(out, s.status, s.contact, s.history, law, record);
+  putStepFriction(out, s.friction);
+  out.putVector(s.tangentialForce);
+  out.putVector(s.torqueFirst);
+  out.putVector(s.torqueSecond);
+  out.putBool(s.held);
+  out.putVector(s.heldChange);
 }
 
 std::vector<double> asDoubles(const StateWriter& out) {
@@ -119,6 +168,12 @@ AtomContacts FixContactHistory::unpacked(const double* buf) const {
       const FixedStepLaw& law = pair().law(s.law);
       s.memory.resize(law.memoryLines);
       restoreStepContact(in, s.status, s.contact, s.history, law, s.record());
+      s.friction = getStepFriction(in);
+      s.tangentialForce = in.getVector();
+      s.torqueFirst = in.getVector();
+      s.torqueSecond = in.getVector();
+      s.held = in.getBool();
+      s.heldChange = in.getVector();
       slots.push_back(std::move(s));
     }
     in.expectEnd();

@@ -8,6 +8,10 @@
 //   lower-tag atom's copy.
 // - Restarts: write_restart stores each atom's slots, and those its lower-tag partners on the
 //   same rank hold for it, so a restart on any number of ranks finds every copy it needs.
+// - With friction, post_force (and setup) solves the step's held contacts (PairFractional::
+//   holdContacts) once every other force is on the atoms: it is the last fix to add forces (init
+//   refuses a later one), and it first sends each ghost its owner's force, torque and count of
+//   held contacts.
 // - end_of_step applies the stick impulses of the step's Def. 3 ends (after the final half kick,
 //   as the packing engine does); post_run writes the collision log.
 #include "lammps/ContactSlots.hpp"
@@ -30,6 +34,10 @@ class FixContactHistory : public LAMMPS_NS::Fix {
   ~FixContactHistory() override;
   int setmask() override;
   void init() override;
+  void setup(int vflag) override;
+  void post_force(int vflag) override;
+  int pack_forward_comm(int n, int* list, double* buf, int pbc_flag, int* pbc) override;
+  void unpack_forward_comm(int n, int first, double* buf) override;
   void setup_pre_exchange() override;
   void pre_exchange() override;
   void setup_post_neighbor() override;

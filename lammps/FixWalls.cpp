@@ -70,6 +70,7 @@ void FixWalls::post_force(int) {
   PairFractional& p = pair();
   FixContactHistory& history = p.history();
   const FixedStepLaw& law = p.law(law_);
+  const FrictionParameters& friction = p.friction(law_);
   double** x = atom->x;
   double** v = atom->v;
   double** f = atom->f;
@@ -103,12 +104,14 @@ void FixWalls::post_force(int) {
       const Wall& wall = walls_[k];
       const LAMMPS_NS::tagint partner = -static_cast<LAMMPS_NS::tagint>(k + 1);
       const double overlap = ri - wall.distance(xi);
-      ContactSlot* slot = slotOfWall_[k] < 0 ? nullptr : &slots[static_cast<std::size_t>(slotOfWall_[k])];
+      int index = slotOfWall_[k];
+      ContactSlot* slot = index < 0 ? nullptr : &slots[static_cast<std::size_t>(index)];
       if (overlap <= 0 && (!slot || slot->status != Active)) {
         if (slot && slot->status == Residual) slot->status = Apart;
         continue;
       }
       if (!slot) {
+        index = static_cast<int>(slots.size());
         slot = &addSlot(slots, partner, law_, law);
         if (admitting)
           p.admitAtStart(*slot, overlap, ri, t, std::string("fix ") + style, [&] {
@@ -116,6 +119,7 @@ void FixWalls::post_force(int) {
           });
       }
       const double rate = -vi.dot(wall.normal);
+      const bool again = slot->steppedAt == update->ntimestep;
       const double R = stepSlot(
           *slot, law, update->ntimestep, overlap, rate, t, h, p.decayThreshold(), ri,
           [&](double reference) { return wallCrossing(overlap - reference, rate, h); },
@@ -140,6 +144,7 @@ void FixWalls::post_force(int) {
                                   " s, past the sphere's radius");
           });
       for (int c = 0; c < 3; ++c) f[i][c] += R * wall.normal[c];  // the wall's normal points into free space
+      if (friction.enabled()) p.stepFriction(*slot, friction, i, index, i, -1, &wall, R, again);
     }
   }
 }

@@ -4,6 +4,7 @@
 // begin and end located inside the step from the sphere's drift, the law from the registry.
 //
 //   fix ID group fracviz/walls wall WALLID px py pz nx ny nz [wall ...] law LAW name value ...
+//       [friction name value ...]
 //
 // A wall is the plane through (px, py, pz) with normal (nx, ny, nz) pointing into free space (it
 // is normalised). Each sphere's wall contacts are slots of fix fracviz/history, so they travel

@@ -2,6 +2,7 @@
 
 #include "engine/contact/CollisionOutcome.hpp"
 #include "engine/contact/ContactLifecycle.hpp"
+#include "engine/contact/FixedStepFriction.hpp"
 #include "engine/core/ContactGeometry.hpp"
 #include "engine/core/NumberText.hpp"
 #include "lammps/FixContactHistory.hpp"
@@ -10,6 +11,7 @@
 #include "lammps/LammpsMessages.hpp"
 #include "results/AtomicFile.hpp"
 #include "results/CollisionLogWriter.hpp"
+#include "scene/FrictionReader.hpp"
 
 #include <atom.h>
 #include <comm.h>
@@ -82,6 +84,9 @@ double lawValue(LAMMPS_NS::Error* error, const std::string& where, const LawPara
 }
 
 Vec3 vec(const double* p) { return Vec3(p[0], p[1], p[2]); }
+
+// LAMMPS's solid sphere (fix nve/sphere's), as fracviz's Sphere::solid.
+double inertiaOf(double mass, double radius) { return 0.4 * mass * radius * radius; }
 
 // The records as doubles, for the gather to rank 0 (every field collisions.csv writes).
 constexpr int recordValues = 19;
@@ -201,7 +206,13 @@ int PairFractional::addLaw(const std::string& command, int narg, char** arg) {
   if (!law.spec) failAll(error, command + ": unknown law \"" + std::string(arg[0]) + "\" (one of " + lawTypeList() + ")");
   law.text = arg[0];
   const std::string where = command + " " + arg[0];
-  for (int k = 1; k < narg; k += 2) {
+  int lawArgs = narg;  // the law's own arguments, before `friction`
+  for (int k = 1; k < narg; k += 2)
+    if (std::string(arg[k]) == "friction") {
+      lawArgs = k;
+      break;
+    }
+  for (int k = 1; k < lawArgs; k += 2) {
     const std::string name = arg[k];
     const auto p = std::find_if(law.spec->parameters.begin(), law.spec->parameters.end(),
                                 [&](const LawParameter& q) { return q.name == name; });
@@ -210,7 +221,7 @@ int PairFractional::addLaw(const std::string& command, int narg, char** arg) {
       for (const LawParameter& q : law.spec->parameters) names += (names.empty() ? "" : ", ") + q.name;
       failAll(error, where + ": unknown parameter " + name + " (it takes " + names + ")");
     }
-    if (k + 1 >= narg) failAll(error, where + " " + name + " needs a value");
+    if (k + 1 >= lawArgs) failAll(error, where + " " + name + " needs a value");
     law.values.set(name, lawValue(error, where, *p, arg[k + 1]));
     law.text += " " + name + " " + arg[k + 1];
   }
@@ -221,8 +232,37 @@ int PairFractional::addLaw(const std::string& command, int narg, char** arg) {
   }
   if (law.spec->rules)
     if (const auto broken = law.spec->rules(law.values)) failAll(error, where + " " + broken->parameter + " " + broken->expected);
+  if (lawArgs < narg) {
+    law.friction = frictionFrom(where, narg - lawArgs - 1, arg + lawArgs + 1);
+    for (int k = lawArgs; k < narg; ++k) law.text += std::string(" ") + arg[k];
+  }
   laws_.push_back(std::move(law));
   return static_cast<int>(laws_.size()) - 1;
+}
+
+// `friction name value ...`: the names and values of a scene's friction object (docs/scenes.md),
+// checked as the scene loader checks them.
+FrictionParameters PairFractional::frictionFrom(const std::string& where, int narg, char** arg) {
+  nlohmann::json given = nlohmann::json::object();
+  for (int k = 0; k < narg; k += 2) {
+    if (k + 1 >= narg) failAll(error, where + " friction " + arg[k] + " needs a value");
+    const std::string text = arg[k + 1];
+    char* end = nullptr;
+    const double number = std::strtod(text.c_str(), &end);
+    if (!text.empty() && end == text.c_str() + text.size())
+      given[arg[k]] = number;
+    else
+      given[arg[k]] = text;
+  }
+  try {
+    return parseFriction(JsonReader(given, where + " friction"));
+  } catch (const SceneError& e) {
+    failAll(error, e.what());
+  }
+}
+
+bool PairFractional::anyFriction() const {
+  return std::any_of(laws_.begin(), laws_.end(), [](const PairLaw& l) { return l.friction.enabled(); });
 }
 
 int PairFractional::lawIndex(int itype, int jtype) const {
@@ -335,6 +375,13 @@ void PairFractional::compute(int eflag, int vflag) {
   admitted_ = true;
 
   if (neighbor->ago == 0 || slotOfEntry_.empty()) indexSlots();
+  if (anyFriction()) {
+    const auto atoms = static_cast<std::size_t>(atom->nmax);
+    heldCount_.assign(atoms, 0);
+    ghostForce_.resize(atoms);
+    ghostTorque_.resize(atoms);
+    held_.clear();
+  }
   const std::size_t entries = slotOfEntry_.size();
   std::size_t entry = 0;
   for (int ii = 0; ii < list->inum; ++ii) {
@@ -382,6 +429,7 @@ void PairFractional::compute(int eflag, int vflag) {
       const Vec3 normal = d * (1 / distance);  // from a towards b
       const Vec3 va = vec(v[a]), u = vec(v[b]) - va;
       const double rate = -u.dot(normal);
+      const bool again = slot->steppedAt == update->ntimestep;
       const double R = stepSlot(
           *slot, law(slot->law), update->ntimestep, overlap, rate, t, h, decay_, smaller,
           [&](double reference) { return pairCrossing(d, u, reach - reference, h); },
@@ -408,8 +456,125 @@ void PairFractional::compute(int eflag, int vflag) {
           });
       status = slot->status;
       applyNormal(R, normal, a, b, d);
+      if (const FrictionParameters& p = friction(slot->law); p.enabled())
+        stepFriction(*slot, p, holder, index, a, b, nullptr, R, again);
     }
   }
+}
+
+void PairFractional::stepFriction(ContactSlot& slot, const FrictionParameters& p, int holder, int index, int a, int b,
+                                  const Wall* wall, double R, bool again) {
+  StepFriction& f = slot.friction;
+  double** x = atom->x;
+  const double* radius = atom->radius;
+  auto geometry = [&] {
+    return wall ? sphereWall(vec(x[a]), radius[a], *wall) : sphereSphere(vec(x[a]), radius[a], vec(x[b]), radius[b]);
+  };
+  if (again) {  // a run's setup at a step already taken: its loads of then, in the same order
+    if (slot.status != Active || !(R > 0)) return;
+    applyTangential(a, wall ? -1 : b, slot.tangentialForce, slot.torqueFirst, slot.torqueSecond);
+    if (slot.held) held_.push_back(HeldContact{holder, index, a, wall ? -1 : b, geometry(), R, true});
+    return;
+  }
+  slot.tangentialForce = slot.torqueFirst = slot.torqueSecond = slot.heldChange = Vec3::Zero();
+  slot.held = false;
+  if (slot.status != Active) {
+    f = StepFriction{};  // ended, or no collision: the next one starts afresh
+    return;
+  }
+  if (!(R > 0)) {
+    f.force = Vec3::Zero();
+    return;
+  }
+  double** v = atom->v;
+  double** omega = atom->omega;
+  const double* mass = atom->rmass;
+  const ContactGeometry g = geometry();
+  const Vec3 vb = wall ? Vec3::Zero() : vec(v[b]), wb = wall ? Vec3::Zero() : vec(omega[b]);
+  const RotationalStop stop =
+      rotationalStop(inertiaOf(mass[a], radius[a]), wall ? 0.0 : inertiaOf(mass[b], radius[b]), update->dt);
+  TangentialLoad load;
+  if (!fracviz::stepFriction(f, p, g, vec(v[a]), vec(omega[a]), vb, wb, R, stop, load)) {
+    slot.held = true;
+    held_.push_back(HeldContact{holder, index, a, wall ? -1 : b, g, R, false});
+    ++heldCount_[static_cast<std::size_t>(a)];
+    if (!wall) ++heldCount_[static_cast<std::size_t>(b)];
+  }
+  slot.tangentialForce = load.force;
+  slot.torqueFirst = load.torqueI;
+  slot.torqueSecond = wall ? Vec3::Zero() : load.torqueJ;
+  applyTangential(a, wall ? -1 : b, load.force, load.torqueI, load.torqueJ);
+}
+
+// A tangential force on a (its opposite on b) and the torques, on the atoms this rank owns; b -1:
+// a wall. The pair's virial as applyNormal's.
+void PairFractional::applyTangential(int a, int b, const Vec3& onA, const Vec3& torqueA, const Vec3& torqueB) {
+  double** f = atom->f;
+  double** torque = atom->torque;
+  const int nlocal = atom->nlocal;
+  for (int k = 0; k < 3; ++k) {
+    if (a < nlocal) {
+      f[a][k] += onA[k];
+      torque[a][k] += torqueA[k];
+    }
+    if (b >= 0 && b < nlocal) {
+      f[b][k] -= onA[k];
+      torque[b][k] += torqueB[k];
+    }
+  }
+  if (evflag && b >= 0) {
+    double** x = atom->x;
+    ev_tally_xyz(a, b, nlocal, force->newton_pair, 0.0, 0.0, onA[0], onA[1], onA[2], x[a][0] - x[b][0],
+                 x[a][1] - x[b][1], x[a][2] - x[b][2]);
+  }
+}
+
+void PairFractional::setGhostResponse(int i, const Vec3& total, const Vec3& turning, int held) {
+  const auto k = static_cast<std::size_t>(i);
+  ghostForce_[k] = total;
+  ghostTorque_[k] = turning;
+  heldCount_[k] = held;
+}
+
+// All from the same forces (holdRolling), then applied: no held contact sees another's change.
+void PairFractional::holdContacts() {
+  double** f = atom->f;
+  double** torque = atom->torque;
+  double** omega = atom->omega;
+  const double* radius = atom->radius;
+  const double* mass = atom->rmass;
+  const int nlocal = atom->nlocal;
+  const double h = update->dt;
+  auto response = [&](int i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double inertia = inertiaOf(mass[i], radius[i]);
+    const Vec3 total = i < nlocal ? vec(f[i]) : ghostForce_[k], turning = i < nlocal ? vec(torque[i]) : ghostTorque_[k];
+    return BodyResponse{total / mass[i], turning / inertia, mass[i], inertia, heldCount_[k]};
+  };
+  std::vector<Vec3> changes(held_.size());
+  for (std::size_t k = 0; k < held_.size(); ++k) {
+    const HeldContact& c = held_[k];
+    ContactSlot& s = history_->of(c.holder)[static_cast<std::size_t>(c.slot)];
+    if (c.again) {  // its change of then (stepFriction)
+      changes[k] = s.heldChange;
+      continue;
+    }
+    const FrictionParameters& p = friction(s.law);
+    const bool wall = c.second < 0;
+    const BodyResponse bi = response(c.first);
+    const BodyResponse bj = wall ? BodyResponse{} : response(c.second);
+    const HeldTangential held = holdRolling(c.g, bi, wall ? nullptr : &bj, s.friction.slip, s.friction.force, h,
+                                            p.staticCoefficient * c.normalForce);
+    changes[k] = s.heldChange = held.force - s.friction.force;
+    const Vec3 relativeOmega = vec(omega[c.first]) - (wall ? Vec3::Zero() : vec(omega[c.second]));
+    settleHeld(s.friction, p, c.g, held, relativeOmega, c.normalForce,
+               rotationalStop(bi.inertia, wall ? 0.0 : bj.inertia, h));
+  }
+  for (std::size_t k = 0; k < held_.size(); ++k) {
+    const HeldContact& c = held_[k];
+    applyTangential(c.first, c.second, changes[k], c.g.branchI.cross(changes[k]), c.g.branchJ.cross(-changes[k]));
+  }
+  held_.clear();
 }
 
 // eq30: -R along the normal on the first atom, +R on the second, on those this rank owns; and the

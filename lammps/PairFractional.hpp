@@ -4,16 +4,22 @@
 // (engine/contact/FixedStepContact.hpp): its begin and end located inside the step from the pair's
 // drift, the normal law from the registry (engine/laws/LawRegistry.hpp) by name, eq24-eq26 ends,
 // the re-contact rule and Def. 3's stick; the sphere-wall contacts are fix fracviz/walls's
-// (lammps/FixWalls.hpp), on the same code. Friction is not part of it yet.
+// (lammps/FixWalls.hpp), on the same code. With `friction`, the paper's torsion-sliding, rolling
+// and static friction, stepped as the packing engine steps it (engine/contact/FixedStepFriction.hpp):
+// the held contacts' forces are solved once every other force is known, in fix fracviz/history's
+// post_force, which comes after every other fix's.
 //
 //   pair_style fractional [horizon T] [decay X] [touch X] [beyond warn|error] [log FILE]
-//   pair_coeff I J LAW name value ...      (the law's registered parameters, by name)
+//   pair_coeff I J LAW name value ... [friction name value ...]
+//       (the law's registered parameters, and the friction's as a scene names them, by name)
 //
 // It needs `newton off` (a pair across two ranks is computed on both, each for its own atom:
 // lammps/ContactSlots.hpp), `comm_modify vel yes`, `atom_modify map array|hash` and, in a periodic
 // direction, a box at least twice the neighbour reach.
 #include "engine/contact/CollisionRecord.hpp"
 #include "engine/contact/FixedStepContact.hpp"
+#include "engine/core/ContactGeometry.hpp"
+#include "engine/friction/Friction.hpp"
 #include "engine/core/Body.hpp"
 #include "engine/laws/LawRegistry.hpp"
 #include "lammps/ContactSlots.hpp"
@@ -46,11 +52,36 @@ class PairFractional : public LAMMPS_NS::Pair {
   void init_style() override;
   double init_one(int i, int j) override;
 
-  // A law given as LAW name value ... (`command` names it in messages); returns its index for
-  // ContactSlot::law. fix fracviz/walls adds its law here too, so the history fix restores both.
+  // A law given as LAW name value ... [friction name value ...] (`command` names it in messages);
+  // returns its index for ContactSlot::law. fix fracviz/walls adds its law here too, so the history
+  // fix restores both.
   int addLaw(const std::string& command, int narg, char** arg);
   // The history fix's view: the law of a slot (ContactSlot::law), built at the first run.
   const FixedStepLaw& law(int index) const { return *laws_.at(static_cast<std::size_t>(index)).kernel; }
+  const FrictionParameters& friction(int index) const { return laws_.at(static_cast<std::size_t>(index)).friction; }
+  bool anyFriction() const;
+
+  // Friction's held (rolling and static) contacts of this step, found by compute() and fix
+  // fracviz/walls (`second` -1 for a wall), and each atom's count of them, local and ghost.
+  struct HeldContact {
+    int holder = 0, slot = 0;  // the slot: history().of(holder)[slot]
+    int first = 0, second = -1;  // local or ghost indices
+    ContactGeometry g;
+    double normalForce = 0;
+    bool again = false;  // a step already taken (a run's setup): its change of then, again
+  };
+  // A contact's friction at this step, after its normal force R: loads on the atoms this rank owns
+  // (a, and b or the wall: b -1), the held ones listed for holdContacts. again: the step was
+  // already taken (a run's setup). Its slot is history().of(holder)[index].
+  void stepFriction(ContactSlot& slot, const FrictionParameters& p, int holder, int index, int a, int b,
+                    const Wall* wall, double R, bool again);
+  int heldContacts(int i) const { return heldCount_[static_cast<std::size_t>(i)]; }
+  // fix fracviz/history's forward communication: a ghost's total force, torque and held contacts.
+  void setGhostResponse(int i, const Vec3& total, const Vec3& turning, int held);
+  // Every held contact's tangential force (holdRolling) from the atoms' forces and torques so far,
+  // the change applied to this rank's atoms, and the contacts' states for the next step. After
+  // every other force, and the ghosts' (setGhostResponse).
+  void holdContacts();
   // The simulated time at `step`. LAMMPS's own clock restarts at 0 after read_restart (this
   // version does not save it), so the history fix saves this one and sets it back (setClock).
   double timeAt(LAMMPS_NS::bigint step) const;
@@ -90,6 +121,7 @@ class PairFractional : public LAMMPS_NS::Pair {
     std::string text;  // as given, for messages
     std::shared_ptr<const NormalLaw> law;
     std::unique_ptr<FixedStepLaw> kernel;
+    FrictionParameters friction;  // frictionless unless `friction` is given
   };
   struct Ended {
     LAMMPS_NS::bigint step = 0;
@@ -101,6 +133,8 @@ class PairFractional : public LAMMPS_NS::Pair {
   };
 
   int lawIndex(int itype, int jtype) const;
+  FrictionParameters frictionFrom(const std::string& where, int narg, char** arg);
+  void applyTangential(int a, int b, const Vec3& onA, const Vec3& torqueA, const Vec3& torqueB);
   void applyNormal(double R, const Vec3& normal, int a, int b, const Vec3& d);
   void indexSlots();
   void buildLaws();
@@ -134,6 +168,9 @@ class PairFractional : public LAMMPS_NS::Pair {
   std::vector<int> slotOfEntry_;  // per neighbour list entry, in the list's order (indexSlots)
   std::vector<std::uint8_t> statusOfEntry_;  // its slot's status (ContactStatus), Apart without one
   std::vector<int> holderOfEntry_;           // the local atom that holds its slot
+  std::vector<HeldContact> held_;
+  std::vector<int> heldCount_;               // per local and ghost atom
+  std::vector<Vec3> ghostForce_, ghostTorque_;  // per atom; a ghost's, from its owner
 };
 
 }  // namespace fracviz::lammps

@@ -34,6 +34,18 @@ std::string lawArguments(const nlohmann::json& law, const std::string& where) {
   return out;
 }
 
+// The scene's friction object (the resolved scene's, checked by the loader) as `friction name value
+// ...`, the same names; "" without one.
+std::string frictionArguments(const nlohmann::json* friction) {
+  if (!friction || !friction->is_object()) return "";
+  std::string out = " friction";
+  for (const auto& [name, value] : friction->items()) {
+    if (value.is_null()) continue;
+    out += " " + name + " " + (value.is_number() ? formatNumber(value.get<double>()) : value.get<std::string>());
+  }
+  return out;
+}
+
 // "x y z", each number read back bit for bit.
 std::string vectorText(const Vec3& v) {
   return formatNumber(v[0]) + " " + formatNumber(v[1]) + " " + formatNumber(v[2]);
@@ -45,14 +57,15 @@ double lammpsMass(double radius, double density) { return 4.0 * std::numbers::pi
 }  // namespace
 
 LammpsInput lammpsInputFor(const RunSpec& run, const std::string& scene) {
-  if (run.laws.sphereFriction.staticCoefficient > 0 || run.laws.wallFriction.staticCoefficient > 0)
-    throw LammpsExportRefused("friction: pair_style fractional has no friction yet (docs/lammps.md, \"What is exported\")");
   if (run.spheres.empty()) throw LammpsExportRefused("particles: a LAMMPS run needs at least one sphere");
   for (const Sphere& s : run.spheres)
     if (s.id <= 0)
       throw LammpsExportRefused("particles: sphere id " + std::to_string(s.id) + " is not a LAMMPS atom ID (ids must be > 0)");
   const nlohmann::json& laws = run.resolved.at("laws");
   const nlohmann::json& sphereLaw = laws.at("spheres");
+  const nlohmann::json* friction = run.resolved.contains("friction") ? &run.resolved.at("friction") : nullptr;
+  const nlohmann::json* sphereFriction = friction && friction->contains("spheres") ? &friction->at("spheres") : nullptr;
+  const nlohmann::json* wallFriction = friction && friction->contains("walls") ? &friction->at("walls") : sphereFriction;
 
   const double dt = run.settings.timeStep;
   const auto steps = static_cast<long long>(std::ceil(run.duration / dt - 1e-9));
@@ -102,13 +115,13 @@ LammpsInput lammpsInputFor(const RunSpec& run, const std::string& scene) {
      << "pair_style fractional horizon " << formatNumber(run.duration) << " decay " << formatNumber(run.settings.decayThreshold)
      << " touch " << formatNumber(run.settings.touchTolerance) << (run.overlapBeyondRadiusFails ? " beyond error" : "")
      << " log collisions.csv\n"
-     << "pair_coeff * * " << lawArguments(sphereLaw, "laws.spheres") << "\n";
+     << "pair_coeff * * " << lawArguments(sphereLaw, "laws.spheres") << frictionArguments(sphereFriction) << "\n";
   if (!run.walls.empty()) {  // on the sphere-wall law: laws.walls, else the spheres' law
     in << "fix walls all fracviz/walls";
     for (const Wall& w : run.walls) in << " wall " << w.id << " " << vectorText(w.point) << " " << vectorText(w.normal);
     in << " law "
        << (laws.contains("walls") ? lawArguments(laws.at("walls"), "laws.walls") : lawArguments(sphereLaw, "laws.spheres"))
-       << "\n";
+       << frictionArguments(wallFriction) << "\n";
   }
   in << "neighbor " << formatNumber(skin) << " bin\nneigh_modify delay 0 every 1 check yes\n"
      << "fix integrate all nve/sphere\n";

@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -123,6 +124,46 @@ TEST_CASE("box3d exported and run on 1 and 2 ranks: the packing engine's collisi
       for (const char* key : {"t_begin", "collisional_time", "peak_force", "restitution"})
         CHECK(relative(number(got[k], key), number(expected[k], key)) <= 1e-9);
     }
+  }
+}
+
+TEST_CASE("The five-particle scene, friction included, exported and run on 1 and 2 ranks: the packing engine's "
+          "collisions",
+          "[lammps][friction]") {
+  // Figs. 6-8: five frictional collisions overlapping in time, with stick-slip switching all
+  // through them and several held contacts on sphere 1 at once. Measured: both rank counts give the
+  // same bits; against the packing engine the durations agree to 2e-15 (a = 0.01) and 9e-12 (a = 0.97).
+  TempDir tmp;
+  const fs::path scene = packingScene(tmp.path(), "five_particle");
+  for (const std::string variant : {"a=0.01", "a=0.97"}) {
+    INFO(variant);
+    const fs::path packing = tmp.path() / ("packing_" + variant);
+    REQUIRE(fracviz({scene.string(), "--variant", variant, "-o", packing.string(), "--quiet"}, tmp.path()).exitCode == 0);
+    auto expected = collisions(packing / variant / "collisions.csv");
+    REQUIRE(expected.size() == 5);
+    std::vector<std::map<std::string, std::string>> byRanks[2];
+    for (int ranks : {1, 2}) {
+      INFO("ranks " << ranks);
+      const fs::path dir = tmp.path() / (variant + "_" + std::to_string(ranks));
+      REQUIRE(fracviz({"export-lammps", (fs::path(FRACVIZ_SOURCE_DIR) / "scenes/five_particle.json").string(), "--variant",
+                       variant, "-o", dir.string()},
+                      tmp.path())
+                  .exitCode == 0);
+      CHECK_THAT(slurp(dir / "in.lmp"), Catch::Contains(" friction ") && Catch::Contains("staticCoefficient 0.5"));
+      const Outcome run = lammps(ranks, {"-in", "in.lmp", "-log", "none"}, dir);
+      INFO(run.err);
+      REQUIRE(run.exitCode == 0);
+      const auto got = collisions(dir / "collisions.csv");
+      REQUIRE(got.size() == expected.size());
+      for (std::size_t k = 0; k < got.size(); ++k) {
+        INFO("collision " << k + 1);
+        for (const char* key : {"first", "second", "end_criterion", "outcome"}) CHECK(got[k].at(key) == expected[k].at(key));
+        for (const char* key : {"t_begin", "collisional_time", "peak_force"})
+          CHECK(relative(number(got[k], key), number(expected[k], key)) <= 1e-9);
+      }
+      byRanks[ranks - 1] = got;
+    }
+    CHECK(byRanks[1] == byRanks[0]);
   }
 }
 
@@ -246,6 +287,105 @@ TEST_CASE("Two runs of 50 steps, a collision going on across them, give the log 
   for (std::size_t k = 0; k < forces.size(); ++k) CHECK(forces[k].second == reference[k].second);
 }
 
+namespace {
+
+// The drifting pair met off centre (sphere 2 1 mm aside), sphere 1 spinning, with friction: the
+// collision slides, then holds, while sphere 1 crosses x = 0 to the other rank.
+void writeFrictionalPair(const fs::path& dir, const std::string& extra) {
+  const double r = 0.003, m = 1.413716e-5, density = m / (4.0 / 3.0 * M_PI * r * r * r);
+  const double aside = 0.001, along = std::sqrt(0.00600615 * 0.00600615 - aside * aside);
+  std::ofstream data(dir / "data.lmp");
+  data.precision(17);
+  data << "frictional pair\n\n2 atoms\n1 atom types\n\n-0.02 0.02 xlo xhi\n-0.01 0.01 ylo yhi\n-0.01 0.01 zlo zhi\n\n"
+       << "Atoms # sphere\n\n1 1 " << 2 * r << " " << density << " -0.00006 0 0\n2 1 " << 2 * r << " " << density << " "
+       << -0.00006 + along << " " << aside << " 0\n\nVelocities\n\n1 1.25 0 0 100 0 200\n2 0.75 0 0 0 0 0\n";
+  std::ofstream(dir / "in.lmp")
+      << "units si\natom_style sphere\natom_modify map array\nboundary f f f\nnewton off\ncomm_modify vel yes\n"
+      << "processors * 1 1\nread_data data.lmp\n"
+      << "pair_style fractional horizon 4e-4 log collisions.csv\n"
+      << "pair_coeff * * fractional k 5225 c 0.297 a 0.3197 friction staticCoefficient 0.5 dynamicCoefficient 0.4\n"
+      << "neighbor 0.0006 bin\nneigh_modify delay 0 every 1 check no\nfix integrate all nve/sphere\ntimestep 2e-6\n"
+      << "dump loads all custom 1 loads.txt id x fx fy fz tqx tqy tqz\ndump_modify loads sort id format float %.17g\n"
+      << extra;
+}
+
+// Sphere 1's x and its force and torque at every dumped step: [x, fx, fy, fz, tqx, tqy, tqz].
+std::vector<std::array<double, 7>> loadsOnFirst(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::array<double, 7>> out;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream cells(line);
+    int id = 0;
+    std::array<double, 7> row{};
+    if (line.rfind("ITEM", 0) == 0 || !(cells >> id)) continue;
+    for (double& v : row) cells >> v;
+    if (cells && id == 1) out.push_back(row);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("A frictional contact that changes rank mid-collision, runs on in a second run, or is restarted from "
+          "write_restart, keeps its friction: the loads and the log of one rank and one run, to the bit",
+          "[lammps][friction]") {
+  TempDir tmp;
+  auto run = [&](const fs::path& dir, int ranks, const std::string& extra) {
+    fs::create_directories(dir);
+    writeFrictionalPair(dir, extra);
+    const Outcome o = lammps(ranks, {"-in", "in.lmp", "-log", "none"}, dir);
+    INFO(o.err);
+    REQUIRE(o.exitCode == 0);
+  };
+  run(tmp.path() / "1", 1, "run 100\n");
+  run(tmp.path() / "2", 2, "run 100\n");
+  const auto one = loadsOnFirst(tmp.path() / "1" / "loads.txt"), two = loadsOnFirst(tmp.path() / "2" / "loads.txt");
+  REQUIRE(one.size() == 101);
+  REQUIRE(two.size() == 101);
+  std::size_t crossing = 0;
+  while (crossing < two.size() && two[crossing][0] < 0) ++crossing;
+  CAPTURE(crossing);
+  REQUIRE(crossing > 10);
+  REQUIRE(crossing < 40);
+  // Friction acts across the crossing: a force off the line of centres and a torque.
+  CHECK(std::abs(two[crossing][2]) > 1e-4);
+  CHECK(std::hypot(two[crossing][4], two[crossing][5], two[crossing][6]) > 1e-7);
+  for (std::size_t k = 0; k < one.size(); ++k) {
+    INFO("step " << k);
+    CHECK(two[k] == one[k]);
+  }
+  const auto log = collisions(tmp.path() / "1" / "collisions.csv");
+  REQUIRE(log.size() == 1);
+  CHECK(collisions(tmp.path() / "2" / "collisions.csv") == log);
+
+  // Two runs: the second's setup evaluates step 50 again, held contacts included, and applies what
+  // the step applied, in the same order (its friction is not stepped twice).
+  run(tmp.path() / "twice", 1, "run 50\nrun 50\n");
+  CHECK(loadsOnFirst(tmp.path() / "twice" / "loads.txt") == one);
+  CHECK(collisions(tmp.path() / "twice" / "collisions.csv") == log);
+
+  // 30 steps (the collision began at step 7, sliding), the rest on 2 ranks from the restart file.
+  const fs::path parts = tmp.path() / "parts";
+  run(parts, 1, "run 30\nwrite_restart mid.restart\n");
+  std::ofstream(parts / "in.continue")
+      << "newton off\nread_restart mid.restart\ncomm_modify vel yes\n"
+      << "pair_style fractional horizon 4e-4 log continued.csv\n"
+      << "pair_coeff * * fractional k 5225 c 0.297 a 0.3197 friction staticCoefficient 0.5 dynamicCoefficient 0.4\n"
+      << "neighbor 0.0006 bin\nneigh_modify delay 0 every 1 check no\nfix integrate all nve/sphere\ntimestep 2e-6\n"
+      << "dump loads all custom 1 continued.txt id x fx fy fz tqx tqy tqz\ndump_modify loads sort id format float %.17g\n"
+      << "run 70\n";
+  const Outcome continued = lammps(2, {"-in", "in.continue", "-log", "none"}, parts);
+  INFO(continued.err << continued.out);
+  REQUIRE(continued.exitCode == 0);
+  CHECK(collisions(parts / "continued.csv") == log);
+  const auto after = loadsOnFirst(parts / "continued.txt");
+  REQUIRE(after.size() == 71);
+  for (std::size_t k = 0; k < after.size(); ++k) {
+    INFO("step " << 30 + k);
+    CHECK(after[k] == one[30 + k]);
+  }
+}
+
 TEST_CASE("export-lammps refuses what LAMMPS cannot run yet, naming the scene key, and writes nothing",
           "[lammps]") {
   TempDir tmp;
@@ -253,13 +393,7 @@ TEST_CASE("export-lammps refuses what LAMMPS cannot run yet, naming the scene ke
       {"export-lammps", (fs::path(FRACVIZ_SOURCE_DIR) / "scenes/column.json").string(), "-o", "column"}, tmp.path());
   CHECK(column.exitCode == 2);
   CHECK_THAT(column.err, Catch::Contains("study:"));
-  const Outcome friction = fracviz({"export-lammps", (fs::path(FRACVIZ_SOURCE_DIR) / "scenes/five_particle.json").string(),
-                                    "--variant", "a=0.97", "-o", "five"},
-                                   tmp.path());
-  CHECK(friction.exitCode == 2);
-  CHECK_THAT(friction.err, Catch::Contains("friction:"));
   CHECK(!fs::exists(tmp.path() / "column"));
-  CHECK(!fs::exists(tmp.path() / "five"));
   // A folder with something of the user's in it is not written into.
   fs::create_directory(tmp.path() / "mine");
   std::ofstream(tmp.path() / "mine" / "in.lmp") << "the user's\n";
@@ -436,12 +570,17 @@ TEST_CASE("8000 spheres of a fractional gas on 1 and 2 ranks: the same collision
 TEST_CASE("The 8000-sphere dense packing exported: the packing engine's collisions on 1 and 2 ranks, the same energy",
           "[lammps]") {
   // bench/dense_scene.cpp's packing (20^3 spheres settling on 6 walls under gravity, fractional law
-  // with the fast memory, no friction), 500 steps of 1 us. The packing engine and the two rank
-  // counts differ only in the order each sphere's forces are summed (1e-16 relative per step), so
-  // over 500 steps the same collisions end and the kinetic energy agrees within 1e-9.
+  // with the fast memory), without friction and with it, 500 steps of 1 us. The packing engine and
+  // the two rank counts differ only in the order each sphere's forces are summed (1e-16 relative
+  // per step). The held contacts are solved in no order, so that order is not amplified: over 500
+  // steps the same collisions end and the kinetic energy agrees within 1e-9 (measured with
+  // friction: 3.6e-13).
+  const bool friction = GENERATE(false, true);
+  CAPTURE(friction);
   TempDir tmp;
   const std::string command = quoted(FRACVIZ_DENSE_SCENE_EXE) + " --out " + quoted((tmp.path() / "dense").string()) +
-                              " --n 20 --law fractional --memory fast --steps 500 --engine packing >/dev/null";
+                              " --n 20 --law fractional --memory fast --steps 500 --engine packing --friction " +
+                              (friction ? "on" : "off") + " >/dev/null";
   REQUIRE(std::system(command.c_str()) == 0);
   const fs::path packing = tmp.path() / "packing";
   REQUIRE(fracviz({(tmp.path() / "dense.json").string(), "-o", packing.string(), "--quiet", "--threads", "1"}, tmp.path())
