@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -503,6 +504,31 @@ TEST_CASE("pair_style fractional refuses newton on and an existing collision log
   CHECK(existing.exitCode != 0);
   CHECK_THAT(existing.out + existing.err, Catch::Contains("collisions.csv: the file exists"));
   CHECK(slurp(tmp.path() / "collisions.csv") == "the user's\n");
+}
+
+TEST_CASE("pair_style fractional's friction refuses a bad value and a fix that adds forces after its held contacts, by name",
+          "[lammps][friction]") {
+  TempDir tmp;
+  auto runWith = [&](const std::string& from, const std::string& to, const std::string& extra) {
+    const fs::path dir = tmp.path() / std::to_string(std::hash<std::string>{}(to + extra));
+    fs::create_directories(dir);
+    writeFrictionalPair(dir, extra);
+    std::string script = slurp(dir / "in.lmp");
+    if (!from.empty()) script.replace(script.find(from), from.size(), to);
+    std::ofstream(dir / "in.lmp") << script;
+    const Outcome o = lammps(1, {"-in", "in.lmp", "-log", "none"}, dir);
+    return o.exitCode != 0 ? o.out + o.err : std::string("exit 0");
+  };
+  CHECK_THAT(runWith("dynamicCoefficient 0.4", "dynamicCoefficient 0.6", "run 10\n"),
+             Catch::Contains("pair_coeff fractional friction.dynamicCoefficient: must be <= staticCoefficient (0.5)"));
+  CHECK_THAT(runWith("dynamicCoefficient 0.4", "dynamicCoefficient 0.4 grip 2", "run 10\n"),
+             Catch::Contains("friction.grip: unknown key"));
+  CHECK_THAT(runWith("dynamicCoefficient 0.4", "dynamicCoefficient 0.4 direction sideways", "run 10\n"),
+             Catch::Contains("friction.direction"));
+  // Gravity defined after the first run would add its force after the held contacts are solved.
+  CHECK_THAT(runWith("", "", "run 10\nfix down all gravity 9.81 vector 0 0 -1\nrun 10\n"),
+             Catch::Contains("fix down (gravity) adds its forces after"));
+  CHECK(runWith("", "", "fix down all gravity 9.81 vector 0 0 -1\nrun 10\nrun 10\n") == "exit 0");
 }
 
 TEST_CASE("8000 spheres of a fractional gas on 1 and 2 ranks: the same collisions and kinetic energy after 500 steps",
