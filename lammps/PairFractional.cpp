@@ -27,6 +27,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <filesystem>
 #include <stdexcept>
 #include <tuple>
@@ -84,6 +85,11 @@ double lawValue(LAMMPS_NS::Error* error, const std::string& where, const LawPara
 }
 
 Vec3 vec(const double* p) { return Vec3(p[0], p[1], p[2]); }
+
+// A slot's friction fields (ContactSlot::friction to its end), which a frictional step reads and writes.
+[[gnu::always_inline]] inline void prefetchFriction(const char* slot) {
+  for (std::size_t at = offsetof(ContactSlot, friction); at < sizeof(ContactSlot); at += 64) __builtin_prefetch(slot + at);
+}
 
 // LAMMPS's solid sphere (fix nve/sphere's), as fracviz's Sphere::solid.
 double inertiaOf(double mass, double radius) { return 0.4 * mass * radius * radius; }
@@ -375,7 +381,8 @@ void PairFractional::compute(int eflag, int vflag) {
   admitted_ = true;
 
   if (neighbor->ago == 0 || slotOfEntry_.empty()) indexSlots();
-  if (anyFriction()) {
+  const bool frictional = anyFriction();
+  if (frictional) {
     const auto atoms = static_cast<std::size_t>(atom->nmax);
     heldCount_.assign(atoms, 0);
     ghostForce_.resize(atoms);
@@ -394,6 +401,7 @@ void PairFractional::compute(int eflag, int vflag) {
         const char* at = reinterpret_cast<const char*>(history_->of(holderOfEntry_[ahead]).data() + slotOfEntry_[ahead]);
         __builtin_prefetch(at);
         __builtin_prefetch(at + 64);
+        if (frictional) prefetchFriction(at);
       }
       // The fixed-step memory's record, on the heap again: half as far ahead, where that slot
       // (which says where the record is) has arrived.
@@ -473,7 +481,7 @@ void PairFractional::stepFriction(ContactSlot& slot, const FrictionParameters& p
   if (again) {  // a run's setup at a step already taken: its loads of then, in the same order
     if (slot.status != Active || !(R > 0)) return;
     applyTangential(a, wall ? -1 : b, slot.tangentialForce, slot.torqueFirst, slot.torqueSecond);
-    if (slot.held) held_.push_back(HeldContact{holder, index, a, wall ? -1 : b, geometry(), R, true});
+    if (slot.held) held_.push_back(HeldContact{holder, index, a, wall ? -1 : b, geometry(), R, &p, Vec3::Zero(), Vec3::Zero(), true});
     return;
   }
   slot.tangentialForce = slot.torqueFirst = slot.torqueSecond = slot.heldChange = Vec3::Zero();
@@ -496,7 +504,7 @@ void PairFractional::stepFriction(ContactSlot& slot, const FrictionParameters& p
   TangentialLoad load;
   if (!fracviz::stepFriction(f, p, g, vec(v[a]), vec(omega[a]), vb, wb, R, stop, load)) {
     slot.held = true;
-    held_.push_back(HeldContact{holder, index, a, wall ? -1 : b, g, R, false});
+    held_.push_back(HeldContact{holder, index, a, wall ? -1 : b, g, R, &p, f.slip, f.force, false});
     ++heldCount_[static_cast<std::size_t>(a)];
     if (!wall) ++heldCount_[static_cast<std::size_t>(b)];
   }
@@ -551,21 +559,26 @@ void PairFractional::holdContacts() {
     const Vec3 total = i < nlocal ? vec(f[i]) : ghostForce_[k], turning = i < nlocal ? vec(torque[i]) : ghostTorque_[k];
     return BodyResponse{total / mass[i], turning / inertia, mass[i], inertia, heldCount_[k]};
   };
+  auto slotOf = [&](const HeldContact& c) -> ContactSlot& {
+    return history_->of(c.holder)[static_cast<std::size_t>(c.slot)];
+  };
   std::vector<Vec3> changes(held_.size());
   for (std::size_t k = 0; k < held_.size(); ++k) {
+    // The slots lie wherever the heap put each atom's list: a few contacts ahead are fetched.
+    if (k + 4 < held_.size()) prefetchFriction(reinterpret_cast<const char*>(&slotOf(held_[k + 4])));
     const HeldContact& c = held_[k];
-    ContactSlot& s = history_->of(c.holder)[static_cast<std::size_t>(c.slot)];
+    ContactSlot& s = slotOf(c);
     if (c.again) {  // its change of then (stepFriction)
       changes[k] = s.heldChange;
       continue;
     }
-    const FrictionParameters& p = friction(s.law);
+    const FrictionParameters& p = *c.friction;
     const bool wall = c.second < 0;
     const BodyResponse bi = response(c.first);
     const BodyResponse bj = wall ? BodyResponse{} : response(c.second);
-    const HeldTangential held = holdRolling(c.g, bi, wall ? nullptr : &bj, s.friction.slip, s.friction.force, h,
+    const HeldTangential held = holdRolling(c.g, bi, wall ? nullptr : &bj, c.slip, c.previous, h,
                                             p.staticCoefficient * c.normalForce);
-    changes[k] = s.heldChange = held.force - s.friction.force;
+    changes[k] = s.heldChange = held.force - c.previous;
     const Vec3 relativeOmega = vec(omega[c.first]) - (wall ? Vec3::Zero() : vec(omega[c.second]));
     settleHeld(s.friction, p, c.g, held, relativeOmega, c.normalForce,
                rotationalStop(bi.inertia, wall ? 0.0 : bj.inertia, h));

@@ -68,6 +68,9 @@ class PairFractional : public LAMMPS_NS::Pair {
     int first = 0, second = -1;  // local or ghost indices
     ContactGeometry g;
     double normalForce = 0;
+    // What holdRolling needs of the slot, copied while it is in cache.
+    const FrictionParameters* friction = nullptr;
+    Vec3 slip = Vec3::Zero(), previous = Vec3::Zero();
     bool again = false;  // a step already taken (a run's setup): its change of then, again
   };
   // A contact's friction at this step, after its normal force R: loads on the atoms this rank owns
