@@ -14,9 +14,22 @@
 #include <lmptype.h>
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace fracviz::lammps {
+
+// A frictional contact's state (engine/contact/FixedStepFriction.hpp), and what it applied at the
+// slot's steppedAt, which a second evaluation of that step applies again, in the same two parts:
+// the tangential loads of the pair's pass (force on the first body, torques on both) and, if it was
+// held, the held pass's change of the force. A block of its own, so that a frictionless slot does
+// not carry it.
+struct SlotFriction {
+  StepFriction state;
+  Vec3 tangentialForce = Vec3::Zero(), torqueFirst = Vec3::Zero(), torqueSecond = Vec3::Zero();
+  Vec3 heldChange = Vec3::Zero();
+  bool held = false;
+};
 
 // What every step of a collision reads comes first (two cache lines), what its begin and end
 // read after.
@@ -32,14 +45,7 @@ struct ContactSlot {
   // The overlap and its rate at the last step: an unfinished collision's end values in the log.
   double overlap = 0, rate = 0;
   StepHistory history;
-  // With the pair's friction on: its friction state (engine/contact/FixedStepFriction.hpp), and
-  // what it applied at steppedAt, which a second evaluation of that step applies again, in the same
-  // two parts: the tangential loads of the pair's pass (force on the first body, torques on both),
-  // and, if it was held, the held pass's change of the force.
-  StepFriction friction;
-  Vec3 tangentialForce = Vec3::Zero(), torqueFirst = Vec3::Zero(), torqueSecond = Vec3::Zero();
-  bool held = false;
-  Vec3 heldChange = Vec3::Zero();
+  std::unique_ptr<SlotFriction> friction;  // with the law's friction on
 
   FixedStepMemory::Record* record() {
     return memory.empty() ? nullptr : std::launder(reinterpret_cast<FixedStepMemory::Record*>(memory.front().bytes));
@@ -57,12 +63,15 @@ inline ContactSlot* findSlot(AtomContacts& slots, LAMMPS_NS::tagint partner) {
   return nullptr;
 }
 
-// A new slot, apart, for `partner` on the pair style's law `law` (its fixed-step record sized).
-inline ContactSlot& addSlot(AtomContacts& slots, LAMMPS_NS::tagint partner, int law, const FixedStepLaw& kernel) {
+// A new slot, apart, for `partner` on the pair style's law `law` (its fixed-step record sized, its
+// friction block made if `frictional`).
+inline ContactSlot& addSlot(AtomContacts& slots, LAMMPS_NS::tagint partner, int law, const FixedStepLaw& kernel,
+                            bool frictional) {
   ContactSlot& s = slots.emplace_back();
   s.partner = partner;
   s.law = law;
   s.memory.resize(kernel.memoryLines);
+  if (frictional) s.friction = std::make_unique<SlotFriction>();
   return s;
 }
 

@@ -109,12 +109,14 @@ void putSlot(StateWriter& out, const ContactSlot& s, const FixedStepLaw& law) {
   const FixedStepMemory::Record* record =
       s.memory.empty() ? nullptr : std::launder(reinterpret_cast<const FixedStepMemory::Record*>(s.memory.front().bytes));
   saveStepContact(out, s.status, s.contact, s.history, law, record);
-  putStepFriction(out, s.friction);
-  out.putVector(s.tangentialForce);
-  out.putVector(s.torqueFirst);
-  out.putVector(s.torqueSecond);
-  out.putBool(s.held);
-  out.putVector(s.heldChange);
+  out.putBool(s.friction != nullptr);
+  if (!s.friction) return;
+  putStepFriction(out, s.friction->state);
+  out.putVector(s.friction->tangentialForce);
+  out.putVector(s.friction->torqueFirst);
+  out.putVector(s.friction->torqueSecond);
+  out.putBool(s.friction->held);
+  out.putVector(s.friction->heldChange);
 }
 
 std::vector<double> asDoubles(const StateWriter& out) {
@@ -168,12 +170,15 @@ AtomContacts FixContactHistory::unpacked(const double* buf) const {
       const FixedStepLaw& law = pair().law(s.law);
       s.memory.resize(law.memoryLines);
       restoreStepContact(in, s.status, s.contact, s.history, law, s.record());
-      s.friction = getStepFriction(in);
-      s.tangentialForce = in.getVector();
-      s.torqueFirst = in.getVector();
-      s.torqueSecond = in.getVector();
-      s.held = in.getBool();
-      s.heldChange = in.getVector();
+      if (in.getBool()) {
+        s.friction = std::make_unique<SlotFriction>();
+        s.friction->state = getStepFriction(in);
+        s.friction->tangentialForce = in.getVector();
+        s.friction->torqueFirst = in.getVector();
+        s.friction->torqueSecond = in.getVector();
+        s.friction->held = in.getBool();
+        s.friction->heldChange = in.getVector();
+      }
       slots.push_back(std::move(s));
     }
     in.expectEnd();
@@ -331,7 +336,9 @@ int FixContactHistory::maxsize_restart() {
 double FixContactHistory::memory_usage() {
   double bytes = static_cast<double>(contacts_.capacity() * sizeof(AtomContacts));
   for (const AtomContacts& slots : contacts_)
-    for (const ContactSlot& s : slots) bytes += sizeof(ContactSlot) + static_cast<double>(s.memory.size() * sizeof(MemoryLine));
+    for (const ContactSlot& s : slots)
+      bytes += static_cast<double>(sizeof(ContactSlot) + s.memory.size() * sizeof(MemoryLine) +
+                                   (s.friction ? sizeof(SlotFriction) : 0));
   return bytes;
 }
 

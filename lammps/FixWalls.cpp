@@ -104,15 +104,13 @@ void FixWalls::post_force(int) {
       const Wall& wall = walls_[k];
       const LAMMPS_NS::tagint partner = -static_cast<LAMMPS_NS::tagint>(k + 1);
       const double overlap = ri - wall.distance(xi);
-      int index = slotOfWall_[k];
-      ContactSlot* slot = index < 0 ? nullptr : &slots[static_cast<std::size_t>(index)];
+      ContactSlot* slot = slotOfWall_[k] < 0 ? nullptr : &slots[static_cast<std::size_t>(slotOfWall_[k])];
       if (overlap <= 0 && (!slot || slot->status != Active)) {
         if (slot && slot->status == Residual) slot->status = Apart;
         continue;
       }
       if (!slot) {
-        index = static_cast<int>(slots.size());
-        slot = &addSlot(slots, partner, law_, law);
+        slot = &addSlot(slots, partner, law_, law, friction.enabled());
         if (admitting)
           p.admitAtStart(*slot, overlap, ri, t, std::string("fix ") + style, [&] {
             return "sphere " + std::to_string(atom->tag[i]) + " and wall " + std::to_string(wall.id);
@@ -144,7 +142,7 @@ void FixWalls::post_force(int) {
                                   " s, past the sphere's radius");
           });
       for (int c = 0; c < 3; ++c) f[i][c] += R * wall.normal[c];  // the wall's normal points into free space
-      if (friction.enabled()) p.stepFriction(*slot, friction, i, index, i, -1, &wall, R, again);
+      if (slot->friction) p.stepFriction(*slot, friction, i, -1, &wall, R, again);
     }
   }
 }

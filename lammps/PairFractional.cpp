@@ -86,9 +86,10 @@ double lawValue(LAMMPS_NS::Error* error, const std::string& where, const LawPara
 
 Vec3 vec(const double* p) { return Vec3(p[0], p[1], p[2]); }
 
-// A slot's friction fields (ContactSlot::friction to its end), which a frictional step reads and writes.
-[[gnu::always_inline]] inline void prefetchFriction(const char* slot) {
-  for (std::size_t at = offsetof(ContactSlot, friction); at < sizeof(ContactSlot); at += 64) __builtin_prefetch(slot + at);
+// A slot's friction block, which a frictional step reads and writes.
+[[gnu::always_inline]] inline void prefetchFriction(const SlotFriction* block) {
+  const char* at = reinterpret_cast<const char*>(block);
+  for (std::size_t line = 0; line < sizeof(SlotFriction); line += 64) __builtin_prefetch(at + line);
 }
 
 // LAMMPS's solid sphere (fix nve/sphere's), as fracviz's Sphere::solid.
@@ -401,14 +402,13 @@ void PairFractional::compute(int eflag, int vflag) {
         const char* at = reinterpret_cast<const char*>(history_->of(holderOfEntry_[ahead]).data() + slotOfEntry_[ahead]);
         __builtin_prefetch(at);
         __builtin_prefetch(at + 64);
-        if (frictional) prefetchFriction(at);
       }
       // The fixed-step memory's record, on the heap again: half as far ahead, where that slot
       // (which says where the record is) has arrived.
       if (const std::size_t ahead = entry + slotAhead / 2; ahead < entries && slotOfEntry_[ahead] >= 0) {
-        const std::vector<MemoryLine>& record =
-            history_->of(holderOfEntry_[ahead])[static_cast<std::size_t>(slotOfEntry_[ahead])].memory;
-        for (const MemoryLine& line : record) __builtin_prefetch(&line);
+        const ContactSlot& aheadSlot = history_->of(holderOfEntry_[ahead])[static_cast<std::size_t>(slotOfEntry_[ahead])];
+        for (const MemoryLine& line : aheadSlot.memory) __builtin_prefetch(&line);
+        if (frictional && aheadSlot.friction) prefetchFriction(aheadSlot.friction.get());
       }
       const int j = jlist[jj] & NEIGHMASK;
       // The pair is oriented by tag, so that both ranks of a pair across two compute the same.
@@ -429,7 +429,7 @@ void PairFractional::compute(int eflag, int vflag) {
         holderOfEntry_[entry] = holder;
         index = static_cast<int>(slots.size());
         const int pairLaw = lawIndex(type[a], type[b]);
-        slot = &addSlot(slots, holder == a ? tag[b] : tag[a], pairLaw, law(pairLaw));
+        slot = &addSlot(slots, holder == a ? tag[b] : tag[a], pairLaw, law(pairLaw), friction(pairLaw).enabled());
         if (admitting)
           admitAtStart(*slot, overlap, smaller, t, "pair_style fractional",
                        [&] { return "spheres " + std::to_string(tag[a]) + " and " + std::to_string(tag[b]); });
@@ -464,15 +464,15 @@ void PairFractional::compute(int eflag, int vflag) {
           });
       status = slot->status;
       applyNormal(R, normal, a, b, d);
-      if (const FrictionParameters& p = friction(slot->law); p.enabled())
-        stepFriction(*slot, p, holder, index, a, b, nullptr, R, again);
+      if (slot->friction) stepFriction(*slot, friction(slot->law), a, b, nullptr, R, again);
     }
   }
 }
 
-void PairFractional::stepFriction(ContactSlot& slot, const FrictionParameters& p, int holder, int index, int a, int b,
-                                  const Wall* wall, double R, bool again) {
-  StepFriction& f = slot.friction;
+void PairFractional::stepFriction(ContactSlot& slot, const FrictionParameters& p, int a, int b, const Wall* wall,
+                                  double R, bool again) {
+  SlotFriction& block = *slot.friction;
+  StepFriction& f = block.state;
   double** x = atom->x;
   const double* radius = atom->radius;
   auto geometry = [&] {
@@ -480,12 +480,12 @@ void PairFractional::stepFriction(ContactSlot& slot, const FrictionParameters& p
   };
   if (again) {  // a run's setup at a step already taken: its loads of then, in the same order
     if (slot.status != Active || !(R > 0)) return;
-    applyTangential(a, wall ? -1 : b, slot.tangentialForce, slot.torqueFirst, slot.torqueSecond);
-    if (slot.held) held_.push_back(HeldContact{holder, index, a, wall ? -1 : b, geometry(), R, &p, Vec3::Zero(), Vec3::Zero(), true});
+    applyTangential(a, wall ? -1 : b, block.tangentialForce, block.torqueFirst, block.torqueSecond);
+    if (block.held) held_.push_back(HeldContact{&block, a, wall ? -1 : b, geometry(), R, &p, true});
     return;
   }
-  slot.tangentialForce = slot.torqueFirst = slot.torqueSecond = slot.heldChange = Vec3::Zero();
-  slot.held = false;
+  block.tangentialForce = block.torqueFirst = block.torqueSecond = block.heldChange = Vec3::Zero();
+  block.held = false;
   if (slot.status != Active) {
     f = StepFriction{};  // ended, or no collision: the next one starts afresh
     return;
@@ -503,14 +503,14 @@ void PairFractional::stepFriction(ContactSlot& slot, const FrictionParameters& p
       rotationalStop(inertiaOf(mass[a], radius[a]), wall ? 0.0 : inertiaOf(mass[b], radius[b]), update->dt);
   TangentialLoad load;
   if (!fracviz::stepFriction(f, p, g, vec(v[a]), vec(omega[a]), vb, wb, R, stop, load)) {
-    slot.held = true;
-    held_.push_back(HeldContact{holder, index, a, wall ? -1 : b, g, R, &p, f.slip, f.force, false});
+    block.held = true;
+    held_.push_back(HeldContact{&block, a, wall ? -1 : b, g, R, &p, false});
     ++heldCount_[static_cast<std::size_t>(a)];
     if (!wall) ++heldCount_[static_cast<std::size_t>(b)];
   }
-  slot.tangentialForce = load.force;
-  slot.torqueFirst = load.torqueI;
-  slot.torqueSecond = wall ? Vec3::Zero() : load.torqueJ;
+  block.tangentialForce = load.force;
+  block.torqueFirst = load.torqueI;
+  block.torqueSecond = wall ? Vec3::Zero() : load.torqueJ;
   applyTangential(a, wall ? -1 : b, load.force, load.torqueI, load.torqueJ);
 }
 
@@ -559,28 +559,26 @@ void PairFractional::holdContacts() {
     const Vec3 total = i < nlocal ? vec(f[i]) : ghostForce_[k], turning = i < nlocal ? vec(torque[i]) : ghostTorque_[k];
     return BodyResponse{total / mass[i], turning / inertia, mass[i], inertia, heldCount_[k]};
   };
-  auto slotOf = [&](const HeldContact& c) -> ContactSlot& {
-    return history_->of(c.holder)[static_cast<std::size_t>(c.slot)];
-  };
   std::vector<Vec3> changes(held_.size());
   for (std::size_t k = 0; k < held_.size(); ++k) {
-    // The slots lie wherever the heap put each atom's list: a few contacts ahead are fetched.
-    if (k + 4 < held_.size()) prefetchFriction(reinterpret_cast<const char*>(&slotOf(held_[k + 4])));
+    // The blocks lie wherever the heap put them: a few contacts ahead are fetched.
+    if (k + 4 < held_.size()) prefetchFriction(held_[k + 4].block);
     const HeldContact& c = held_[k];
-    ContactSlot& s = slotOf(c);
+    SlotFriction& block = *c.block;
     if (c.again) {  // its change of then (stepFriction)
-      changes[k] = s.heldChange;
+      changes[k] = block.heldChange;
       continue;
     }
     const FrictionParameters& p = *c.friction;
     const bool wall = c.second < 0;
     const BodyResponse bi = response(c.first);
     const BodyResponse bj = wall ? BodyResponse{} : response(c.second);
-    const HeldTangential held = holdRolling(c.g, bi, wall ? nullptr : &bj, c.slip, c.previous, h,
+    const Vec3 previous = block.state.force;
+    const HeldTangential held = holdRolling(c.g, bi, wall ? nullptr : &bj, block.state.slip, previous, h,
                                             p.staticCoefficient * c.normalForce);
-    changes[k] = s.heldChange = held.force - c.previous;
+    changes[k] = block.heldChange = held.force - previous;
     const Vec3 relativeOmega = vec(omega[c.first]) - (wall ? Vec3::Zero() : vec(omega[c.second]));
-    settleHeld(s.friction, p, c.g, held, relativeOmega, c.normalForce,
+    settleHeld(block.state, p, c.g, held, relativeOmega, c.normalForce,
                rotationalStop(bi.inertia, wall ? 0.0 : bj.inertia, h));
   }
   for (std::size_t k = 0; k < held_.size(); ++k) {

@@ -64,20 +64,17 @@ class PairFractional : public LAMMPS_NS::Pair {
   // Friction's held (rolling and static) contacts of this step, found by compute() and fix
   // fracviz/walls (`second` -1 for a wall), and each atom's count of them, local and ghost.
   struct HeldContact {
-    int holder = 0, slot = 0;  // the slot: history().of(holder)[slot]
-    int first = 0, second = -1;  // local or ghost indices
+    SlotFriction* block = nullptr;  // its slot's friction
+    int first = 0, second = -1;     // local or ghost indices
     ContactGeometry g;
     double normalForce = 0;
-    // What holdRolling needs of the slot, copied while it is in cache.
     const FrictionParameters* friction = nullptr;
-    Vec3 slip = Vec3::Zero(), previous = Vec3::Zero();
     bool again = false;  // a step already taken (a run's setup): its change of then, again
   };
-  // A contact's friction at this step, after its normal force R: loads on the atoms this rank owns
-  // (a, and b or the wall: b -1), the held ones listed for holdContacts. again: the step was
-  // already taken (a run's setup). Its slot is history().of(holder)[index].
-  void stepFriction(ContactSlot& slot, const FrictionParameters& p, int holder, int index, int a, int b,
-                    const Wall* wall, double R, bool again);
+  // A frictional contact's friction at this step (slot.friction), after its normal force R: loads
+  // on the atoms this rank owns (a, and b or the wall: b -1), the held ones listed for
+  // holdContacts. again: the step was already taken (a run's setup).
+  void stepFriction(ContactSlot& slot, const FrictionParameters& p, int a, int b, const Wall* wall, double R, bool again);
   int heldContacts(int i) const { return heldCount_[static_cast<std::size_t>(i)]; }
   // fix fracviz/history's forward communication: a ghost's total force, torque and held contacts.
   void setGhostResponse(int i, const Vec3& total, const Vec3& turning, int held);
