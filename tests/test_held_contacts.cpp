@@ -1,16 +1,18 @@
 // Held (rolling and static) contacts solved together (engine/friction/RollingConstraint.hpp): a
 // sphere with several of them gets its forces whatever order the engine meets them in, and a
 // frictional pile comes to rest and stays there with the forces statics gives.
+#include "SettlingLattice.hpp"
+
 #include "engine/laws/LinearLaw.hpp"
 #include "engine/packing/PackingWorld.hpp"
 #include "engine/world/World.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
-#include <random>
 
 using namespace fracviz;
 
@@ -29,34 +31,7 @@ Interactions frictional(double damping) {
   return laws;
 }
 
-struct Scene {
-  std::vector<Sphere> spheres;
-  std::vector<Wall> walls;
-  MotionState state;
-};
-
-// n^3 spheres on a jittered cubic lattice in a closed box, settling under gravity: they slide,
-// roll and stick against each other and the walls.
-Scene lattice(int n) {
-  Scene s;
-  const double spacing = 2 * radius * (1 + 1e-5), side = n * spacing;
-  std::mt19937_64 random(11);
-  auto uniform = [&] { return static_cast<double>(random() >> 11) * 0x1p-52 - 1.0; };
-  const int count = n * n * n;
-  s.state.position.resize(3, count);
-  s.state.velocity.resize(3, count);
-  s.state.omega.setZero(3, count);
-  for (int k = 0; k < count; ++k) {
-    s.spheres.push_back(Sphere::solid(k + 1, radius, mass));
-    s.state.position.col(k) = spacing * Vec3(k % n + 0.5, k / n % n + 0.5, k / (n * n) + 0.5);
-    s.state.velocity.col(k) = 5e-3 * Vec3(uniform(), uniform(), uniform());
-  }
-  for (int axis = 0; axis < 3; ++axis) {
-    s.walls.push_back(Wall{2 * axis + 1, Vec3::Zero(), Vec3::Unit(axis)});
-    s.walls.push_back(Wall{2 * axis + 2, side * Vec3::Unit(axis), -Vec3::Unit(axis)});
-  }
-  return s;
-}
+using Scene = fracviz::testing::Packing;
 
 // The same spheres listed last to first.
 Scene reversed(const Scene& s) {
@@ -110,7 +85,8 @@ void advance(Simulation& sim, double until) {
 
 TEST_CASE("held contacts: a settling frictional packing moves the same with its spheres listed in reverse",
           "[friction][held]") {
-  const Scene forward = lattice(4), backward = reversed(forward);
+  // 64 spheres settling in a closed box: they slide, roll and stick against each other and the walls.
+  const Scene forward = fracviz::testing::lattice(4, radius, 1e-5, 5e-3, 11), backward = reversed(forward);
   const Interactions laws = frictional(0.4);
   PackingSettings ps;
   ps.timeStep = 1e-6;

@@ -1,6 +1,7 @@
 // The packing engine (engine/packing/PackingWorld.hpp): its neighbour list, its per-contact event location,
 // its collisions against closed forms and against the event-located World, and its threads.
 #include "AllocationCount.hpp"
+#include "SettlingLattice.hpp"
 #include "TwoBody.hpp"
 
 #include "engine/events/DriftCrossing.hpp"
@@ -24,6 +25,8 @@ using namespace fracviz;
 namespace {
 
 constexpr double pi = std::numbers::pi;
+using fracviz::testing::lattice;
+using fracviz::testing::Packing;
 
 PackingWorld packingOf(const World& w, std::shared_ptr<const NormalLaw> law, double timeStep, int threads = 1) {
   PackingSettings s;
@@ -31,38 +34,6 @@ PackingWorld packingOf(const World& w, std::shared_ptr<const NormalLaw> law, dou
   s.gravity = w.settings().gravity;
   s.threads = threads;
   return PackingWorld(w.spheres(), w.walls(), w.state(), Interactions{law, law}, s);
-}
-
-// n^3 spheres of radius r on a jittered cubic lattice in a box of six walls, under gravity: the
-// settling packing of bench/dense_scene.cpp, small.
-struct Packing {
-  std::vector<Sphere> spheres;
-  std::vector<Wall> walls;
-  MotionState state;
-};
-Packing lattice(int n, double r = 1.5e-3, double gap = 1e-5, double jitter = 5e-3) {
-  Packing p;
-  const double spacing = 2 * r * (1 + gap), side = n * spacing, mass = 4.0 / 3.0 * pi * r * r * r * 2500;
-  std::mt19937_64 random(7);
-  auto uniform = [&] { return static_cast<double>(random() >> 11) * 0x1p-52 - 1.0; };
-  const int count = n * n * n;
-  p.state.position.resize(3, count);
-  p.state.velocity.resize(3, count);
-  p.state.omega.setZero(3, count);
-  int k = 0;
-  for (int z = 0; z < n; ++z)
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x, ++k) {
-        p.spheres.push_back(Sphere::solid(k + 1, r, mass));
-        p.state.position.col(k) = Vec3((x + 0.5) * spacing, (y + 0.5) * spacing, (z + 0.5) * spacing);
-        p.state.velocity.col(k) = jitter * Vec3(uniform(), uniform(), uniform());
-      }
-  for (int axis = 0; axis < 3; ++axis) {
-    const Vec3 normal = Vec3::Unit(axis);
-    p.walls.push_back(Wall{2 * axis + 1, Vec3::Zero(), normal});
-    p.walls.push_back(Wall{2 * axis + 2, side * normal, -normal});
-  }
-  return p;
 }
 
 PackingWorld settle(const Packing& p, int threads, double skin, std::shared_ptr<const NormalLaw> law = nullptr,

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -51,6 +52,32 @@ std::vector<std::map<std::string, std::string>> collisions(const fs::path& file)
 double number(const std::map<std::string, std::string>& row, const std::string& key) { return std::stod(row.at(key)); }
 
 double relative(double a, double b) { return std::abs(a - b) / std::max(std::abs(a), std::abs(b)); }
+
+using Rows = std::vector<std::map<std::string, std::string>>;
+
+// scenes/NAME.json (its `variant`, if one is given) exported to `dir` and run there on `ranks`
+// ranks: its collisions.csv.
+Rows exportedRun(const std::string& name, const std::string& variant, int ranks, const fs::path& dir, const fs::path& cwd) {
+  std::vector<std::string> args{"export-lammps", (fs::path(FRACVIZ_SOURCE_DIR) / "scenes" / (name + ".json")).string(),
+                                "-o", dir.string()};
+  if (!variant.empty()) args.insert(args.end(), {"--variant", variant});
+  REQUIRE(fracviz(args, cwd).exitCode == 0);
+  const Outcome run = lammps(ranks, {"-in", "in.lmp", "-log", "none"}, dir);
+  INFO(run.err);
+  REQUIRE(run.exitCode == 0);
+  return collisions(dir / "collisions.csv");
+}
+
+// Row by row: the `same` cells equal, the `close` ones within `tolerance` relative.
+void checkCollisions(const Rows& got, const Rows& expected, std::initializer_list<const char*> same,
+                     std::initializer_list<const char*> close, double tolerance) {
+  REQUIRE(got.size() == expected.size());
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    INFO("collision " << k + 1);
+    for (const char* key : same) CHECK(got[k].at(key) == expected[k].at(key));
+    for (const char* key : close) CHECK(relative(number(got[k], key), number(expected[k], key)) <= tolerance);
+  }
+}
 
 // A scene of scenes/ on the packing engine (the event engine steps differently), without figures
 // and with one frame.
@@ -108,23 +135,11 @@ TEST_CASE("box3d exported and run on 1 and 2 ranks: the packing engine's collisi
   REQUIRE(expected.size() > 30);
   for (int ranks : {1, 2}) {
     INFO("ranks " << ranks);
-    const fs::path dir = tmp.path() / std::to_string(ranks);
-    REQUIRE(fracviz({"export-lammps", (fs::path(FRACVIZ_SOURCE_DIR) / "scenes/box3d.json").string(), "-o", dir.string()},
-                    tmp.path())
-                .exitCode == 0);
-    const Outcome run = lammps(ranks, {"-in", "in.lmp", "-log", "none"}, dir);
-    INFO(run.err);
-    REQUIRE(run.exitCode == 0);
-    const auto got = collisions(dir / "collisions.csv");
-    REQUIRE(got.size() == expected.size());
     // Gravity is summed into the force in another order than the packing engine's (m g + F
     // against g + F / m): the last bits differ, nothing more.
-    for (std::size_t k = 0; k < got.size(); ++k) {
-      INFO("collision " << k + 1);
-      for (const char* key : {"first", "second", "with_wall", "end_criterion", "outcome"}) CHECK(got[k].at(key) == expected[k].at(key));
-      for (const char* key : {"t_begin", "collisional_time", "peak_force", "restitution"})
-        CHECK(relative(number(got[k], key), number(expected[k], key)) <= 1e-9);
-    }
+    checkCollisions(exportedRun("box3d", "", ranks, tmp.path() / std::to_string(ranks), tmp.path()), expected,
+                    {"first", "second", "with_wall", "end_criterion", "outcome"},
+                    {"t_begin", "collisional_time", "peak_force", "restitution"}, 1e-9);
   }
 }
 
@@ -140,29 +155,16 @@ TEST_CASE("The five-particle scene, friction included, exported and run on 1 and
     INFO(variant);
     const fs::path packing = tmp.path() / ("packing_" + variant);
     REQUIRE(fracviz({scene.string(), "--variant", variant, "-o", packing.string(), "--quiet"}, tmp.path()).exitCode == 0);
-    auto expected = collisions(packing / variant / "collisions.csv");
+    const Rows expected = collisions(packing / variant / "collisions.csv");
     REQUIRE(expected.size() == 5);
-    std::vector<std::map<std::string, std::string>> byRanks[2];
+    Rows byRanks[2];
     for (int ranks : {1, 2}) {
       INFO("ranks " << ranks);
       const fs::path dir = tmp.path() / (variant + "_" + std::to_string(ranks));
-      REQUIRE(fracviz({"export-lammps", (fs::path(FRACVIZ_SOURCE_DIR) / "scenes/five_particle.json").string(), "--variant",
-                       variant, "-o", dir.string()},
-                      tmp.path())
-                  .exitCode == 0);
+      byRanks[ranks - 1] = exportedRun("five_particle", variant, ranks, dir, tmp.path());
       CHECK_THAT(slurp(dir / "in.lmp"), Catch::Contains(" friction ") && Catch::Contains("staticCoefficient 0.5"));
-      const Outcome run = lammps(ranks, {"-in", "in.lmp", "-log", "none"}, dir);
-      INFO(run.err);
-      REQUIRE(run.exitCode == 0);
-      const auto got = collisions(dir / "collisions.csv");
-      REQUIRE(got.size() == expected.size());
-      for (std::size_t k = 0; k < got.size(); ++k) {
-        INFO("collision " << k + 1);
-        for (const char* key : {"first", "second", "end_criterion", "outcome"}) CHECK(got[k].at(key) == expected[k].at(key));
-        for (const char* key : {"t_begin", "collisional_time", "peak_force"})
-          CHECK(relative(number(got[k], key), number(expected[k], key)) <= 1e-9);
-      }
-      byRanks[ranks - 1] = got;
+      checkCollisions(byRanks[ranks - 1], expected, {"first", "second", "end_criterion", "outcome"},
+                      {"t_begin", "collisional_time", "peak_force"}, 1e-9);
     }
     CHECK(byRanks[1] == byRanks[0]);
   }
