@@ -559,31 +559,21 @@ void PairFractional::holdContacts() {
     const Vec3 total = i < nlocal ? vec(f[i]) : ghostForce_[k], turning = i < nlocal ? vec(torque[i]) : ghostTorque_[k];
     return BodyResponse{total / mass[i], turning / inertia, mass[i], inertia, heldCount_[k]};
   };
-  std::vector<Vec3> changes(held_.size());
   for (std::size_t k = 0; k < held_.size(); ++k) {
     // The blocks lie wherever the heap put them: a few contacts ahead are fetched.
     if (k + 4 < held_.size()) prefetchFriction(held_[k + 4].block);
     const HeldContact& c = held_[k];
-    SlotFriction& block = *c.block;
-    if (c.again) {  // its change of then (stepFriction)
-      changes[k] = block.heldChange;
-      continue;
-    }
-    const FrictionParameters& p = *c.friction;
+    if (c.again) continue;  // its change of then (stepFriction) is the block's
     const bool wall = c.second < 0;
     const BodyResponse bi = response(c.first);
     const BodyResponse bj = wall ? BodyResponse{} : response(c.second);
-    const Vec3 previous = block.state.force;
-    const HeldTangential held = holdRolling(c.g, bi, wall ? nullptr : &bj, block.state.slip, previous, h,
-                                            p.staticCoefficient * c.normalForce);
-    changes[k] = block.heldChange = held.force - previous;
     const Vec3 relativeOmega = vec(omega[c.first]) - (wall ? Vec3::Zero() : vec(omega[c.second]));
-    settleHeld(block.state, p, c.g, held, relativeOmega, c.normalForce,
-               rotationalStop(bi.inertia, wall ? 0.0 : bj.inertia, h));
+    c.block->heldChange =
+        settleHeld(c.block->state, *c.friction, c.g, bi, wall ? nullptr : &bj, relativeOmega, c.normalForce, h);
   }
-  for (std::size_t k = 0; k < held_.size(); ++k) {
-    const HeldContact& c = held_[k];
-    applyTangential(c.first, c.second, changes[k], c.g.branchI.cross(changes[k]), c.g.branchJ.cross(-changes[k]));
+  for (const HeldContact& c : held_) {
+    const Vec3& change = c.block->heldChange;
+    applyTangential(c.first, c.second, change, c.g.branchI.cross(change), c.g.branchJ.cross(-change));
   }
   held_.clear();
 }

@@ -31,11 +31,16 @@ bool stepFriction(StepFriction& f, const FrictionParameters& p, const ContactGeo
   return false;
 }
 
-void settleHeld(StepFriction& f, const FrictionParameters& p, const ContactGeometry& g, const HeldTangential& held,
-                const Vec3& relativeOmega, double R, const RotationalStop& stop) {
+Vec3 settleHeld(StepFriction& f, const FrictionParameters& p, const ContactGeometry& g, const BodyResponse& i,
+                const BodyResponse* j, const Vec3& relativeOmega, double R, double timeStep) {
+  const double bound = p.staticCoefficient * R;
+  const HeldTangential held = holdRolling(g, i, j, f.slip, f.force, timeStep, bound);
+  const Vec3 change = held.force - f.force;
   f.force = held.force;
   f.required = held.required;
-  f.state = heldFrictionState(held.required, p.staticCoefficient * R, rotationHeld(p, g, relativeOmega, R, stop));
+  const RotationalStop stop = rotationalStop(i.inertia, j ? j->inertia : 0.0, timeStep);
+  f.state = heldFrictionState(held.required, bound, rotationHeld(p, g, relativeOmega, R, stop));
+  return change;
 }
 
 void putStepFriction(StateWriter& out, const StepFriction& f) {

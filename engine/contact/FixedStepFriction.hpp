@@ -28,10 +28,12 @@ bool stepFriction(StepFriction& f, const FrictionParameters& p, const ContactGeo
                   const Vec3& wi, const Vec3& vj, const Vec3& wj, double R, const RotationalStop& stop,
                   TangentialLoad& load);
 
-// A held contact's force from the pass (holdRolling at the bound mu_s N), and its state for the
-// next step. relativeOmega: w_i - w_j (w_i against a wall).
-void settleHeld(StepFriction& f, const FrictionParameters& p, const ContactGeometry& g, const HeldTangential& held,
-                const Vec3& relativeOmega, double R, const RotationalStop& stop);
+// A held contact in the held contacts' pass: its force (holdRolling from the bodies' responses,
+// bounded by mu_s N) and its state for the next step. Returns the change of its force since
+// stepFriction applied it, for the engine to apply. j: null against a wall; relativeOmega: w_i - w_j
+// (w_i against a wall).
+Vec3 settleHeld(StepFriction& f, const FrictionParameters& p, const ContactGeometry& g, const BodyResponse& i,
+                const BodyResponse* j, const Vec3& relativeOmega, double R, double timeStep);
 
 void putStepFriction(StateWriter& out, const StepFriction& f);
 StepFriction getStepFriction(StateReader& in);

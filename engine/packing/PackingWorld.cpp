@@ -521,11 +521,9 @@ void PackingWorld::holdRollingContacts(std::size_t chunk) {
     StepFriction& f = wall ? wallFrictions_[k.entry] : pairFrictions_[k.entry];
     const BodyResponse bi = response(k.i);
     const BodyResponse bj = wall ? BodyResponse{} : response(k.j);
-    const double bound = p.staticCoefficient * k.normalForce;
-    const HeldTangential held = holdRolling(k.g, bi, wall ? nullptr : &bj, f.slip, f.force, settings_.timeStep, bound);
-    const Vec3 change = held.force - f.force;
+    const Vec3 spin = Vec3(state_.omega.col(k.i)) - (wall ? Vec3::Zero() : Vec3(state_.omega.col(k.j)));
+    const Vec3 change = settleHeld(f, p, k.g, bi, wall ? nullptr : &bj, spin, k.normalForce, settings_.timeStep);
     const auto e = static_cast<Eigen::Index>(k.entry);
-    Vec3 spin = state_.omega.col(k.i);
     if (wall) {
       wallForce_.col(e) += change;
       wallTorque_.col(e) += k.g.branchI.cross(change);
@@ -533,9 +531,7 @@ void PackingWorld::holdRollingContacts(std::size_t chunk) {
       pairForce_.col(e) += change;
       pairTorqueI_.col(e) += k.g.branchI.cross(change);
       pairTorqueJ_.col(e) += k.g.branchJ.cross(-change);
-      spin -= state_.omega.col(k.j);
     }
-    settleHeld(f, p, k.g, held, spin, k.normalForce, rotationalStop(bi.inertia, wall ? 0.0 : bj.inertia, settings_.timeStep));
   };
   PackingConstraints& lists = constraintsByChunk_[chunk];
   for (const PackingConstraint& k : lists.pairs) hold(k, false);
