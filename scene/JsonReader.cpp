@@ -135,12 +135,20 @@ void JsonReader::finish() const {
 }
 
 std::vector<JsonReader> JsonReader::elements() const {
-  if (!value_->is_array()) fail("expected an array");
   std::vector<JsonReader> out;
-  out.reserve(value_->size());
-  for (std::size_t i = 0; i < value_->size(); ++i)
-    out.emplace_back((*value_)[i], path_ + "[" + std::to_string(i) + "]");
+  out.reserve(size());
+  for (std::size_t i = 0; i < value_->size(); ++i) out.push_back(element(i));
   return out;
+}
+
+std::size_t JsonReader::size() const {
+  if (!value_->is_array()) fail("expected an array");
+  return value_->size();
+}
+
+JsonReader JsonReader::element(std::size_t i) const {
+  if (i >= size()) throw std::out_of_range("JsonReader::element: " + path_ + " has no element " + std::to_string(i));
+  return JsonReader((*value_)[i], path_ + "[" + std::to_string(i) + "]");
 }
 
 double JsonReader::number() const {

@@ -50,6 +50,10 @@ class JsonReader {
   // --- arrays ----------------------------------------------------------------------------------
   // The elements, each with its path `path[i]`. Throws unless the value is an array.
   std::vector<JsonReader> elements() const;
+  // The number of elements and element i (path `path[i]`), for a list too long to hold a reader
+  // per element. Both throw unless the value is an array.
+  std::size_t size() const;
+  JsonReader element(std::size_t i) const;
 
   // --- scalars ---------------------------------------------------------------------------------
   double number() const;                // finite

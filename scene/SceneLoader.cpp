@@ -23,6 +23,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <unordered_map>
 
 namespace fracviz {
 namespace {
@@ -104,18 +105,24 @@ std::shared_ptr<const NormalLaw> parseLaw(JsonReader r, double duration) {
 
 // ---- bodies --------------------------------------------------------------------------------------
 
-// Ids: explicit positive integers or the default index + 1, unique within `kind`.
-int parseId(JsonReader& body, std::size_t index, std::map<int, std::string>& seen) {
+// Where element i of a list is in the scene, for messages: built when needed, since a string per
+// sphere is a large part of the loader's memory for a large scene.
+std::string elementPath(const std::string& list, std::size_t i) { return list + "[" + std::to_string(i) + "]"; }
+
+// Ids: explicit positive integers or the default index + 1, unique within `list` (the ids seen
+// so far, each with its element's index).
+int parseId(JsonReader& body, std::size_t index, const JsonReader& list, std::unordered_map<int, std::size_t>& seen) {
   int id = static_cast<int>(index) + 1;
   const auto idReader = body.optional("id");
   if (idReader) {
     id = idReader->integer();
     if (id <= 0) idReader->fail("must be a positive integer");
   }
-  const auto [it, inserted] = seen.emplace(id, body.path());
+  const auto [it, inserted] = seen.emplace(id, index);
   if (!inserted) {
-    if (idReader) idReader->fail("must be unique (" + it->second + " has the same id)");
-    body.failWith("id defaults to " + std::to_string(id) + " (index + 1), which " + it->second +
+    const std::string other = elementPath(list.path(), it->second);
+    if (idReader) idReader->fail("must be unique (" + other + " has the same id)");
+    body.failWith("id defaults to " + std::to_string(id) + " (index + 1), which " + other +
                   " already uses; give an explicit unique id");
   }
   return id;
@@ -123,24 +130,25 @@ int parseId(JsonReader& body, std::size_t index, std::map<int, std::string>& see
 
 struct Bodies {
   std::vector<Sphere> spheres;
-  std::vector<std::string> paths;  // particles[i]
   MotionState initial;
 };
 
 Bodies parseParticles(JsonReader list) {
-  const std::vector<JsonReader> items = list.elements();
-  if (items.empty()) list.fail("expected a non-empty array");
+  const std::size_t count = list.size();
+  if (count == 0) list.fail("expected a non-empty array");
   Bodies out;
-  const auto n = static_cast<Eigen::Index>(items.size());
+  out.spheres.reserve(count);
+  const auto n = static_cast<Eigen::Index>(count);
   out.initial.t = 0;
   out.initial.position.setZero(3, n);
   out.initial.velocity.setZero(3, n);
   out.initial.omega.setZero(3, n);
-  std::map<int, std::string> ids;
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    JsonReader p = items[i];
+  std::unordered_map<int, std::size_t> ids;
+  ids.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    JsonReader p = list.element(i);
     p.expectObject();
-    const int id = parseId(p, i, ids);
+    const int id = parseId(p, i, list, ids);
     const double radius = p.required("radius").positive();
     const bool hasMass = p.has("mass"), hasDensity = p.has("density");
     const auto massReader = p.optional("mass");
@@ -162,20 +170,19 @@ Bodies parseParticles(JsonReader list) {
     if (const auto w = p.optional("omega")) out.initial.omega.col(k) = w->vector3();
     p.finish();
     out.spheres.push_back(Sphere::solid(id, radius, mass));
-    out.paths.push_back(p.path());
   }
   return out;
 }
 
 std::vector<Wall> parseWalls(JsonReader list) {
   std::vector<Wall> walls;
-  std::map<int, std::string> ids;
+  std::unordered_map<int, std::size_t> ids;
   const std::vector<JsonReader> items = list.elements();
   for (std::size_t k = 0; k < items.size(); ++k) {
     JsonReader w = items[k];
     w.expectObject();
     Wall wall;
-    wall.id = parseId(w, k, ids);
+    wall.id = parseId(w, k, list, ids);
     wall.point = w.required("point").vector3();
     const JsonReader normalReader = w.required("normal");
     const Vec3 normal = normalReader.vector3();
@@ -238,18 +245,37 @@ void checkInitialOverlaps(const Bodies& bodies, const std::vector<Wall>& walls, 
     }
   }
   if (worst)
-    throw SceneError(bodies.paths[worst->first] + ".position: overlaps particle " +
+    throw SceneError(elementPath("particles", static_cast<std::size_t>(worst->first)) + ".position: overlaps particle " +
                      std::to_string(bodies.spheres[worst->second].id) + " by " + amount(worstOverlap) + " m at t = 0");
   for (std::size_t i = 0; i < bodies.spheres.size(); ++i)
     for (const Wall& w : walls) {
       const double overlap = radius[i] - w.distance(bodies.initial.position.col(static_cast<Eigen::Index>(i)));
       if (overlap > touchTolerance * radius[i])
-        throw SceneError(bodies.paths[i] + ".position: overlaps wall " + std::to_string(w.id) + " by " +
+        throw SceneError(elementPath("particles", i) + ".position: overlaps wall " + std::to_string(w.id) + " by " +
                          amount(overlap) + " m at t = 0");
     }
 }
 
 // ---- one run -------------------------------------------------------------------------------------
+
+// Whatever else the engine's constructor checks of the laws and settings (a fractional memory that
+// cannot be built at this step), asked of an engine with the walls and no spheres: the spheres'
+// checks are the loader's own (above), and an engine of every sphere would be built only to be
+// thrown away, as large as the run's and while the scene's document is held.
+void checkEngineAccepts(const RunSpec& run) {
+  RunSpec probe;
+  probe.walls = run.walls;
+  probe.initial.t = run.initial.t;  // and no columns
+  probe.laws = run.laws;
+  probe.settings = run.settings;
+  probe.engine = run.engine;
+  probe.skin = run.skin;
+  try {
+    buildSimulation(probe);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(std::string("the engine rejects this scene: ") + e.what());
+  }
+}
 
 struct Header {
   std::string name, description;
@@ -354,11 +380,7 @@ RunSpec parseRun(const json& document, Header& header) {
   checkInitialOverlaps(bodies, run.walls, run.settings.touchTolerance);
   run.spheres = std::move(bodies.spheres);
   run.initial = std::move(bodies.initial);
-  try {
-    buildSimulation(run);  // whatever else the engine's constructor checks
-  } catch (const std::invalid_argument& e) {
-    throw SceneError(std::string("the engine rejects this scene: ") + e.what());
-  }
+  checkEngineAccepts(run);
   return run;
 }
 
@@ -643,7 +665,6 @@ SceneSpec parseScene(json document, std::string sourceName) {
   }
 }
 
-SceneSpec loadScene(const std::filesystem::path& file) { return parseSceneText(readSceneText(file), file.string()); }
 
 namespace {
 // `size`: "3221225472 bytes" when the file says, "no end after N bytes read" for a device or a pipe.
@@ -688,7 +709,8 @@ std::string readSceneText(const std::filesystem::path& file) {
   return text;
 }
 
-SceneSpec parseSceneText(const std::string& text, std::string sourceName) {
+namespace {
+json parseDocument(const std::string& text, const std::string& sourceName) {
   json document;
   // nlohmann's reader takes a NUL byte for the end of the input and ignores what follows it; JSON
   // text cannot hold one (in a string it must be written \u0000), so the file is not a scene.
@@ -709,7 +731,19 @@ SceneSpec parseSceneText(const std::string& text, std::string sourceName) {
     if (what.starts_with("[")) what.erase(0, std::min(what.size(), what.find("] ") + 2));
     throw SceneError(withSource(sourceName, "malformed JSON: " + printable(what)));  // it quotes the file
   }
+  return document;
+}
+}  // namespace
+
+SceneSpec parseSceneText(const std::string& text, std::string sourceName) {
+  json document = parseDocument(text, sourceName);
   return parseScene(std::move(document), std::move(sourceName));
+}
+
+SceneSpec loadScene(const std::filesystem::path& file) {
+  // The text is let go before the document is validated: both at once would be the loader's peak.
+  json document = parseDocument(readSceneText(file), file.string());
+  return parseScene(std::move(document), file.string());
 }
 
 }  // namespace fracviz
