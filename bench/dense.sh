@@ -481,10 +481,14 @@ largest=${n_list##* }
   echo "lammps-hooke-2r: gran/hooke/history on 2 MPI ranks, beside packing-2t on 2 threads (the two-core comparison). Peak RSS:"
   echo "GNU time's maximum resident set sizes (for 2 ranks the largest rank's), the target for N >= 64,000; the packing run's"
   echo "includes its collision log when it is held (--log: $log_mode)."
+  if [ -n "$event_n" ]; then
+    echo "fracviz-event: the event engine at $fracviz_steps steps; its targets are for N = 1000: at most 50 times packing-1t,"
+    echo "and at most 2 times its own cost per particle-step at N = 216."
+  fi
   echo
   echo "| quantity | N | value | target | verdict |"
   echo "|---|---|---|---|---|"
-  awk -F'\t' -v nl="$n_list" -v small="$smallest" -v large="$largest" -v fsteps="$fractional_steps" -v lsteps="$steps" '
+  awk -F'\t' -v nl="$n_list" -v evl="$event_n" -v small="$smallest" -v large="$largest" -v fsteps="$fractional_steps" -v lsteps="$steps" '
     { v[$1 "\t" $2 "\t" $3] = $6; rs[$1 "\t" $2 "\t" $3] = $8 }
     function get(n, c, code,   x) { x = n "\t" c "\t" code; return (x in v && v[x] != "nan" && v[x] > 0) ? v[x] : "" }
     function rss(n, c, code,   x) { x = n "\t" c "\t" code; return (x in rs && rs[x] != "nan" && rs[x] > 0) ? rs[x] : "" }
@@ -515,6 +519,9 @@ largest=${n_list##* }
       for (j = 2; j <= m; j++) if (get(ns[j], "fractional-fast", "packing-1t") != "")
         line("N-scaling packing-1t (fractional-fast)", ns[j], get(ns[j], "fractional-fast", "packing-1t"), get(small, "fractional-fast", "packing-1t"), "<= 1.25", "<=", 1.25)
       for (j = 2; j <= m; j++) line("N-scaling lammps-hooke (linear-off), for reference", ns[j], get(ns[j], "linear-off", "lammps-hooke"), get(small, "linear-off", "lammps-hooke"), "", "<=", 1)
+      e = split(evl, es, " ")
+      for (j = 1; j <= e; j++) line("fracviz-event / packing-1t (linear-off)", es[j], get(es[j], "linear-off", "fracviz-event"), get(es[j], "linear-off", "packing-1t"), es[j] == 10 ? "<= 50" : "", "<=", 50)
+      for (j = 2; j <= e; j++) line("N-scaling fracviz-event (linear-off), against N = " es[1] ^ 3, es[j], get(es[j], "linear-off", "fracviz-event"), get(es[1], "linear-off", "fracviz-event"), es[1] == 6 && es[j] == 10 ? "<= 2" : "", "<=", 2)
     }' "$medians"
   echo
   echo "Cost per particle-step as N grows (wall-clock ns, medians):"

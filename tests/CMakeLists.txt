@@ -10,6 +10,7 @@ add_executable(engine_tests
   test_laws.cpp
   test_collision_events.cpp
   test_event_locator.cpp
+  test_event_location.cpp
   test_fractional.cpp
   test_multiparticle.cpp
   test_calibration.cpp

@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <deque>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -84,6 +86,7 @@ NormalSample World::sampleOf(const MotionState& s, const ActiveCollision& c, Con
 
 void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& out,
                      std::vector<ContactLoad>* loads) const {
+  ++evaluations_;
   const auto count = s.position.cols();
   out.velocity = s.velocity;
   out.acceleration = settings_.gravity.replicate(1, count);
@@ -448,50 +451,82 @@ void World::step() {
   restartAfterEvents();
 }
 
-// Brackets, for every candidate, the sub-step length tau at which its event happens, by
-// re-stepping from `from` with RK4 (Defs. 1-2). tau < 0: no crossing inside [0, h].
+// The sub-step tau at which the first of the candidates happens (Defs. 1-2), by re-stepping from
+// `from` with RK4: each re-step serves every candidate, and the search is for the earliest
+// crossing of any of them (the largest of their crossing functions), since the step is cut there
+// and the next step finds the others again. Located one by one, a step with k candidates cost k
+// searches, and the k sub-steps they split a grid step into k^2/2. Sets tau to that time for the
+// candidates that have crossed by it, within the tolerance, and to -1 for the others (and for all,
+// if none crosses inside [0, h]).
 void World::locate(const MotionState& from, double h, std::vector<Candidate>& candidates) {
-  auto stepped = [&](double tau) -> const MotionState& {
-    if (tau <= 0) return from;
-    integrator_.rungeKutta4(from, tau, located_);
-    return located_;
-  };
-  for (Candidate& cand : candidates) {
-    std::function<double(double)> g;
-    ContactGeometry geometry;  // scratch for the functions below; lives as long as g is used
-    if (cand.kind == Candidate::Begin) {
-      g = [&](double tau) { return geometryOf(stepped(tau), cand.i, cand.j, cand.wall).overlap - cand.reference; };
-    } else {
-      const ActiveCollision* collision = &active_[indexOf(cand.collisionId)];
-      switch (cand.kind) {
-        case Candidate::EndOverlap:  // eq24
-          g = [&, collision](double tau) { return -sampleOf(stepped(tau), *collision, geometry).overlap; };
-          break;
-        case Candidate::EndForce:  // eq25
-          g = [&, collision](double tau) {
-            return -collision->law->force(sampleOf(stepped(tau), *collision, geometry), StepSpan{from.t, from.t + tau});
-          };
-          break;
-        case Candidate::Slide:
-          g = [&, collision](double tau) {
-            evaluate(stepped(tau), StepSpan{from.t, from.t + tau}, scratchRates_, &scratchLoads_);
-            const std::size_t k = static_cast<std::size_t>(collision - active_.data());
-            return scratchLoads_[k].required - collision->frictionLaw->staticCoefficient * scratchLoads_[k].normal;
-          };
-          break;
-        case Candidate::Stick:
-          g = [&, collision](double tau) {
-            const Vec3 slip = slipOf(stepped(tau), *collision);
-            return std::max(collision->frictionLaw->eps2 - slip.norm(), -slip.dot(cand.direction));
-          };
-          break;
-        default:  // Kink
-          g = [&, collision](double tau) { return -collision->law->branchIndicator(sampleOf(stepped(tau), *collision, geometry)); };
-          break;
+  const double tolerance = settings_.locateTolerance * settings_.timeStep;
+  const bool slides = std::any_of(candidates.begin(), candidates.end(),
+                                  [](const Candidate& c) { return c.kind == Candidate::Slide; });
+  // Candidate k's crossing function at the state `s` reached at `tau`: >= 0 once its event happened.
+  auto crossing = [&](const Candidate& cand, const MotionState& s, double tau) {
+    if (cand.kind == Candidate::Begin) return geometryOf(s, cand.i, cand.j, cand.wall).overlap - cand.reference;
+    const ActiveCollision& collision = active_[indexOf(cand.collisionId)];
+    ContactGeometry geometry;
+    switch (cand.kind) {
+      case Candidate::EndOverlap: return -sampleOf(s, collision, geometry).overlap;  // eq24
+      case Candidate::EndForce:  // eq25
+        return -collision.law->force(sampleOf(s, collision, geometry), StepSpan{from.t, from.t + tau});
+      case Candidate::Slide: {  // scratchLoads_ hold the loads at `s`
+        const auto k = static_cast<std::size_t>(&collision - active_.data());
+        return scratchLoads_[k].required - collision.frictionLaw->staticCoefficient * scratchLoads_[k].normal;
       }
+      case Candidate::Stick: {
+        const Vec3 slip = slipOf(s, collision);
+        return std::max(collision.frictionLaw->eps2 - slip.norm(), -slip.dot(cand.direction));
+      }
+      default:  // Kink
+        return -collision.law->branchIndicator(sampleOf(s, collision, geometry));
     }
-    cand.tau = locateCrossing(g, h, settings_.locateTolerance * settings_.timeStep);
+  };
+  // Every candidate's crossing at tau, each tau re-stepped once (the search asks for its ends again).
+  struct Crossings {
+    double tau;
+    std::vector<double> values;
+  };
+  std::deque<Crossings> seen;
+  auto crossingsAt = [&](double tau) -> const std::vector<double>& {
+    for (const Crossings& c : seen)
+      if (c.tau == tau) return c.values;
+    const MotionState* s = &from;
+    if (tau > 0) {
+      integrator_.rungeKutta4(from, tau, located_);
+      s = &located_;
+    }
+    if (slides) evaluate(*s, StepSpan{from.t, from.t + tau}, scratchRates_, &scratchLoads_);
+    Crossings& c = seen.emplace_back(Crossings{tau, std::vector<double>(candidates.size())});
+    for (std::size_t k = 0; k < candidates.size(); ++k) c.values[k] = crossing(candidates[k], *s, tau);
+    return c.values;
+  };
+  // The candidates inside the step: crossed at its start, or crossed at its end by the re-step (the
+  // trial step that found them differs from it by the integration error). A value that is not
+  // finite locates nothing for its candidate, as in locateCrossing.
+  const std::vector<double> atStart = crossingsAt(0.0), atEnd = crossingsAt(h);
+  std::vector<char> inside(candidates.size());
+  for (std::size_t k = 0; k < candidates.size(); ++k)
+    inside[k] = atStart[k] >= 0 || (std::isfinite(atStart[k]) && std::isfinite(atEnd[k]) && atEnd[k] >= 0);
+  // The largest of their crossings: the first event has happened once it is >= 0.
+  auto earliest = [&](double tau) {
+    const std::vector<double>& values = crossingsAt(tau);
+    double largest = -std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < values.size(); ++k)
+      if (inside[k] && std::isfinite(values[k])) largest = std::max(largest, values[k]);
+    return largest;
+  };
+  const double first = locateCrossing(earliest, h, tolerance);
+  if (first < 0) {
+    for (Candidate& cand : candidates) cand.tau = -1;
+    return;
   }
+  // Those within the tolerance after it happen at it too, as they would be located to it.
+  const std::vector<double> atFirst = crossingsAt(first);
+  const std::vector<double>& justAfter = crossingsAt(std::min(first + tolerance, h));
+  for (std::size_t k = 0; k < candidates.size(); ++k)
+    candidates[k].tau = inside[k] && (atFirst[k] >= 0 || justAfter[k] >= 0) ? first : -1;
 }
 
 // A step without located events: commit it, then apply Def. 3 (eq26), which ends a collision at

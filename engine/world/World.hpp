@@ -92,6 +92,9 @@ class World final : public Simulation {
   void streamCollisions(CollisionSink* sink) override;
   std::size_t stepCount() const override { return steps_; }
   std::size_t eventCount() const override { return events_; }
+  // The force evaluations of every sphere made so far by this World (the integrator's, and the
+  // re-steps that locate the events), not kept in checkpoints: what an event-driven run costs.
+  std::size_t evaluationCount() const { return evaluations_; }
 
   // Geometry and normal kinematics of any sphere pair at the current state (in contact or not).
   ContactGeometry pairGeometry(int i, int j) const override;
@@ -172,6 +175,7 @@ class World final : public Simulation {
   double startTime_ = 0;
   int nextId_ = 1;
   std::size_t steps_ = 0, events_ = 0;
+  mutable std::size_t evaluations_ = 0;
   int stalled_ = 0;  // consecutive event steps that did not advance the time
   MotionState trial_, located_;
   std::vector<std::pair<int, int>> pairs_;
