@@ -10,6 +10,8 @@
 #include "results/SummaryWriter.hpp"
 #include "scene/WorldBuilder.hpp"
 
+#include <malloc.h>
+
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
@@ -68,7 +70,7 @@ void reportOverlapsBeyondRadius(const RunSpec& run, Simulation& world, std::set<
 }
 }  // namespace
 
-RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostream& report) {
+RunResult runScene(SceneSpec& scene, const RunOptions& options, std::ostream& report) {
   std::filesystem::create_directories(options.outputDir);
   SummaryWriter summary(options.outputDir / "summary.json", scene.name, options.version, scene.runs);
   const Checkpoint* resume = options.resume;
@@ -103,13 +105,15 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
     writeCheckpoint(checkpointFile, c);
   };
 
+  std::set<std::string> drawn;  // the runs whose resolved scenes the figures read after the runs
+  for (const FigureSpec& figure : scene.figures) drawn.insert(figure.variants.begin(), figure.variants.end());
   double total = 0;
   for (const RunSpec& run : scene.runs) total += run.duration;
   double done = 0;
   RunResult result;
 
   for (std::size_t index = 0; index < scene.runs.size(); ++index) {
-    const RunSpec& run = scene.runs[index];
+    RunSpec& run = scene.runs[index];
     if (resume && index < resume->variantIndex) {  // finished before the checkpoint
       done += run.duration;
       continue;
@@ -133,6 +137,16 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
         options.folder->clearVariant(run.name);
       }
       std::filesystem::create_directories(dir);
+      // The resolved scene is written first and committed with the other files, and run.h5's copy
+      // is made as text: then the document's particles, as large as the engine for a large scene,
+      // are let go before the engine is built (unless a figure reads them).
+      AtomicFile resolved(dir / "scene.json");
+      resolved.stream() << std::setw(2) << run.resolved << '\n';  // streamed: a large scene is never one string
+      std::string recordedScene = run.hdf5 && !continued ? run.resolved.dump() : std::string();
+      if (!drawn.count(run.name)) {
+        run.resolved.erase("particles");
+        malloc_trim(0);  // the document's many small blocks, given back rather than kept for reuse
+      }
       world = buildSimulation(run, options.threads);
       if (continued) {
         StateReader engine(resume->engine), outputs(resume->outputs);
@@ -141,7 +155,8 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
         recorder = std::make_unique<RunRecorder>(dir, run, *world, outputs);
         outputs.expectEnd();
       } else {
-        recorder = std::make_unique<RunRecorder>(dir, run, *world, options.version);
+        recorder = std::make_unique<RunRecorder>(dir, run, *world, options.version, recordedScene);
+        recordedScene = {};
       }
       world->streamCollisions(&recorder->collisions());
       world->observeCommits([&](const Simulation& w, CommitKind kind) {
@@ -182,8 +197,6 @@ RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostre
       world->observeCommits(nullptr);
       recorder->close(*world, complete);
       world->streamCollisions(nullptr);
-      AtomicFile resolved(dir / "scene.json");
-      resolved.stream() << std::setw(2) << run.resolved << '\n';  // streamed: a large scene is never one string
       resolved.commit();
       summary.add(run, *world, recorder->collisions().tally(), complete);
       summary.write();

@@ -58,6 +58,8 @@ struct RunResult {
 // the variant and the simulated time; files of the runs finished before it stay complete.
 // With options.resume, the runs before the checkpoint's are skipped (their files are complete), the
 // checkpoint's run continues from its state and files, and the runs after it follow.
-RunResult runScene(const SceneSpec& scene, const RunOptions& options, std::ostream& report);
+// Each run's resolved document goes to its scene.json (and run.h5) before its engine is built, and
+// its "particles" are then taken out of RunSpec::resolved unless one of scene.figures draws from that run.
+RunResult runScene(SceneSpec& scene, const RunOptions& options, std::ostream& report);
 
 }  // namespace fracviz

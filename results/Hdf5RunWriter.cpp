@@ -674,7 +674,7 @@ struct Hdf5RunWriter::Impl {
 };
 
 Hdf5RunWriter::Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& run, const Simulation& world,
-                             const std::string& version)
+                             const std::string& version, const std::string& scene)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.target = file;
@@ -693,7 +693,7 @@ Hdf5RunWriter::Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& r
     m.setText(m.file, "scene_name", run.resolved.value("name", std::string()));
     m.setText(m.file, "variant", run.name);
     m.setText(m.file, "description", run.description);
-    m.setText(m.file, "scene", run.resolved.dump());
+    m.setText(m.file, "scene", scene);
     m.setInt(m.file, "complete", 0);
     m.setDouble(m.file, "time_reached", world.time());
 

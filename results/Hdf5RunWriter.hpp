@@ -40,9 +40,11 @@ namespace fracviz {
 
 class Hdf5RunWriter {
  public:
-  // Creates `file`.partial with everything known before the first frame (complete = 0).
-  // Throws std::runtime_error naming the file and HDF5's reason.
-  Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& run, const Simulation& world, const std::string& version);
+  // Creates `file`.partial with everything known before the first frame (complete = 0). `scene`:
+  // the run's resolved scene as JSON text (run.resolved.dump(), made by the caller, which may have
+  // let the document's particles go by then). Throws std::runtime_error naming the file and HDF5's reason.
+  Hdf5RunWriter(const std::filesystem::path& file, const RunSpec& run, const Simulation& world, const std::string& version,
+                const std::string& scene);
   // Continues the run.h5 of a checkpoint (`resume`: what save() wrote): run.h5.partial and the
   // pieces the checkpoint needs (or the run.h5 of a stopped run, renamed run.h5.partial) must hold
   // its frames; they are read, never written, and the frames after the checkpoint go to a new

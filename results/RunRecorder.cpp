@@ -3,13 +3,13 @@
 namespace fracviz {
 
 RunRecorder::RunRecorder(const std::filesystem::path& dir, const RunSpec& run, const Simulation& world,
-                         const std::string& version)
+                         const std::string& version, const std::string& scene)
     : schedule_(run.every, run.everyTime, run.eventFrames) {
   series_.emplace(dir / "timeseries.csv", world, run.trace);
   if (run.particleSeries || !run.localFrames.empty())
     particles_ = std::make_unique<ParticleSeriesWriter>(dir, world, run.particleSeries, run.localFrames);
   if (run.vtk) vtk_ = std::make_unique<VtkFrameWriter>(dir / "frames", world, run.vtkFormat);
-  if (run.hdf5) hdf5_ = std::make_unique<Hdf5RunWriter>(dir / "run.h5", run, world, version);
+  if (run.hdf5) hdf5_ = std::make_unique<Hdf5RunWriter>(dir / "run.h5", run, world, version, scene);
   collisions_.emplace(dir / "collisions.csv", hdf5_.get(), run.summaryCollisions);
 }
 

@@ -30,8 +30,10 @@ namespace fracviz {
 
 class RunRecorder {
  public:
-  // `dir` exists. Throws std::runtime_error if a file cannot be created.
-  RunRecorder(const std::filesystem::path& dir, const RunSpec& run, const Simulation& world, const std::string& version);
+  // `dir` exists. `scene`: the resolved scene as JSON text, for run.h5 (Hdf5RunWriter). Throws
+  // std::runtime_error if a file cannot be created.
+  RunRecorder(const std::filesystem::path& dir, const RunSpec& run, const Simulation& world, const std::string& version,
+              const std::string& scene);
   // Continues the files of a checkpoint (`resume`: what save() wrote, `world` restored from the
   // same checkpoint): each is cut back to where it stood, and the run goes on from the next commit.
   RunRecorder(const std::filesystem::path& dir, const RunSpec& run, const Simulation& world, StateReader& resume);

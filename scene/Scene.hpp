@@ -51,7 +51,8 @@ struct RunSpec {
   bool particleSeries = false;               // output.particles: particles.csv (every sphere, every frame)
   bool summaryCollisions = true;             // output.summaryCollisions: false lists counts, not every collision, in summary.json
   std::vector<std::pair<int, int>> localFrames;  // output.localFrame: w of the first in the frame of their contact
-  nlohmann::json resolved;  // the scene with this variant's patch applied, without "variants"
+  nlohmann::json resolved;  // the scene with this variant's patch applied, without "variants" (runScene takes its
+                            // "particles" out once written, unless a figure reads them)
 };
 
 struct SceneSpec {

@@ -298,6 +298,7 @@ TEST_CASE("two variants of the two-particle scene: files and the linear1 closed 
   CHECK(series.find("\n0,1-2,-6.1499999999999") != std::string::npos);
   const nlohmann::json resolved = nlohmann::json::parse(slurp(output / "table1_linear1" / "scene.json"));
   CHECK(resolved["laws"]["spheres"]["type"] == "linear");
+  CHECK(resolved["particles"].size() == 2);  // written before the run lets the document's particles go
   CHECK_FALSE(resolved.contains("variants"));
 }
 

@@ -190,7 +190,7 @@ std::pair<int, int> framesWithoutAndWithSeveral(const fs::path& file) {
 void wholeRecord(const fs::path& dir, const fracviz::RunSpec& run, int steps) {
   fs::create_directories(dir);
   auto world = fracviz::buildSimulation(run);
-  fracviz::Hdf5RunWriter writer(dir / "run.h5", run, *world, "test");
+  fracviz::Hdf5RunWriter writer(dir / "run.h5", run, *world, "test", run.resolved.dump());
   writeStart(writer, *world);
   writeSteps(writer, *world, steps);
   world->finish();
@@ -213,7 +213,7 @@ TEST_CASE("run.h5: a checkpoint closes the file being written, and what it needs
 
   fs::create_directories(dir);
   auto world = fracviz::buildSimulation(run);
-  auto writer = std::make_unique<fracviz::Hdf5RunWriter>(dir / "run.h5", run, *world, "test");
+  auto writer = std::make_unique<fracviz::Hdf5RunWriter>(dir / "run.h5", run, *world, "test", run.resolved.dump());
   writeStart(*writer, *world);
   writeSteps(*writer, *world, 19);
   fracviz::StateWriter first;
@@ -285,7 +285,7 @@ TEST_CASE("run.h5: a stopped run's record is whole, and a restart from it, kille
   fracviz::StateWriter atStop;
   {  // stopped after 20 frames: the checkpoint, then the final frame, then the files closed
     auto world = fracviz::buildSimulation(run);
-    fracviz::Hdf5RunWriter writer(dir / "run.h5", run, *world, "test");
+    fracviz::Hdf5RunWriter writer(dir / "run.h5", run, *world, "test", run.resolved.dump());
     writeStart(writer, *world);
     writeSteps(writer, *world, 19);
     writer.save(atStop);
@@ -331,7 +331,7 @@ TEST_CASE("run.h5: frames larger than a chunk are copied from the pieces still c
   wholeRecord(whole, run, 12);
   fs::create_directories(dir);
   auto world = fracviz::buildSimulation(run);
-  fracviz::Hdf5RunWriter writer(dir / "run.h5", run, *world, "test");
+  fracviz::Hdf5RunWriter writer(dir / "run.h5", run, *world, "test", run.resolved.dump());
   writeStart(writer, *world);
   for (int piece = 0; piece < 3; ++piece) {
     writeSteps(writer, *world, 4);
