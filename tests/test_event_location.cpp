@@ -1,11 +1,15 @@
-// The event engine locates the collisions of one step together: where each begins (Def. 1), and
-// what locating them costs as their number grows.
+// The event engine locates the collisions of one step together: where each begins (Def. 1), what
+// locating them costs as their number grows, and that re-stepping only the spheres near them
+// changes no bit.
+#include "SettlingLattice.hpp"
 #include "engine/laws/LinearLaw.hpp"
 #include "engine/world/World.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <map>
 
 using namespace fracviz;
@@ -80,4 +84,42 @@ TEST_CASE("locating k collisions of one step costs about k searches, not k^2 / 2
   INFO("evaluations per begin: " << three << " for 3, " << twelve << " for 12");
   CHECK(twelve < 1.3 * three);
   CHECK(twelve < 100);
+}
+
+TEST_CASE("re-stepping only the spheres near the events gives the bits of re-stepping all of them") {
+  // A settling packing of 64 spheres in a box: hundreds of begins and ends, many in the same step,
+  // with and without friction (held contacts re-step everything; sliding ones need not).
+  for (const bool friction : {false, true}) {
+    INFO((friction ? "with friction" : "frictionless"));
+    auto run = [&](bool near) {
+      testing::Packing p = testing::lattice(4);
+      auto law = std::make_shared<LinearLaw>(1e5, 0.4, false);
+      Interactions laws{law, law};
+      if (friction) {
+        laws.sphereFriction.staticCoefficient = 0.5;
+        laws.sphereFriction.dynamicCoefficient = 0.4;
+        laws.wallFriction = laws.sphereFriction;
+      }
+      WorldSettings settings;
+      settings.timeStep = 1e-6;
+      settings.gravity = Vec3(0, 0, -9.81);
+      settings.nearResteps = near;
+      World world(p.spheres, p.walls, p.state, laws, settings);
+      world.advanceTo(150e-6);
+      world.finish();
+      return world;
+    };
+    const World near = run(true), all = run(false);
+    REQUIRE(near.eventCount() > 100);
+    CHECK(near.eventCount() == all.eventCount());
+    CHECK(near.stepCount() == all.stepCount());
+    CHECK(near.state().position == all.state().position);
+    CHECK(near.state().velocity == all.state().velocity);
+    CHECK(near.state().omega == all.state().omega);
+    REQUIRE(near.log().size() == all.log().size());
+    for (std::size_t k = 0; k < near.log().size(); ++k) {
+      CHECK(std::bit_cast<std::uint64_t>(near.log()[k].beginTime) == std::bit_cast<std::uint64_t>(all.log()[k].beginTime));
+      CHECK(std::bit_cast<std::uint64_t>(near.log()[k].endTime) == std::bit_cast<std::uint64_t>(all.log()[k].endTime));
+    }
+  }
 }

@@ -7,9 +7,9 @@ namespace fracviz {
 
 Integrator::Integrator(RateFunction rates) : rates_(std::move(rates)) {}
 
-void Integrator::rungeKutta4(const MotionState& from, double h, MotionState& to) {
+void Integrator::rungeKutta4(const MotionState& from, double h, MotionState& to, const RateFunction& rates) {
   const StepSpan span{from.t, from.t + h};
-  rates_(from, span, k1_);
+  rates(from, span, k1_);
   auto stageFrom = [&](const MotionRates& k, double c) {
     stage_.t = from.t + c * h;
     stage_.position = from.position + (c * h) * k.velocity;
@@ -17,11 +17,11 @@ void Integrator::rungeKutta4(const MotionState& from, double h, MotionState& to)
     stage_.omega = from.omega + (c * h) * k.angularAcceleration;
   };
   stageFrom(k1_, 0.5);
-  rates_(stage_, span, k2_);
+  rates(stage_, span, k2_);
   stageFrom(k2_, 0.5);
-  rates_(stage_, span, k3_);
+  rates(stage_, span, k3_);
   stageFrom(k3_, 1.0);
-  rates_(stage_, span, k4_);
+  rates(stage_, span, k4_);
   const double w = h / 6.0;
   to.t = from.t + h;
   to.position = from.position + w * (k1_.velocity + 2.0 * k2_.velocity + 2.0 * k3_.velocity + k4_.velocity);

@@ -27,8 +27,9 @@ class Integrator {
   // length h and nothing restarted the history since, RK4 otherwise.
   StepMethod advance(const MotionState& from, double h, MotionState& to);
 
-  // One classical Runge-Kutta step (four rate evaluations).
-  void rungeKutta4(const MotionState& from, double h, MotionState& to);
+  // One classical Runge-Kutta step (four rate evaluations), of the integrator's rates or of `rates`.
+  void rungeKutta4(const MotionState& from, double h, MotionState& to) { rungeKutta4(from, h, to, rates_); }
+  void rungeKutta4(const MotionState& from, double h, MotionState& to, const RateFunction& rates);
 
   // A state was committed with these rates: remember them for the multistep formulas.
   void accept(const MotionState& state, const MotionRates& rates);

@@ -85,7 +85,7 @@ NormalSample World::sampleOf(const MotionState& s, const ActiveCollision& c, Con
 }
 
 void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& out,
-                     std::vector<ContactLoad>* loads) const {
+                     std::vector<ContactLoad>* loads, const std::vector<std::size_t>* only) const {
   ++evaluations_;
   const auto count = s.position.cols();
   out.velocity = s.velocity;
@@ -108,7 +108,9 @@ void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& ou
   };
   std::vector<Constraint> constraints;
   std::vector<int> heldContacts(static_cast<std::size_t>(count), 0);  // per sphere
-  for (std::size_t k = 0; k < active_.size(); ++k) {
+  const std::size_t listed = only ? only->size() : active_.size();
+  for (std::size_t n = 0; n < listed; ++n) {
+    const std::size_t k = only ? (*only)[n] : n;
     const ActiveCollision& c = active_[k];
     ContactGeometry g;
     const NormalSample sample = sampleOf(s, c, g);
@@ -489,12 +491,19 @@ void World::locate(const MotionState& from, double h, std::vector<Candidate>& ca
     std::vector<double> values;
   };
   std::deque<Crossings> seen;
+  const std::optional<std::vector<std::size_t>> near = collisionsNear(candidates);
+  const RateFunction nearRates = [&](const MotionState& s, const StepSpan& span, MotionRates& out) {
+    evaluate(s, span, out, nullptr, &*near);
+  };
   auto crossingsAt = [&](double tau) -> const std::vector<double>& {
     for (const Crossings& c : seen)
       if (c.tau == tau) return c.values;
     const MotionState* s = &from;
     if (tau > 0) {
-      integrator_.rungeKutta4(from, tau, located_);
+      if (near)
+        integrator_.rungeKutta4(from, tau, located_, nearRates);
+      else
+        integrator_.rungeKutta4(from, tau, located_);
       s = &located_;
     }
     if (slides) evaluate(*s, StepSpan{from.t, from.t + tau}, scratchRates_, &scratchLoads_);
@@ -527,6 +536,73 @@ void World::locate(const MotionState& from, double h, std::vector<Candidate>& ca
   const std::vector<double>& justAfter = crossingsAt(std::min(first + tolerance, h));
   for (std::size_t k = 0; k < candidates.size(); ++k)
     candidates[k].tau = inside[k] && (atFirst[k] >= 0 || justAfter[k] >= 0) ? first : -1;
+}
+
+// The re-steps that locate the candidates need the motion of their spheres alone. RK4's result for
+// a sphere reads its own rates at four stages, each stage's state reads the rates before it, and a
+// sphere's rates read the states of the spheres it collides with: so a sphere three collisions
+// away can still change the result, one further cannot. The collisions of the spheres within three
+// collisions of a candidate's give its spheres the bits of a re-step of the whole system, at the
+// cost of those collisions. Not for a slide, whose crossing reads its collision's loads, nor with
+// held contacts, whose forces read both bodies' other collisions (each stage reaches two
+// further); nor when the neighbourhood is most of the system anyway.
+std::optional<std::vector<std::size_t>> World::collisionsNear(const std::vector<Candidate>& candidates) const {
+  constexpr int reach = 3;
+  if (!settings_.nearResteps) return std::nullopt;
+  for (const Candidate& cand : candidates)
+    if (cand.kind == Candidate::Slide) return std::nullopt;
+  for (const ActiveCollision& c : active_)
+    if (c.friction == FrictionState::Rolling || c.friction == FrictionState::Static) return std::nullopt;
+  const std::size_t n = spheres_.size();
+  // The spheres each sphere collides with (compressed rows).
+  std::vector<std::size_t> first(n + 1, 0);
+  for (const ActiveCollision& c : active_)
+    if (!c.record.withWall) {
+      ++first[static_cast<std::size_t>(c.i) + 1];
+      ++first[static_cast<std::size_t>(c.j) + 1];
+    }
+  for (std::size_t i = 0; i < n; ++i) first[i + 1] += first[i];
+  std::vector<int> partners(first[n]);
+  std::vector<std::size_t> fill(first.begin(), first.end() - 1);
+  for (const ActiveCollision& c : active_)
+    if (!c.record.withWall) {
+      partners[fill[static_cast<std::size_t>(c.i)]++] = c.j;
+      partners[fill[static_cast<std::size_t>(c.j)]++] = c.i;
+    }
+  // Breadth first from the candidates' spheres, `reach` collisions out.
+  std::vector<char> near(n, 0);
+  std::vector<int> front;
+  auto add = [&](int i) {
+    if (!near[static_cast<std::size_t>(i)]) {
+      near[static_cast<std::size_t>(i)] = 1;
+      front.push_back(i);
+    }
+  };
+  for (const Candidate& cand : candidates) {
+    if (cand.kind == Candidate::Begin) {
+      add(cand.i);
+      if (!cand.wall) add(cand.j);
+    } else {
+      const ActiveCollision& c = active_[indexOf(cand.collisionId)];
+      add(c.i);
+      if (!c.record.withWall) add(c.j);
+    }
+  }
+  std::size_t count = front.size();
+  for (int level = 0; level < reach && !front.empty(); ++level) {
+    std::vector<int> from;
+    from.swap(front);
+    for (const int i : from)
+      for (std::size_t e = first[static_cast<std::size_t>(i)]; e < first[static_cast<std::size_t>(i) + 1]; ++e) add(partners[e]);
+    count += front.size();
+  }
+  if (2 * count > n) return std::nullopt;
+  std::vector<std::size_t> listed;
+  for (std::size_t k = 0; k < active_.size(); ++k) {
+    const ActiveCollision& c = active_[k];
+    if (near[static_cast<std::size_t>(c.i)] || (!c.record.withWall && near[static_cast<std::size_t>(c.j)])) listed.push_back(k);
+  }
+  return listed;
 }
 
 // A step without located events: commit it, then apply Def. 3 (eq26), which ends a collision at
@@ -573,21 +649,31 @@ void World::advanceTo(double t) {
 
 // Bodies connected to the new collision through collisions going on now (spheres i, walls n + w).
 int World::clusterSize(const Candidate& cand) const {
-  const int n = static_cast<int>(spheres_.size());
-  auto body = [n](int j, bool wall) { return wall ? n + j : j; };
-  std::vector<int> members{cand.i, body(cand.j, cand.wall)};
-  auto member = [&](int b) { return std::find(members.begin(), members.end(), b) != members.end(); };
-  for (bool grown = true; grown;) {
-    grown = false;
-    for (const ActiveCollision& c : active_) {
-      const int a = c.i, b = body(c.j, c.record.withWall);
-      if (member(a) != member(b)) {
-        members.push_back(member(a) ? b : a);
-        grown = true;
-      }
-    }
+  const std::size_t n = spheres_.size(), bodies = n + walls_.size();
+  auto body = [n](int j, bool wall) { return wall ? n + static_cast<std::size_t>(j) : static_cast<std::size_t>(j); };
+  // The bodies each body collides with (compressed rows), then breadth first from the new pair's two.
+  std::vector<std::size_t> first(bodies + 1, 0);
+  for (const ActiveCollision& c : active_) {
+    ++first[static_cast<std::size_t>(c.i) + 1];
+    ++first[body(c.j, c.record.withWall) + 1];
   }
-  return static_cast<int>(members.size());
+  for (std::size_t b = 0; b < bodies; ++b) first[b + 1] += first[b];
+  std::vector<std::size_t> partners(first[bodies]), fill(first.begin(), first.end() - 1);
+  for (const ActiveCollision& c : active_) {
+    const std::size_t a = static_cast<std::size_t>(c.i), b = body(c.j, c.record.withWall);
+    partners[fill[a]++] = b;
+    partners[fill[b]++] = a;
+  }
+  std::vector<char> member(bodies, 0);
+  std::vector<std::size_t> queue{static_cast<std::size_t>(cand.i), body(cand.j, cand.wall)};
+  member[queue[0]] = member[queue[1]] = 1;
+  for (std::size_t next = 0; next < queue.size(); ++next)
+    for (std::size_t e = first[queue[next]]; e < first[queue[next] + 1]; ++e)
+      if (!member[partners[e]]) {
+        member[partners[e]] = 1;
+        queue.push_back(partners[e]);
+      }
+  return static_cast<int>(queue.size());
 }
 
 void World::begin(const Candidate& cand) {

@@ -15,6 +15,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,9 @@ struct WorldSettings {
   double locateTolerance = 1e-9;  // event times are bracketed to this fraction of timeStep
   double decayThreshold = 1e-6;   // eq26: R below this fraction of the collision's peak R
   double touchTolerance = 1e-9;   // overlaps at t = 0 up to this fraction of the pair's smaller radius count as touching
+  // Events are located by re-stepping only the spheres near them (World::collisionsNear), with the
+  // same bits as re-stepping all; false re-steps all, for the tests that show it.
+  bool nearResteps = true;
 };
 
 // A collision in progress.
@@ -126,6 +130,8 @@ class World final : public Simulation {
   NormalSample sampleOf(const MotionState& s, const ActiveCollision& c, ContactGeometry& g) const;
 
   // The rates of `s`. With `loads`, also what each collision contributed, in the order of active_.
+  // With `only` (indices into active_, ascending), of those collisions alone: the rates of a sphere
+  // all of whose collisions are among them are the same, bit for bit (locate's re-steps).
   struct ContactLoad {
     ContactGeometry geometry;
     double rate = 0;       // d overlap / dt
@@ -135,7 +141,10 @@ class World final : public Simulation {
     double required = 0;   // rolling, static: the constraint force before the mu_s N bound
   };
   void evaluate(const MotionState& s, const StepSpan& span, MotionRates& out,
-                std::vector<ContactLoad>* loads = nullptr) const;
+                std::vector<ContactLoad>* loads = nullptr, const std::vector<std::size_t>* only = nullptr) const;
+  // The collisions whose rates locate's re-steps need for `candidates` (see there), or none when
+  // the whole system must be re-stepped.
+  std::optional<std::vector<std::size_t>> collisionsNear(const std::vector<Candidate>& candidates) const;
   bool updateFrictionStates();  // true if a state changed
   Vec3 slipOf(const MotionState& s, const ActiveCollision& c) const;
   RotationalStop rotationalStopOf(const ActiveCollision& c) const;
