@@ -21,6 +21,35 @@
 
 namespace fracviz {
 
+namespace {
+// The bodies each body collides with now, as compressed rows: body b's partners are
+// partner[first[b]] .. partner[first[b + 1] - 1]. Spheres are 0 .. n-1 and walls n + w; without
+// `throughWalls` the sphere-wall collisions are left out (a wall then joins no spheres).
+struct CollisionGraph {
+  std::vector<std::size_t> first, partner;
+  CollisionGraph(const std::vector<ActiveCollision>& active, std::size_t spheres, std::size_t walls, bool throughWalls)
+      : first(spheres + walls + 1, 0) {
+    auto other = [&](const ActiveCollision& c) {
+      return c.record.withWall ? spheres + static_cast<std::size_t>(c.j) : static_cast<std::size_t>(c.j);
+    };
+    for (const ActiveCollision& c : active)
+      if (throughWalls || !c.record.withWall) {
+        ++first[static_cast<std::size_t>(c.i) + 1];
+        ++first[other(c) + 1];
+      }
+    for (std::size_t b = 0; b + 1 < first.size(); ++b) first[b + 1] += first[b];
+    partner.resize(first.back());
+    std::vector<std::size_t> fill(first.begin(), first.end() - 1);
+    for (const ActiveCollision& c : active)
+      if (throughWalls || !c.record.withWall) {
+        const std::size_t a = static_cast<std::size_t>(c.i), b = other(c);
+        partner[fill[a]++] = b;
+        partner[fill[b]++] = a;
+      }
+  }
+};
+}  // namespace
+
 struct World::Candidate {
   // The order breaks ties: eq24 before eq25; a law's branch switch (kink) before a begin.
   // Stick: a sliding contact's slip falls into eq47's ramp or reverses; it rolls from there (eq28).
@@ -456,8 +485,8 @@ void World::step() {
 // The sub-step tau at which the first of the candidates happens (Defs. 1-2), by re-stepping from
 // `from` with RK4: each re-step serves every candidate, and the search is for the earliest
 // crossing of any of them (the largest of their crossing functions), since the step is cut there
-// and the next step finds the others again. Located one by one, a step with k candidates cost k
-// searches, and the k sub-steps they split a grid step into k^2/2. Sets tau to that time for the
+// and the next step finds the others again. Located one by one, a step with k candidates would cost
+// k searches, and the k sub-steps they split a grid step into k^2/2. Sets tau to that time for the
 // candidates that have crossed by it, within the tolerance, and to -1 for the others (and for all,
 // if none crosses inside [0, h]).
 void World::locate(const MotionState& from, double h, std::vector<Candidate>& candidates) {
@@ -554,21 +583,7 @@ std::optional<std::vector<std::size_t>> World::collisionsNear(const std::vector<
   for (const ActiveCollision& c : active_)
     if (c.friction == FrictionState::Rolling || c.friction == FrictionState::Static) return std::nullopt;
   const std::size_t n = spheres_.size();
-  // The spheres each sphere collides with (compressed rows).
-  std::vector<std::size_t> first(n + 1, 0);
-  for (const ActiveCollision& c : active_)
-    if (!c.record.withWall) {
-      ++first[static_cast<std::size_t>(c.i) + 1];
-      ++first[static_cast<std::size_t>(c.j) + 1];
-    }
-  for (std::size_t i = 0; i < n; ++i) first[i + 1] += first[i];
-  std::vector<int> partners(first[n]);
-  std::vector<std::size_t> fill(first.begin(), first.end() - 1);
-  for (const ActiveCollision& c : active_)
-    if (!c.record.withWall) {
-      partners[fill[static_cast<std::size_t>(c.i)]++] = c.j;
-      partners[fill[static_cast<std::size_t>(c.j)]++] = c.i;
-    }
+  const CollisionGraph graph(active_, n, walls_.size(), false);
   // Breadth first from the candidates' spheres, `reach` collisions out.
   std::vector<char> near(n, 0);
   std::vector<int> front;
@@ -593,7 +608,8 @@ std::optional<std::vector<std::size_t>> World::collisionsNear(const std::vector<
     std::vector<int> from;
     from.swap(front);
     for (const int i : from)
-      for (std::size_t e = first[static_cast<std::size_t>(i)]; e < first[static_cast<std::size_t>(i) + 1]; ++e) add(partners[e]);
+      for (std::size_t e = graph.first[static_cast<std::size_t>(i)]; e < graph.first[static_cast<std::size_t>(i) + 1]; ++e)
+        add(static_cast<int>(graph.partner[e]));
     count += front.size();
   }
   if (2 * count > n) return std::nullopt;
@@ -651,27 +667,15 @@ void World::advanceTo(double t) {
 int World::clusterSize(const Candidate& cand) const {
   const std::size_t n = spheres_.size(), bodies = n + walls_.size();
   auto body = [n](int j, bool wall) { return wall ? n + static_cast<std::size_t>(j) : static_cast<std::size_t>(j); };
-  // The bodies each body collides with (compressed rows), then breadth first from the new pair's two.
-  std::vector<std::size_t> first(bodies + 1, 0);
-  for (const ActiveCollision& c : active_) {
-    ++first[static_cast<std::size_t>(c.i) + 1];
-    ++first[body(c.j, c.record.withWall) + 1];
-  }
-  for (std::size_t b = 0; b < bodies; ++b) first[b + 1] += first[b];
-  std::vector<std::size_t> partners(first[bodies]), fill(first.begin(), first.end() - 1);
-  for (const ActiveCollision& c : active_) {
-    const std::size_t a = static_cast<std::size_t>(c.i), b = body(c.j, c.record.withWall);
-    partners[fill[a]++] = b;
-    partners[fill[b]++] = a;
-  }
+  const CollisionGraph graph(active_, n, walls_.size(), true);
   std::vector<char> member(bodies, 0);
   std::vector<std::size_t> queue{static_cast<std::size_t>(cand.i), body(cand.j, cand.wall)};
   member[queue[0]] = member[queue[1]] = 1;
   for (std::size_t next = 0; next < queue.size(); ++next)
-    for (std::size_t e = first[queue[next]]; e < first[queue[next] + 1]; ++e)
-      if (!member[partners[e]]) {
-        member[partners[e]] = 1;
-        queue.push_back(partners[e]);
+    for (std::size_t e = graph.first[queue[next]]; e < graph.first[queue[next] + 1]; ++e)
+      if (!member[graph.partner[e]]) {
+        member[graph.partner[e]] = 1;
+        queue.push_back(graph.partner[e]);
       }
   return static_cast<int>(queue.size());
 }
