@@ -96,8 +96,8 @@ class World final : public Simulation {
   void streamCollisions(CollisionSink* sink) override;
   std::size_t stepCount() const override { return steps_; }
   std::size_t eventCount() const override { return events_; }
-  // The force evaluations of every sphere made so far by this World (the integrator's, and the
-  // re-steps that locate the events), not kept in checkpoints: what an event-driven run costs.
+  // The rate evaluations made so far by this World (the integrator's, and those of the re-steps that
+  // locate the events, which may cover only the spheres near them), not kept in checkpoints.
   std::size_t evaluationCount() const { return evaluations_; }
 
   // Geometry and normal kinematics of any sphere pair at the current state (in contact or not).
