@@ -2,7 +2,11 @@
 // n^3 spheres of radius r on a jittered cubic lattice in a box of six walls, for a run under
 // gravity: the settling packing of bench/dense_scene.cpp, small. Many contacts at once, sliding,
 // rolling and sticking against each other and the walls.
+#include "engine/contact/Interactions.hpp"
 #include "engine/core/Body.hpp"
+#include "engine/laws/LinearLaw.hpp"
+
+#include <memory>
 
 #include <numbers>
 #include <random>
@@ -40,6 +44,19 @@ inline Packing lattice(int n, double r = 1.5e-3, double gap = 1e-5, double jitte
     p.walls.push_back(Wall{2 * axis + 2, side * normal, -normal});
   }
   return p;
+}
+
+// The lattice's laws (and the frictional tests' beside it): linear, k = 1e5 N/m and damping c,
+// for spheres and walls; with friction, mu_s = 0.5 and mu_d = 0.4 on both.
+inline Interactions linearLaws(double damping, bool friction) {
+  const auto law = std::make_shared<LinearLaw>(1e5, damping, false);
+  Interactions laws{law, law};
+  if (friction) {
+    laws.sphereFriction.staticCoefficient = 0.5;
+    laws.sphereFriction.dynamicCoefficient = 0.4;
+    laws.wallFriction = laws.sphereFriction;
+  }
+  return laws;
 }
 
 }  // namespace fracviz::testing

@@ -93,13 +93,7 @@ TEST_CASE("re-stepping only the spheres near the events gives the bits of re-ste
     INFO((friction ? "with friction" : "frictionless"));
     auto run = [&](bool near) {
       testing::Packing p = testing::lattice(4);
-      auto law = std::make_shared<LinearLaw>(1e5, 0.4, false);
-      Interactions laws{law, law};
-      if (friction) {
-        laws.sphereFriction.staticCoefficient = 0.5;
-        laws.sphereFriction.dynamicCoefficient = 0.4;
-        laws.wallFriction = laws.sphereFriction;
-      }
+      const Interactions laws = testing::linearLaws(0.4, friction);
       WorldSettings settings;
       settings.timeStep = 1e-6;
       settings.gravity = Vec3(0, 0, -9.81);

@@ -3,7 +3,6 @@
 // frictional pile comes to rest and stays there with the forces statics gives.
 #include "SettlingLattice.hpp"
 
-#include "engine/laws/LinearLaw.hpp"
 #include "engine/packing/PackingWorld.hpp"
 #include "engine/world/World.hpp"
 
@@ -21,15 +20,6 @@ namespace {
 constexpr double pi = std::numbers::pi;
 constexpr double radius = 1.5e-3, density = 2500, g = 9.81;
 const double mass = 4.0 / 3.0 * pi * radius * radius * radius * density;
-
-Interactions frictional(double damping) {
-  const auto law = std::make_shared<LinearLaw>(1e5, damping, false);
-  Interactions laws{law, law};
-  laws.sphereFriction.staticCoefficient = 0.5;
-  laws.sphereFriction.dynamicCoefficient = 0.4;
-  laws.wallFriction = laws.sphereFriction;
-  return laws;
-}
 
 using Scene = fracviz::testing::Packing;
 
@@ -87,7 +77,7 @@ TEST_CASE("held contacts: a settling frictional packing moves the same with its 
           "[friction][held]") {
   // 64 spheres settling in a closed box: they slide, roll and stick against each other and the walls.
   const Scene forward = fracviz::testing::lattice(4, radius, 1e-5, 5e-3, 11), backward = reversed(forward);
-  const Interactions laws = frictional(0.4);
+  const Interactions laws = fracviz::testing::linearLaws(0.4, true);
   PackingSettings ps;
   ps.timeStep = 1e-6;
   ps.gravity = Vec3(0, 0, -g);
@@ -131,7 +121,7 @@ TEST_CASE("held contacts: a pyramid of four frictional spheres comes to rest wit
   const bool event = GENERATE(false, true);
   CAPTURE(event ? "event" : "packing");
   // Overdamped (1.5 x critical against the floor): the pile settles without bouncing.
-  Interactions laws = frictional(1.5 * 2 * std::sqrt(1e5 * mass));
+  Interactions laws = fracviz::testing::linearLaws(1.5 * 2 * std::sqrt(1e5 * mass), true);
   // Without rolling resistance (a static torque of its own) the statics below are determined.
   laws.sphereFriction.rollingLever = laws.wallFriction.rollingLever = 0;
   const std::unique_ptr<Simulation> sim = build(pyramid(), laws, event, 1e-6);

@@ -385,11 +385,7 @@ struct Slide {
 };
 
 PackingWorld frictionPacking(const Packing& p, int threads, double skin) {
-  const auto law = std::make_shared<LinearLaw>(1e5, 0.4, false);
-  Interactions laws{law, law};
-  laws.sphereFriction.staticCoefficient = 0.5;
-  laws.sphereFriction.dynamicCoefficient = 0.4;
-  laws.wallFriction = laws.sphereFriction;
+  const Interactions laws = fracviz::testing::linearLaws(0.4, true);
   PackingSettings s;
   s.timeStep = 1e-6;
   s.gravity = Vec3(0, 0, -9.81);
