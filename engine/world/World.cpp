@@ -514,7 +514,8 @@ void World::locate(const MotionState& from, double h, std::vector<Candidate>& ca
         return -collision.law->branchIndicator(sampleOf(s, collision, geometry));
     }
   };
-  // Every candidate's crossing at tau, each tau re-stepped once (the search asks for its ends again).
+  // Every candidate's crossing at tau, each tau re-stepped once (the search asks for its ends
+  // again); a deque, so that the values handed out stay where they are as more are added.
   struct Crossings {
     double tau;
     std::vector<double> values;
@@ -543,7 +544,8 @@ void World::locate(const MotionState& from, double h, std::vector<Candidate>& ca
   // The candidates inside the step: crossed at its start, or crossed at its end by the re-step (the
   // trial step that found them differs from it by the integration error). A value that is not
   // finite locates nothing for its candidate, as in locateCrossing.
-  const std::vector<double> atStart = crossingsAt(0.0), atEnd = crossingsAt(h);
+  const std::vector<double>& atStart = crossingsAt(0.0);
+  const std::vector<double>& atEnd = crossingsAt(h);
   std::vector<char> inside(candidates.size());
   for (std::size_t k = 0; k < candidates.size(); ++k)
     inside[k] = atStart[k] >= 0 || (std::isfinite(atStart[k]) && std::isfinite(atEnd[k]) && atEnd[k] >= 0);
@@ -561,7 +563,7 @@ void World::locate(const MotionState& from, double h, std::vector<Candidate>& ca
     return;
   }
   // Those within the tolerance after it happen at it too, as they would be located to it.
-  const std::vector<double> atFirst = crossingsAt(first);
+  const std::vector<double>& atFirst = crossingsAt(first);
   const std::vector<double>& justAfter = crossingsAt(std::min(first + tolerance, h));
   for (std::size_t k = 0; k < candidates.size(); ++k)
     candidates[k].tau = inside[k] && (atFirst[k] >= 0 || justAfter[k] >= 0) ? first : -1;
