@@ -154,6 +154,9 @@ TEST_CASE("a second run into a folder in use is refused naming the process, and 
   const pid_t first = start({scene.string(), "-q", "-o", output.string()}, tmp.path());
   const std::string holder = "process " + std::to_string(first) + "\n";
   REQUIRE(waitFor([&] { return slurp(output / ".fracviz-run").find(holder) != std::string::npos; }));
+  // Frozen while the second runs try, so that it surely holds the folder then: unfrozen, it may
+  // finish its short run before a second process has started.
+  kill(first, SIGSTOP);
   fs::create_directory(tmp.path() / "second");
   for (const bool force : {false, true}) {
     std::vector<std::string> args{scene.string(), "-q", "-o", output.string()};
@@ -163,6 +166,7 @@ TEST_CASE("a second run into a folder in use is refused naming the process, and 
     CHECK(o.exitCode == 2);
     CHECK(o.err.find("is in use by process " + std::to_string(first)) != std::string::npos);
   }
+  kill(first, SIGCONT);
   CHECK(waitExit(first) == 0);
   const std::string summary = slurp(output / "summary.json");
   CHECK(summary.find("\"complete\": true") != std::string::npos);
