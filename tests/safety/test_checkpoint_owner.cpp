@@ -76,10 +76,12 @@ TEST_CASE("two restarts of one checkpoint at once: the second is refused naming 
   const pid_t first = start({"--restart", (output / "checkpoint.h5").string(), "-q"}, tmp.path() / "first");
   const std::string holder = "process " + std::to_string(first) + "\n";
   REQUIRE(waitFor([&] { return slurp(output / ".fracviz-run").find(holder) != std::string::npos; }));
+  kill(first, SIGSTOP);  // so that it surely still holds the folder while the second restart tries
   const Outcome o = fracviz({"--restart", (output / "checkpoint.h5").string(), "-q"}, tmp.path());
   INFO("stderr: " << o.err);
   CHECK(o.exitCode == 2);
   CHECK(o.err.find("is in use by process " + std::to_string(first)) != std::string::npos);
+  kill(first, SIGCONT);
   CHECK(waitExit(first) == 0);
   REQUIRE(fracviz({scene.string(), "-q", "-o", whole.string()}, tmp.path()).exitCode == 0);
   CHECK(slurp(output / "base" / "collisions.csv") == slurp(whole / "base" / "collisions.csv"));

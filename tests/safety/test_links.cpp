@@ -96,7 +96,11 @@ TEST_CASE("a fresh run refuses a symbolic link planted where a frame will be wri
   const fs::path frames = out / "base" / "frames";
   const bool started = waitFor([&] { return fs::exists(frames / "particles_000001.vtp"); });
   const fs::path link = frames / "particles_000250.vtp.partial";
-  if (started) fs::create_symlink(precious, link);
+  if (started) {
+    kill(pid, SIGSTOP);  // held while the link is planted, however busy the machine
+    fs::create_symlink(precious, link);
+    kill(pid, SIGCONT);
+  }
   const int exitCode = waitExit(pid);
   REQUIRE(started);
   const std::string err = slurp(tmp.path() / "stderr.txt");
