@@ -6,9 +6,12 @@
 namespace fracviz {
 
 ContactGeometry sphereSphere(const Vec3& xi, double ri, const Vec3& xj, double rj) {
-  ContactGeometry g;
   const Vec3 d = xj - xi;
-  const double dist = d.norm();
+  return sphereSphere(xi, ri, rj, d, d.norm());
+}
+
+ContactGeometry sphereSphere(const Vec3& xi, double ri, double rj, const Vec3& d, double dist) {
+  ContactGeometry g;
   g.normal = dist > 0 ? Vec3(d / dist) : Vec3::UnitZ();  // eq01
   g.overlap = ri + rj - dist;                             // eq04
   // eq12: distance from centre i to the plane of intersection, x = r_i + zeta (zeta/2 - r_j) / |x_j - x_i|

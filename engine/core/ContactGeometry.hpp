@@ -16,6 +16,9 @@ struct ContactGeometry {
 // Sphere i against sphere j. The contact point lies on the plane of intersection of the two
 // spheres (eq12/eq13), not at eq06's r_j - zeta: see docs/physics.md.
 ContactGeometry sphereSphere(const Vec3& xi, double ri, const Vec3& xj, double rj);
+// The same from the centres' separation d = x_j - x_i and its length |d|, for an engine that has
+// them already: the same bits, without a second square root.
+ContactGeometry sphereSphere(const Vec3& xi, double ri, double rj, const Vec3& d, double dist);
 
 // Sphere against an infinite plane wall (eq16-eq20): contact point on the wall plane, r_i - zeta along the normal.
 ContactGeometry sphereWall(const Vec3& xi, double ri, const Wall& wall);

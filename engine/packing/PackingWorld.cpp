@@ -310,7 +310,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
           if (status != Active) {
             f = StepFriction{};  // ended, or no collision: the next one starts afresh
           } else if (R > 0) {
-            const ContactGeometry g = sphereSphere(xi, ri, x.col(jj), radius_[j]);
+            const ContactGeometry g = sphereSphere(xi, ri, radius_[j], d, distance);
             const RotationalStop stop = rotationalStop(spheres_[i].inertia, spheres_[j].inertia, settings_.timeStep);
             if (!stepFriction(f, laws_.sphereFriction, g, vi, w.col(ii), v.col(jj), w.col(jj), R, stop, load)) {
               constraints->pairs.push_back(PackingConstraint{static_cast<int>(i), jj, e, g, R});
@@ -342,26 +342,30 @@ bool PackingWorld::computeAccelerations(bool kick) {
       finite = finite && v.col(ii).allFinite() && (!friction || w.col(ii).allFinite());
     };
 
-    // Sphere i's pairs: its own in the list's order, then the pairs listed against it.
-    auto addPairs = [&](std::size_t i, Vec3& force, Vec3& torque) {
-      for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e)
-        force += pairForce_.col(static_cast<Eigen::Index>(e));
-      for (std::size_t k = neighbours_.firstIncoming(i), last = neighbours_.firstIncoming(i + 1); k < last; ++k)
-        force -= pairForce_.col(static_cast<Eigen::Index>(neighbours_.incoming(k)));
-      if (sphereFriction_) {
+    // Sphere i's pairs: its own in the list's order, then the pairs listed against it; with
+    // friction also their torques and how many of them are held, read in the same one pass over
+    // the entries (each sum in the same order as alone).
+    auto addPairs = [&](std::size_t i, Vec3& force, Vec3& torque, int& held) {
+      if (!sphereFriction_) {
         for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e)
-          torque += pairTorqueI_.col(static_cast<Eigen::Index>(e));
+          force += pairForce_.col(static_cast<Eigen::Index>(e));
         for (std::size_t k = neighbours_.firstIncoming(i), last = neighbours_.firstIncoming(i + 1); k < last; ++k)
-          torque += pairTorqueJ_.col(static_cast<Eigen::Index>(neighbours_.incoming(k)));
+          force -= pairForce_.col(static_cast<Eigen::Index>(neighbours_.incoming(k)));
+        return;
       }
-    };
-    // With friction: sphere i's held contacts among its pairs.
-    auto heldPairs = [&](std::size_t i) {
-      int held = 0;
-      for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e) held += pairHeld_[e];
-      for (std::size_t k = neighbours_.firstIncoming(i), last = neighbours_.firstIncoming(i + 1); k < last; ++k)
-        held += pairHeld_[neighbours_.incoming(k)];
-      return held;
+      for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e) {
+        const auto entry = static_cast<Eigen::Index>(e);
+        force += pairForce_.col(entry);
+        torque += pairTorqueI_.col(entry);
+        held += pairHeld_[e];
+      }
+      for (std::size_t k = neighbours_.firstIncoming(i), last = neighbours_.firstIncoming(i + 1); k < last; ++k) {
+        const std::size_t e = neighbours_.incoming(k);
+        const auto entry = static_cast<Eigen::Index>(e);
+        force -= pairForce_.col(entry);
+        torque += pairTorqueJ_.col(entry);
+        held += pairHeld_[e];
+      }
     };
 
     // Sphere i's total: its own pairs in the list's order, the pairs listed against it, its walls;
@@ -371,8 +375,8 @@ bool PackingWorld::computeAccelerations(bool kick) {
       if (const std::size_t ahead = i + prefetchAhead; wallLaw.keepsStates() && ahead < static_cast<std::size_t>(n))
         prefetchLawStates(wallHistories_, wallStatus_.data(), neighbours_.firstWall(ahead), neighbours_.firstWall(ahead + 1));
       Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
-      addPairs(i, force, torque);
-      int held = sphereFriction_ ? heldPairs(i) : 0;
+      int held = 0;
+      addPairs(i, force, torque, held);
       const std::size_t wallLines = wallLaw.memoryLines;
       const Vec3 xi = x.col(ii), vi = v.col(ii);
       const double ri = radius_[i];
@@ -445,7 +449,8 @@ bool PackingWorld::computeAccelerations(bool kick) {
     auto regather = [&](Eigen::Index ii) {
       const auto i = static_cast<std::size_t>(ii);
       Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
-      addPairs(i, force, torque);
+      int held = 0;
+      addPairs(i, force, torque, held);
       for (std::size_t e = neighbours_.firstWall(i), last = neighbours_.firstWall(i + 1); e < last; ++e) {
         if (wallStatus_[e] != Active) continue;
         force += wallForce_.col(static_cast<Eigen::Index>(e));
