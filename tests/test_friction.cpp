@@ -91,6 +91,7 @@ TEST_CASE("the vector form never exceeds mu N, eq36's per-component form reaches
   auto kinematics = [&](const Vec3& slip) {
     TangentialKinematics k;
     k.slip = slip;
+    k.slipSpeed = slip.norm();
     k.lambda = std::numeric_limits<double>::infinity();  // no spin: F = 1
     return k;
   };

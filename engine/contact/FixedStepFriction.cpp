@@ -8,7 +8,7 @@ bool stepFriction(StepFriction& f, const FrictionParameters& p, const ContactGeo
                   const Vec3& wi, const Vec3& vj, const Vec3& wj, double R, const RotationalStop& stop,
                   TangentialLoad& load) {
   const TangentialKinematics k = tangentialKinematics(g, relativeVelocity(g, vi, wi, vj, wj), wi, wj);
-  const double slip = k.slip.norm();
+  const double slip = k.slipSpeed;
   if (f.state == FrictionState::None) {  // its first step (World::begin)
     f.frame = ContactFrame::atBegin(g.normal);
     f.state = frictionStateAtBegin(slip, p);

@@ -19,7 +19,9 @@ std::string_view toString(FrictionState s) {
 }
 
 double FrictionParameters::coefficient(double slipSpeed) const {
-  return dynamicCoefficient + (staticCoefficient - dynamicCoefficient) * std::exp(-velocityDecay * slipSpeed);
+  // Without a decay the exponential is exp(-0) = 1: skipped, it gives the same bits for less.
+  const double decay = velocityDecay == 0 ? 1.0 : std::exp(-velocityDecay * slipSpeed);
+  return dynamicCoefficient + (staticCoefficient - dynamicCoefficient) * decay;
 }
 
 TangentialKinematics tangentialKinematics(const ContactGeometry& g, const RelativeVelocity& u, const Vec3& wi,
@@ -27,12 +29,13 @@ TangentialKinematics tangentialKinematics(const ContactGeometry& g, const Relati
   TangentialKinematics k;
   const Vec3& n = g.normal;
   k.slip = u.total - u.total.dot(n) * n;
+  k.slipSpeed = k.slip.norm();
   const Vec3 w = wi - wj;
   k.spin = w.dot(n);
   k.rolling = w - k.spin * n;
   k.rotational = u.rotational - u.rotational.dot(n) * n;
   const double torsionSpeed = 0.5 * g.width * std::abs(k.spin);
-  k.lambda = torsionSpeed > 0 ? k.slip.norm() / torsionSpeed : std::numeric_limits<double>::infinity();
+  k.lambda = torsionSpeed > 0 ? k.slipSpeed / torsionSpeed : std::numeric_limits<double>::infinity();
   return k;
 }
 
@@ -69,7 +72,7 @@ Vec3 heldTorsionTorque(const FrictionParameters& p, const ContactGeometry& g, co
 TangentialLoad torsionSliding(const FrictionParameters& p, const ContactGeometry& g, const ContactFrame& frame,
                               const TangentialKinematics& k, double normalForce) {
   TangentialLoad load;
-  const double speed = k.slip.norm();
+  const double speed = k.slipSpeed;
   const double mu = p.coefficient(speed);
   const double magnitude = mu * slidingFraction(k.lambda) * normalForce;
   if (p.direction == FrictionDirection::Vector) {

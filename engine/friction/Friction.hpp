@@ -42,6 +42,7 @@ struct FrictionParameters {
 // The relative motion at the contact point in the contact's terms.
 struct TangentialKinematics {
   Vec3 slip = Vec3::Zero();     // tangential part of the contact-point relative velocity (eq28's u_lin - u_rot)
+  double slipSpeed = 0;         // |slip|
   double spin = 0;              // (w_i - w_j) . n: relative rotation about the normal (torsion)
   Vec3 rolling = Vec3::Zero();  // tangential part of w_i - w_j: relative rolling
   Vec3 rotational = Vec3::Zero();  // tangential part of u_rot, the contact point's velocity from the rotations
