@@ -464,19 +464,19 @@ void PairFractional::compute(int eflag, int vflag) {
           });
       status = slot->status;
       applyNormal(R, normal, a, b, d);
-      if (slot->friction) stepFriction(*slot, friction(slot->law), a, b, nullptr, R, again);
+      if (slot->friction) stepFriction(*slot, friction(slot->law), a, b, nullptr, &d, distance, R, again);
     }
   }
 }
 
 void PairFractional::stepFriction(ContactSlot& slot, const FrictionParameters& p, int a, int b, const Wall* wall,
-                                  double R, bool again) {
+                                  const Vec3* d, double distance, double R, bool again) {
   SlotFriction& block = *slot.friction;
   StepFriction& f = block.state;
   double** x = atom->x;
   const double* radius = atom->radius;
   auto geometry = [&] {
-    return wall ? sphereWall(vec(x[a]), radius[a], *wall) : sphereSphere(vec(x[a]), radius[a], vec(x[b]), radius[b]);
+    return wall ? sphereWall(vec(x[a]), radius[a], *wall) : sphereSphere(vec(x[a]), radius[a], radius[b], *d, distance);
   };
   if (again) {  // a run's setup at a step already taken: its loads of then, in the same order
     if (slot.status != Active || !(R > 0)) return;

@@ -73,8 +73,11 @@ class PairFractional : public LAMMPS_NS::Pair {
   };
   // A frictional contact's friction at this step (slot.friction), after its normal force R: loads
   // on the atoms this rank owns (a, and b or the wall: b -1), the held ones listed for
-  // holdContacts. again: the step was already taken (a run's setup).
-  void stepFriction(ContactSlot& slot, const FrictionParameters& p, int a, int b, const Wall* wall, double R, bool again);
+  // holdContacts. again: the step was already taken (a run's setup). A pair gives the separation
+  // d = x_b - x_a and |d| it has computed (so its geometry needs no second square root); a wall
+  // gives wall, and d null.
+  void stepFriction(ContactSlot& slot, const FrictionParameters& p, int a, int b, const Wall* wall, const Vec3* d,
+                    double distance, double R, bool again);
   int heldContacts(int i) const { return heldCount_[static_cast<std::size_t>(i)]; }
   // fix fracviz/history's forward communication: a ghost's total force, torque and held contacts.
   void setGhostResponse(int i, const Vec3& total, const Vec3& turning, int held);

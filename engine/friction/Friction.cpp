@@ -89,6 +89,7 @@ TangentialLoad torsionSliding(const FrictionParameters& p, const ContactGeometry
 
 Vec3 rollingResistance(const FrictionParameters& p, const ContactGeometry& g, const ContactFrame& frame,
                        const TangentialKinematics& k, double normalForce, const RotationalStop& stop) {
+  if (p.rollingLever == 0) return Vec3::Zero();  // no resistance: what both forms below give, but a zero's sign
   if (p.rollingTorque == RollingTorque::Eq3711) {
     // ss' = |eta| [sgn u_eta^rot, sgn u_xi^rot, 0] and N' = [0, 0, -R] (the normal force on i points
     // from j to i), so ss' x N' = |eta| R [-sgn u_xi^rot, sgn u_eta^rot, 0].
