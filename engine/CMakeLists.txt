@@ -54,7 +54,7 @@ target_link_libraries(fracviz_simulation INTERFACE fracviz_contact)
 
 # The event engine: the paper's steps, every collision event located system-wide.
 fracviz_engine_library(fracviz_world
-  SOURCES world/World.cpp world/Integrator.cpp world/LinkedCells.cpp
+  SOURCES world/World.cpp world/Integrator.cpp world/LinkedCells.cpp world/TouchingPairs.cpp
   LINKS fracviz_simulation fracviz_events)
 
 # The packing engine: fixed steps for dense packings, with its neighbour list and threads.

@@ -3,6 +3,7 @@
 #include "engine/core/ContactFrame.hpp"
 #include "engine/core/ContactGeometry.hpp"
 #include "engine/world/LinkedCells.hpp"
+#include "engine/world/TouchingPairs.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -140,4 +141,50 @@ TEST_CASE("linked cells find exactly the touching pairs that a brute-force searc
       if ((x.col(j) - x.col(i)).norm() < r[i] + r[j] + 0.001) brute.emplace_back(i, j);
   REQUIRE(brute.size() > 50);
   CHECK(found == brute);
+}
+
+TEST_CASE("the touching pairs of a Verlet list are the cells' pairs at every call; the list is built again after a move of 0.45 skin") {
+  std::mt19937 rng(11);
+  const int n = 600;
+  std::uniform_real_distribution<double> place(0.0, 0.05), rad(1e-3, 3e-3), speed(-1.0, 1.0);
+  Eigen::Matrix3Xd x(3, n), v(3, n);
+  std::vector<double> r(n);
+  for (int i = 0; i < n; ++i) {
+    x.col(i) = Vec3(place(rng), place(rng), place(rng));
+    v.col(i) = Vec3(speed(rng), speed(rng), speed(rng));
+    r[i] = rad(rng);
+  }
+  const double skin = 0.2 * 1e-3;
+  TouchingPairs touching(skin);
+  LinkedCells cells;
+  std::vector<std::pair<int, int>> listed, searched;
+  std::size_t calls = 0, pairs = 0;
+  const double move = 0.02 * skin;  // per call, at the fastest: |v| <= sqrt(3)
+  for (int call = 0; call < 400; ++call, ++calls) {
+    touching.find(x, r, listed);
+    cells.findPairs(x, r, 0.0, searched);
+    REQUIRE(listed == searched);
+    pairs += listed.size();
+    x += move * v;
+  }
+  CHECK(pairs > 400 * 50);  // the spheres do touch
+  // Each sphere moves at most 0.035 skin per call: a build lasts at least 12 calls.
+  CHECK(touching.builds() > 1);
+  CHECK(touching.builds() <= calls / 12 + 1);
+
+  // One sphere, from where a list was built: 0.44 skin keeps the list, 0.46 builds it again.
+  TouchingPairs fresh(skin);
+  fresh.find(x, r, listed);
+  REQUIRE(fresh.builds() == 1);
+  Eigen::Matrix3Xd moved = x;
+  moved.col(0) += Vec3(0.44 * skin, 0, 0);
+  fresh.find(moved, r, listed);
+  CHECK(fresh.builds() == 1);
+  cells.findPairs(moved, r, 0.0, searched);
+  CHECK(listed == searched);
+  moved.col(0) = x.col(0) + Vec3(0.46 * skin, 0, 0);
+  fresh.find(moved, r, listed);
+  CHECK(fresh.builds() == 2);
+  cells.findPairs(moved, r, 0.0, searched);
+  CHECK(listed == searched);
 }

@@ -75,6 +75,7 @@ World::World(std::vector<Sphere> spheres, std::vector<Wall> walls, MotionState i
   if (!laws_.spheres || !laws_.walls) throw std::invalid_argument("World: both normal laws must be set");
   if (!(settings_.timeStep > 0)) throw std::invalid_argument("World: the time step must be > 0");
   for (const Sphere& s : spheres_) radius_.push_back(s.radius);
+  if (!radius_.empty()) touching_ = TouchingPairs(0.2 * *std::min_element(radius_.begin(), radius_.end()));
   startTime_ = state_.t;
 
   // Bodies touching at t = 0 (overlap within the tolerance times the smaller radius of the two)
@@ -85,7 +86,7 @@ World::World(std::vector<Sphere> spheres, std::vector<Wall> walls, MotionState i
         start > 0)
       residual_[key] = start;
   };
-  cells_.findPairs(state_.position, radius_, 0.0, pairs_);
+  touching_.find(state_.position, radius_, pairs_);
   for (auto [i, j] : pairs_)
     admit(Key{i, j, false}, geometryOf(state_, i, j, false).overlap,
           "spheres " + std::to_string(spheres_[i].id) + " and " + std::to_string(spheres_[j].id));
@@ -336,10 +337,11 @@ void World::notify(CommitKind kind) {
 
 std::vector<World::Candidate> World::detect(const MotionState& from, const MotionState& to) {
   std::vector<Candidate> found;
-  std::set<Key> busy;
+  std::vector<Key>& busy = busyScratch_;  // the pairs in a collision, sorted (no allocation per call)
+  busy.clear();
   const StepSpan span{from.t, to.t};
   for (const ActiveCollision& c : active_) {
-    busy.insert(Key{c.i, c.j, c.record.withWall});
+    busy.push_back(Key{c.i, c.j, c.record.withWall});
     ContactGeometry g;
     const NormalSample sample = sampleOf(to, c, g);
     Candidate cand;
@@ -374,6 +376,7 @@ std::vector<World::Candidate> World::detect(const MotionState& from, const Motio
       found.push_back(cand);
     }
   }
+  std::sort(busy.begin(), busy.end());
   const bool held = std::any_of(active_.begin(), active_.end(), [](const ActiveCollision& c) {
     return c.friction == FrictionState::Rolling || c.friction == FrictionState::Static;
   });
@@ -393,7 +396,7 @@ std::vector<World::Candidate> World::detect(const MotionState& from, const Motio
   }
   auto consider = [&](int i, int j, bool wall) {
     const Key key{i, j, wall};
-    if (busy.count(key)) return;
+    if (std::binary_search(busy.begin(), busy.end(), key)) return;
     const auto it = residual_.find(key);
     const double reference = it == residual_.end() ? 0.0 : it->second;
     if (geometryOf(to, i, j, wall).overlap - reference > 0) {  // Def. 1 (re-contact: past the residual)
@@ -406,7 +409,7 @@ std::vector<World::Candidate> World::detect(const MotionState& from, const Motio
       found.push_back(cand);
     }
   };
-  cells_.findPairs(to.position, radius_, 0.0, pairs_);
+  touching_.find(to.position, radius_, pairs_);
   for (auto [i, j] : pairs_) consider(i, j, false);
   for (int i = 0; i < static_cast<int>(spheres_.size()); ++i)
     for (int w = 0; w < static_cast<int>(walls_.size()); ++w)

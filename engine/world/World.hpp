@@ -8,7 +8,7 @@
 #include "engine/friction/Friction.hpp"
 #include "engine/contact/Interactions.hpp"
 #include "engine/world/Integrator.hpp"
-#include "engine/world/LinkedCells.hpp"
+#include "engine/world/TouchingPairs.hpp"
 #include "engine/laws/NormalLaw.hpp"
 #include "engine/simulation/Simulation.hpp"
 
@@ -173,7 +173,7 @@ class World final : public Simulation {
   MotionState state_;
   MotionRates rates_;
   Integrator integrator_;
-  LinkedCells cells_;
+  TouchingPairs touching_{0.0};  // its skin, a tenth of the smallest diameter, is set with the spheres
   std::vector<ActiveCollision> active_;
   std::map<Key, double> residual_;  // overlap left by a collision that ended with the pair overlapping
   std::vector<OverlapBeyondRadius> beyondRadius_;  // found since takeOverlapsBeyondRadius()
@@ -191,6 +191,7 @@ class World final : public Simulation {
   std::vector<ContactLoad> loads_;             // of the newest committed point
   MotionRates scratchRates_;                   // rate evaluations that only look at the loads
   std::vector<ContactLoad> scratchLoads_;
+  std::vector<Key> busyScratch_;               // detect's pairs in a collision
 };
 
 }  // namespace fracviz
