@@ -30,6 +30,44 @@ void Integrator::rungeKutta4(const MotionState& from, double h, MotionState& to,
                                2.0 * k3_.angularAcceleration + k4_.angularAcceleration);
 }
 
+void Integrator::rungeKutta4(const MotionState& from, double h, MotionState& to, const RateFunction& rates,
+                             const std::vector<Eigen::Index>& spheres) {
+  const Eigen::Index n = from.position.cols();
+  for (MotionState* s : {&stage_, &to})
+    if (s->position.cols() != n) {
+      s->position.resize(3, n);
+      s->velocity.resize(3, n);
+      s->omega.resize(3, n);
+    }
+  const StepSpan span{from.t, from.t + h};
+  rates(from, span, k1_);
+  auto stageFrom = [&](const MotionRates& k, double c) {  // as above, column by column: the same bits
+    stage_.t = from.t + c * h;
+    const double ch = c * h;
+    for (const Eigen::Index i : spheres) {
+      stage_.position.col(i) = from.position.col(i) + ch * k.velocity.col(i);
+      stage_.velocity.col(i) = from.velocity.col(i) + ch * k.acceleration.col(i);
+      stage_.omega.col(i) = from.omega.col(i) + ch * k.angularAcceleration.col(i);
+    }
+  };
+  stageFrom(k1_, 0.5);
+  rates(stage_, span, k2_);
+  stageFrom(k2_, 0.5);
+  rates(stage_, span, k3_);
+  stageFrom(k3_, 1.0);
+  rates(stage_, span, k4_);
+  const double w = h / 6.0;
+  to.t = from.t + h;
+  for (const Eigen::Index i : spheres) {
+    to.position.col(i) = from.position.col(i) + w * (k1_.velocity.col(i) + 2.0 * k2_.velocity.col(i) +
+                                                     2.0 * k3_.velocity.col(i) + k4_.velocity.col(i));
+    to.velocity.col(i) = from.velocity.col(i) + w * (k1_.acceleration.col(i) + 2.0 * k2_.acceleration.col(i) +
+                                                     2.0 * k3_.acceleration.col(i) + k4_.acceleration.col(i));
+    to.omega.col(i) = from.omega.col(i) + w * (k1_.angularAcceleration.col(i) + 2.0 * k2_.angularAcceleration.col(i) +
+                                               2.0 * k3_.angularAcceleration.col(i) + k4_.angularAcceleration.col(i));
+  }
+}
+
 StepMethod Integrator::advance(const MotionState& from, double h, MotionState& to) {
   bool uniform = count_ == 4 && past(0).t == from.t;
   for (int k = 0; uniform && k < 3; ++k)

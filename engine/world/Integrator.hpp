@@ -8,6 +8,7 @@
 
 #include <array>
 #include <functional>
+#include <vector>
 
 namespace fracviz {
 
@@ -30,6 +31,10 @@ class Integrator {
   // One classical Runge-Kutta step (four rate evaluations), of the integrator's rates or of `rates`.
   void rungeKutta4(const MotionState& from, double h, MotionState& to) { rungeKutta4(from, h, to, rates_); }
   void rungeKutta4(const MotionState& from, double h, MotionState& to, const RateFunction& rates);
+  // The same for the listed spheres alone, whose rates `rates` computes from their states alone:
+  // their columns of `to` get the bits of the whole step, the others are left as they were.
+  void rungeKutta4(const MotionState& from, double h, MotionState& to, const RateFunction& rates,
+                   const std::vector<Eigen::Index>& spheres);
 
   // A state was committed with these rates: remember them for the multistep formulas.
   void accept(const MotionState& state, const MotionRates& rates);

@@ -115,12 +115,26 @@ NormalSample World::sampleOf(const MotionState& s, const ActiveCollision& c, Con
 }
 
 void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& out,
-                     std::vector<ContactLoad>* loads, const std::vector<std::size_t>* only) const {
+                     std::vector<ContactLoad>* loads, const std::vector<std::size_t>* only,
+                     const std::vector<Eigen::Index>* spheres) const {
   ++evaluations_;
   const auto count = s.position.cols();
-  out.velocity = s.velocity;
-  out.acceleration = settings_.gravity.replicate(1, count);
-  out.angularAcceleration.setZero(3, count);
+  if (spheres) {
+    if (out.velocity.cols() != count) {
+      out.velocity.resize(3, count);
+      out.acceleration.resize(3, count);
+      out.angularAcceleration.resize(3, count);
+    }
+    for (const Eigen::Index i : *spheres) {
+      out.velocity.col(i) = s.velocity.col(i);
+      out.acceleration.col(i) = settings_.gravity;
+      out.angularAcceleration.col(i).setZero();
+    }
+  } else {
+    out.velocity = s.velocity;
+    out.acceleration = settings_.gravity.replicate(1, count);
+    out.angularAcceleration.setZero(3, count);
+  }
   if (loads) loads->assign(active_.size(), ContactLoad{});
   auto apply = [&](const ActiveCollision& c, const Vec3& force, const Vec3& torqueI, const Vec3& torqueJ) {
     out.acceleration.col(c.i) += force / spheres_[c.i].mass;
@@ -137,7 +151,7 @@ void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& ou
     double normalForce;
   };
   std::vector<Constraint> constraints;
-  std::vector<int> heldContacts(static_cast<std::size_t>(count), 0);  // per sphere
+  std::vector<int> heldContacts;  // per sphere, once there is a held contact
   const std::size_t listed = only ? only->size() : active_.size();
   for (std::size_t n = 0; n < listed; ++n) {
     const std::size_t k = only ? (*only)[n] : n;
@@ -178,6 +192,7 @@ void World::evaluate(const MotionState& s, const StepSpan& span, MotionRates& ou
             g.branchJ.cross(-c.tangentialForce) - torque);
     }
     constraints.push_back(Constraint{k, g, kin.slip, R});
+    if (heldContacts.empty()) heldContacts.assign(static_cast<std::size_t>(count), 0);
     ++heldContacts[static_cast<std::size_t>(c.i)];
     if (!wall) ++heldContacts[static_cast<std::size_t>(c.j)];
   }
@@ -525,8 +540,35 @@ void World::locate(const MotionState& from, double h, std::vector<Candidate>& ca
   };
   std::deque<Crossings> seen;
   const std::optional<std::vector<std::size_t>> near = collisionsNear(candidates);
+  // Their spheres, and the candidates': the only ones whose motion the re-steps compute (the
+  // crossings read no other).
+  std::vector<Eigen::Index> nearSpheres;
+  if (near) {
+    std::vector<char> listed(spheres_.size(), 0);
+    auto add = [&](int i) {
+      if (!listed[static_cast<std::size_t>(i)]) {
+        listed[static_cast<std::size_t>(i)] = 1;
+        nearSpheres.push_back(i);
+      }
+    };
+    for (const std::size_t k : *near) {
+      add(active_[k].i);
+      if (!active_[k].record.withWall) add(active_[k].j);
+    }
+    for (const Candidate& cand : candidates) {
+      if (cand.kind == Candidate::Begin) {
+        add(cand.i);
+        if (!cand.wall) add(cand.j);
+      } else {
+        const ActiveCollision& c = active_[indexOf(cand.collisionId)];
+        add(c.i);
+        if (!c.record.withWall) add(c.j);
+      }
+    }
+    std::sort(nearSpheres.begin(), nearSpheres.end());
+  }
   const RateFunction nearRates = [&](const MotionState& s, const StepSpan& span, MotionRates& out) {
-    evaluate(s, span, out, nullptr, &*near);
+    evaluate(s, span, out, nullptr, &*near, &nearSpheres);
   };
   auto crossingsAt = [&](double tau) -> const std::vector<double>& {
     for (const Crossings& c : seen)
@@ -534,7 +576,7 @@ void World::locate(const MotionState& from, double h, std::vector<Candidate>& ca
     const MotionState* s = &from;
     if (tau > 0) {
       if (near)
-        integrator_.rungeKutta4(from, tau, located_, nearRates);
+        integrator_.rungeKutta4(from, tau, located_, nearRates, nearSpheres);
       else
         integrator_.rungeKutta4(from, tau, located_);
       s = &located_;

@@ -140,8 +140,11 @@ class World final : public Simulation {
     Vec3 force = Vec3::Zero();  // tangential, on i
     double required = 0;   // rolling, static: the constraint force before the mu_s N bound
   };
+  // With `spheres` (the spheres of `only`'s collisions, at least), only their columns of `out` are
+  // set: the others are left as they were.
   void evaluate(const MotionState& s, const StepSpan& span, MotionRates& out,
-                std::vector<ContactLoad>* loads = nullptr, const std::vector<std::size_t>* only = nullptr) const;
+                std::vector<ContactLoad>* loads = nullptr, const std::vector<std::size_t>* only = nullptr,
+                const std::vector<Eigen::Index>* spheres = nullptr) const;
   // The collisions whose rates locate's re-steps need for `candidates` (see there), or none when
   // the whole system must be re-stepped.
   std::optional<std::vector<std::size_t>> collisionsNear(const std::vector<Candidate>& candidates) const;
