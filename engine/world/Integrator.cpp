@@ -7,14 +7,22 @@ namespace fracviz {
 
 Integrator::Integrator(RateFunction rates) : rates_(std::move(rates)) {}
 
-void Integrator::rungeKutta4(const MotionState& from, double h, MotionState& to, const RateFunction& rates) {
+// RK4 on the columns `blocks` hands out: blocks(f) calls f(part) once per part, where part(m) is
+// that part of the matrix m (the whole matrix, or one sphere's column). One formula for the whole
+// system and for a list of spheres, so both give the same bits for a sphere.
+template <class Blocks>
+void Integrator::rungeKutta4On(const MotionState& from, double h, MotionState& to, const RateFunction& rates,
+                               Blocks&& blocks) {
   const StepSpan span{from.t, from.t + h};
   rates(from, span, k1_);
   auto stageFrom = [&](const MotionRates& k, double c) {
     stage_.t = from.t + c * h;
-    stage_.position = from.position + (c * h) * k.velocity;
-    stage_.velocity = from.velocity + (c * h) * k.acceleration;
-    stage_.omega = from.omega + (c * h) * k.angularAcceleration;
+    const double ch = c * h;
+    blocks([&](auto&& part) {
+      part(stage_.position) = part(from.position) + ch * part(k.velocity);
+      part(stage_.velocity) = part(from.velocity) + ch * part(k.acceleration);
+      part(stage_.omega) = part(from.omega) + ch * part(k.angularAcceleration);
+    });
   };
   stageFrom(k1_, 0.5);
   rates(stage_, span, k2_);
@@ -24,10 +32,18 @@ void Integrator::rungeKutta4(const MotionState& from, double h, MotionState& to,
   rates(stage_, span, k4_);
   const double w = h / 6.0;
   to.t = from.t + h;
-  to.position = from.position + w * (k1_.velocity + 2.0 * k2_.velocity + 2.0 * k3_.velocity + k4_.velocity);
-  to.velocity = from.velocity + w * (k1_.acceleration + 2.0 * k2_.acceleration + 2.0 * k3_.acceleration + k4_.acceleration);
-  to.omega = from.omega + w * (k1_.angularAcceleration + 2.0 * k2_.angularAcceleration +
-                               2.0 * k3_.angularAcceleration + k4_.angularAcceleration);
+  blocks([&](auto&& part) {
+    part(to.position) = part(from.position) + w * (part(k1_.velocity) + 2.0 * part(k2_.velocity) +
+                                                   2.0 * part(k3_.velocity) + part(k4_.velocity));
+    part(to.velocity) = part(from.velocity) + w * (part(k1_.acceleration) + 2.0 * part(k2_.acceleration) +
+                                                   2.0 * part(k3_.acceleration) + part(k4_.acceleration));
+    part(to.omega) = part(from.omega) + w * (part(k1_.angularAcceleration) + 2.0 * part(k2_.angularAcceleration) +
+                                             2.0 * part(k3_.angularAcceleration) + part(k4_.angularAcceleration));
+  });
+}
+
+void Integrator::rungeKutta4(const MotionState& from, double h, MotionState& to, const RateFunction& rates) {
+  rungeKutta4On(from, h, to, rates, [](auto&& f) { f([](auto& m) -> auto& { return m; }); });
 }
 
 void Integrator::rungeKutta4(const MotionState& from, double h, MotionState& to, const RateFunction& rates,
@@ -39,33 +55,9 @@ void Integrator::rungeKutta4(const MotionState& from, double h, MotionState& to,
       s->velocity.resize(3, n);
       s->omega.resize(3, n);
     }
-  const StepSpan span{from.t, from.t + h};
-  rates(from, span, k1_);
-  auto stageFrom = [&](const MotionRates& k, double c) {  // as above, column by column: the same bits
-    stage_.t = from.t + c * h;
-    const double ch = c * h;
-    for (const Eigen::Index i : spheres) {
-      stage_.position.col(i) = from.position.col(i) + ch * k.velocity.col(i);
-      stage_.velocity.col(i) = from.velocity.col(i) + ch * k.acceleration.col(i);
-      stage_.omega.col(i) = from.omega.col(i) + ch * k.angularAcceleration.col(i);
-    }
-  };
-  stageFrom(k1_, 0.5);
-  rates(stage_, span, k2_);
-  stageFrom(k2_, 0.5);
-  rates(stage_, span, k3_);
-  stageFrom(k3_, 1.0);
-  rates(stage_, span, k4_);
-  const double w = h / 6.0;
-  to.t = from.t + h;
-  for (const Eigen::Index i : spheres) {
-    to.position.col(i) = from.position.col(i) + w * (k1_.velocity.col(i) + 2.0 * k2_.velocity.col(i) +
-                                                     2.0 * k3_.velocity.col(i) + k4_.velocity.col(i));
-    to.velocity.col(i) = from.velocity.col(i) + w * (k1_.acceleration.col(i) + 2.0 * k2_.acceleration.col(i) +
-                                                     2.0 * k3_.acceleration.col(i) + k4_.acceleration.col(i));
-    to.omega.col(i) = from.omega.col(i) + w * (k1_.angularAcceleration.col(i) + 2.0 * k2_.angularAcceleration.col(i) +
-                                               2.0 * k3_.angularAcceleration.col(i) + k4_.angularAcceleration.col(i));
-  }
+  rungeKutta4On(from, h, to, rates, [&](auto&& f) {
+    for (const Eigen::Index i : spheres) f([i](auto& m) { return m.col(i); });
+  });
 }
 
 StepMethod Integrator::advance(const MotionState& from, double h, MotionState& to) {

@@ -53,6 +53,8 @@ class Integrator {
     Eigen::Matrix3Xd velocity, acceleration, angularAcceleration;  // rates of x, v, w
   };
   const Entry& past(int k) const { return history_[(head_ + 4 - k) % 4]; }  // k = 0: newest
+  template <class Blocks>
+  void rungeKutta4On(const MotionState& from, double h, MotionState& to, const RateFunction& rates, Blocks&& blocks);
 
   RateFunction rates_;
   std::array<Entry, 4> history_;

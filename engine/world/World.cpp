@@ -556,14 +556,9 @@ void World::locate(const MotionState& from, double h, std::vector<Candidate>& ca
       if (!active_[k].record.withWall) add(active_[k].j);
     }
     for (const Candidate& cand : candidates) {
-      if (cand.kind == Candidate::Begin) {
-        add(cand.i);
-        if (!cand.wall) add(cand.j);
-      } else {
-        const ActiveCollision& c = active_[indexOf(cand.collisionId)];
-        add(c.i);
-        if (!c.record.withWall) add(c.j);
-      }
+      const auto [i, j] = spheresOf(cand);
+      add(i);
+      if (j >= 0) add(j);
     }
     std::sort(nearSpheres.begin(), nearSpheres.end());
   }
@@ -614,6 +609,12 @@ void World::locate(const MotionState& from, double h, std::vector<Candidate>& ca
     candidates[k].tau = inside[k] && (atFirst[k] >= 0 || justAfter[k] >= 0) ? first : -1;
 }
 
+std::pair<int, int> World::spheresOf(const Candidate& cand) const {
+  if (cand.kind == Candidate::Begin) return {cand.i, cand.wall ? -1 : cand.j};
+  const ActiveCollision& c = active_[indexOf(cand.collisionId)];
+  return {c.i, c.record.withWall ? -1 : c.j};
+}
+
 // The re-steps that locate the candidates need the motion of their spheres alone. RK4's result for
 // a sphere reads its own rates at four stages, each stage's state reads the rates before it, and a
 // sphere's rates read the states of the spheres it collides with: so a sphere three collisions
@@ -641,14 +642,9 @@ std::optional<std::vector<std::size_t>> World::collisionsNear(const std::vector<
     }
   };
   for (const Candidate& cand : candidates) {
-    if (cand.kind == Candidate::Begin) {
-      add(cand.i);
-      if (!cand.wall) add(cand.j);
-    } else {
-      const ActiveCollision& c = active_[indexOf(cand.collisionId)];
-      add(c.i);
-      if (!c.record.withWall) add(c.j);
-    }
+    const auto [i, j] = spheresOf(cand);
+    add(i);
+    if (j >= 0) add(j);
   }
   std::size_t count = front.size();
   for (int level = 0; level < reach && !front.empty(); ++level) {

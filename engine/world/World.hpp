@@ -148,6 +148,8 @@ class World final : public Simulation {
   // The collisions whose rates locate's re-steps need for `candidates` (see there), or none when
   // the whole system must be re-stepped.
   std::optional<std::vector<std::size_t>> collisionsNear(const std::vector<Candidate>& candidates) const;
+  // The spheres a candidate's event is about: (i, j), j -1 against a wall.
+  std::pair<int, int> spheresOf(const Candidate& cand) const;
   bool updateFrictionStates();  // true if a state changed
   Vec3 slipOf(const MotionState& s, const ActiveCollision& c) const;
   RotationalStop rotationalStopOf(const ActiveCollision& c) const;
