@@ -7,7 +7,6 @@
 #include "engine/laws/LinearLaw.hpp"
 
 #include <memory>
-
 #include <numbers>
 #include <random>
 #include <vector>

@@ -47,6 +47,27 @@ struct CollisionGraph {
         partner[fill[b]++] = a;
       }
   }
+  // Breadth first from `seeds`, at most `levels` collisions out (every connected body for
+  // levels < 0): the bodies reached, each once, in the order reached, and their marks.
+  std::vector<std::size_t> reach(const std::vector<std::size_t>& seeds, int levels, std::vector<char>& reached) const {
+    reached.assign(first.size() - 1, 0);
+    std::vector<std::size_t> order;
+    auto add = [&](std::size_t b) {
+      if (!reached[b]) {
+        reached[b] = 1;
+        order.push_back(b);
+      }
+    };
+    for (const std::size_t b : seeds) add(b);
+    for (std::size_t begin = 0, level = 0; begin < order.size() && (levels < 0 || level < static_cast<std::size_t>(levels));
+         ++level) {
+      const std::size_t end = order.size();
+      for (std::size_t k = begin; k < end; ++k)
+        for (std::size_t e = first[order[k]]; e < first[order[k] + 1]; ++e) add(partner[e]);
+      begin = end;
+    }
+    return order;
+  }
 };
 }  // namespace
 
@@ -352,8 +373,8 @@ void World::notify(CommitKind kind) {
 
 std::vector<World::Candidate> World::detect(const MotionState& from, const MotionState& to) {
   std::vector<Candidate> found;
-  std::vector<Key>& busy = busyScratch_;  // the pairs in a collision, sorted (no allocation per call)
-  busy.clear();
+  std::vector<Key> busy;  // the pairs in a collision, sorted below
+  busy.reserve(active_.size());
   const StepSpan span{from.t, to.t};
   for (const ActiveCollision& c : active_) {
     busy.push_back(Key{c.i, c.j, c.record.withWall});
@@ -539,31 +560,9 @@ void World::locate(const MotionState& from, double h, std::vector<Candidate>& ca
     std::vector<double> values;
   };
   std::deque<Crossings> seen;
-  const std::optional<std::vector<std::size_t>> near = collisionsNear(candidates);
-  // Their spheres, and the candidates': the only ones whose motion the re-steps compute (the
-  // crossings read no other).
-  std::vector<Eigen::Index> nearSpheres;
-  if (near) {
-    std::vector<char> listed(spheres_.size(), 0);
-    auto add = [&](int i) {
-      if (!listed[static_cast<std::size_t>(i)]) {
-        listed[static_cast<std::size_t>(i)] = 1;
-        nearSpheres.push_back(i);
-      }
-    };
-    for (const std::size_t k : *near) {
-      add(active_[k].i);
-      if (!active_[k].record.withWall) add(active_[k].j);
-    }
-    for (const Candidate& cand : candidates) {
-      const auto [i, j] = spheresOf(cand);
-      add(i);
-      if (j >= 0) add(j);
-    }
-    std::sort(nearSpheres.begin(), nearSpheres.end());
-  }
+  const std::optional<NearResteps> near = collisionsNear(candidates);
   const RateFunction nearRates = [&](const MotionState& s, const StepSpan& span, MotionRates& out) {
-    evaluate(s, span, out, nullptr, &*near, &nearSpheres);
+    evaluate(s, span, out, nullptr, &near->collisions, &near->spheres);
   };
   auto crossingsAt = [&](double tau) -> const std::vector<double>& {
     for (const Crossings& c : seen)
@@ -571,7 +570,7 @@ void World::locate(const MotionState& from, double h, std::vector<Candidate>& ca
     const MotionState* s = &from;
     if (tau > 0) {
       if (near)
-        integrator_.rungeKutta4(from, tau, located_, nearRates, nearSpheres);
+        integrator_.rungeKutta4(from, tau, located_, nearRates, near->spheres);
       else
         integrator_.rungeKutta4(from, tau, located_);
       s = &located_;
@@ -623,7 +622,7 @@ std::pair<int, int> World::spheresOf(const Candidate& cand) const {
 // cost of those collisions. Not for a slide, whose crossing reads its collision's loads, nor with
 // held contacts, whose forces read both bodies' other collisions (each stage reaches two
 // further); nor when the neighbourhood is most of the system anyway.
-std::optional<std::vector<std::size_t>> World::collisionsNear(const std::vector<Candidate>& candidates) const {
+std::optional<World::NearResteps> World::collisionsNear(const std::vector<Candidate>& candidates) const {
   constexpr int reach = 3;
   if (!settings_.nearResteps) return std::nullopt;
   for (const Candidate& cand : candidates)
@@ -631,37 +630,29 @@ std::optional<std::vector<std::size_t>> World::collisionsNear(const std::vector<
   for (const ActiveCollision& c : active_)
     if (c.friction == FrictionState::Rolling || c.friction == FrictionState::Static) return std::nullopt;
   const std::size_t n = spheres_.size();
-  const CollisionGraph graph(active_, n, walls_.size(), false);
-  // Breadth first from the candidates' spheres, `reach` collisions out.
-  std::vector<char> near(n, 0);
-  std::vector<int> front;
-  auto add = [&](int i) {
-    if (!near[static_cast<std::size_t>(i)]) {
-      near[static_cast<std::size_t>(i)] = 1;
-      front.push_back(i);
-    }
-  };
+  std::vector<std::size_t> seeds;
   for (const Candidate& cand : candidates) {
     const auto [i, j] = spheresOf(cand);
-    add(i);
-    if (j >= 0) add(j);
+    seeds.push_back(static_cast<std::size_t>(i));
+    if (j >= 0) seeds.push_back(static_cast<std::size_t>(j));
   }
-  std::size_t count = front.size();
-  for (int level = 0; level < reach && !front.empty(); ++level) {
-    std::vector<int> from;
-    from.swap(front);
-    for (const int i : from)
-      for (std::size_t e = graph.first[static_cast<std::size_t>(i)]; e < graph.first[static_cast<std::size_t>(i) + 1]; ++e)
-        add(static_cast<int>(graph.partner[e]));
-    count += front.size();
-  }
-  if (2 * count > n) return std::nullopt;
-  std::vector<std::size_t> listed;
+  // Breadth first from the candidates' spheres, `reach` collisions out (walls join no spheres here).
+  std::vector<char> near;
+  const std::vector<std::size_t> reached = CollisionGraph(active_, n, walls_.size(), false).reach(seeds, reach, near);
+  if (2 * reached.size() > n) return std::nullopt;
+  NearResteps out;
+  out.spheres.assign(reached.begin(), reached.end());
   for (std::size_t k = 0; k < active_.size(); ++k) {
     const ActiveCollision& c = active_[k];
-    if (near[static_cast<std::size_t>(c.i)] || (!c.record.withWall && near[static_cast<std::size_t>(c.j)])) listed.push_back(k);
+    if (!near[static_cast<std::size_t>(c.i)] && (c.record.withWall || !near[static_cast<std::size_t>(c.j)])) continue;
+    out.collisions.push_back(k);
+    // A listed collision's far end, one past the reach: its motion is re-stepped too.
+    for (const int b : {c.i, c.record.withWall ? -1 : c.j})
+      if (b >= 0 && !near[static_cast<std::size_t>(b)]) out.spheres.push_back(b);
   }
-  return listed;
+  std::sort(out.spheres.begin(), out.spheres.end());
+  out.spheres.erase(std::unique(out.spheres.begin(), out.spheres.end()), out.spheres.end());
+  return out;
 }
 
 // A step without located events: commit it, then apply Def. 3 (eq26), which ends a collision at
@@ -708,19 +699,11 @@ void World::advanceTo(double t) {
 
 // Bodies connected to the new collision through collisions going on now (spheres i, walls n + w).
 int World::clusterSize(const Candidate& cand) const {
-  const std::size_t n = spheres_.size(), bodies = n + walls_.size();
-  auto body = [n](int j, bool wall) { return wall ? n + static_cast<std::size_t>(j) : static_cast<std::size_t>(j); };
-  const CollisionGraph graph(active_, n, walls_.size(), true);
-  std::vector<char> member(bodies, 0);
-  std::vector<std::size_t> queue{static_cast<std::size_t>(cand.i), body(cand.j, cand.wall)};
-  member[queue[0]] = member[queue[1]] = 1;
-  for (std::size_t next = 0; next < queue.size(); ++next)
-    for (std::size_t e = graph.first[queue[next]]; e < graph.first[queue[next] + 1]; ++e)
-      if (!member[graph.partner[e]]) {
-        member[graph.partner[e]] = 1;
-        queue.push_back(graph.partner[e]);
-      }
-  return static_cast<int>(queue.size());
+  const std::size_t n = spheres_.size();
+  const std::size_t other = cand.wall ? n + static_cast<std::size_t>(cand.j) : static_cast<std::size_t>(cand.j);
+  std::vector<char> member;
+  return static_cast<int>(
+      CollisionGraph(active_, n, walls_.size(), true).reach({static_cast<std::size_t>(cand.i), other}, -1, member).size());
 }
 
 void World::begin(const Candidate& cand) {

@@ -145,9 +145,14 @@ class World final : public Simulation {
   void evaluate(const MotionState& s, const StepSpan& span, MotionRates& out,
                 std::vector<ContactLoad>* loads = nullptr, const std::vector<std::size_t>* only = nullptr,
                 const std::vector<Eigen::Index>* spheres = nullptr) const;
-  // The collisions whose rates locate's re-steps need for `candidates` (see there), or none when
+  // The collisions whose rates locate's re-steps need for `candidates` (see there), ascending, and
+  // their spheres with the candidates' (the only ones the re-steps move, ascending); or none when
   // the whole system must be re-stepped.
-  std::optional<std::vector<std::size_t>> collisionsNear(const std::vector<Candidate>& candidates) const;
+  struct NearResteps {
+    std::vector<std::size_t> collisions;
+    std::vector<Eigen::Index> spheres;
+  };
+  std::optional<NearResteps> collisionsNear(const std::vector<Candidate>& candidates) const;
   // The spheres a candidate's event is about: (i, j), j -1 against a wall.
   std::pair<int, int> spheresOf(const Candidate& cand) const;
   bool updateFrictionStates();  // true if a state changed
@@ -196,7 +201,6 @@ class World final : public Simulation {
   std::vector<ContactLoad> loads_;             // of the newest committed point
   MotionRates scratchRates_;                   // rate evaluations that only look at the loads
   std::vector<ContactLoad> scratchLoads_;
-  std::vector<Key> busyScratch_;               // detect's pairs in a collision
 };
 
 }  // namespace fracviz
