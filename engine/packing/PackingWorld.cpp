@@ -343,15 +343,16 @@ bool PackingWorld::computeAccelerations(bool kick) {
     };
 
     // Sphere i's pairs: its own in the list's order, then the pairs listed against it; with
-    // friction also their torques and how many of them are held, read in the same one pass over
-    // the entries (each sum in the same order as alone).
-    auto addPairs = [&](std::size_t i, Vec3& force, Vec3& torque, int& held) {
+    // friction also their torques, read in the same one pass over the entries (each sum in the
+    // same order as alone). Returns how many of them are held.
+    auto addPairs = [&](std::size_t i, Vec3& force, Vec3& torque) {
+      int held = 0;
       if (!sphereFriction_) {
         for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e)
           force += pairForce_.col(static_cast<Eigen::Index>(e));
         for (std::size_t k = neighbours_.firstIncoming(i), last = neighbours_.firstIncoming(i + 1); k < last; ++k)
           force -= pairForce_.col(static_cast<Eigen::Index>(neighbours_.incoming(k)));
-        return;
+        return held;
       }
       for (std::size_t e = neighbours_.first(i), last = neighbours_.first(i + 1); e < last; ++e) {
         const auto entry = static_cast<Eigen::Index>(e);
@@ -366,6 +367,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
         torque += pairTorqueJ_.col(entry);
         held += pairHeld_[e];
       }
+      return held;
     };
 
     // Sphere i's total: its own pairs in the list's order, the pairs listed against it, its walls;
@@ -375,8 +377,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
       if (const std::size_t ahead = i + prefetchAhead; wallLaw.keepsStates() && ahead < static_cast<std::size_t>(n))
         prefetchLawStates(wallHistories_, wallStatus_.data(), neighbours_.firstWall(ahead), neighbours_.firstWall(ahead + 1));
       Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
-      int held = 0;
-      addPairs(i, force, torque, held);
+      int held = addPairs(i, force, torque);
       const std::size_t wallLines = wallLaw.memoryLines;
       const Vec3 xi = x.col(ii), vi = v.col(ii);
       const double ri = radius_[i];
@@ -449,8 +450,7 @@ bool PackingWorld::computeAccelerations(bool kick) {
     auto regather = [&](Eigen::Index ii) {
       const auto i = static_cast<std::size_t>(ii);
       Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
-      int held = 0;
-      addPairs(i, force, torque, held);
+      addPairs(i, force, torque);
       for (std::size_t e = neighbours_.firstWall(i), last = neighbours_.firstWall(i + 1); e < last; ++e) {
         if (wallStatus_[e] != Active) continue;
         force += wallForce_.col(static_cast<Eigen::Index>(e));
