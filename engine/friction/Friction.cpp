@@ -19,8 +19,10 @@ std::string_view toString(FrictionState s) {
 }
 
 double FrictionParameters::coefficient(double slipSpeed) const {
-  // Without a decay the exponential is exp(-0) = 1: skipped, it gives the same bits for less.
-  const double decay = velocityDecay == 0 ? 1.0 : std::exp(-velocityDecay * slipSpeed);
+  // A zero exponent (no decay, or no slip: eq40's bounds ask at 0) is exp(0) = 1, skipped for the
+  // same bits; a NaN still gives NaN.
+  const double exponent = -velocityDecay * slipSpeed;
+  const double decay = exponent == 0 ? 1.0 : std::exp(exponent);
   return dynamicCoefficient + (staticCoefficient - dynamicCoefficient) * decay;
 }
 
