@@ -9,30 +9,18 @@
 // on one rank is computed once, and its slot is held by the atom of the lower tag; one that meets
 // through a periodic image is computed for each atom, as across two ranks.
 #include "engine/contact/FixedStepContact.hpp"
-#include "engine/contact/FixedStepFriction.hpp"
+#include "lammps/ContactBlocks.hpp"
 
 #include <lmptype.h>
 
+#include <cstddef>
 #include <cstdint>
-#include <memory>
 #include <vector>
 
 namespace fracviz::lammps {
 
-// A frictional contact's state (engine/contact/FixedStepFriction.hpp), and what it applied at the
-// slot's steppedAt, which a second evaluation of that step applies again, in the same two parts:
-// the tangential loads of the pair's pass (force on the first body, torques on both) and, if it was
-// held, the held pass's change of the force. A block of its own, so that a frictionless slot does
-// not carry it.
-struct SlotFriction {
-  StepFriction state;
-  Vec3 tangentialForce = Vec3::Zero(), torqueFirst = Vec3::Zero(), torqueSecond = Vec3::Zero();
-  Vec3 heldChange = Vec3::Zero();
-  bool held = false;
-};
-
-// What every step of a collision reads comes first (two cache lines), what its begin and end
-// read after.
+// What every step of a collision reads comes first (hotBytes), with the places of its other
+// blocks, which the pair style fetches once the slot has arrived; what its begin and end read after.
 struct ContactSlot {
   LAMMPS_NS::tagint partner = 0;  // an atom's tag; a wall: -(its index in fix fracviz/walls + 1)
   int law = 0;  // the pair style's law of this pair (PairFractional::lawIndex)
@@ -40,17 +28,18 @@ struct ContactSlot {
   // The step it was last stepped at, and the normal force it applied then (stepSlot).
   LAMMPS_NS::bigint steppedAt = -1;
   double appliedForce = 0;
+  ContactBlocks blocks;  // the fixed-step memory's record, and the friction with the law's friction on
   StepContact contact;
-  std::vector<MemoryLine> memory;  // the fixed-step memory's record, FixedStepLaw::memoryLines long
   // The overlap and its rate at the last step: an unfinished collision's end values in the log.
   double overlap = 0, rate = 0;
   StepHistory history;
-  std::unique_ptr<SlotFriction> friction;  // with the law's friction on
 
-  FixedStepMemory::Record* record() {
-    return memory.empty() ? nullptr : std::launder(reinterpret_cast<FixedStepMemory::Record*>(memory.front().bytes));
-  }
+  FixedStepMemory::Record* record() const { return blocks.record(); }
+  SlotFriction* friction() const { return blocks.friction(); }
 };
+
+// The bytes of a slot that a step reads, from its start.
+inline constexpr std::size_t slotHotBytes = offsetof(ContactSlot, history);
 
 inline bool isWall(const ContactSlot& s) { return s.partner <= 0; }
 
@@ -64,14 +53,13 @@ inline ContactSlot* findSlot(AtomContacts& slots, LAMMPS_NS::tagint partner) {
 }
 
 // A new slot, apart, for `partner` on the pair style's law `law` (its fixed-step record sized, its
-// friction block made if `frictional`).
+// friction block made if `frictional`), with blocks of its own.
 inline ContactSlot& addSlot(AtomContacts& slots, LAMMPS_NS::tagint partner, int law, const FixedStepLaw& kernel,
                             bool frictional) {
   ContactSlot& s = slots.emplace_back();
   s.partner = partner;
   s.law = law;
-  s.memory.resize(kernel.memoryLines);
-  if (frictional) s.friction = std::make_unique<SlotFriction>();
+  s.blocks = ContactBlocks(kernel.memoryLines, frictional);
   return s;
 }
 

@@ -106,17 +106,16 @@ void putSlot(StateWriter& out, const ContactSlot& s, const FixedStepLaw& law) {
   out.putDouble(s.rate);
   out.putInt(s.steppedAt);
   out.putDouble(s.appliedForce);
-  const FixedStepMemory::Record* record =
-      s.memory.empty() ? nullptr : std::launder(reinterpret_cast<const FixedStepMemory::Record*>(s.memory.front().bytes));
-  saveStepContact(out, s.status, s.contact, s.history, law, record);
-  out.putBool(s.friction != nullptr);
-  if (!s.friction) return;
-  putStepFriction(out, s.friction->state);
-  out.putVector(s.friction->tangentialForce);
-  out.putVector(s.friction->torqueFirst);
-  out.putVector(s.friction->torqueSecond);
-  out.putBool(s.friction->held);
-  out.putVector(s.friction->heldChange);
+  saveStepContact(out, s.status, s.contact, s.history, law, s.record());
+  const SlotFriction* friction = s.friction();
+  out.putBool(friction != nullptr);
+  if (!friction) return;
+  putStepFriction(out, friction->state);
+  out.putVector(friction->tangentialForce);
+  out.putVector(friction->torqueFirst);
+  out.putVector(friction->torqueSecond);
+  out.putBool(friction->held);
+  out.putVector(friction->heldChange);
 }
 
 std::vector<double> asDoubles(const StateWriter& out) {
@@ -168,16 +167,17 @@ AtomContacts FixContactHistory::unpacked(const double* buf) const {
       s.steppedAt = in.getInt();
       s.appliedForce = in.getDouble();
       const FixedStepLaw& law = pair().law(s.law);
-      s.memory.resize(law.memoryLines);
+      s.blocks = ContactBlocks(law.memoryLines, pair().friction(s.law).enabled());
       restoreStepContact(in, s.status, s.contact, s.history, law, s.record());
-      if (in.getBool()) {
-        s.friction = std::make_unique<SlotFriction>();
-        s.friction->state = getStepFriction(in);
-        s.friction->tangentialForce = in.getVector();
-        s.friction->torqueFirst = in.getVector();
-        s.friction->torqueSecond = in.getVector();
-        s.friction->held = in.getBool();
-        s.friction->heldChange = in.getVector();
+      if (in.getBool() != (s.friction() != nullptr))
+        throw StateArchiveError("its friction state does not match its law's friction");
+      if (SlotFriction* friction = s.friction()) {
+        friction->state = getStepFriction(in);
+        friction->tangentialForce = in.getVector();
+        friction->torqueFirst = in.getVector();
+        friction->torqueSecond = in.getVector();
+        friction->held = in.getBool();
+        friction->heldChange = in.getVector();
       }
       slots.push_back(std::move(s));
     }
@@ -337,8 +337,7 @@ double FixContactHistory::memory_usage() {
   double bytes = static_cast<double>(contacts_.capacity() * sizeof(AtomContacts));
   for (const AtomContacts& slots : contacts_)
     for (const ContactSlot& s : slots)
-      bytes += static_cast<double>(sizeof(ContactSlot) + s.memory.size() * sizeof(MemoryLine) +
-                                   (s.friction ? sizeof(SlotFriction) : 0));
+      bytes += static_cast<double>(sizeof(ContactSlot) + s.blocks.lines() * sizeof(MemoryLine));
   return bytes;
 }
 

@@ -142,7 +142,7 @@ void FixWalls::post_force(int) {
                                   " s, past the sphere's radius");
           });
       for (int c = 0; c < 3; ++c) f[i][c] += R * wall.normal[c];  // the wall's normal points into free space
-      if (slot->friction) p.stepFriction(*slot, friction, i, -1, &wall, nullptr, 0.0, R, again);
+      if (slot->friction()) p.stepFriction(*slot, friction, i, -1, &wall, nullptr, 0.0, R, again);
     }
   }
 }

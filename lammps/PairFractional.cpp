@@ -398,17 +398,18 @@ void PairFractional::compute(int eflag, int vflag) {
     for (int jj = 0; jj < list->numneigh[i]; ++jj, ++entry) {
       // The slots lie wherever the heap put each atom's list: the ones a few entries ahead are
       // fetched while this one is computed.
+      // A slot does not start on a cache line: every line of its hot bytes is fetched.
       if (const std::size_t ahead = entry + slotAhead; ahead < entries && slotOfEntry_[ahead] >= 0) {
         const char* at = reinterpret_cast<const char*>(history_->of(holderOfEntry_[ahead]).data() + slotOfEntry_[ahead]);
-        __builtin_prefetch(at);
-        __builtin_prefetch(at + 64);
+        for (std::size_t line = 0; line < slotHotBytes; line += 64) __builtin_prefetch(at + line);
+        __builtin_prefetch(at + slotHotBytes - 1);
       }
-      // The fixed-step memory's record, on the heap again: half as far ahead, where that slot
-      // (which says where the record is) has arrived.
+      // The slot's blocks (the record, the friction): half as far ahead, where that slot (which
+      // says where they are) has arrived.
       if (const std::size_t ahead = entry + slotAhead / 2; ahead < entries && slotOfEntry_[ahead] >= 0) {
-        const ContactSlot& aheadSlot = history_->of(holderOfEntry_[ahead])[static_cast<std::size_t>(slotOfEntry_[ahead])];
-        for (const MemoryLine& line : aheadSlot.memory) __builtin_prefetch(&line);
-        if (frictional && aheadSlot.friction) prefetchFriction(aheadSlot.friction.get());
+        const ContactBlocks& blocks =
+            history_->of(holderOfEntry_[ahead])[static_cast<std::size_t>(slotOfEntry_[ahead])].blocks;
+        for (std::size_t line = 0; line < blocks.lines(); ++line) __builtin_prefetch(blocks.firstLine() + line);
       }
       const int j = jlist[jj] & NEIGHMASK;
       // The pair is oriented by tag, so that both ranks of a pair across two compute the same.
@@ -464,14 +465,14 @@ void PairFractional::compute(int eflag, int vflag) {
           });
       status = slot->status;
       applyNormal(R, normal, a, b, d);
-      if (slot->friction) stepFriction(*slot, friction(slot->law), a, b, nullptr, &d, distance, R, again);
+      if (slot->friction()) stepFriction(*slot, friction(slot->law), a, b, nullptr, &d, distance, R, again);
     }
   }
 }
 
 void PairFractional::stepFriction(ContactSlot& slot, const FrictionParameters& p, int a, int b, const Wall* wall,
                                   const Vec3* d, double distance, double R, bool again) {
-  SlotFriction& block = *slot.friction;
+  SlotFriction& block = *slot.friction();
   StepFriction& f = block.state;
   double** x = atom->x;
   const double* radius = atom->radius;
@@ -481,7 +482,7 @@ void PairFractional::stepFriction(ContactSlot& slot, const FrictionParameters& p
   if (again) {  // a run's setup at a step already taken: its loads of then, in the same order
     if (slot.status != Active || !(R > 0)) return;
     applyTangential(a, wall ? -1 : b, block.tangentialForce, block.torqueFirst, block.torqueSecond);
-    if (block.held) held_.push_back(HeldContact{&block, a, wall ? -1 : b, geometry(), R, &p, true});
+    if (block.held) held_.push_back(HeldContact{&block, a, wall ? -1 : b, geometry(), R, &p, true, block.heldChange});
     return;
   }
   block.tangentialForce = block.torqueFirst = block.torqueSecond = block.heldChange = Vec3::Zero();
@@ -562,19 +563,17 @@ void PairFractional::holdContacts() {
   for (std::size_t k = 0; k < held_.size(); ++k) {
     // The blocks lie wherever the heap put them: a few contacts ahead are fetched.
     if (k + 4 < held_.size()) prefetchFriction(held_[k + 4].block);
-    const HeldContact& c = held_[k];
-    if (c.again) continue;  // its change of then (stepFriction) is the block's
+    HeldContact& c = held_[k];
+    if (c.again) continue;  // its change of then (stepFriction) is the block's, in `change`
     const bool wall = c.second < 0;
     const BodyResponse bi = response(c.first);
     const BodyResponse bj = wall ? BodyResponse{} : response(c.second);
     const Vec3 relativeOmega = vec(omega[c.first]) - (wall ? Vec3::Zero() : vec(omega[c.second]));
-    c.block->heldChange =
+    c.block->heldChange = c.change =
         settleHeld(c.block->state, *c.friction, c.g, bi, wall ? nullptr : &bj, relativeOmega, c.normalForce, h);
   }
-  for (const HeldContact& c : held_) {
-    const Vec3& change = c.block->heldChange;
-    applyTangential(c.first, c.second, change, c.g.branchI.cross(change), c.g.branchJ.cross(-change));
-  }
+  for (const HeldContact& c : held_)
+    applyTangential(c.first, c.second, c.change, c.g.branchI.cross(c.change), c.g.branchJ.cross(-c.change));
   held_.clear();
 }
 

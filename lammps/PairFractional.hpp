@@ -70,6 +70,7 @@ class PairFractional : public LAMMPS_NS::Pair {
     double normalForce = 0;
     const FrictionParameters* friction = nullptr;
     bool again = false;  // a step already taken (a run's setup): its change of then, again
+    Vec3 change = Vec3::Zero();  // holdContacts': the block's heldChange, beside the list it is applied from
   };
   // A frictional contact's friction at this step (slot.friction), after its normal force R: loads
   // on the atoms this rank owns (a, and b or the wall: b -1), the held ones listed for
