@@ -38,7 +38,7 @@ class ContactBlocks {
     if (friction_) new (static_cast<void*>(lines_.get() + memoryLines_)) SlotFriction();
   }
 
-  // The cache lines of both blocks, from the first (null without either).
+  // The cache lines of both blocks, and the first of them (null without either).
   std::size_t lines() const { return memoryLines_ + (friction_ ? frictionLines : 0); }
   const MemoryLine* firstLine() const { return lines_.get(); }
   FixedStepMemory::Record* record() const {

@@ -19,8 +19,8 @@
 
 namespace fracviz::lammps {
 
-// What every step of a collision reads comes first (hotBytes), with the places of its other
-// blocks, which the pair style fetches once the slot has arrived; what its begin and end read after.
+// What every step of a collision reads comes first (slotHotBytes), with the place of its blocks,
+// which the pair style fetches once the slot has arrived; what its begin and end read after.
 struct ContactSlot {
   LAMMPS_NS::tagint partner = 0;  // an atom's tag; a wall: -(its index in fix fracviz/walls + 1)
   int law = 0;  // the pair style's law of this pair (PairFractional::lawIndex)

@@ -397,8 +397,8 @@ void PairFractional::compute(int eflag, int vflag) {
     const int* jlist = list->firstneigh[i];
     for (int jj = 0; jj < list->numneigh[i]; ++jj, ++entry) {
       // The slots lie wherever the heap put each atom's list: the ones a few entries ahead are
-      // fetched while this one is computed.
-      // A slot does not start on a cache line: every line of its hot bytes is fetched.
+      // fetched while this one is computed, every line of their hot bytes (a slot does not start
+      // on a line).
       if (const std::size_t ahead = entry + slotAhead; ahead < entries && slotOfEntry_[ahead] >= 0) {
         const char* at = reinterpret_cast<const char*>(history_->of(holderOfEntry_[ahead]).data() + slotOfEntry_[ahead]);
         for (std::size_t line = 0; line < slotHotBytes; line += 64) __builtin_prefetch(at + line);
