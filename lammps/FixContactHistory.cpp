@@ -167,17 +167,20 @@ AtomContacts FixContactHistory::unpacked(const double* buf) const {
       s.steppedAt = in.getInt();
       s.appliedForce = in.getDouble();
       const FixedStepLaw& law = pair().law(s.law);
+      // The slot's friction follows its law as the input gives it now: switched on across a
+      // restart, a collision in progress starts its friction at the next step, as at a begin;
+      // switched off, the saved friction state is read and dropped.
       s.blocks = ContactBlocks(law.memoryLines, pair().friction(s.law).enabled());
       restoreStepContact(in, s.status, s.contact, s.history, law, s.record());
-      if (in.getBool() != (s.friction() != nullptr))
-        throw StateArchiveError("its friction state does not match its law's friction");
-      if (SlotFriction* friction = s.friction()) {
-        friction->state = getStepFriction(in);
-        friction->tangentialForce = in.getVector();
-        friction->torqueFirst = in.getVector();
-        friction->torqueSecond = in.getVector();
-        friction->held = in.getBool();
-        friction->heldChange = in.getVector();
+      if (in.getBool()) {
+        SlotFriction saved;
+        saved.state = getStepFriction(in);
+        saved.tangentialForce = in.getVector();
+        saved.torqueFirst = in.getVector();
+        saved.torqueSecond = in.getVector();
+        saved.held = in.getBool();
+        saved.heldChange = in.getVector();
+        if (SlotFriction* friction = s.friction()) *friction = saved;
       }
       slots.push_back(std::move(s));
     }

@@ -389,6 +389,64 @@ TEST_CASE("A frictional contact that changes rank mid-collision, runs on in a se
   }
 }
 
+TEST_CASE("Friction switched off or on at a restart: the collision in progress goes on without it, or takes it up "
+          "at the next step",
+          "[lammps][friction]") {
+  TempDir tmp;
+  const std::string frictionOn = " friction staticCoefficient 0.5 dynamicCoefficient 0.4";
+  // 30 steps with or without friction (the collision began at step 7), then 20 from the restart
+  // file with the other.
+  auto restartedWith = [&](const std::string& name, bool frictionFirst) {
+    const fs::path dir = tmp.path() / name;
+    fs::create_directories(dir);
+    writeFrictionalPair(dir, "run 30\nwrite_restart mid.restart\n");
+    if (!frictionFirst) {
+      std::string input = slurp(dir / "in.lmp");
+      input.replace(input.find(frictionOn), frictionOn.size(), "");
+      std::ofstream(dir / "in.lmp") << input;
+    }
+    const Outcome first = lammps(1, {"-in", "in.lmp", "-log", "none"}, dir);
+    INFO(first.err);
+    REQUIRE(first.exitCode == 0);
+    std::ofstream(dir / "in.continue")
+        << "newton off\nread_restart mid.restart\ncomm_modify vel yes\n"
+        << "pair_style fractional horizon 4e-4 log continued.csv\n"
+        << "pair_coeff * * fractional k 5225 c 0.297 a 0.3197" << (frictionFirst ? "" : frictionOn) << "\n"
+        << "neighbor 0.0006 bin\nneigh_modify delay 0 every 1 check no\nfix integrate all nve/sphere\ntimestep 2e-6\n"
+        << "dump loads all custom 1 continued.txt id x fx fy fz tqx tqy tqz\ndump_modify loads sort id format float %.17g\n"
+        << "run 20\n";
+    const Outcome continued = lammps(1, {"-in", "in.continue", "-log", "none"}, dir);
+    INFO(continued.err << continued.out);
+    REQUIRE(continued.exitCode == 0);
+    const Rows log = collisions(dir / "continued.csv");
+    REQUIRE(log.size() == 1);
+    CHECK(log[0].at("end_criterion") == "unfinished");  // still going at the end: every step below is in it
+    const auto before = loadsOnFirst(dir / "loads.txt"), after = loadsOnFirst(dir / "continued.txt");
+    REQUIRE(before.size() == 31);
+    REQUIRE(after.size() == 21);
+    return std::pair{before, after};
+  };
+  // Sphere 1's torque: friction's alone (the normal force passes through the centres).
+  auto torque = [](const std::array<double, 7>& row) { return std::hypot(row[4], row[5], row[6]); };
+  SECTION("off: no torque from the restart's setup on") {
+    const auto [before, after] = restartedWith("off", true);
+    CHECK(torque(before[30]) > 1e-7);
+    for (std::size_t k = 0; k < after.size(); ++k) {
+      INFO("step " << 30 + k);
+      CHECK(torque(after[k]) == 0);
+    }
+  }
+  SECTION("on: a torque from the step after the restart on") {
+    const auto [before, after] = restartedWith("on", false);
+    CHECK(torque(before[30]) == 0);
+    CHECK(torque(after[0]) == 0);  // the setup applies what step 30 applied
+    for (std::size_t k = 1; k < after.size(); ++k) {
+      INFO("step " << 30 + k);
+      CHECK(torque(after[k]) > 1e-7);
+    }
+  }
+}
+
 TEST_CASE("export-lammps refuses what LAMMPS cannot run yet, naming the scene key, and writes nothing",
           "[lammps]") {
   TempDir tmp;
