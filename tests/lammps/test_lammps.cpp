@@ -18,6 +18,10 @@ namespace {
 
 using namespace fracviz_test;
 
+// The law of the tests' pairs, and the frictional pair's friction.
+const std::string pairLaw = "fractional k 5225 c 0.297 a 0.3197";
+const std::string pairFriction = " friction staticCoefficient 0.5 dynamicCoefficient 0.4";
+
 // Runs fracviz-lammps on `ranks` MPI ranks with `args`, in `cwd`.
 Outcome lammps(int ranks, const std::vector<std::string>& args, const fs::path& cwd) {
   std::ostringstream command;
@@ -54,6 +58,19 @@ double number(const std::map<std::string, std::string>& row, const std::string& 
 double relative(double a, double b) { return std::abs(a - b) / std::max(std::abs(a), std::abs(b)); }
 
 using Rows = std::vector<std::map<std::string, std::string>>;
+
+// DIR/in.continue: the pair's run continued from DIR/mid.restart for `steps` steps, with the pair
+// law `coeff` (LAMMPS saves neither the pair style nor its coefficients), its collisions logged to
+// continued.csv and, with `dump`, sphere loads to continued.txt.
+void writeContinuation(const fs::path& dir, const std::string& coeff, bool dump, int steps) {
+  std::ofstream in(dir / "in.continue");
+  in << "newton off\nread_restart mid.restart\ncomm_modify vel yes\n"
+     << "pair_style fractional horizon 4e-4 log continued.csv\npair_coeff * * " << coeff << "\n"
+     << "neighbor 0.0006 bin\nneigh_modify delay 0 every 1 check no\nfix integrate all nve/sphere\ntimestep 2e-6\n";
+  if (dump)
+    in << "dump loads all custom 1 continued.txt id x fx fy fz tqx tqy tqz\ndump_modify loads sort id format float %.17g\n";
+  in << "run " << steps << "\n";
+}
 
 // scenes/NAME.json (its `variant`, if one is given) exported to `dir` and run there on `ranks`
 // ranks: its collisions.csv.
@@ -187,7 +204,7 @@ void writeDriftingPair(const fs::path& dir, const std::string& extra) {
   std::ofstream in(dir / "in.lmp");
   in << "units si\natom_style sphere\natom_modify map array\nboundary f f f\nnewton off\ncomm_modify vel yes\n"
      << "processors * 1 1\nread_data data.lmp\n"
-     << "pair_style fractional horizon 4e-4 log collisions.csv\npair_coeff * * fractional k 5225 c 0.297 a 0.3197\n"
+     << "pair_style fractional horizon 4e-4 log collisions.csv\npair_coeff * * " << pairLaw << "\n"
      << "neighbor 0.0006 bin\nneigh_modify delay 0 every 1 check no\nfix integrate all nve/sphere\ntimestep 2e-6\n"
      << "dump forces all custom 1 forces.txt id x fx\ndump_modify forces sort id format float %.17g\n"
      << extra;
@@ -256,11 +273,7 @@ TEST_CASE("A run restarted from write_restart in mid-collision, on 2 ranks, logs
   runDriftingPair(whole, 1, "run 100\n");
   // 20 steps: the collision began at step 7; the rest on 2 ranks from the restart file.
   runDriftingPair(parts, 1, "run 20\nwrite_restart mid.restart\n");
-  std::ofstream(parts / "in.continue")
-      << "newton off\nread_restart mid.restart\ncomm_modify vel yes\n"
-      << "pair_style fractional horizon 4e-4 log continued.csv\npair_coeff * * fractional k 5225 c 0.297 a 0.3197\n"
-      << "neighbor 0.0006 bin\nneigh_modify delay 0 every 1 check no\nfix integrate all nve/sphere\ntimestep 2e-6\n"
-      << "run 80\n";
+  writeContinuation(parts, pairLaw, false, 80);
   const Outcome continued = lammps(2, {"-in", "in.continue", "-log", "none"}, parts);
   INFO(continued.err << continued.out);
   REQUIRE(continued.exitCode == 0);
@@ -306,7 +319,7 @@ void writeFrictionalPair(const fs::path& dir, const std::string& extra) {
       << "units si\natom_style sphere\natom_modify map array\nboundary f f f\nnewton off\ncomm_modify vel yes\n"
       << "processors * 1 1\nread_data data.lmp\n"
       << "pair_style fractional horizon 4e-4 log collisions.csv\n"
-      << "pair_coeff * * fractional k 5225 c 0.297 a 0.3197 friction staticCoefficient 0.5 dynamicCoefficient 0.4\n"
+      << "pair_coeff * * " << pairLaw << pairFriction << "\n"
       << "neighbor 0.0006 bin\nneigh_modify delay 0 every 1 check no\nfix integrate all nve/sphere\ntimestep 2e-6\n"
       << "dump loads all custom 1 loads.txt id x fx fy fz tqx tqy tqz\ndump_modify loads sort id format float %.17g\n"
       << extra;
@@ -370,13 +383,7 @@ TEST_CASE("A frictional contact that changes rank mid-collision, runs on in a se
   // 30 steps (the collision began at step 7, sliding), the rest on 2 ranks from the restart file.
   const fs::path parts = tmp.path() / "parts";
   run(parts, 1, "run 30\nwrite_restart mid.restart\n");
-  std::ofstream(parts / "in.continue")
-      << "newton off\nread_restart mid.restart\ncomm_modify vel yes\n"
-      << "pair_style fractional horizon 4e-4 log continued.csv\n"
-      << "pair_coeff * * fractional k 5225 c 0.297 a 0.3197 friction staticCoefficient 0.5 dynamicCoefficient 0.4\n"
-      << "neighbor 0.0006 bin\nneigh_modify delay 0 every 1 check no\nfix integrate all nve/sphere\ntimestep 2e-6\n"
-      << "dump loads all custom 1 continued.txt id x fx fy fz tqx tqy tqz\ndump_modify loads sort id format float %.17g\n"
-      << "run 70\n";
+  writeContinuation(parts, pairLaw + pairFriction, true, 70);
   const Outcome continued = lammps(2, {"-in", "in.continue", "-log", "none"}, parts);
   INFO(continued.err << continued.out);
   REQUIRE(continued.exitCode == 0);
@@ -393,7 +400,6 @@ TEST_CASE("Friction switched off or on at a restart: the collision in progress g
           "at the next step",
           "[lammps][friction]") {
   TempDir tmp;
-  const std::string frictionOn = " friction staticCoefficient 0.5 dynamicCoefficient 0.4";
   // 30 steps with or without friction (the collision began at step 7), then 20 from the restart
   // file with the other.
   auto restartedWith = [&](const std::string& name, bool frictionFirst) {
@@ -402,19 +408,13 @@ TEST_CASE("Friction switched off or on at a restart: the collision in progress g
     writeFrictionalPair(dir, "run 30\nwrite_restart mid.restart\n");
     if (!frictionFirst) {
       std::string input = slurp(dir / "in.lmp");
-      input.replace(input.find(frictionOn), frictionOn.size(), "");
+      input.replace(input.find(pairFriction), pairFriction.size(), "");
       std::ofstream(dir / "in.lmp") << input;
     }
     const Outcome first = lammps(1, {"-in", "in.lmp", "-log", "none"}, dir);
     INFO(first.err);
     REQUIRE(first.exitCode == 0);
-    std::ofstream(dir / "in.continue")
-        << "newton off\nread_restart mid.restart\ncomm_modify vel yes\n"
-        << "pair_style fractional horizon 4e-4 log continued.csv\n"
-        << "pair_coeff * * fractional k 5225 c 0.297 a 0.3197" << (frictionFirst ? "" : frictionOn) << "\n"
-        << "neighbor 0.0006 bin\nneigh_modify delay 0 every 1 check no\nfix integrate all nve/sphere\ntimestep 2e-6\n"
-        << "dump loads all custom 1 continued.txt id x fx fy fz tqx tqy tqz\ndump_modify loads sort id format float %.17g\n"
-        << "run 20\n";
+    writeContinuation(dir, pairLaw + (frictionFirst ? "" : pairFriction), true, 20);
     const Outcome continued = lammps(1, {"-in", "in.continue", "-log", "none"}, dir);
     INFO(continued.err << continued.out);
     REQUIRE(continued.exitCode == 0);
@@ -505,7 +505,7 @@ TEST_CASE("A pair colliding across a periodic boundary, on 1 and 2 ranks, collid
     std::ofstream(dir / "in.lmp") << "units si\natom_style sphere\natom_modify map array\nboundary " << (periodic ? "p" : "f")
                                   << " f f\nnewton off\ncomm_modify vel yes\nprocessors * 1 1\nread_data data.lmp\n"
                                   << "pair_style fractional horizon 1.2e-3 log collisions.csv\n"
-                                  << "pair_coeff * * fractional k 5225 c 0.297 a 0.3197\nneighbor 0.0006 bin\n"
+                                  << "pair_coeff * * " << pairLaw << "\nneighbor 0.0006 bin\n"
                                   << "fix integrate all nve/sphere\ntimestep 2e-6\nrun 200\n";
   };
   write(tmp.path() / "open", false);
@@ -539,7 +539,7 @@ TEST_CASE("An overlap past a radius is a warning, or with beyond error the run's
     writeDriftingPair(dir, "run 4000\n");
     std::string script = slurp(dir / "in.lmp");
     script.replace(script.find("log collisions.csv"), 18, "beyond " + mode + " log collisions.csv");
-    script.replace(script.find("fractional k 5225 c 0.297 a 0.3197"), 34, "linear k 0.1 c 0");
+    script.replace(script.find(pairLaw), pairLaw.size(), "linear k 0.1 c 0");
     std::ofstream(dir / "in.lmp") << script;
     const Outcome run = lammps(1, {"-in", "in.lmp", "-log", "none"}, dir);
     CHECK_THAT(run.out + run.err, Catch::Contains("spheres 1 and 2 overlap by") && Catch::Contains("past the radius of sphere"));
@@ -623,7 +623,7 @@ TEST_CASE("8000 spheres of a fractional gas on 1 and 2 ranks: the same collision
   std::ofstream(tmp.path() / "in.lmp")
       << "units si\natom_style sphere\natom_modify map array\nboundary m m m\nnewton off\ncomm_modify vel yes\n"
       << "read_data data.lmp\npair_style fractional horizon 1e-3 log collisions.csv\n"
-      << "pair_coeff * * fractional k 5225 c 0.297 a 0.3197\nneighbor 0.0006 bin\nneigh_modify delay 0 every 1 check yes\n"
+      << "pair_coeff * * " << pairLaw << "\nneighbor 0.0006 bin\nneigh_modify delay 0 every 1 check yes\n"
       << "fix integrate all nve/sphere\ntimestep 2e-6\ncompute energy all ke\nthermo_style custom step c_energy\n"
       << "thermo_modify format float %.17g\nthermo 500\nrun 500\n";
   double energy[2] = {0, 0};
