@@ -53,7 +53,7 @@ inline ContactSlot* findSlot(AtomContacts& slots, LAMMPS_NS::tagint partner) {
 }
 
 // A new slot, apart, for `partner` on the pair style's law `law` (its fixed-step record sized, its
-// friction block made if `frictional`), with blocks of its own.
+// friction block made if `frictional`).
 inline ContactSlot& addSlot(AtomContacts& slots, LAMMPS_NS::tagint partner, int law, const FixedStepLaw& kernel,
                             bool frictional) {
   ContactSlot& s = slots.emplace_back();
