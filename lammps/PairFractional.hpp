@@ -72,7 +72,7 @@ class PairFractional : public LAMMPS_NS::Pair {
     bool again = false;  // a step already taken (a run's setup): its change of then, again
     Vec3 change = Vec3::Zero();  // holdContacts': the block's heldChange, beside the list it is applied from
   };
-  // A frictional contact's friction at this step (slot.friction), after its normal force R: loads
+  // A frictional contact's friction at this step (slot.friction()), after its normal force R: loads
   // on the atoms this rank owns (a, and b or the wall: b -1), the held ones listed for
   // holdContacts. again: the step was already taken (a run's setup). A pair gives the separation
   // d = x_b - x_a and |d| it has computed (so its geometry needs no second square root); a wall
