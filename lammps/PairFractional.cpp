@@ -5,6 +5,7 @@
 #include "engine/contact/FixedStepFriction.hpp"
 #include "engine/core/ContactGeometry.hpp"
 #include "engine/core/NumberText.hpp"
+#include "engine/core/Prefetch.hpp"
 #include "lammps/FixContactHistory.hpp"
 #include "lammps/FixWalls.hpp"
 #include "lammps/InputNumber.hpp"
@@ -85,12 +86,6 @@ double lawValue(LAMMPS_NS::Error* error, const std::string& where, const LawPara
 }
 
 Vec3 vec(const double* p) { return Vec3(p[0], p[1], p[2]); }
-
-// A slot's friction block, which a frictional step reads and writes.
-[[gnu::always_inline]] inline void prefetchFriction(const SlotFriction* block) {
-  const char* at = reinterpret_cast<const char*>(block);
-  for (std::size_t line = 0; line < sizeof(SlotFriction); line += 64) __builtin_prefetch(at + line);
-}
 
 // LAMMPS's solid sphere (fix nve/sphere's), as fracviz's Sphere::solid.
 double inertiaOf(double mass, double radius) { return 0.4 * mass * radius * radius; }
@@ -400,16 +395,14 @@ void PairFractional::compute(int eflag, int vflag) {
       // fetched while this one is computed, every line of their hot bytes (a slot does not start
       // on a line).
       if (const std::size_t ahead = entry + slotAhead; ahead < entries && slotOfEntry_[ahead] >= 0) {
-        const char* at = reinterpret_cast<const char*>(history_->of(holderOfEntry_[ahead]).data() + slotOfEntry_[ahead]);
-        for (std::size_t line = 0; line < slotHotBytes; line += 64) __builtin_prefetch(at + line);
-        __builtin_prefetch(at + slotHotBytes - 1);
+        prefetchBytes(history_->of(holderOfEntry_[ahead]).data() + slotOfEntry_[ahead], slotHotBytes);
       }
       // The slot's blocks (the record, the friction): half as far ahead, where that slot (which
       // says where they are) has arrived.
       if (const std::size_t ahead = entry + slotAhead / 2; ahead < entries && slotOfEntry_[ahead] >= 0) {
         const ContactBlocks& blocks =
             history_->of(holderOfEntry_[ahead])[static_cast<std::size_t>(slotOfEntry_[ahead])].blocks;
-        for (std::size_t line = 0; line < blocks.lines(); ++line) __builtin_prefetch(blocks.firstLine() + line);
+        if (blocks.lines() > 0) prefetchBytes(blocks.firstLine(), blocks.lines() * sizeof(MemoryLine));
       }
       const int j = jlist[jj] & NEIGHMASK;
       // The pair is oriented by tag, so that both ranks of a pair across two compute the same.
@@ -562,7 +555,7 @@ void PairFractional::holdContacts() {
   };
   for (std::size_t k = 0; k < held_.size(); ++k) {
     // The blocks lie wherever the heap put them: a few contacts ahead are fetched.
-    if (k + 4 < held_.size()) prefetchFriction(held_[k + 4].block);
+    if (k + 4 < held_.size()) prefetchBytes(held_[k + 4].block, sizeof(SlotFriction));
     HeldContact& c = held_[k];
     if (c.again) continue;  // its change of then (stepFriction) is the block's, in `change`
     const bool wall = c.second < 0;

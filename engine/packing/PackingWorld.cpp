@@ -9,6 +9,7 @@
 #include "engine/events/DriftCrossing.hpp"
 #include "engine/laws/fractional/FixedStepMemory.hpp"
 #include "engine/core/MotionTotals.hpp"
+#include "engine/core/Prefetch.hpp"
 #include "engine/packing/Parallel.hpp"
 #include "engine/contact/EngineArchive.hpp"
 #include "engine/core/StateArchive.hpp"
@@ -92,10 +93,7 @@ constexpr std::size_t prefetchAhead = 4;
                                                      const std::uint8_t* status, std::size_t first, std::size_t last) {
   for (std::size_t e = first; e < last; ++e) {
     if (status[e] != Active || histories[e].lawHotBytes == 0) continue;
-    const char* state = reinterpret_cast<const char*>(histories[e].law.get());
-    const std::size_t bytes = histories[e].lawHotBytes;
-    for (std::size_t at = 0; at < bytes; at += 64) __builtin_prefetch(state + at);
-    __builtin_prefetch(state + bytes - 1);  // the last line, when the state does not start on a line
+    prefetchBytes(histories[e].law.get(), histories[e].lawHotBytes);
   }
 }
 
